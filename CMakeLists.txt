@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(panelbridge VERSION 0.1.0 LANGUAGES CXX)
+
+# Each room is a static library its tests link; arrows point one way:
+#   daemon -> drivers -> config -> core      (core includes nothing of the others)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(PB_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(PB_BUILD_TESTS "Build the tests" ON)
+option(PB_BUILD_BENCH "Build the benchmarks" ON)
+option(PB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra -Werror)
+if(PB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+include(cmake/Dependencies.cmake)
+include(cmake/Rooms.cmake)
+
+# ../shared beside the checkout holds the test corpora (read in place, never copied).
+get_filename_component(_pb_shared_default "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+set(PB_SHARED_DIR "${_pb_shared_default}" CACHE PATH "The shared/ folder with corpus/obj8")
+
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(drivers)
+add_subdirectory(daemon)
+add_subdirectory(systemd)
+
+if(PB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,82 @@
+#pragma once
+// Reading YAML with a declared schema: every value is read through a MapReader that knows the
+// keys of its section, converts with range checks, and reports each problem once, at the
+// FILE:LINE:COL of the offending node, with what would be valid. Keys never read are errors
+// that suggest the closest known key. Drivers read their own device settings with it.
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "diag/diagnostic.hpp"
+
+namespace pb::config {
+
+SourcePos pos_of(const YAML::Node& node, const std::string& file);
+
+// The candidate with the smallest edit distance to `word`, if it is close enough to be a
+// plausible typo (distance <= max(2, |word|/3)); empty otherwise.
+std::string closest(std::string_view word, const std::vector<std::string>& candidates);
+// " (did you mean 'x'?)" or "".
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+enum class Need { optional, required };
+
+class MapReader {
+ public:
+  // `path` names the section in messages, e.g. "devices.quadrant".
+  MapReader(YAML::Node node, std::string file, Diagnostics& diags, std::string path);
+
+  bool valid() const { return valid_; }  // false if the node is not a mapping (reported)
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  Diagnostics& diags() { return *diags_; }
+  SourcePos where() const;
+  SourcePos where(std::string_view key) const;  // of the key's value, else of the section
+  std::string key_path(std::string_view key) const { return path_ + "." + std::string(key); }
+
+  bool has(std::string_view key) const;
+  // Marks the key known, returns its node (undefined node if absent).
+  YAML::Node node(std::string_view key, Need need = Need::optional);
+  // Declare keys that are valid here without reading them (read later through node()).
+  void allow(std::initializer_list<std::string_view> keys);
+
+  std::optional<double> number(std::string_view key, Need need = Need::optional,
+                               std::optional<double> min = {}, std::optional<double> max = {});
+  std::optional<long long> integer(std::string_view key, Need need = Need::optional,
+                                   std::optional<long long> min = {}, std::optional<long long> max = {});
+  std::optional<std::string> string(std::string_view key, Need need = Need::optional);
+  std::optional<bool> boolean(std::string_view key, Need need = Need::optional);
+  std::optional<std::string> choice(std::string_view key, const std::vector<std::string>& options,
+                                    Need need = Need::optional);
+  // [[x, y], ...] with at least `min_points` pairs.
+  std::optional<std::vector<std::pair<double, double>>> pairs(std::string_view key, Need need = Need::optional,
+                                                              std::size_t min_points = 1);
+  MapReader map(std::string_view key, Need need = Need::optional);
+
+  // Reports every key of the section that was neither read nor allowed.
+  void finish();
+
+  void error(std::string_view key, const std::string& message);
+  void error_at(const YAML::Node& node, const std::string& message);
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  Diagnostics* diags_;
+  std::string path_;
+  bool valid_ = false;
+  std::set<std::string, std::less<>> known_;
+};
+
+// Scalar conversions that report at the node. Used by MapReader and for list items.
+std::optional<double> to_number(const YAML::Node& n, const std::string& file, Diagnostics& d,
+                                const std::string& what);
+std::optional<std::string> to_string(const YAML::Node& n, const std::string& file, Diagnostics& d,
+                                     const std::string& what);
+
+}  // namespace pb::config

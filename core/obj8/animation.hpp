@@ -1,0 +1,122 @@
+#pragma once
+// Public surface of the OBJ8 animation engine (rules R0-R10 of
+// ../shared/design/animation-semantics.md). Everything here is pure: text in, numbers out.
+//
+// Lifecycle: parse() once at load (names interned into the caller's DatarefTable), then build
+// an Evaluator over the model and call evaluate_all() / evaluate_changed() as values change.
+// The evaluation path allocates nothing.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "dataref/dataref_table.hpp"
+#include "diag/diagnostic.hpp"
+
+namespace pb::obj8 {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+// 4x4, row-major storage, column vectors (translation in the last column): m[r*4 + c].
+using Mat4 = std::array<double, 16>;
+Mat4 identity();
+
+using BlockIndex = std::uint32_t;
+inline constexpr BlockIndex kNoBlock = 0xFFFFFFFFu;
+
+enum class CommandKind : std::uint8_t { rotate, translate, show, hide };
+
+struct Key {
+  double input = 0;  // dataref value
+  Vec3 output;       // rotate: output.x is the angle in degrees; translate: the offset
+};
+
+struct Command {
+  CommandKind kind = CommandKind::rotate;
+  int line = 0;                     // 1-based line in the source
+  DatarefId dataref = kNoDataref;   // kNoDataref: none / no_ref / missing: reads 0 (R5)
+  Vec3 axis;                        // rotate: normalised axis (R8)
+  std::vector<Key> keys;            // rotate/translate: sorted, duplicates folded (R1, R2)
+  double show_lo = 0, show_hi = 0;  // show/hide range (R7)
+  double loop = 0;                  // ANIM_keyframe_loop (R4); 0 = none
+};
+
+struct TrisRange {
+  long long offset = 0, count = 0;
+  int line = 0;
+};
+
+struct Block {
+  int line = 0;                    // line of its ANIM_begin
+  BlockIndex parent = kNoBlock;
+  std::uint32_t depth = 0;         // 0 for a top-level block
+  // Its own commands, in file order, as indices into AnimModel::commands.
+  std::vector<std::uint32_t> commands;
+  // How many of the parent's own commands stood before this block's ANIM_begin (R8, R10).
+  std::uint32_t parent_commands_before = 0;
+  std::vector<TrisRange> tris;     // TRIS lines that stand directly in this block (R0a)
+};
+
+struct AnimModel {
+  std::vector<Block> blocks;       // in file order (order of ANIM_begin)
+  std::vector<Command> commands;   // all commands, file order
+};
+
+struct ParseOptions {
+  std::string file;                // named in diagnostics
+};
+
+// Whole OBJ8 file or bare snippet (R0). Errors and warnings go to `diags` (file, line, column);
+// returns nullopt if there was an error.
+std::optional<AnimModel> parse(std::string_view text, const ParseOptions& options,
+                               DatarefTable& names, Diagnostics& diags);
+
+// Which block an output binds to (panel config `block:`). Exactly one field is set.
+struct BlockSelector {
+  std::optional<int> line;               // line of the block's ANIM_begin
+  std::optional<long long> tris_offset;  // a TRIS offset drawn in the block
+  std::optional<std::string> dataref;    // a dataref the block's own commands read
+};
+// The block, or a message naming what matched (none, or several with their lines).
+std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const DatarefTable& names,
+                                                  const BlockSelector& selector);
+
+class Evaluator {
+ public:
+  explicit Evaluator(const AnimModel& model);  // the model must outlive the evaluator
+
+  // values[id] is dataref id's value; ids past values.size() read 0 (R5).
+  void evaluate_all(std::span<const double> values);
+  // Recompute only the blocks whose own commands read a changed dataref, and their
+  // descendants. Returns the blocks whose state changed (valid until the next call).
+  std::span<const BlockIndex> evaluate_changed(std::span<const DatarefId> changed,
+                                               std::span<const double> values);
+
+  bool visible(BlockIndex b) const;
+  // R10: sum of rotations on the block's chain about axis (parallel +, antiparallel -).
+  double rotation_about(BlockIndex b, Vec3 axis) const;
+  // Axis of the block's own first rotation, else of its nearest ancestor's; nullopt if none.
+  std::optional<Vec3> default_axis(BlockIndex b) const;
+  // R10: component along axis of the block's frame origin in the root frame.
+  double translation_along(BlockIndex b, Vec3 axis) const;
+  // R9: the block's frame after its own commands.
+  Mat4 frame(BlockIndex b) const;
+  // Current value of one command: angle (rotate, in .x), offset (translate), matched (show/hide, .x 0/1).
+  Vec3 command_value(std::uint32_t command) const;
+
+  // Blocks whose own commands read this dataref (for wiring outputs to the bus).
+  std::span<const BlockIndex> blocks_reading(DatarefId id) const;
+
+ private:
+  struct Impl;
+  const AnimModel* model_;
+  std::vector<double> cmd_scalar_;  // placeholder layout; the implementation may change it
+};
+
+}  // namespace pb::obj8

@@ -1,0 +1,83 @@
+#pragma once
+// The driver contract. A driver owns one device and speaks only in channels and values.
+//
+// Lifecycle (all calls on the loop thread):
+//   1. constructed from its family's typed config (validated before anything opens);
+//   2. bind_input()/bind_output() for every channel the panel uses (unknown channel: error text
+//      that names the device, the channel and what would be valid);
+//   3. start(loop, events): open the device, join the loop; never throws through the loop:
+//      failures become state() == offline plus a reason, and the driver reconnects by itself
+//      with backoff;
+//   4. write() any number of times: writes are coalesced per device (the latest value per
+//      channel wins) and flushed by the driver (at once, or at its bus's pace);
+//   5. stop(): the daemon has already written park values; the driver flushes them and closes.
+// Samples and state changes are delivered to DriverEvents on the loop thread.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+namespace boost::asio {
+class io_context;
+}
+
+namespace pb::drivers {
+
+using Clock = std::chrono::steady_clock;
+using ChannelId = std::uint32_t;
+
+enum class DeviceState : std::uint8_t { offline, online, degraded };
+const char* to_string(DeviceState s);
+
+enum class Direction : std::uint8_t { input, output };
+
+// A channel a device offers, for `devices`, `monitor` and error messages.
+struct ChannelInfo {
+  std::string name;       // e.g. "axis.X", "button.7", "servo.0", "hr.100"
+  Direction direction = Direction::input;
+  std::string detail;     // free text: range, type, units
+};
+
+struct Counters {
+  std::uint64_t samples_in = 0;
+  std::uint64_t writes_out = 0;
+  std::uint64_t errors = 0;
+  std::uint64_t reconnects = 0;
+  std::uint64_t dropped = 0;  // malformed or foreign input that was discarded
+};
+
+class DriverEvents {
+ public:
+  virtual ~DriverEvents() = default;
+  // A new value of a bound input channel. `t` is when the device produced it.
+  virtual void on_sample(ChannelId channel, double value, Clock::time_point t) = 0;
+  // A bound input channel has no fresh value (device timeout, signal timeout).
+  virtual void on_stale(ChannelId /*channel*/) {}
+  virtual void on_state(DeviceState state, std::string_view reason) = 0;
+};
+
+// Either a bound channel id or the reason it could not be bound.
+using BindResult = std::variant<ChannelId, std::string>;
+
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  Driver() = default;
+  Driver(const Driver&) = delete;
+  Driver& operator=(const Driver&) = delete;
+
+  virtual BindResult bind_input(std::string_view channel) = 0;
+  virtual BindResult bind_output(std::string_view channel) = 0;
+  virtual void start(boost::asio::io_context& loop, DriverEvents& events) = 0;
+  virtual void write(ChannelId channel, double value) = 0;
+  virtual void stop() = 0;
+
+  virtual DeviceState state() const = 0;
+  virtual Counters counters() const = 0;
+  virtual std::vector<ChannelInfo> channels() const = 0;
+};
+
+}  // namespace pb::drivers

@@ -1,0 +1,1 @@
+# systemd: unit, sysusers and udev files (installed; no code).
