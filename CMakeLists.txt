@@ -36,8 +36,13 @@ add_subdirectory(config)
 add_subdirectory(drivers)
 add_subdirectory(daemon)
 add_subdirectory(systemd)
+include(cmake/Packaging.cmake)
 
 if(PB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# Fuzz targets live in tests/fuzz; scripts/run-fuzzers.sh builds them without the tests.
+if(PB_FUZZ AND NOT PB_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -28,7 +28,9 @@ enum class Need { optional, required };
 
 class MapReader {
  public:
-  // `path` names the section in messages, e.g. "devices.quadrant".
+  // `path` names the section in messages, e.g. "devices.quadrant". The empty path is the
+  // document's top level: its keys are named bare ("panel: ...", "inputs: ...") and the level
+  // itself "panel file". Keys given twice are reported here (yaml-cpp keeps the first silently).
   MapReader(YAML::Node node, std::string file, Diagnostics& diags, std::string path);
 
   bool valid() const { return valid_; }  // false if the node is not a mapping (reported)
@@ -37,7 +39,9 @@ class MapReader {
   Diagnostics& diags() { return *diags_; }
   SourcePos where() const;
   SourcePos where(std::string_view key) const;  // of the key's value, else of the section
-  std::string key_path(std::string_view key) const { return path_ + "." + std::string(key); }
+  std::string key_path(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
 
   bool has(std::string_view key) const;
   // Marks the key known, returns its node (undefined node if absent).
@@ -65,6 +69,8 @@ class MapReader {
   void error_at(const YAML::Node& node, const std::string& message);
 
  private:
+  YAML::Node lookup(std::string_view key) const;
+  std::string label() const { return path_.empty() ? "panel file" : path_; }
   YAML::Node node_;
   std::string file_;
   Diagnostics* diags_;
@@ -72,6 +78,11 @@ class MapReader {
   bool valid_ = false;
   std::set<std::string, std::less<>> known_;
 };
+
+// Reports each key of a mapping that repeats an earlier one ("PATH: duplicate key 'k' ...").
+// MapReader does it for its section; sections read by iterating (devices, animations, a sim
+// device's channels) call it themselves. Returns false if there was a duplicate.
+bool check_unique_keys(const YAML::Node& map, const std::string& file, Diagnostics& d, const std::string& path);
 
 // Scalar conversions that report at the node. Used by MapReader and for list items.
 std::optional<double> to_number(const YAML::Node& n, const std::string& file, Diagnostics& d,

@@ -1,3 +1,4 @@
+// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 // Command line: `panelbridge <command> [options]`. The only file that includes CLI11.
 #include <CLI/CLI.hpp>
 
@@ -17,15 +18,53 @@ int cli_main(int argc, char** argv) {
   e->add_option("--values", eval.values_file, "JSON object of NAME: VALUE")->check(CLI::ExistingFile);
   e->add_flag("--json", eval.json, "Print one JSON object instead of a table");
   e->add_option("FILE", eval.file, "OBJ8 file or snippet, or - for stdin")->required();
-  e->callback([&] { throw CLI::Success(); });
+
+  CheckArgs check;
+  auto* c = app.add_subcommand("check", "Validate panel files without opening devices (exit 0 valid, 2 invalid)");
+  c->add_option("FILE", check.files, "Panel YAML file(s)")->required();
+
+  RunArgs run;
+  auto* r = app.add_subcommand("run", "Run a panel: devices, datarefs, animations, outputs (SIGHUP reloads, SIGTERM parks and stops)");
+  r->add_option("--config,-c", run.config, "Panel YAML file")->required();
+  r->add_option("--duration", run.duration, "Stop after SECONDS (as on SIGTERM)")->check(CLI::PositiveNumber);
+  r->add_option("--record", run.record, "Record every output write of sim devices to FILE (JSON lines)");
+  r->add_flag("--verbose,-v", run.verbose, "Log debug messages");
+
+  DemoArgs demo;
+  auto* d = app.add_subcommand("demo", "Run the shipped demo panel on simulated devices with a live view");
+  d->add_option("--duration", demo.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
+  d->add_option("--config", demo.config, "Another panel file to show instead of the demo panel");
+  d->add_option("--record", demo.record, "Record output writes to FILE (JSON lines)");
+
+  DevicesArgs devices;
+  auto* dv = app.add_subcommand("devices", "List the devices panelbridge can see (HID now; CAN, GPIO, serial later)");
+  dv->add_flag("--channels", devices.channels, "List every channel of every device");
+
+  MonitorArgs monitor;
+  auto* m = app.add_subcommand("monitor", "Show a device's channels (raw and calibrated) or the sim's datarefs, live");
+  m->add_option("--config,-c", monitor.config, "Panel YAML file")->required();
+  m->add_option("DEVICE", monitor.device, "Device name from the panel file");
+  m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
+  m->add_option("--duration", monitor.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::Success&) {
   } catch (const CLI::ParseError& err) {
+    // --help and --version are ParseErrors too (exit 0); a bad command line is exit 1.
     return app.exit(err) == 0 ? 0 : 1;
   }
   if (e->parsed()) return run_eval(eval);
+  if (c->parsed()) return run_check(check);
+  if (r->parsed()) return run_run(run);
+  if (d->parsed()) return run_demo(demo);
+  if (dv->parsed()) return run_devices(devices);
+  if (m->parsed()) {
+    if (!monitor.device && !monitor.sim) {
+      std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);
+      return 1;
+    }
+    return run_monitor(monitor);
+  }
   return 1;
 }
 

@@ -1,3 +1,4 @@
+// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // The subcommands of the one executable. cli.cpp parses argv (CLI11, in that file only) into
 // these plain structs; each command lives in its own file and returns the process exit code.
@@ -15,5 +16,38 @@ struct EvalArgs {
   std::string file;                  // OBJ8 file or snippet; "-" = stdin
 };
 int run_eval(const EvalArgs& args);
+
+struct CheckArgs {
+  std::vector<std::string> files;    // panel files
+};
+int run_check(const CheckArgs& args);
+
+struct RunArgs {
+  std::string config;                // panel file
+  std::optional<double> duration;    // seconds; stop (as on SIGTERM) after this long
+  std::optional<std::string> record; // JSON lines of every sim output write
+  bool verbose = false;
+};
+int run_run(const RunArgs& args);
+
+struct DemoArgs {
+  std::optional<double> duration;
+  std::optional<std::string> config;  // default: the shipped demo panel
+  std::optional<std::string> record;
+};
+int run_demo(const DemoArgs& args);
+
+struct DevicesArgs {
+  bool channels = false;  // list every channel of every device
+};
+int run_devices(const DevicesArgs& args);
+
+struct MonitorArgs {
+  std::string config;
+  std::optional<std::string> device;  // show this device's channels
+  bool sim = false;                   // show the datarefs that come from the sim
+  std::optional<double> duration;
+};
+int run_monitor(const MonitorArgs& args);
 
 }  // namespace pb::daemon

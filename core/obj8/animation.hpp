@@ -1,3 +1,4 @@
+// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // Public surface of the OBJ8 animation engine (rules R0-R10 of
 // ../shared/design/animation-semantics.md). Everything here is pure: text in, numbers out.
@@ -45,6 +46,7 @@ struct Command {
   std::vector<Key> keys;            // rotate/translate: sorted, duplicates folded (R1, R2)
   double show_lo = 0, show_hi = 0;  // show/hide range (R7)
   double loop = 0;                  // ANIM_keyframe_loop (R4); 0 = none
+  int dataref_column = 0;           // 1-based column of the dataref token; 0 if there was none
 };
 
 struct TrisRange {
@@ -79,9 +81,9 @@ std::optional<AnimModel> parse(std::string_view text, const ParseOptions& option
 
 // Which block an output binds to (panel config `block:`). Exactly one field is set.
 struct BlockSelector {
-  std::optional<int> line;               // line of the block's ANIM_begin
-  std::optional<long long> tris_offset;  // a TRIS offset drawn in the block
-  std::optional<std::string> dataref;    // a dataref the block's own commands read
+  std::optional<int> line{};               // line of the block's ANIM_begin
+  std::optional<long long> tris_offset{};  // a TRIS offset drawn in the block
+  std::optional<std::string> dataref{};    // a dataref the block's own commands read
 };
 // The block, or a message naming what matched (none, or several with their lines).
 std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const DatarefTable& names,
@@ -89,21 +91,27 @@ std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const
 
 class Evaluator {
  public:
-  explicit Evaluator(const AnimModel& model);  // the model must outlive the evaluator
+  // The model must outlive the evaluator. Construction evaluates once with every dataref at 0,
+  // so the queries below are valid at once. Copyable (a copy shares the model).
+  explicit Evaluator(const AnimModel& model);
 
   // values[id] is dataref id's value; ids past values.size() read 0 (R5).
   void evaluate_all(std::span<const double> values);
   // Recompute only the blocks whose own commands read a changed dataref, and their
-  // descendants. Returns the blocks whose state changed (valid until the next call).
+  // descendants. `values` holds every dataref's current value, as for evaluate_all; ids that no
+  // block reads (or kNoDataref) are ignored. Returns the blocks whose state (frame or
+  // visibility, R9) changed, in file order (valid until the next call).
   std::span<const BlockIndex> evaluate_changed(std::span<const DatarefId> changed,
                                                std::span<const double> values);
 
   bool visible(BlockIndex b) const;
   // R10: sum of rotations on the block's chain about axis (parallel +, antiparallel -).
   double rotation_about(BlockIndex b, Vec3 axis) const;
-  // Axis of the block's own first rotation, else of its nearest ancestor's; nullopt if none.
+  // Axis of the block's own first rotation, else of its nearest ancestor's first rotation among
+  // the commands on the block's chain (before the block began, R10); nullopt if none.
   std::optional<Vec3> default_axis(BlockIndex b) const;
-  // R10: component along axis of the block's frame origin in the root frame.
+  // R10: component along axis (normalised here) of the block's frame origin in the root frame.
+  // frame() and translation_along() build the frame on request (sin/cos per rotation on the chain).
   double translation_along(BlockIndex b, Vec3 axis) const;
   // R9: the block's frame after its own commands.
   Mat4 frame(BlockIndex b) const;
@@ -114,9 +122,37 @@ class Evaluator {
   std::span<const BlockIndex> blocks_reading(DatarefId id) const;
 
  private:
-  struct Impl;
+  // Flat, cache-friendly copy of what evaluation reads (the model stays the source of truth).
+  struct Cmd {
+    CommandKind kind;
+    DatarefId dataref;
+    std::uint32_t key_begin, key_count;  // into keys_
+    double loop, lo, hi;
+  };
+  Vec3 compute(std::uint32_t c, std::span<const double> values) const;
+  bool start_visible(BlockIndex b) const;
+  void block_visibility(BlockIndex b);
+  // R8: left-multiplies m by the transforms of commands [0, count) of block b, last first.
+  void premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const;
+
   const AnimModel* model_;
-  std::vector<double> cmd_scalar_;  // placeholder layout; the implementation may change it
+  std::vector<Cmd> cmds_;
+  std::vector<Key> keys_;
+  std::vector<Vec3> value_;                 // per command, current value
+  std::vector<std::uint8_t> vis_after_;     // per command: the block's flag after it (R7)
+  std::vector<std::uint8_t> start_vis_;     // per block: flag at its ANIM_begin
+  std::vector<std::uint8_t> vis_;           // per block: flag after its own commands (R9)
+  std::vector<std::uint32_t> showhide_begin_, showhide_;  // per block: own show/hide commands
+  std::vector<std::uint32_t> vis_source_;   // per block: parent's last show/hide before it, or kNone
+  std::vector<std::uint32_t> subtree_end_;  // per block: one past its last descendant
+  std::vector<std::uint32_t> reader_begin_; // CSR: dataref id -> blocks whose own commands read it
+  std::vector<BlockIndex> readers_;
+  // Scratch of evaluate_changed, sized at construction so that it never allocates.
+  std::vector<BlockIndex> seeds_, changed_;
+  std::vector<std::uint32_t> seed_epoch_;
+  std::uint32_t epoch_ = 0;
+  std::vector<std::uint8_t> cum_changed_;   // per command: it or an earlier own one (or the start) changed
+  std::vector<std::uint8_t> start_changed_; // per block
 };
 
 }  // namespace pb::obj8

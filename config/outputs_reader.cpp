@@ -1,0 +1,157 @@
+// The `outputs:` section: a block's rotation, translation or visibility (or a dataref) ->
+// a device channel, through calibration, limits, slew, deadband and a park value.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "config/panel_sections.hpp"
+
+namespace pb::config {
+
+namespace {
+
+constexpr const char* kFromForms =
+    "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation.x|y|z, NAME.translation about [x, y, z], "
+    "NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on";
+
+std::optional<obj8::Vec3> parse_axis(std::string_view s) {
+  // "[x, y, z]"
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (s.size() < 2 || s.front() != '[' || s.back() != ']') return std::nullopt;
+  s = s.substr(1, s.size() - 2);
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == ',')) s.remove_prefix(1);
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v[i]);
+    if (ec != std::errc()) return std::nullopt;
+    s.remove_prefix(static_cast<std::size_t>(p - s.data()));
+  }
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  if (!s.empty()) return std::nullopt;
+  if (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) < 1e-12) return std::nullopt;
+  return obj8::Vec3{v[0], v[1], v[2]};
+}
+
+// The names the animations: section declares, loaded or not: an output of an animation that
+// failed to load (reported there) is not reported again as naming no animation.
+std::vector<std::string> declared_animations(MapReader& top) {
+  std::vector<std::string> names;
+  const YAML::Node list = top.node("animations");
+  if (list.IsDefined() && list.IsMap())  // an absent key's node throws on IsMap()
+    for (const auto& kv : list)
+      if (kv.first.IsScalar()) names.push_back(kv.first.Scalar());
+  return names;
+}
+
+// Fills source/animation/axis/dataref from the `from:` text; returns an error text or "", or
+// nullopt when the output is unusable because of an error reported elsewhere.
+std::optional<std::string> parse_from(const std::string& text, OutputSpec& out, PanelConfig& cfg,
+                                      const std::vector<std::string>& declared) {
+  if (text.find('/') != std::string::npos) {
+    std::string why;
+    if (!parse_dataref_name(text, &why)) return "'" + text + "' is not a dataref name: " + why;
+    out.source = OutputSource::dataref;
+    out.dataref = text;
+    cfg.datarefs->intern(text);
+    return "";
+  }
+  const auto dot = text.find('.');
+  if (dot == std::string::npos || dot == 0) return "expected " + std::string(kFromForms) + ", got '" + text + "'";
+  out.animation = text.substr(0, dot);
+  const std::string rest = text.substr(dot + 1);
+  if (rest == "rotation") {
+    out.source = OutputSource::rotation;
+  } else if (rest == "visible") {
+    out.source = OutputSource::visible;
+  } else if (rest == "translation.x" || rest == "translation.y" || rest == "translation.z") {
+    out.source = OutputSource::translation;
+    const char c = rest.back();
+    out.axis = obj8::Vec3{c == 'x' ? 1.0 : 0.0, c == 'y' ? 1.0 : 0.0, c == 'z' ? 1.0 : 0.0};
+  } else if (rest.rfind("rotation about ", 0) == 0 || rest.rfind("translation about ", 0) == 0) {
+    const bool rot = rest[0] == 'r';
+    auto axis = parse_axis(std::string_view(rest).substr(rot ? 15 : 18));
+    if (!axis) return "the axis is written [x, y, z] with three numbers, not all zero; got '" + rest + "'";
+    out.source = rot ? OutputSource::rotation : OutputSource::translation;
+    out.axis = axis;
+  } else {
+    return "unknown value '" + rest + "' of animation " + out.animation + "; expected " + kFromForms;
+  }
+  const AnimationSpec* anim = cfg.animation(out.animation);
+  if (!anim && std::find(declared.begin(), declared.end(), out.animation) != declared.end()) return std::nullopt;
+  if (!anim) {
+    std::vector<std::string> names;
+    for (const auto& a : cfg.animations) names.push_back(a.name);
+    return "no animation named '" + out.animation + "'" + did_you_mean(out.animation, names) +
+           (names.empty() ? "; the animations: section defines none" : "");
+  }
+  if (out.source == OutputSource::rotation && !out.axis) {
+    obj8::Evaluator ev(*anim->model);
+    if (!ev.default_axis(anim->block))
+      return "block at line " + std::to_string(anim->model->blocks[anim->block].line) + " of animation " +
+             out.animation + " has no rotation; use .translation.x|y|z or .visible";
+  }
+  return "";
+}
+
+std::optional<OutputSpec> read_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
+                                      const std::vector<std::string>& declared, Diagnostics& diags) {
+  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]");
+  if (!r.valid()) return std::nullopt;
+  const auto errors = diags.error_count();
+  OutputSpec out;
+  out.pos = r.where();
+  bool usable = true;
+  if (auto from = r.string("from", Need::required)) {
+    out.from_text = *from;
+    auto err = parse_from(*from, out, cfg, declared);
+    if (!err) usable = false;
+    else if (!err->empty()) r.error("from", *err);
+  }
+  if (auto to = r.node("to", Need::required); to.IsDefined() && !to.IsNull())
+    if (auto ref = read_channel_ref(to, cfg, diags, r.key_path("to"))) out.to = *ref;
+  if (auto p = r.pairs("calibrate", Need::optional, 2)) {
+    bool ok = true;
+    for (std::size_t i = 1; i < p->size(); ++i)
+      if ((*p)[i].first <= (*p)[i - 1].first) ok = false;
+    if (ok) out.calibrate = *p;
+    else r.error("calibrate", "the first numbers of the points must increase from point to point");
+  }
+  if (auto n = r.node("limits"); n.IsDefined() && !n.IsNull()) {
+    bool ok = n.IsSequence() && n.size() == 2;
+    double lo = 0, hi = 0;
+    bool numbers = true;  // a bad number is reported by to_number, once
+    if (ok) {
+      auto a = to_number(n[0], cfg.file, diags, r.key_path("limits"));
+      auto b = to_number(n[1], cfg.file, diags, r.key_path("limits"));
+      numbers = a.has_value() && b.has_value();
+      if (numbers) lo = *a, hi = *b;
+    }
+    if (ok && numbers && lo < hi) out.limits = std::make_pair(lo, hi);
+    else if (numbers) r.error("limits", "expected [low, high] in device units with low < high");
+  }
+  if (auto v = r.number("slew", Need::optional, 0.0)) out.slew = *v;
+  if (auto v = r.number("deadband", Need::optional, 0.0)) out.deadband = *v;
+  if (auto v = r.number("park")) out.park = *v;
+  if (auto v = r.choice("on_stale", {"park", "hold"})) out.hold_when_stale = *v == "hold";
+  r.finish();
+  if (!usable || diags.error_count() > errors) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags) {
+  auto list = top.node("outputs");
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence()) {
+    top.error("outputs", "expected a list of outputs (each starting with '- from:')");
+    return;
+  }
+  const auto declared = declared_animations(top);
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (auto spec = read_output(list[i], i, cfg, declared, diags)) cfg.outputs.push_back(std::move(*spec));
+}
+
+}  // namespace pb::config

@@ -1,0 +1,125 @@
+#pragma once
+// The typed panel file (one YAML file per panel). load_panel() reads and validates everything
+// except each device's own settings, which belong to its driver family and are kept as YAML
+// nodes for the daemon's driver registry to read (config/ does not know the drivers).
+//
+// Every element keeps the SourcePos it came from, so that errors found later (a channel the
+// device does not have, a dataref with two writers) still point at FILE:LINE:COL.
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dataref/dataref_table.hpp"
+#include "diag/diagnostic.hpp"
+#include "obj8/animation.hpp"
+
+namespace pb::config {
+
+using Points = std::vector<std::pair<double, double>>;
+
+struct ChannelRef {  // "device/channel"
+  std::string device;
+  std::string channel;
+  SourcePos pos;
+  std::string text() const { return device + "/" + channel; }
+};
+
+struct DeviceSpec {
+  std::string name;
+  std::string driver;
+  YAML::Node settings;  // the device's whole mapping (driver: included)
+  SourcePos pos;
+};
+
+enum class InputKind { axis, momentary, toggle, multi, hysteresis, encoder, command };
+const char* to_string(InputKind k);
+
+struct AxisSpec {
+  Points calibrate;            // raw -> value; empty: raw passes through
+  bool invert = false;
+  double deadzone = 0;         // centre deadzone, in calibrated units (total width)
+  double deadzone_ends = 0;    // at each end, in calibrated units
+  std::optional<double> centre;
+  double curve = 1;            // response exponent (1 = linear)
+  Points curve_table;          // or a piecewise table applied after the deadzones
+  double smooth = 0;           // first-order filter time constant, seconds
+  double min_change = 0;       // changes smaller than this are not published
+};
+
+struct EncoderSpec {
+  std::optional<ChannelRef> a, b, up, down;
+  int transitions = 4;         // quadrature transitions per detent: 1, 2 or 4
+  double step = 1;
+  Points accel;                // [[detents_per_second, multiplier], ...]
+  std::optional<double> min, max;
+  bool wrap = false;
+};
+
+struct InputSpec {
+  InputKind kind = InputKind::axis;
+  SourcePos pos;
+  std::vector<ChannelRef> from;  // axis/switches: one; multi: one per position
+  std::string to;                // dataref (empty for kind command)
+  SourcePos to_pos;
+  std::string command;           // kind command: X-Plane command sent on press
+  AxisSpec axis;
+  EncoderSpec encoder;
+  double on = 1, off = 0;        // momentary/toggle/hysteresis values
+  std::vector<double> values;    // multi: value per position
+  double none_value = 0;         // multi: no position active
+  double hysteresis_lo = 0, hysteresis_hi = 0;
+};
+
+struct AnimationSpec {
+  std::string name;
+  SourcePos pos;
+  std::string source_file;                  // the .obj path, or the panel file for `anim:`
+  std::shared_ptr<const obj8::AnimModel> model;
+  obj8::BlockIndex block = obj8::kNoBlock;  // the selected block
+};
+
+enum class OutputSource { rotation, translation, visible, dataref };
+const char* to_string(OutputSource s);
+
+struct OutputSpec {
+  SourcePos pos;
+  std::string from_text;
+  OutputSource source = OutputSource::rotation;
+  std::string animation;                    // index into PanelConfig::animations by name
+  std::optional<obj8::Vec3> axis;           // rotation/translation axis; rotation default: the block's
+  std::string dataref;                      // source dataref
+  ChannelRef to;
+  Points calibrate;                         // from units -> device units; empty: identity
+  std::optional<std::pair<double, double>> limits;  // device units, never crossed
+  double slew = 0;                          // from units per second; 0 = no limit
+  double deadband = 0;                      // from units
+  double park = 0;                          // from units
+  bool hold_when_stale = false;             // on_stale: hold instead of park
+};
+
+struct PanelConfig {
+  std::string file;
+  std::string panel;
+  std::vector<DeviceSpec> devices;
+  std::optional<YAML::Node> xplane;         // `sim: { xplane: {...} }`, read by the link
+  std::vector<InputSpec> inputs;
+  std::vector<AnimationSpec> animations;
+  std::vector<OutputSpec> outputs;
+  std::shared_ptr<DatarefTable> datarefs;   // every name the panel mentions, interned
+
+  const DeviceSpec* device(std::string_view name) const;
+  const AnimationSpec* animation(std::string_view name) const;
+};
+
+// Reads and validates a panel file. All errors of the file are reported in one run (into
+// diags, with FILE:LINE:COL); returns nullopt if there was any error.
+std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags);
+// The same from text (tests, stdin); `file` is the name used in messages and the directory
+// that relative `obj:` paths start from.
+std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags);
+
+}  // namespace pb::config

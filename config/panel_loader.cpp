@@ -1,0 +1,168 @@
+// load_panel: the top level of the panel file. Sections are read by their own files
+// (inputs_reader.cpp, animations_reader.cpp, outputs_reader.cpp); this file reads the frame
+// (panel, devices, sim) and the cross-section checks (one writer per dataref, one output per
+// channel).
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "config/panel_config.hpp"
+#include "config/panel_sections.hpp"
+#include "config/yaml_reader.hpp"
+
+namespace pb::config {
+
+const char* to_string(InputKind k) {
+  switch (k) {
+    case InputKind::axis: return "axis";
+    case InputKind::momentary: return "momentary";
+    case InputKind::toggle: return "toggle";
+    case InputKind::multi: return "multi-position";
+    case InputKind::hysteresis: return "hysteresis";
+    case InputKind::encoder: return "encoder";
+    case InputKind::command: return "command";
+  }
+  return "?";
+}
+
+const char* to_string(OutputSource s) {
+  switch (s) {
+    case OutputSource::rotation: return "rotation";
+    case OutputSource::translation: return "translation";
+    case OutputSource::visible: return "visible";
+    case OutputSource::dataref: return "dataref";
+  }
+  return "?";
+}
+
+const DeviceSpec* PanelConfig::device(std::string_view name) const {
+  for (const auto& d : devices)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+const AnimationSpec* PanelConfig::animation(std::string_view name) const {
+  for (const auto& a : animations)
+    if (a.name == name) return &a;
+  return nullptr;
+}
+
+std::string pos_text(const SourcePos& p) {
+  return p.file + ":" + std::to_string(p.line) + ":" + std::to_string(p.column);
+}
+
+namespace {
+
+bool valid_panel_name(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
+  return true;
+}
+
+void read_devices(MapReader& top, PanelConfig& cfg, Diagnostics& diags) {
+  auto node = top.node("devices", Need::required);
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsMap()) {
+    diags.error(pos_of(node, cfg.file), "devices: expected a mapping of device name: { driver: ..., ... }");
+    return;
+  }
+  check_unique_keys(node, cfg.file, diags, "devices");
+  for (const auto& kv : node) {
+    DeviceSpec d;
+    d.name = kv.first.Scalar();
+    d.pos = pos_of(kv.first, cfg.file);
+    d.settings = kv.second;
+    if (d.name.empty() || d.name.find('/') != std::string::npos) {
+      diags.error(d.pos, "devices: a device name is not empty and has no '/', got '" + d.name + "'");
+      continue;
+    }
+    if (!kv.second.IsMap() || !kv.second["driver"].IsDefined()) {
+      diags.error(pos_of(kv.second, cfg.file),
+                  "devices." + d.name + ": missing required key 'driver' (e.g. driver: sim)");
+      // Kept (the load fails anyway) so that inputs naming the device are not errors too.
+      cfg.devices.push_back(std::move(d));
+      continue;
+    }
+    d.driver = kv.second["driver"].IsScalar() ? kv.second["driver"].Scalar() : "";
+    cfg.devices.push_back(std::move(d));
+  }
+}
+
+void read_sim(MapReader& top, PanelConfig& cfg) {
+  auto sim = top.map("sim");
+  if (!sim.valid()) return;
+  auto x = sim.node("xplane");
+  if (x.IsDefined() && !x.IsNull()) cfg.xplane = x;
+  sim.finish();
+}
+
+// One writer per dataref (the bus rule), checked where every writer is known.
+void check_writers(const PanelConfig& cfg, Diagnostics& diags) {
+  std::map<std::string, const InputSpec*> writers;
+  for (const auto& in : cfg.inputs) {
+    if (in.to.empty()) continue;
+    auto [it, fresh] = writers.emplace(in.to, &in);
+    if (!fresh)
+      diags.error(in.to_pos, "dataref " + in.to + " is written by two inputs: this one and the one at " +
+                                 pos_text(it->second->to_pos) + "; a dataref has one writer");
+  }
+}
+
+void check_output_channels(const PanelConfig& cfg, Diagnostics& diags) {
+  std::map<std::string, const OutputSpec*> users;
+  for (const auto& out : cfg.outputs) {
+    auto [it, fresh] = users.emplace(out.to.text(), &out);
+    if (!fresh)
+      diags.error(out.to.pos, "channel " + out.to.text() + " is driven by two outputs: this one and the one at " +
+                                  pos_text(it->second->to.pos) + "; a channel has one output");
+  }
+}
+
+}  // namespace
+
+std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    diags.error({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    return std::nullopt;
+  }
+  PanelConfig cfg;
+  cfg.file = file;
+  cfg.datarefs = std::make_shared<DatarefTable>();
+  const auto errors_before = diags.error_count();
+  if (!root.IsMap()) {
+    diags.error({file, 1, 1}, "a panel file is a mapping with keys panel, devices, inputs, animations, outputs");
+    return std::nullopt;
+  }
+  MapReader top(root, file, diags, "");
+  if (auto name = top.string("panel", Need::required)) {
+    if (valid_panel_name(*name)) cfg.panel = *name;
+    else top.error("panel", "'" + *name + "' is not a valid panel name: use letters, digits, '-' and '_' (it names the systemd instance)");
+  }
+  read_devices(top, cfg, diags);
+  read_sim(top, cfg);
+  read_animations(top, cfg, text, diags);
+  read_inputs(top, cfg, diags);
+  read_outputs(top, cfg, diags);
+  top.finish();
+  check_writers(cfg, diags);
+  check_output_channels(cfg, diags);
+  if (diags.error_count() > errors_before) return std::nullopt;
+  return cfg;
+}
+
+std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    diags.error({path, 0, 0}, "cannot read the panel file (does it exist, and may this user read it?)");
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_panel_text(ss.str(), path, diags);
+}
+
+}  // namespace pb::config

@@ -1,0 +1,21 @@
+#pragma once
+// The readers of the panel file's sections (internal to config/).
+#include "config/panel_config.hpp"
+#include "config/yaml_reader.hpp"
+
+namespace pb::config {
+
+void read_inputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
+// yaml_text: the file's text, to place OBJ8 diagnostics of `anim:` snippets.
+void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
+void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
+
+// "device/channel" with the device resolved against cfg.devices.
+std::optional<ChannelRef> read_channel_ref(const YAML::Node& n, const PanelConfig& cfg, Diagnostics& diags,
+                                           const std::string& what);
+// A dataref name, validated (R5 syntax: name or name[i]) and interned.
+std::optional<std::string> read_dataref(const YAML::Node& n, PanelConfig& cfg, Diagnostics& diags,
+                                        const std::string& what);
+std::string pos_text(const SourcePos& p);
+
+}  // namespace pb::config

@@ -1,0 +1,67 @@
+#include "bus/dataref_bus.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pb {
+
+void DatarefBus::resize(std::size_t n) {
+  if (n <= values_.size()) return;
+  values_.resize(n, 0.0);
+  in_changed_.resize(n, 0);
+  changed_.reserve(n);  // every id at most once: never reallocates in set()
+  writers_.resize(n);
+  subscribers_.resize(n);
+}
+
+bool DatarefBus::set(DatarefId id, double v) {
+  if (std::isnan(v)) {
+    ++nan_rejected_;
+    return false;
+  }
+  if (v == 0.0) v = 0.0;  // -0.0 == 0.0: store the one zero
+  if (id >= values_.size()) resize(static_cast<std::size_t>(id) + 1);
+  // Compare bit-identical values only; -0.0 is already folded, NaN never stored.
+  if (values_[id] == v) return false;
+  values_[id] = v;
+  if (!in_changed_[id]) {
+    in_changed_[id] = 1;
+    changed_.push_back(id);
+  }
+  return true;
+}
+
+void DatarefBus::clear_changed() {
+  for (DatarefId id : changed_) in_changed_[id] = 0;
+  changed_.clear();
+}
+
+std::optional<std::string> DatarefBus::claim_writer(DatarefId id, std::string writer_description) {
+  if (id >= writers_.size()) resize(static_cast<std::size_t>(id) + 1);
+  auto& w = writers_[id];
+  if (w && *w != writer_description) return *w;
+  w = std::move(writer_description);
+  return std::nullopt;
+}
+
+std::optional<std::string> DatarefBus::writer_of(DatarefId id) const {
+  if (id >= writers_.size()) return std::nullopt;
+  return writers_[id];
+}
+
+void DatarefBus::release_writer(DatarefId id) {
+  if (id < writers_.size()) writers_[id].reset();
+}
+
+void DatarefBus::subscribe(DatarefId id, std::uint32_t subscriber_token) {
+  if (id >= subscribers_.size()) resize(static_cast<std::size_t>(id) + 1);
+  auto& list = subscribers_[id];
+  if (std::find(list.begin(), list.end(), subscriber_token) == list.end()) list.push_back(subscriber_token);
+}
+
+std::span<const std::uint32_t> DatarefBus::subscribers(DatarefId id) const {
+  if (id >= subscribers_.size()) return {};
+  return subscribers_[id];
+}
+
+}  // namespace pb

@@ -1,0 +1,131 @@
+#include "io/output_chain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/number_text.hpp"
+
+namespace pb {
+
+std::optional<std::string> OutputChain::validate(const OutputParams& p) {
+  if (!std::isfinite(p.slew) || p.slew < 0) return "slew must be a rate >= 0 (from units per second; 0 = none)";
+  if (!std::isfinite(p.deadband) || p.deadband < 0) return "deadband must be a number >= 0";
+  if (p.limits) {
+    auto [lo, hi] = *p.limits;
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return "limits must be [lo, hi] numbers in device units";
+    if (lo > hi)
+      return "limits are [lo, hi] with lo <= hi; got lo " + number_text(lo) + " > hi " + number_text(hi);
+  }
+  if (p.park && !std::isfinite(*p.park)) return "park must be a number (in the block's units)";
+  return std::nullopt;
+}
+
+OutputChain::OutputChain(OutputParams p) : p_(std::move(p)) {
+  if (!std::isfinite(p_.slew) || p_.slew < 0) p_.slew = 0;
+  if (!std::isfinite(p_.deadband) || p_.deadband < 0) p_.deadband = 0;
+  if (p_.limits && (*p_.limits)[0] > (*p_.limits)[1]) std::swap((*p_.limits)[0], (*p_.limits)[1]);
+  if (p_.park && !std::isfinite(*p_.park)) p_.park.reset();
+  if (p_.calibrate.invertible()) inverse_ = p_.calibrate.inverse();
+  if (p_.park) {
+    // The device rests where the last stop parked it.
+    position_ = *p_.park;
+    known_ = true;
+    device_ = to_device(position_);
+  }
+}
+
+double OutputChain::park_target() const { return p_.park ? *p_.park : hold_; }
+
+double OutputChain::goal() const {
+  if (parked_) return park_target();
+  return has_target_ ? target_ : position_;
+}
+
+double OutputChain::to_device(double from_units) {
+  double d = p_.calibrate.eval(from_units);
+  last_clamped_ = false;
+  if (p_.limits) {
+    const double c = std::clamp(d, (*p_.limits)[0], (*p_.limits)[1]);
+    last_clamped_ = c != d;
+    d = c;
+  }
+  return d;
+}
+
+void OutputChain::move_to(double t) {
+  double dt = 0;
+  if (std::isfinite(t)) {
+    if (time_known_) dt = std::max(0.0, t - last_t_);
+    last_t_ = time_known_ ? std::max(last_t_, t) : t;
+    time_known_ = true;
+  }
+  if (!known_) return;
+  const double g = goal();
+  if (p_.slew <= 0) {
+    position_ = g;
+    return;
+  }
+  const double max_step = p_.slew * dt;
+  const double d = g - position_;
+  if (std::fabs(d) <= max_step) position_ = g;
+  else position_ += d > 0 ? max_step : -max_step;
+}
+
+void OutputChain::set_target(double v, double t) {
+  if (!std::isfinite(v)) {
+    ++rejected_;
+    return;
+  }
+  move_to(t);  // the slew so far ran toward the old target
+  if (has_target_ && std::fabs(v - target_) < p_.deadband) return;
+  target_ = v;
+  has_target_ = true;
+  if (!known_) {
+    // Nothing to slew from: the first target is where the device goes.
+    position_ = v;
+    known_ = true;
+  }
+}
+
+void OutputChain::park(double t) {
+  move_to(t);
+  if (parked_) return;
+  parked_ = true;
+  hold_ = position_;
+}
+
+void OutputChain::unpark(double t) {
+  move_to(t);
+  parked_ = false;
+}
+
+void OutputChain::set_position(double from_units) {
+  if (!std::isfinite(from_units)) return;
+  position_ = from_units;
+  known_ = true;
+  if (parked_ && !p_.park) hold_ = from_units;
+  // The device may have lost its command (reconnect): the next advance() writes the value of
+  // where it is, and slews on from there.
+  ever_written_ = false;
+}
+
+bool OutputChain::set_device_position(double device_units) {
+  if (!inverse_ || !std::isfinite(device_units)) return false;
+  set_position(inverse_->eval(device_units));
+  return true;
+}
+
+bool OutputChain::settling() const { return known_ && position_ != goal(); }
+
+std::optional<double> OutputChain::advance(double t) {
+  move_to(t);
+  if (!known_) return std::nullopt;
+  device_ = to_device(position_);
+  if (ever_written_ && device_ == written_) return std::nullopt;
+  if (last_clamped_) ++clamps_;
+  ever_written_ = true;
+  written_ = device_;
+  return device_;
+}
+
+}  // namespace pb

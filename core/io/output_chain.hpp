@@ -1,0 +1,109 @@
+#pragma once
+// From a block value (an angle, an offset, a visibility 0/1, or a dataref) to device units
+// (servo microseconds, stepper steps, PWM counts, a lamp level).
+//
+// The chain, in this order:
+//   set_target(v) --deadband--> target --slew--> position --calibrate--> --limits--> device
+// with `target` and `position` in `from` units (the block value's units) and the device value
+// in device units.
+//
+// Parameters (YAML key = field name):
+//   slew      `from` units per second, default 0 (none: position jumps to target). The
+//             position never moves faster than this, whatever the targets or tick rate.
+//   deadband  `from` units, default 0: a new target closer than this to the last accepted
+//             target is ignored (servo jitter at rest). park() and unpark() bypass it.
+//   calibrate table [[from, device], ...], default none (identity): gauge faces are not linear.
+//   limits    [lo, hi] in device units, default none: the device value is clamped into it,
+//             NEVER outside, whatever the table or target (clamps are counted).
+//   park      in `from` units (so it goes through calibrate and limits like any value, and is
+//             written in the gauge's own terms: "airspeed needle rests at 0"), default none.
+//
+// States:
+//   unknown   no set_position() and no target yet (and no park value): the first target is
+//             written as is, since there is nothing to slew from.
+//   tracking  position slews toward the latest target.
+//   parked    park(t): position slews toward the park value (or holds where it is when there
+//             is no park value); set_target() keeps recording the latest target without
+//             moving; unpark() slews back to it. Used when the value goes stale, on stop, on
+//             fault.
+// Construction with a park value starts with position = park: the chain assumes the device
+// rests where the last stop left it. After reload/reconnect the runtime calls set_position()
+// (or set_device_position() when the driver reports device units) so the device never jumps;
+// set_position() also makes the next advance() write the device value of that position (the
+// device may have lost its command while disconnected).
+//
+// Driving it: the runtime calls advance(t) after every set_target()/park()/unpark() and from a
+// timer while settling(); advance() returns the device value to write when it changed.
+// Time t is monotonic seconds; a t earlier than the last is taken as no time passed.
+// Non-finite targets are ignored (counted). No allocation after construction.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "io/piecewise_linear.hpp"
+
+namespace pb {
+
+struct OutputParams {
+  double slew = 0.0;
+  double deadband = 0.0;
+  PiecewiseLinear calibrate;
+  std::optional<std::array<double, 2>> limits;
+  std::optional<double> park;
+};
+
+class OutputChain {
+ public:
+  static std::optional<std::string> validate(const OutputParams& p);
+  explicit OutputChain(OutputParams p);
+
+  void set_target(double v, double t);
+  void park(double t);
+  void unpark(double t);
+  bool parked() const { return parked_; }
+
+  // Where the device is now, in `from` units: the chain slews from here; nothing is written.
+  void set_position(double from_units);
+  // The same in device units (through the inverse of calibrate). False when calibrate is not
+  // invertible (then nothing changes).
+  bool set_device_position(double device_units);
+
+  // Moves the position on to time t; returns the device value to write when it differs from
+  // the last one returned (always, the first time a position is known).
+  std::optional<double> advance(double t);
+  bool settling() const;
+
+  double target() const { return goal(); }  // where the position is heading (from units)
+  double position() const { return position_; }  // in from units
+  double device_value() const { return device_; }  // device units, after limits
+  bool position_known() const { return known_; }
+
+  std::uint64_t clamp_count() const { return clamps_; }
+  std::uint64_t rejected_targets() const { return rejected_; }
+
+ private:
+  double park_target() const;
+  double goal() const;  // where the position is heading now
+  double to_device(double from_units);
+  void move_to(double t);
+
+  OutputParams p_;
+  std::optional<PiecewiseLinear> inverse_;
+  double target_ = 0.0;       // latest accepted target (from units)
+  double hold_ = 0.0;         // park target when there is no park value
+  double position_ = 0.0;     // from units
+  double device_ = 0.0;       // device value of position_ (after limits)
+  double written_ = 0.0;      // last device value returned by advance()
+  double last_t_ = 0.0;
+  bool time_known_ = false;
+  bool known_ = false;        // position known
+  bool has_target_ = false;
+  bool ever_written_ = false;
+  bool parked_ = false;
+  bool last_clamped_ = false;  // to_device() had to clamp
+  std::uint64_t clamps_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace pb

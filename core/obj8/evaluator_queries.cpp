@@ -1,0 +1,93 @@
+// What outputs read from an evaluated model (R9, R10). Frames cost sin/cos per rotation, so
+// they are built here on request, never during evaluate_*().
+#include "obj8/animation.hpp"
+#include "obj8/mat4.hpp"
+
+namespace pb::obj8 {
+
+namespace {
+// Axes closer than this to (anti)parallel count as the same axis (R10). Exporters write axes
+// with 8 digits, so real "same" axes differ by ~1e-8 in direction: dot ~ 1 - 1e-16.
+constexpr double kParallel = 1 - 1e-9;
+
+// Calls f(command index, count) for each link of b's chain: b's own commands, then for each
+// ancestor the commands that stood before the point where the child began.
+template <class F>
+void for_chain(const AnimModel& m, BlockIndex b, F&& f) {
+  auto count = static_cast<std::uint32_t>(m.blocks[b].commands.size());
+  while (b != kNoBlock) {
+    if (!f(b, count)) return;
+    count = m.blocks[b].parent_commands_before;
+    b = m.blocks[b].parent;
+  }
+}
+}  // namespace
+
+bool Evaluator::visible(BlockIndex b) const { return vis_.at(b) != 0; }
+
+double Evaluator::rotation_about(BlockIndex b, Vec3 axis) const {
+  auto a = normalised(axis);
+  if (!a || b >= vis_.size()) return 0;
+  double sum = 0;
+  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
+    const auto& own = model_->blocks[blk].commands;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      std::uint32_t c = own[i];
+      if (cmds_[c].kind != CommandKind::rotate) continue;
+      double d = dot(model_->commands[c].axis, *a);
+      if (d >= kParallel) sum += value_[c].x;         // never wrapped: 720 is 720
+      else if (d <= -kParallel) sum -= value_[c].x;
+    }
+    return true;
+  });
+  return sum;
+}
+
+std::optional<Vec3> Evaluator::default_axis(BlockIndex b) const {
+  // Only rotations on the chain turn the block, so an ancestor's rotation after the block's
+  // ANIM_begin is not a candidate.
+  std::optional<Vec3> out;
+  if (b >= vis_.size()) return out;
+  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
+    const auto& own = model_->blocks[blk].commands;
+    for (std::uint32_t i = 0; i < count; ++i)
+      if (cmds_[own[i]].kind == CommandKind::rotate) {
+        out = model_->commands[own[i]].axis;
+        return false;
+      }
+    return true;
+  });
+  return out;
+}
+
+void Evaluator::premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const {
+  const auto& own = model_->blocks[b].commands;
+  for (std::uint32_t i = count; i > 0; --i) {
+    std::uint32_t c = own[i - 1];
+    if (cmds_[c].kind == CommandKind::rotate)
+      m = multiply(rotation(model_->commands[c].axis, value_[c].x), m);
+    else if (cmds_[c].kind == CommandKind::translate)
+      m = multiply(translation(value_[c]), m);
+  }
+}
+
+Mat4 Evaluator::frame(BlockIndex b) const {
+  // R8: root * ... * parent's commands before b began * b's own commands, in file order.
+  // Built from the block up by left-multiplying, so no chain has to be stored.
+  Mat4 m = identity();
+  if (b >= vis_.size()) return m;
+  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
+    premultiply_own(blk, count, m);
+    return true;
+  });
+  return m;
+}
+
+double Evaluator::translation_along(BlockIndex b, Vec3 axis) const {
+  auto a = normalised(axis);
+  if (!a) return 0;
+  Mat4 m = frame(b);
+  return m[3] * a->x + m[7] * a->y + m[11] * a->z;
+}
+
+}  // namespace pb::obj8

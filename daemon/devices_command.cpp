@@ -1,0 +1,34 @@
+// `panelbridge devices`: what is plugged in and what the panel file would call it.
+#include <cstdio>
+#include <iostream>
+
+#include "daemon/commands.hpp"
+#include "daemon/driver_registry.hpp"
+#include "drivers/hid/hid_enumeration.hpp"
+
+namespace pb::daemon {
+
+int run_devices(const DevicesArgs& args) {
+  std::cout << "Driver families:\n";
+  for (const auto& f : driver_families()) std::cout << "  " << f.name << "  " << f.summary << "\n";
+  const auto hid = hid::list_hid_devices();
+  std::cout << "\nHID devices (" << hid.size() << "):\n";
+  for (const auto& d : hid) {
+    char ids[64];
+    std::snprintf(ids, sizeof ids, "vid: 0x%04x, pid: 0x%04x", d.vid, d.pid);
+    std::cout << "  " << d.path << "  " << (d.name.empty() ? "(no name)" : d.name) << "\n"
+              << "    match: { " << ids << (d.serial.empty() ? "" : ", serial: \"" + d.serial + "\"")
+              << (d.interface >= 0 ? ", interface: " + std::to_string(d.interface) : "") << " }\n";
+    if (!d.error.empty()) std::cout << "    channels unknown: " << d.error << "\n";
+    if (args.channels)
+      for (const auto& c : d.channels)
+        std::cout << "    " << (c.direction == drivers::Direction::input ? "in  " : "out ") << c.name
+                  << (c.detail.empty() ? "" : "  (" + c.detail + ")") << "\n";
+    else if (!d.channels.empty())
+      std::cout << "    " << d.channels.size() << " channels (--channels lists them)\n";
+  }
+  if (hid.empty()) std::cout << "  none found (are /dev/hidraw* readable by this user?)\n";
+  return 0;
+}
+
+}  // namespace pb::daemon

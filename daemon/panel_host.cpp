@@ -1,0 +1,187 @@
+#include "daemon/panel_host.hpp"
+
+#include <cstdlib>
+#include <thread>
+
+#include "daemon/log.hpp"
+
+namespace pb::daemon {
+
+namespace {
+drivers::Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(s));
+}
+void log_diagnostics(const Diagnostics& diags) {
+  for (const auto& d : diags.items())
+    log::write(d.severity == Severity::error ? log::Priority::err : log::Priority::warning, d.format());
+}
+}  // namespace
+
+PanelHost::PanelHost(Options options) : options_(std::move(options)) {}
+
+PanelHost::~PanelHost() = default;
+
+PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
+  Loaded out;
+  auto panel = config::load_panel(options_.config, diags);
+  if (!panel) return out;
+  log::set_panel(panel->panel);
+  bool invalid = false;
+  out.xplane = parse_sim_section(*panel, diags, &invalid);
+  if (invalid) return out;
+  PanelRuntime::Options ro;
+  ro.epoch = epoch_;
+  ro.recorder = recorder_;
+  ro.sim_link = out.xplane.has_value();
+  out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  return out;
+}
+
+void PanelHost::connect_sim(const std::optional<xplane::XPlaneConfig>& cfg) {
+  // The link survives a reload unless its settings changed; then it is replaced.
+  const bool same = xplane_ && cfg && xplane_config_ && *cfg == *xplane_config_;
+  if (!same) {
+    if (xplane_) xplane_->stop();
+    xplane_.reset();
+    xplane_config_ = cfg;
+    if (cfg) {
+      xplane_ = std::make_unique<XPlaneBridge>(loop_, *cfg);
+      if (auto err = xplane_->start()) log::error("X-Plane link: " + *err);
+    }
+  }
+  if (xplane_) xplane_->attach(*runtime_);
+}
+
+int PanelHost::run() {
+  if (options_.record)
+    if (auto err = recorder_->open(*options_.record, true)) {
+      log::error(*err);
+      return 1;
+    }
+  recorder_->keep_in_memory(false);
+  Diagnostics diags;
+  auto loaded = load(diags);
+  runtime_ = std::move(loaded.runtime);
+  log_diagnostics(diags);
+  if (!runtime_) {
+    log::error(options_.config + ": invalid panel file, not started (" + std::to_string(diags.error_count()) +
+               " errors)");
+    return 2;
+  }
+  runtime_->start();
+  connect_sim(loaded.xplane);
+  log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
+  notifier_.ready();
+  wait_signals();
+  arm_status();
+  arm_watchdog();
+  arm_view();
+  arm_stall_hook();
+  if (options_.duration) {
+    stop_timer_.expires_after(seconds(*options_.duration));
+    stop_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (!ec) request_stop("--duration elapsed");
+    });
+  }
+  loop_.run();
+  recorder_->flush();
+  return 0;
+}
+
+bool PanelHost::reload() {
+  notifier_.reloading();
+  log::notice("reloading " + options_.config);
+  Diagnostics diags;
+  auto loaded = load(diags);
+  auto next = std::move(loaded.runtime);
+  log_diagnostics(diags);
+  bool ok = next != nullptr;
+  if (!ok) {
+    log::error(options_.config + ": invalid, keeping the running panel (" + std::to_string(diags.error_count()) +
+               " errors)");
+  } else {
+    if (xplane_) xplane_->detach();
+    auto positions = runtime_->handover();
+    next->adopt_positions(positions);
+    runtime_ = std::move(next);
+    runtime_->start();
+    connect_sim(loaded.xplane);
+    log::notice("reloaded: " + runtime_->status().line());
+  }
+  notifier_.ready();
+  last_status_.clear();
+  return ok;
+}
+
+void PanelHost::request_stop(const char* why) {
+  if (stopping_) return;
+  stopping_ = true;
+  log::notice(std::string("stopping: ") + why);
+  notifier_.stopping();
+  if (runtime_) runtime_->stop();
+  if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
+  recorder_->flush();
+  signals_.cancel();
+  // Timers and drivers are cancelled; let handlers finish, then leave the loop.
+  loop_.stop();
+}
+
+void PanelHost::wait_signals() {
+  signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    if (sig == SIGHUP) {
+      reload();
+      wait_signals();
+    } else {
+      request_stop(sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    }
+  });
+}
+
+void PanelHost::arm_status() {
+  // STATUS= follows the panel: checked once a second, sent only when it changed.
+  const auto line = runtime_->status().line();
+  if (line != last_status_) {
+    notifier_.status(line);
+    last_status_ = line;
+  }
+  status_timer_.expires_after(std::chrono::seconds(1));
+  status_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec && !stopping_) arm_status();
+  });
+}
+
+void PanelHost::arm_watchdog() {
+  // The ping comes from the loop itself, so a stalled loop stops pinging and systemd acts.
+  auto interval = notifier_.watchdog_interval();
+  if (!interval) return;
+  notifier_.watchdog_ping();
+  watchdog_timer_.expires_after(*interval);
+  watchdog_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec && !stopping_) arm_watchdog();
+  });
+}
+
+void PanelHost::arm_view() {
+  if (!options_.on_view) return;
+  options_.on_view(*runtime_);
+  view_timer_.expires_after(seconds(options_.view_period));
+  view_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec && !stopping_) arm_view();
+  });
+}
+
+void PanelHost::arm_stall_hook() {
+  // Test hook: PB_TEST_STALL_AFTER=SECONDS blocks the loop for good, as a deadlock would.
+  const char* env = std::getenv("PB_TEST_STALL_AFTER");
+  if (!env) return;
+  const double after = std::atof(env);
+  stall_timer_.expires_after(seconds(after));
+  stall_timer_.async_wait([](const boost::system::error_code& ec) {
+    if (ec) return;
+    log::warning("PB_TEST_STALL_AFTER: stalling the event loop (test hook)");
+    for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+  });
+}
+
+}  // namespace pb::daemon

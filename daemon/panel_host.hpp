@@ -1,0 +1,71 @@
+#pragma once
+// The process around a PanelRuntime: the Asio loop, signals (SIGHUP reload, SIGTERM/SIGINT
+// stop), sd_notify and the watchdog, the periodic STATUS= line, the output recorder that
+// outlives reloads, and a bounded run time. `run` and `demo` are both a PanelHost.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "daemon/panel_runtime.hpp"
+#include "daemon/sd_notify.hpp"
+#include "daemon/xplane_bridge.hpp"
+
+namespace pb::daemon {
+
+class PanelHost {
+ public:
+  struct Options {
+    std::string config;
+    std::optional<double> duration;
+    std::optional<std::string> record;
+    // Called every `view_period` seconds with the live runtime (the demo's view).
+    std::function<void(const PanelRuntime&)> on_view;
+    double view_period = 0.25;
+  };
+
+  explicit PanelHost(Options options);
+  ~PanelHost();
+  // Loads, starts and runs until stopped. Returns the exit code: 0 after a clean stop, 2 when
+  // the panel file is invalid at start, 1 when it cannot run.
+  int run();
+  // Re-reads the panel file; keeps the running panel if the new one is invalid. True if reloaded.
+  bool reload();
+  void request_stop(const char* why);
+
+  boost::asio::io_context& loop() { return loop_; }
+  PanelRuntime* runtime() { return runtime_.get(); }
+
+ private:
+  struct Loaded {
+    std::unique_ptr<PanelRuntime> runtime;
+    std::optional<xplane::XPlaneConfig> xplane;
+  };
+  Loaded load(Diagnostics& diags);
+  void connect_sim(const std::optional<xplane::XPlaneConfig>& cfg);
+  void wait_signals();
+  void arm_status();
+  void arm_watchdog();
+  void arm_view();
+  void arm_stall_hook();
+
+  Options options_;
+  boost::asio::io_context loop_;
+  drivers::Clock::time_point epoch_ = drivers::Clock::now();
+  std::shared_ptr<sim::OutputRecorder> recorder_ = std::make_shared<sim::OutputRecorder>();
+  std::unique_ptr<PanelRuntime> runtime_;
+  // Declared after runtime_: destroyed first, so it never points at a dead runtime.
+  std::unique_ptr<XPlaneBridge> xplane_;
+  std::optional<xplane::XPlaneConfig> xplane_config_;
+  Notifier notifier_;
+  boost::asio::signal_set signals_{loop_, SIGHUP, SIGTERM, SIGINT};
+  boost::asio::steady_timer status_timer_{loop_}, watchdog_timer_{loop_}, view_timer_{loop_},
+      stop_timer_{loop_}, stall_timer_{loop_};
+  std::string last_status_;
+  bool stopping_ = false;
+};
+
+}  // namespace pb::daemon

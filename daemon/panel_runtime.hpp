@@ -1,0 +1,147 @@
+#pragma once
+// One running panel: devices -> inputs -> dataref bus -> animation engine -> outputs -> devices.
+//
+// Lifecycle:
+//   build()   creates the drivers (nothing opened) and binds every channel the panel names;
+//             unknown channels are errors naming the device and channel (FILE:LINE:COL of the
+//             reference). `check` stops here.
+//   start()   opens the devices (drivers start), runs the first full evaluation.
+//   ...       event-driven: a sample wakes its input, the bus records what changed, one
+//             propagation per loop turn wakes exactly the blocks and outputs that read it. A
+//             timer runs only while something is settling (smoothing, slew).
+//   stop()    outputs go to park, the park values are written, drivers stop.
+//   handover() instead of stop() on reload: the drivers stop without parking and the output
+//             positions are given to the next runtime, which slews from there (no jumps).
+// All calls on the loop thread.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bus/dataref_bus.hpp"
+#include "config/panel_config.hpp"
+#include "daemon/driver_registry.hpp"
+#include "io/axis_input.hpp"
+#include "io/encoder_input.hpp"
+#include "io/output_chain.hpp"
+#include "io/switch_input.hpp"
+#include "obj8/animation.hpp"
+
+namespace pb::daemon {
+
+// What the sim link does for the runtime (implemented over the X-Plane UDP link).
+class SimLink {
+ public:
+  virtual ~SimLink() = default;
+  virtual void write_dataref(const std::string& name, double value) = 0;
+  virtual void send_command(const std::string& command) = 0;
+};
+
+struct RuntimeStatus {
+  std::size_t devices_online = 0, devices_total = 0, datarefs = 0;
+  bool sim_live = true;
+  std::string last_error;
+  std::string line() const;  // one-line summary for STATUS= and the demo view
+};
+
+// A snapshot for the live view and tests.
+struct RuntimeView {
+  struct Row {
+    std::string label;
+    double a = 0, b = 0;  // inputs: raw, value; datarefs: value; blocks: angle, visible; outputs: from, device
+    std::string state;
+  };
+  std::vector<Row> inputs, datarefs, blocks, outputs, devices;
+};
+
+class PanelRuntime {
+ public:
+  struct Options {
+    drivers::Clock::time_point epoch = drivers::Clock::now();
+    std::shared_ptr<sim::OutputRecorder> recorder;
+    double tick_hz = 250;  // settling timer rate (smoothing, slew)
+    // With a sim link, what comes from the sim is stale until its first data arrives (the
+    // outputs that read it rest at park); without one, such datarefs simply read 0 (R5).
+    bool sim_link = false;
+  };
+
+  // Nullptr with diags filled when the panel cannot be built.
+  static std::unique_ptr<PanelRuntime> build(const config::PanelConfig& panel, boost::asio::io_context& loop,
+                                             Options options, Diagnostics& diags);
+  ~PanelRuntime();
+
+  void start();
+  void stop();
+  // Where each output's device is, by "device/channel": in `from` units and in device units.
+  struct Position {
+    double from = 0, device = 0;
+  };
+  std::map<std::string, Position> handover();
+  // The device stays where it is: its position is carried in device units when the new
+  // calibration can be inverted (a changed calibration then slews, it does not jump), else
+  // in `from` units.
+  void adopt_positions(const std::map<std::string, Position>& positions);
+
+  void set_sim_link(SimLink* link) { link_ = link; }
+  // Datarefs the panel reads that no local input writes: what the sim link subscribes.
+  std::vector<std::string> sim_datarefs() const;
+  std::vector<std::string> local_datarefs() const;  // written by local inputs (sent to the sim)
+  // A value from the sim (its dataref must be in sim_datarefs()).
+  void on_sim_value(DatarefId id, double value);
+  void on_sim_value(std::string_view name, double value);
+  void on_sim_state(bool live, std::string_view why);
+
+  RuntimeStatus status() const;
+  RuntimeView view() const;
+  const config::PanelConfig& panel() const { return *panel_; }
+  drivers::Driver* device(std::string_view name) const;
+  const DatarefBus& bus() const { return bus_; }
+  const DatarefTable& names() const { return *names_; }
+  double now() const;
+
+  struct Device;
+  struct Input;
+  struct Output;
+  struct Animation;
+
+ private:
+  PanelRuntime();
+  void on_sample(Device& d, drivers::ChannelId ch, double value);
+  void on_stale(Device& d, drivers::ChannelId ch);
+  void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
+  void publish(Input& in, double value);
+  void schedule_propagate();
+  void propagate();
+  void update_output(Output& out, double t);
+  void drive(Output& out, double t);
+  void refresh_parking(double t);
+  void arm_tick();
+  void tick();
+  double source_value(const Output& out) const;
+
+  boost::asio::io_context* loop_ = nullptr;
+  Options options_;
+  std::shared_ptr<const config::PanelConfig> panel_;
+  std::shared_ptr<DatarefTable> names_;
+  DatarefBus bus_;
+  std::vector<std::unique_ptr<Device>> devices_;
+  std::vector<std::unique_ptr<Input>> inputs_;
+  std::vector<std::unique_ptr<Animation>> animations_;
+  std::vector<std::unique_ptr<Output>> outputs_;
+  std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
+  std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per (animation, block) flat index
+  std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
+  std::vector<char> touched_flag_;
+  std::unique_ptr<boost::asio::steady_timer> tick_timer_;
+  bool propagate_posted_ = false;
+  bool tick_armed_ = false;
+  bool started_ = false;
+  bool sim_live_ = true;
+  std::string last_error_;
+  SimLink* link_ = nullptr;
+  std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
+};
+
+}  // namespace pb::daemon

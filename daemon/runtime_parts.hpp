@@ -1,0 +1,67 @@
+#pragma once
+// The pieces a PanelRuntime is wired from (internal to the daemon).
+#include <optional>
+
+#include "daemon/panel_runtime.hpp"
+
+namespace pb::daemon {
+
+inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+struct PanelRuntime::Device final : drivers::DriverEvents {
+  struct Route {
+    std::uint32_t input = kNone;  // index into inputs_
+    std::uint32_t role = 0;       // multi: position; encoder: 0 a, 1 b, 2 up, 3 down
+  };
+  PanelRuntime* runtime = nullptr;
+  std::string name;
+  std::unique_ptr<drivers::Driver> driver;
+  drivers::DeviceState state = drivers::DeviceState::offline;
+  std::string reason;
+  std::vector<std::vector<Route>> routes;  // per bound input channel
+  std::vector<std::string> input_names;    // per bound input channel
+  std::vector<double> raw;                 // last raw value per bound input channel
+
+  void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point) override {
+    runtime->on_sample(*this, ch, value);
+  }
+  void on_stale(drivers::ChannelId ch) override { runtime->on_stale(*this, ch); }
+  void on_state(drivers::DeviceState s, std::string_view why) override { runtime->on_device_state(*this, s, why); }
+};
+
+struct PanelRuntime::Input {
+  const config::InputSpec* spec = nullptr;
+  std::string label;
+  DatarefId dataref = kNoDataref;
+  std::optional<AxisInput> axis;
+  std::optional<SwitchInput> toggle_or_switch;
+  std::optional<EncoderInput> encoder;
+  std::vector<char> pressed;  // per role, for edge detection (encoder buttons, commands)
+  double raw = 0;
+  double value = 0;
+};
+
+struct PanelRuntime::Animation {
+  const config::AnimationSpec* spec = nullptr;
+  obj8::Evaluator evaluator;
+  std::uint32_t flat_base = 0;  // index of block 0 in outputs_of_block_
+  explicit Animation(const config::AnimationSpec& s) : spec(&s), evaluator(*s.model) {}
+};
+
+struct PanelRuntime::Output {
+  const config::OutputSpec* spec = nullptr;
+  std::string label;
+  OutputChain chain;
+  std::uint32_t animation = kNone;
+  obj8::BlockIndex block = obj8::kNoBlock;
+  obj8::Vec3 axis;
+  DatarefId dataref = kNoDataref;
+  std::uint32_t device = kNone;
+  drivers::ChannelId channel = 0;
+  std::vector<std::uint32_t> source_devices;  // devices whose inputs feed it
+  bool sim_dependent = false;                 // reads a dataref that comes from the sim
+  double from_value = 0;
+  explicit Output(OutputParams p) : chain(std::move(p)) {}
+};
+
+}  // namespace pb::daemon

@@ -1,0 +1,65 @@
+#include "daemon/xplane_bridge.hpp"
+
+#include "daemon/log.hpp"
+
+namespace pb::daemon {
+
+std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig& panel, Diagnostics& diags,
+                                                      bool* invalid) {
+  *invalid = false;
+  if (!panel.xplane) return std::nullopt;
+  const auto errors = diags.error_count();
+  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane");
+  auto cfg = xplane::parse_xplane_config(reader);
+  if (!cfg || diags.error_count() > errors) {
+    *invalid = true;
+    return std::nullopt;
+  }
+  return cfg;
+}
+
+XPlaneBridge::XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config)
+    : config_(std::move(config)), link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)) {}
+
+XPlaneBridge::~XPlaneBridge() = default;
+
+std::optional<std::string> XPlaneBridge::start() { return link_->start(); }
+
+void XPlaneBridge::attach(PanelRuntime& runtime) {
+  runtime_ = &runtime;
+  runtime.set_sim_link(this);
+  std::vector<xplane::Subscription> wanted;
+  slot_ids_.clear();
+  for (const auto& name : runtime.sim_datarefs()) {
+    wanted.push_back({name, config_.rate_hz});
+    slot_ids_.push_back(*runtime.names().find(name));
+  }
+  for (const auto& problem : link_->set_subscriptions(wanted)) log::warning("X-Plane link: " + problem);
+  runtime.on_sim_state(link_->live(), link_->live() ? "X-Plane data flowing" : "waiting for X-Plane data");
+}
+
+void XPlaneBridge::detach() {
+  if (runtime_) runtime_->set_sim_link(nullptr);
+  runtime_ = nullptr;
+}
+
+void XPlaneBridge::stop() {
+  detach();
+  link_->stop();
+}
+
+void XPlaneBridge::write_dataref(const std::string& name, double value) { link_->write_dataref(name, value); }
+
+void XPlaneBridge::send_command(const std::string& command) { link_->send_command(command); }
+
+void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
+  if (runtime_ && slot < slot_ids_.size()) runtime_->on_sim_value(slot_ids_[slot], value);
+}
+
+void XPlaneBridge::on_link_state(bool live, std::string_view why) {
+  if (live) log::notice("X-Plane link live: " + std::string(why));
+  else log::warning("X-Plane link stale: " + std::string(why));
+  if (runtime_) runtime_->on_sim_state(live, why);
+}
+
+}  // namespace pb::daemon

@@ -1,0 +1,44 @@
+#pragma once
+// The X-Plane link in a running panel: it belongs to the host (it outlives reloads, so a reload
+// only subscribes what was added and unsubscribes what was removed), and it feeds whichever
+// PanelRuntime is current: sim values onto the bus, local datarefs and commands out.
+#include <memory>
+#include <optional>
+
+#include "daemon/panel_runtime.hpp"
+#include "drivers/xplane/xplane_config.hpp"
+#include "drivers/xplane/xplane_link.hpp"
+
+namespace pb::daemon {
+
+// Reads `sim: { xplane: {...} }` of the panel, if there is one (errors into diags).
+std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig& panel, Diagnostics& diags,
+                                                      bool* invalid);
+
+class XPlaneBridge final : public SimLink, public xplane::LinkListener {
+ public:
+  XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config);
+  ~XPlaneBridge() override;
+  // Starts the link; nullopt or why it could not (the panel runs on, the link retries).
+  std::optional<std::string> start();
+  // Points the link at a (new) runtime: subscriptions follow what it reads.
+  void attach(PanelRuntime& runtime);
+  void detach();
+  void stop();
+  xplane::XPlaneLink& link() { return *link_; }
+
+  // SimLink
+  void write_dataref(const std::string& name, double value) override;
+  void send_command(const std::string& command) override;
+  // LinkListener
+  void on_value(std::size_t slot, std::string_view dataref, double value) override;
+  void on_link_state(bool live, std::string_view why) override;
+
+ private:
+  xplane::XPlaneConfig config_;
+  std::unique_ptr<xplane::XPlaneLink> link_;
+  PanelRuntime* runtime_ = nullptr;
+  std::vector<DatarefId> slot_ids_;  // subscription slot -> dataref id in the runtime
+};
+
+}  // namespace pb::daemon

@@ -1,0 +1,345 @@
+#include "drivers/hid/hid_driver.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <optional>
+
+#include "drivers/hid/channel_table.hpp"
+#include "drivers/hid/hid_enumeration.hpp"
+#include "drivers/hid/hidraw_node.hpp"
+#include "drivers/hid/report_decoder.hpp"
+#include "drivers/hid/report_encoder.hpp"
+#include "drivers/hid/udev_monitor.hpp"
+
+namespace pb::hid {
+
+using drivers::BindResult;
+using drivers::ChannelId;
+using drivers::DeviceState;
+
+struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
+  struct Binding {
+    std::string name;
+    bool input = true;
+    int device_channel = -1;  // index into channels, -1 while unknown
+    bool has_value = false;   // an output value waiting to be (re)sent
+    double value = 0;         // inputs: last delivered; outputs: latest written
+    bool delivered = false;   // inputs: sent since the last (re)connect
+  };
+
+  Impl(std::string n, HidSettings s) : name(std::move(n)), settings(std::move(s)), backoff(settings.reconnect_initial) {}
+
+  // --- configuration -------------------------------------------------------------------------
+  BindResult bind(std::string_view channel, bool input) {
+    for (std::size_t i = 0; i < bindings.size(); ++i)
+      if (bindings[i].name == channel && bindings[i].input == input) return ChannelId(i);
+    std::string error;
+    if (!have_device_description(error)) {
+      if (!plausible_channel_name(channel))
+        return "device '" + name + "': '" + std::string(channel) + "' is not a HID channel name; valid forms: " +
+               "axis.X axis.Y axis.Z axis.RX axis.RY axis.RZ slider.N dial.N wheel.N hat.N button.N led.N sim.NAME "
+               "usage.0xPPPP.0xUUUU (each with .raw for the logical value; feature. prefix for feature reports)";
+    } else if (find_channel(chans, channel, input) < 0) {
+      return "device '" + name + "' (" + describe(settings.match) + ") has no " + (input ? "input" : "output") +
+             " channel '" + std::string(channel) + "'; valid: " + describe_channels(chans, input);
+    }
+    Binding b;
+    b.name = std::string(channel);
+    b.input = input;
+    bindings.push_back(std::move(b));
+    return ChannelId(bindings.size() - 1);
+  }
+
+  // Before start(): read the descriptor of a matching device, if one is plugged in, so that
+  // bindings can be checked against the real channel list.
+  bool have_device_description(std::string& error) {
+    if (descriptor) return true;
+    if (probed) return false;
+    probed = true;
+    auto found = find_device();
+    if (!found) return false;
+    int fd = open_hidraw(found->path, error);
+    if (fd < 0) return false;
+    HidrawInfo info;
+    bool ok = read_hidraw_info(fd, info, error) && load_descriptor(info.descriptor, error);
+    ::close(fd);
+    return ok;
+  }
+
+  std::optional<HidDeviceInfo> find_device() {
+    for (auto& d : enumerate_hid())
+      if (matches(settings.match, d)) return d;
+    return std::nullopt;
+  }
+
+  bool load_descriptor(const std::vector<std::uint8_t>& bytes, std::string& error) {
+    auto parsed = parse_report_descriptor(bytes);
+    if (!parsed.descriptor) {
+      error = parsed.error;
+      return false;
+    }
+    descriptor = std::move(*parsed.descriptor);
+    chans = build_channels(*descriptor);
+    return true;
+  }
+
+  // --- running ------------------------------------------------------------------------------
+  void start(boost::asio::io_context& l, drivers::DriverEvents& e) {
+    loop = &l;
+    events = &e;
+    running = true;
+    timer.emplace(l);
+    stream.emplace(l);
+    std::weak_ptr<Impl> weak = weak_from_this();
+    monitor = std::make_unique<UdevMonitor>(l, [weak](const std::string& action, const std::string& node) {
+      if (auto self = weak.lock()) self->on_uevent(action, node);
+    });
+    if (!try_open()) schedule_retry();
+  }
+
+  void on_uevent(const std::string& action, const std::string& node) {
+    if (!running) return;
+    if (action == "add" && state == DeviceState::offline) {
+      if (!try_open()) schedule_retry();
+    } else if (action == "remove" && state != DeviceState::offline && node == current_path) {
+      go_offline("unplugged (" + node + " removed)");
+    }
+  }
+
+  bool try_open() {
+    auto found = find_device();
+    if (!found) {
+      set_offline_reason("no device matches " + describe(settings.match));
+      return false;
+    }
+    std::string error;
+    int fd = open_hidraw(found->path, error);
+    if (fd < 0) {
+      set_offline_reason(error);
+      return false;
+    }
+    HidrawInfo info;
+    if (!read_hidraw_info(fd, info, error) || !load_descriptor(info.descriptor, error)) {
+      ::close(fd);
+      set_offline_reason(found->path + ": " + error);
+      return false;
+    }
+    decoder.emplace(*descriptor, chans);
+    encoder.emplace(*descriptor, chans);
+    std::vector<std::string> missing;
+    std::vector<std::uint32_t> wanted;
+    binding_of.assign(chans.size(), -1);
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      Binding& b = bindings[i];
+      b.device_channel = find_channel(chans, b.name, b.input);
+      if (b.input && b.device_channel >= 0) {
+        wanted.push_back(std::uint32_t(b.device_channel));
+        binding_of[std::size_t(b.device_channel)] = int(i);
+      }
+      b.delivered = false;
+      if (b.device_channel < 0) missing.push_back(b.name);
+      if (!b.input && b.has_value && b.device_channel >= 0) encoder->set(std::uint32_t(b.device_channel), b.value);
+    }
+    decoder->set_wanted(wanted);
+    stream->assign(fd);
+    current_path = found->path;
+    if (ever_online) ++counters.reconnects;
+    ever_online = true;
+    backoff = settings.reconnect_initial;
+    if (missing.empty()) {
+      set_state(DeviceState::online, found->path + " (" + (info.name.empty() ? found->name : info.name) + ")");
+    } else {
+      std::string list;
+      for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+      set_state(DeviceState::degraded, found->path + " has no channel " + list + "; valid inputs: " +
+                                           describe_channels(chans, true) + "; valid outputs: " +
+                                           describe_channels(chans, false));
+    }
+    flush();
+    read();
+    return true;
+  }
+
+  void read() {
+    stream->async_read_some(boost::asio::buffer(buffer),
+                            [weak = weak_from_this()](const boost::system::error_code& ec, std::size_t n) {
+                              auto self = weak.lock();
+                              if (!self || ec == boost::asio::error::operation_aborted) return;
+                              self->on_read(ec, n);
+                            });
+  }
+
+  void on_read(const boost::system::error_code& ec, std::size_t n) {
+    if (!running || !stream->is_open()) return;
+    if (ec) {
+      go_offline("read from " + current_path + " failed: " + ec.message());
+      return;
+    }
+    auto t = drivers::Clock::now();
+    auto r = decoder->decode(std::span<const std::uint8_t>(buffer.data(), n));
+    if (!r.ok) {
+      ++counters.dropped;
+    } else {
+      ++counters.samples_in;
+      deliver(r.channels, t);
+    }
+    read();
+  }
+
+  void deliver(std::span<const std::uint32_t> decoded, drivers::Clock::time_point t) {
+    // The decoder only decodes bound channels (set_wanted), so each one maps to a binding.
+    for (std::uint32_t c : decoded) {
+      int i = binding_of[c];
+      if (i < 0 || !decoder->present(c)) continue;
+      Binding& b = bindings[std::size_t(i)];
+      double v = decoder->value(c);
+      if (b.delivered && v == b.value) continue;
+      b.value = v;
+      b.delivered = true;
+      events->on_sample(ChannelId(std::size_t(i)), v, t);
+    }
+  }
+
+  void go_offline(const std::string& reason) {
+    close_stream();
+    set_state(DeviceState::offline, reason);
+    schedule_retry();
+  }
+
+  void close_stream() {
+    if (stream && stream->is_open()) {
+      boost::system::error_code ignored;
+      stream->cancel(ignored);
+      stream->close(ignored);
+    }
+    current_path.clear();
+  }
+
+  void schedule_retry() {
+    if (!running) return;
+    timer->expires_after(backoff);
+    backoff = std::min(backoff * 2, settings.reconnect_max);
+    timer->async_wait([weak = weak_from_this()](const boost::system::error_code& ec) {
+      auto self = weak.lock();
+      if (!self || ec || !self->running || self->state != DeviceState::offline) return;
+      if (!self->try_open()) self->schedule_retry();
+    });
+  }
+
+  void set_offline_reason(const std::string& reason) {
+    if (state != DeviceState::offline || reason != last_reason || !announced) set_state(DeviceState::offline, reason);
+  }
+
+  void set_state(DeviceState s, const std::string& reason) {
+    state = s;
+    last_reason = reason;
+    announced = true;
+    if (events) events->on_state(s, "device '" + name + "': " + reason);
+  }
+
+  void write(ChannelId id, double v) {
+    if (id >= bindings.size() || bindings[id].input) {
+      ++counters.errors;
+      return;
+    }
+    Binding& b = bindings[id];
+    b.value = v;
+    b.has_value = true;
+    if (state == DeviceState::offline || b.device_channel < 0 || !encoder) return;  // parked until replug
+    encoder->set(std::uint32_t(b.device_channel), v);
+    if (!flush_posted && loop) {
+      flush_posted = true;
+      boost::asio::post(*loop, [weak = weak_from_this()] {
+        if (auto self = weak.lock()) {
+          self->flush_posted = false;
+          self->flush();
+        }
+      });
+    }
+  }
+
+  void flush() {
+    if (!encoder || !stream || !stream->is_open()) return;
+    for (const auto& rep : encoder->take_dirty()) {
+      std::string error;
+      if (send_hidraw_report(stream->native_handle(), rep.type == ReportType::feature, rep.bytes, error))
+        ++counters.writes_out;
+      else
+        ++counters.errors;
+    }
+  }
+
+  void stop() {
+    if (!running) return;
+    flush();
+    running = false;
+    if (timer) timer->cancel();
+    monitor.reset();
+    close_stream();
+    state = DeviceState::offline;
+  }
+
+  std::vector<drivers::ChannelInfo> channel_list() {
+    std::string error;
+    std::vector<drivers::ChannelInfo> out;
+    if (!descriptor && !have_device_description(error)) return out;
+    for (const auto& c : chans)
+      out.push_back({c.name, c.is_input() ? drivers::Direction::input : drivers::Direction::output, c.detail(*descriptor)});
+    return out;
+  }
+
+  std::string name;
+  HidSettings settings;
+  std::vector<Binding> bindings;
+  std::optional<ReportDescriptor> descriptor;
+  std::vector<ChannelDef> chans;
+  std::vector<int> binding_of;  // device channel -> input binding, -1 if unbound
+  std::optional<ReportDecoder> decoder;
+  std::optional<ReportEncoder> encoder;
+  bool probed = false;
+
+  boost::asio::io_context* loop = nullptr;
+  drivers::DriverEvents* events = nullptr;
+  // Member order: the stream and timer go before the monitor is reset in stop(); all of them
+  // need the loop alive when destroyed, which the contract guarantees (drivers die first).
+  std::optional<boost::asio::posix::stream_descriptor> stream;
+  std::optional<boost::asio::steady_timer> timer;
+  std::unique_ptr<UdevMonitor> monitor;
+  std::array<std::uint8_t, 16385> buffer{};  // the largest report hidraw delivers, plus its id
+  std::string current_path;
+  DeviceState state = DeviceState::offline;
+  std::string last_reason;
+  bool announced = false;
+  bool running = false;
+  bool ever_online = false;
+  bool flush_posted = false;
+  std::chrono::milliseconds backoff;
+  drivers::Counters counters;
+};
+
+HidDriver::HidDriver(std::string name, HidSettings settings)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings))) {}
+
+HidDriver::~HidDriver() { impl_->stop(); }
+
+BindResult HidDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
+BindResult HidDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
+void HidDriver::start(boost::asio::io_context& loop, drivers::DriverEvents& events) { impl_->start(loop, events); }
+void HidDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void HidDriver::stop() { impl_->stop(); }
+DeviceState HidDriver::state() const { return impl_->state; }
+drivers::Counters HidDriver::counters() const { return impl_->counters; }
+std::vector<drivers::ChannelInfo> HidDriver::channels() const { return impl_->channel_list(); }
+std::string HidDriver::path() const { return impl_->current_path; }
+
+std::unique_ptr<drivers::Driver> make_hid_driver(std::string name, const HidSettings& settings) {
+  return std::make_unique<HidDriver>(std::move(name), settings);
+}
+
+}  // namespace pb::hid

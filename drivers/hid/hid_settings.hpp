@@ -1,0 +1,51 @@
+#pragma once
+// The typed settings of one HID device entry in the panel YAML:
+//
+//   devices:
+//     quadrant:
+//       driver: hid
+//       match:                 # every key given must match; at least vid or path
+//         vid: 0x068e          # USB vendor id (0..0xffff)
+//         pid: 0x00f2          # product id (needs vid)
+//         serial: "A1B2"       # USB serial string, exact
+//         usage_page: 0x01     # top-level collection usage page (0x01 Generic Desktop)
+//         usage: 0x04          # top-level usage (0x04 joystick, 0x05 gamepad)
+//         interface: 0         # USB interface number
+//         path: /dev/hidraw3   # one node (unstable across replugs: prefer ids)
+//       reconnect_ms: [250, 5000]   # first and longest retry delay while offline
+//
+// When several devices match, the first by hidraw path is used.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace pb::config {
+class MapReader;
+}
+
+namespace pb::hid {
+
+struct HidMatch {
+  std::optional<std::uint16_t> vid, pid;
+  std::optional<std::string> serial;
+  std::optional<std::uint16_t> usage_page, usage;
+  std::optional<int> interface;
+  std::optional<std::string> path;
+};
+
+// "vid 0x068e pid 0x00f2 serial A1B2", for messages.
+std::string describe(const HidMatch& m);
+
+struct HidSettings {
+  HidMatch match;
+  std::chrono::milliseconds reconnect_initial{250};
+  std::chrono::milliseconds reconnect_max{5000};
+};
+
+// Reads the device entry (the `driver` key is accepted and left to the caller). Reports every
+// problem to the reader's diagnostics at its FILE:LINE:COL and calls finish(), so unknown keys
+// are errors; nullopt when anything was wrong.
+std::optional<HidSettings> parse_hid_settings(config::MapReader& r);
+
+}  // namespace pb::hid

@@ -1,0 +1,304 @@
+#include "drivers/modbus/bus_worker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "drivers/modbus/value_codec.hpp"
+#include "drivers/modbus/write_batcher.hpp"
+
+namespace pb::modbus {
+namespace {
+
+constexpr std::uint32_t kOutputRequest = 0x80000000u;  // health request ids: reads i, outputs this|j
+
+HealthPolicy policy_of(const ModbusSettings& s) { return {s.offline_after, s.backoff_initial, s.backoff_max}; }
+
+std::vector<WriteQueue::Clock::duration> min_periods(const ModbusSettings& s, const std::vector<std::size_t>& outs) {
+  std::vector<WriteQueue::Clock::duration> p;
+  for (auto i : outs) p.push_back(s.channels[i].min_period);
+  return p;
+}
+
+bool same_value(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+BusWorker::BusWorker(const ModbusSettings& settings, std::vector<std::size_t> inputs,
+                     std::vector<std::size_t> outputs, WorkerCallbacks callbacks, WorkerCounters& counters)
+    : settings_(settings),
+      outputs_(std::move(outputs)),
+      callbacks_(std::move(callbacks)),
+      counters_(counters),
+      link_(settings),
+      queue_(min_periods(settings, outputs_)),
+      last_(settings.channels.size()),
+      bus_backoff_(settings.backoff_initial, settings.backoff_max) {
+  const auto now = Clock::now();
+  for (auto& r : plan_reads(settings.channels, inputs, limits_of(settings))) {
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / r.poll_hz));
+    reads_.push_back({std::move(r), period, now});
+  }
+  for (const auto& u : settings.units) {
+    Unit unit{UnitHealth(policy_of(settings)), {}};
+    unit.status.id = u.id;
+    units_.emplace(u.id, std::move(unit));
+  }
+}
+
+BusWorker::~BusWorker() { stop(); }
+
+void BusWorker::start() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+}
+
+void BusWorker::write(std::size_t output_slot, const RawValue& value) {
+  {
+    std::lock_guard lk(mutex_);
+    queue_.set(output_slot, value);
+  }
+  wake_.notify_one();
+}
+
+void BusWorker::stop() {
+  {
+    std::lock_guard lk(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+std::vector<UnitStatus> BusWorker::units() const {
+  std::lock_guard lk(mutex_);
+  std::vector<UnitStatus> out;
+  for (const auto& [id, u] : units_) {
+    auto s = u.status;
+    s.state = u.health.state();
+    s.consecutive_failures = u.health.consecutive_failures();
+    out.push_back(s);
+  }
+  return out;
+}
+
+void BusWorker::run() {
+  std::unique_lock lk(mutex_);
+  publish_state(link_.description() + ": connecting");
+  while (!stopping_) {
+    callbacks_.flush(false);
+    if (!ensure_connected(lk)) continue;
+    const auto now = Clock::now();
+    if (do_writes(lk, now, false)) continue;
+    if (do_read(lk, now)) continue;
+    callbacks_.flush(true);  // nothing is held back while the worker sleeps
+    wake_.wait_until(lk, next_wake());
+  }
+  callbacks_.flush(true);
+  // The daemon has written park values just before stop(): put them on the device once,
+  // ignoring min_period, if the bus is (or can be) up.
+  if (!link_.connected()) {
+    lk.unlock();
+    const auto r = link_.connect();
+    lk.lock();
+    if (r.outcome == Outcome::ok) queue_.forget_device();
+  }
+  if (link_.connected()) do_writes(lk, Clock::time_point::max(), true);
+  link_.close();
+}
+
+bool BusWorker::ensure_connected(std::unique_lock<std::mutex>& lk) {
+  if (link_.connected()) return true;
+  if (Clock::now() < reconnect_at_) {
+    callbacks_.flush(true);
+    wake_.wait_until(lk, reconnect_at_);
+    return false;
+  }
+  lk.unlock();
+  const auto r = link_.connect();
+  lk.lock();
+  if (r.outcome != Outcome::ok) {
+    ++counters_.errors;
+    reconnect_at_ = Clock::now() + bus_backoff_.next();
+    publish_state(r.message);
+    return false;
+  }
+  if (ever_connected_) ++counters_.reconnects;
+  ever_connected_ = true;
+  // The device may have restarted and lost its outputs: write every one of them again.
+  queue_.forget_device();
+  for (auto& [id, u] : units_) u.health.reset();
+  const auto now = Clock::now();
+  for (auto& r2 : reads_) r2.next_due = now;
+  publish_state(link_.description() + ": connected, asking the units");
+  return true;
+}
+
+bool BusWorker::do_writes(std::unique_lock<std::mutex>& lk, Clock::time_point now, bool final_flush) {
+  std::vector<WriteItem> items;
+  const auto real_now = Clock::now();
+  for (auto slot : queue_.due(now)) {
+    const auto& ch = settings_.channels[outputs_[slot]];
+    if (!final_flush && !unit(ch.unit).health.may_exchange(real_now)) continue;
+    items.push_back({slot, &ch, queue_.desired(slot)});
+  }
+  if (items.empty()) return false;
+  for (const auto& batch : batch_writes(std::move(items))) {
+    lk.unlock();
+    const auto r = link_.write(batch);
+    lk.lock();
+    const auto t = Clock::now();
+    for (const auto& it : batch.items) {
+      if (r.outcome == Outcome::ok) queue_.written(it.output, it.value, t);
+      else queue_.failed(it.output, t, settings_.backoff_initial);
+    }
+    if (r.outcome == Outcome::ok) ++counters_.writes_out;
+    record(batch.unit, kOutputRequest | std::uint32_t(batch.items.front().output), r, t);
+    if (r.outcome == Outcome::disconnected) {
+      lost_connection(r.message);
+      return true;
+    }
+    if (final_flush == false && stopping_) return true;
+  }
+  return true;
+}
+
+bool BusWorker::do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now) {
+  Request* best = nullptr;
+  std::size_t best_index = 0;
+  for (std::size_t i = 0; i < reads_.size(); ++i) {
+    auto& r = reads_[i];
+    if (r.next_due > now || !unit(r.read.unit).health.may_exchange(now)) continue;
+    if (!best || r.next_due < best->next_due) {
+      best = &r;
+      best_index = i;
+    }
+  }
+  if (!best) return false;
+  // reads_ never changes shape after construction, and only this thread touches `read`.
+  const PlannedRead& read = best->read;
+  const bool retry = unit(read.unit).health.state() == drivers::DeviceState::online;
+  auto& words = words_;
+  LinkResult r;
+  int retried = 0;
+  lk.unlock();
+  for (;; ++retried) {
+    r = link_.read(read.unit, read.table, read.start, read.count, words);
+    // Retry only a unit that was fine: one lost frame should not make it degraded, but a
+    // unit already failing would make every retry cost the others another timeout.
+    if (r.outcome != Outcome::no_answer || !retry || retried >= settings_.retries) break;
+  }
+  const auto t = Clock::now();
+  lk.lock();
+  counters_.errors += std::uint64_t(retried);  // the attempts a retry made up for still count
+  unit(read.unit).status.failures += std::uint64_t(retried);
+  auto& req = reads_[best_index];
+  // Keep the cadence through small delays; a request more than a period behind (a slow or
+  // dead unit, a busy machine) restarts from now rather than firing a catch-up burst.
+  req.next_due += req.period;
+  if (req.next_due + req.period < t) req.next_due = t;
+  record(read.unit, std::uint32_t(best_index), r, t);
+  if (r.outcome == Outcome::ok) {
+    ++counters_.reads;
+    std::vector<Sample> samples;
+    for (auto ci : read.channels) {
+      const auto& ch = settings_.channels[ci];
+      const double v = decode(ch, std::span(words).subspan(std::size_t(ch.address - read.start)));
+      // Deliver on change (and the first value after a stale period): a polled register
+      // repeats itself, and consumers only care when it moves.
+      if (last_[ci] && same_value(*last_[ci], v)) continue;
+      last_[ci] = v;
+      samples.push_back({ci, v});
+    }
+    if (!samples.empty()) {
+      counters_.samples_in += samples.size();
+      callbacks_.samples(std::move(samples), t);
+    }
+  } else {
+    mark_stale(read);
+    if (r.outcome == Outcome::disconnected) lost_connection(r.message);
+  }
+  return true;
+}
+
+void BusWorker::record(int unit_id, std::uint32_t request, const LinkResult& r, Clock::time_point now) {
+  auto& u = unit(unit_id);
+  std::string reason;
+  switch (r.outcome) {
+    case Outcome::ok:
+      u.health.on_success(request, now);
+      bus_backoff_.reset();
+      break;
+    case Outcome::no_answer:
+      ++counters_.errors;
+      ++u.status.failures;
+      u.health.on_failure(now);
+      reason = unit_name(settings_, unit_id) + ": " + r.message;
+      break;
+    case Outcome::exception:
+      ++counters_.errors;
+      ++u.status.exceptions;
+      u.health.on_exception(request, now);
+      reason = unit_name(settings_, unit_id) + " refused a request: " + r.message;
+      break;
+    case Outcome::disconnected:
+      return;  // lost_connection() reports it
+  }
+  publish_state(reason);
+}
+
+void BusWorker::lost_connection(const std::string& reason) {
+  ++counters_.errors;
+  link_.close();
+  reconnect_at_ = Clock::now() + bus_backoff_.next();
+  for (auto& r : reads_) mark_stale(r.read);
+  publish_state(link_.description() + ": " + reason);
+}
+
+void BusWorker::mark_stale(const PlannedRead& read) {
+  std::vector<std::size_t> stale;
+  for (auto ci : read.channels)
+    if (last_[ci]) {
+      last_[ci].reset();
+      stale.push_back(ci);
+    }
+  if (!stale.empty()) callbacks_.stale(std::move(stale));
+}
+
+BusWorker::Clock::time_point BusWorker::next_wake() const {
+  auto wake = Clock::time_point::max();
+  auto available = [&](int unit_id, Clock::time_point t) {
+    const auto& h = units_.at(unit_id).health;
+    return h.may_exchange(t) ? t : std::max(t, h.retry_at());
+  };
+  for (const auto& r : reads_) wake = std::min(wake, available(r.read.unit, r.next_due));
+  for (std::size_t slot = 0; slot < queue_.size(); ++slot)
+    if (auto due = queue_.due_at(slot))  // a write waits for its min_period and its unit's backoff
+      wake = std::min(wake, available(settings_.channels[outputs_[slot]].unit, *due));
+  // Bounded, so that a clock jump or a missed notification costs at most this much.
+  return std::min(wake, Clock::now() + std::chrono::seconds(1));
+}
+
+std::string BusWorker::summary() const {
+  std::string out;
+  for (const auto& [id, u] : units_)
+    if (u.health.state() != drivers::DeviceState::online)
+      out += (out.empty() ? "" : ", ") + unit_name(settings_, id) + " " + drivers::to_string(u.health.state());
+  return link_.description() + (out.empty() ? ": every unit answers" : ": " + out);
+}
+
+void BusWorker::publish_state(std::string reason) {
+  std::vector<drivers::DeviceState> states;
+  for (const auto& [id, u] : units_) states.push_back(u.health.state());
+  const auto s = combine_states(link_.connected(), states);
+  if (reason.empty() && published_ == s) return;  // nothing new to say
+  if (reason.empty()) reason = summary();
+  if (published_ == s) {
+    // Same state, newer cause (e.g. "connection refused" after "connecting"): keep the
+    // reason current for `monitor` without repeating the state event.
+    if (s != drivers::DeviceState::online && callbacks_.reason) callbacks_.reason(reason);
+    return;
+  }
+  published_ = s;
+  callbacks_.state(s, reason);
+}
+
+}  // namespace pb::modbus

@@ -1,0 +1,79 @@
+#pragma once
+// The simulated device: a real driver behind the same contract as HID, Modbus, CAN and GPIO.
+// Inputs come from generators, a replay file, or tests (inject); outputs are recorded.
+// Event-driven: one timer, armed for the next moment anything can change (a generator sample,
+// a replay line, a fault boundary); with only static channels it never fires.
+#include <boost/asio/steady_timer.hpp>
+#include <map>
+#include <memory>
+
+#include "drivers/driver.hpp"
+#include "drivers/sim/output_recorder.hpp"
+#include "drivers/sim/sim_settings.hpp"
+
+namespace pb::sim {
+
+struct SimContext {
+  drivers::Clock::time_point epoch = drivers::Clock::now();  // t = 0 of generators, faults, records
+  std::shared_ptr<OutputRecorder> recorder;                    // shared by the run's sim devices
+};
+
+struct ReplayLine {
+  double t = 0;
+  std::string channel;
+  double value = 0;
+};
+// Reads a replay file; nullopt + *why on the first bad line (named by number).
+std::optional<std::vector<ReplayLine>> read_replay(const std::string& path, std::string* why);
+
+class SimDriver final : public drivers::Driver {
+ public:
+  SimDriver(std::string name, SimSettings settings, SimContext context);
+  ~SimDriver() override;
+
+  drivers::BindResult bind_input(std::string_view channel) override;
+  drivers::BindResult bind_output(std::string_view channel) override;
+  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
+  void write(drivers::ChannelId channel, double value) override;
+  void stop() override;
+  drivers::DeviceState state() const override { return state_; }
+  drivers::Counters counters() const override { return counters_; }
+  std::vector<drivers::ChannelInfo> channels() const override;
+
+  // Test hook: a new value of an input channel, delivered at once (as a real device would).
+  void inject(std::string_view channel, double value);
+  double last_output(std::string_view channel) const;
+
+ private:
+  struct Input {
+    std::string name;
+    std::optional<GeneratorSpec> generator;
+    double last = 0;
+    bool sent = false;
+  };
+  double now() const;
+  void tick();
+  void arm();
+  void emit(Input& in, double value, double t);
+  void deliver(drivers::ChannelId id, double value);
+  bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
+  void update_dropout(double t);
+
+  std::string name_;
+  SimSettings settings_;
+  SimContext context_;
+  std::vector<Input> inputs_;               // bound inputs, by ChannelId
+  std::vector<std::string> outputs_;        // bound outputs, by ChannelId
+  std::vector<double> output_values_;
+  std::vector<ReplayLine> replay_;
+  std::size_t replay_next_ = 0;
+  std::map<std::string, double> stuck_at_;  // channel -> value held by a stuck fault
+  boost::asio::io_context* loop_ = nullptr;
+  drivers::DriverEvents* events_ = nullptr;
+  std::unique_ptr<boost::asio::steady_timer> timer_;
+  drivers::DeviceState state_ = drivers::DeviceState::offline;
+  drivers::Counters counters_;
+  std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
+};
+
+}  // namespace pb::sim

@@ -1,0 +1,48 @@
+#pragma once
+// Typed settings of a `driver: sim` device (see parse_sim_settings for the YAML keys).
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config/yaml_reader.hpp"
+
+namespace pb::sim {
+
+enum class GeneratorKind { none, constant, steps, ramp, sine, square, noise };
+
+struct GeneratorSpec {
+  GeneratorKind kind = GeneratorKind::none;
+  double value = 0;                              // constant
+  double min = 0, max = 1;                       // sine, square, noise range; ramp from/to
+  double period = 1;                             // sine, square (s); ramp duration (s)
+  double phase = 0;                              // fraction of a period, 0..1
+  bool repeat = true;                            // ramp: saw-tooth when true, else holds at max
+  std::vector<std::pair<double, double>> steps;  // [t, value], t increasing
+  unsigned seed = 1;                             // noise
+  double rate_hz = 0;                            // sample rate override (0: the device's)
+};
+
+enum class FaultKind { dropout, stuck, noise, latency };
+
+struct FaultSpec {
+  FaultKind kind = FaultKind::dropout;
+  double at = 0, duration = 0;  // seconds from the start of the run
+  std::string channel;          // stuck/noise: empty = every channel
+  double amount = 0;            // noise amplitude; latency seconds
+};
+
+struct SimSettings {
+  std::map<std::string, GeneratorSpec> inputs;  // input channels (declared)
+  std::vector<std::string> outputs;             // declared outputs; empty: any name is accepted
+  double rate_hz = 100;                         // generator sample rate
+  std::optional<std::string> replay;            // JSON lines {"t":S,"channel":C,"value":V}
+  std::optional<std::string> record;            // JSON lines of output writes
+  std::vector<FaultSpec> faults;
+};
+
+// Reads the device's mapping (driver: sim already chosen). Paths are relative to the panel file.
+std::optional<SimSettings> parse_sim_settings(config::MapReader& device);
+
+}  // namespace pb::sim

@@ -1,0 +1,12 @@
+# The X-Plane UDP link. Pure parts (wire format, subscription table, pacing, DREF limit,
+# liveness, beacon tracking) have no I/O; xplane_link.cpp is the only file that touches sockets.
+pb_driver_family(NAME xplane SOURCES
+  xplane_wire.cpp
+  xplane_config.cpp
+  subscription_table.cpp
+  request_pacer.cpp
+  dref_limiter.cpp
+  liveness.cpp
+  beacon_tracker.cpp
+  beacon_socket.cpp
+  xplane_link.cpp)

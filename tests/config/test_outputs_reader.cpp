@@ -1,0 +1,131 @@
+// The outputs: section: the `from:` forms (a block's rotation, translation, visibility or a
+// dataref), the device channel, and the chain's calibrate/limits/slew/deadband/park/on_stale.
+#include <gtest/gtest.h>
+
+#include "panel_text.hpp"
+
+namespace pb::config {
+namespace {
+
+using test::Lines;
+
+// kDevices (1-8), two animations (9-11), "outputs:" (12), the given lines from line 13.
+constexpr const char* kAnimations =
+    "animations:\n"
+    "  rpm: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 270 0 3500 sim/rpm\\nANIM_end\" }\n"
+    "  lamp: { anim: \"ANIM_begin\\nANIM_show 1 1 sim/lamp\\nANIM_end\" }\n";
+
+std::string panel(const std::string& lines) {
+  return std::string(test::kDevices) + kAnimations + "outputs:\n" + lines;
+}
+Lines outputs(const std::string& lines) { return test::load_lines(panel(lines)); }
+
+TEST(OutputsReader, UnknownAnimationSuggests) {
+  EXPECT_EQ(outputs("  - { from: rmp.rotation, to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: no animation named 'rmp' (did you mean 'rpm'?)"});
+}
+
+TEST(OutputsReader, NoAnimationsSection) {
+  EXPECT_EQ(test::load_lines(std::string(test::kDevices) + "outputs:\n  - { from: rpm.rotation, to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:10:13: error: outputs[0].from: no animation named 'rpm'; the animations: section defines "
+                  "none"});
+}
+
+TEST(OutputsReader, OutputOfAFailedAnimationIsNotReportedAgain) {
+  EXPECT_EQ(test::load_lines(std::string(test::kDevices) +
+                             "animations:\n  bad: { obj: missing.obj }\n"
+                             "outputs:\n  - { from: bad.rotation, to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:10:15: error: animations.bad.obj: cannot read 'missing.obj' (paths are relative to the "
+                  "panel file)"});
+}
+
+TEST(OutputsReader, RotationOfABlockWithoutRotation) {
+  EXPECT_EQ(outputs("  - { from: lamp.rotation, to: gauges/lamp.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: block at line 1 of animation lamp has no rotation; use "
+                  ".translation.x|y|z or .visible"});
+}
+
+TEST(OutputsReader, UnknownFromForm) {
+  EXPECT_EQ(outputs("  - { from: rpm.angle, to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: unknown value 'angle' of animation rpm; expected "
+                  "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation.x|y|z, NAME.translation about [x, y, "
+                  "z], NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on"});
+}
+
+TEST(OutputsReader, BadAxis) {
+  EXPECT_EQ(outputs("  - { from: 'rpm.rotation about [0, 0]', to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: the axis is written [x, y, z] with three numbers, not all "
+                  "zero; got 'rotation about [0, 0]'"});
+}
+
+TEST(OutputsReader, BadDatarefSource) {
+  EXPECT_EQ(outputs("  - { from: 'sim/x y', to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: 'sim/x y' is not a dataref name: a dataref name has no spaces "
+                  "or control characters"});
+}
+
+TEST(OutputsReader, BadLimits) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, limits: [2100, 900] }\n"
+                    "  - { from: rpm.rotation, to: gauges/servo.1, limits: [1000] }\n"
+                    "  - { from: lamp.visible, to: gauges/lamp.0, limits: [low, 1] }\n"),
+            (Lines{"p.yaml:13:55: error: outputs[0].limits: expected [low, high] in device units with low < high",
+                   "p.yaml:14:55: error: outputs[1].limits: expected [low, high] in device units with low < high",
+                   "p.yaml:15:55: error: outputs[2].limits: expected a number, got 'low'"}));
+}
+
+TEST(OutputsReader, CalibrateNotIncreasing) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[270, 2000], [0, 1000]] }\n"),
+            Lines{"p.yaml:13:58: error: outputs[0].calibrate: the first numbers of the points must increase from "
+                  "point to point"});
+}
+
+TEST(OutputsReader, UnknownKeySuggests) {
+  EXPECT_EQ(outputs("  - from: rpm.rotation\n    to: gauges/servo.0\n    slw: 360\n"),
+            Lines{"p.yaml:15:5: error: outputs[0]: unknown key 'slw' (did you mean 'slew'?); valid keys: calibrate, "
+                  "deadband, from, limits, on_stale, park, slew or to"});
+}
+
+TEST(OutputsReader, OnStaleChoice) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, on_stale: keep }\n"),
+            Lines{"p.yaml:13:57: error: outputs[0].on_stale: unknown value 'keep'; valid: park or hold"});
+}
+
+TEST(OutputsReader, NegativeSlewOutOfRange) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, slew: -1 }\n"),
+            Lines{"p.yaml:13:53: error: outputs[0].slew: -1 is out of range; valid: 0 or more"});
+}
+
+TEST(OutputsReader, UnknownDeviceInToSuggests) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauge/servo.0 }\n"),
+            Lines{"p.yaml:13:31: error: outputs[0].to: no device named 'gauge' (did you mean 'gauges'?); devices: "
+                  "quadrant, gauges"});
+}
+
+TEST(OutputsReader, FromFormsTypedValues) {
+  Diagnostics d;
+  auto cfg = load_panel_text(panel("  - { from: rpm.rotation, to: gauges/servo.0, on_stale: hold }\n"
+                                   "  - { from: 'rpm.rotation about [1, 0, 0]', to: gauges/servo.1 }\n"
+                                   "  - { from: rpm.translation.y, to: gauges/t.y }\n"
+                                   "  - { from: lamp.visible, to: gauges/lamp.0 }\n"
+                                   "  - { from: 'sim/x[2]', to: gauges/lamp.1 }\n"),
+                             "p.yaml", d);
+  ASSERT_TRUE(cfg) << d.format();
+  ASSERT_EQ(cfg->outputs.size(), 5u);
+  const auto& o = cfg->outputs;
+  EXPECT_EQ(o[0].source, OutputSource::rotation);
+  EXPECT_FALSE(o[0].axis);  // the block's own axis, found when the runtime is built
+  EXPECT_TRUE(o[0].hold_when_stale);
+  EXPECT_EQ(o[1].source, OutputSource::rotation);
+  ASSERT_TRUE(o[1].axis);
+  EXPECT_EQ(o[1].axis->x, 1.0);
+  EXPECT_EQ(o[2].source, OutputSource::translation);
+  ASSERT_TRUE(o[2].axis);
+  EXPECT_EQ(o[2].axis->y, 1.0);
+  EXPECT_EQ(o[3].source, OutputSource::visible);
+  EXPECT_FALSE(o[3].hold_when_stale);
+  EXPECT_EQ(o[4].source, OutputSource::dataref);
+  EXPECT_EQ(o[4].dataref, "sim/x[2]");
+}
+
+}  // namespace
+}  // namespace pb::config

@@ -1,0 +1,1 @@
+pb_test(NAME test_dataref_bus SOURCES test_dataref_bus.cpp LIBS pb_core)

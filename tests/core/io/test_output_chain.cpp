@@ -1,0 +1,283 @@
+#include "io/output_chain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace pb {
+namespace {
+
+PiecewiseLinear table(std::vector<Point> pts) { return *PiecewiseLinear::make(std::move(pts)); }
+
+OutputChain make(OutputParams p) {
+  auto err = OutputChain::validate(p);
+  EXPECT_FALSE(err) << *err;
+  return OutputChain(std::move(p));
+}
+
+TEST(OutputChain, WithoutSlewTheTargetIsWrittenAtOnce) {
+  auto out = make({});
+  out.set_target(42, 0);
+  EXPECT_EQ(out.advance(0), 42);
+  EXPECT_FALSE(out.advance(0.1));  // unchanged: nothing to write
+  out.set_target(-3, 0.2);
+  EXPECT_EQ(out.advance(0.2), -3);
+  EXPECT_FALSE(out.settling());
+}
+
+TEST(OutputChain, NothingIsWrittenBeforeAnyPositionIsKnown) {
+  auto out = make({});
+  EXPECT_FALSE(out.advance(0));
+  EXPECT_FALSE(out.position_known());
+}
+
+TEST(OutputChain, FirstTargetWithUnknownPositionIsWrittenAsIs) {
+  OutputParams p;
+  p.slew = 1;
+  auto out = make(p);
+  out.set_target(100, 0);
+  EXPECT_EQ(out.advance(0), 100);
+}
+
+TEST(OutputChain, SlewLimitsTheRateInFromUnits) {
+  OutputParams p;
+  p.slew = 10;
+  auto out = make(p);
+  out.set_position(0);
+  out.set_target(10, 0);
+  EXPECT_EQ(out.advance(0), 0);  // resync: where it is
+  EXPECT_TRUE(out.settling());
+  EXPECT_DOUBLE_EQ(*out.advance(0.5), 5);
+  EXPECT_DOUBLE_EQ(*out.advance(2.0), 10);  // does not overshoot
+  EXPECT_FALSE(out.settling());
+  EXPECT_FALSE(out.advance(3.0));
+}
+
+TEST(OutputChain, SlewIsAppliedBeforeCalibration) {
+  OutputParams p;
+  p.slew = 90;                                          // degrees per second
+  p.calibrate = table({{0, 1000}, {90, 1200}, {180, 2000}});  // degrees -> microseconds
+  auto out = make(p);
+  out.set_position(0);
+  out.set_target(180, 0);
+  out.advance(0);
+  EXPECT_DOUBLE_EQ(*out.advance(0.5), 1100);  // 45 degrees
+  EXPECT_DOUBLE_EQ(*out.advance(1.5), 1600);  // 135 degrees
+  EXPECT_DOUBLE_EQ(out.position(), 135);
+}
+
+TEST(OutputChain, SlewIsNeverExceededOverRandomTargets) {
+  OutputParams p;
+  p.slew = 25;
+  auto out = make(p);
+  out.set_position(0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> target(-500, 500), gap(0, 0.2);
+  double t = 0, last_pos = out.position(), last_t = 0;
+  for (int i = 0; i < 5000; ++i) {
+    t += gap(rng);
+    if (i % 3 == 0) out.set_target(target(rng), t);
+    else out.advance(t);
+    double moved = std::fabs(out.position() - last_pos);
+    ASSERT_LE(moved, p.slew * (t - last_t) + 1e-9) << "step " << i;
+    last_pos = out.position();
+    last_t = t;
+  }
+}
+
+TEST(OutputChain, LimitsAreNeverCrossed) {
+  OutputParams p;
+  p.calibrate = table({{-100, 500}, {0, 1500}, {100, 2500}});
+  p.limits = {{900, 2100}};
+  p.slew = 300;
+  auto out = make(p);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> target(-1000, 1000), gap(0, 0.05);
+  double t = 0;
+  for (int i = 0; i < 5000; ++i) {
+    t += gap(rng);
+    out.set_target(target(rng), t);
+    if (auto v = out.advance(t)) {
+      ASSERT_GE(*v, 900);
+      ASSERT_LE(*v, 2100);
+    }
+    ASSERT_GE(out.device_value(), 900);
+    ASSERT_LE(out.device_value(), 2100);
+  }
+  EXPECT_GT(out.clamp_count(), 0u);
+}
+
+TEST(OutputChain, ClampsAreCounted) {
+  OutputParams p;
+  p.limits = {{0, 10}};
+  auto out = make(p);
+  out.set_target(5, 0);
+  out.advance(0);
+  EXPECT_EQ(out.clamp_count(), 0u);
+  out.set_target(50, 0.1);
+  EXPECT_EQ(out.advance(0.1), 10);
+  EXPECT_EQ(out.clamp_count(), 1u);
+  EXPECT_DOUBLE_EQ(out.position(), 50);  // the position is the block value; only the device is clamped
+}
+
+TEST(OutputChain, DeadbandIgnoresSmallTargetChanges) {
+  OutputParams p;
+  p.deadband = 0.5;
+  auto out = make(p);
+  out.set_target(10, 0);
+  out.advance(0);
+  out.set_target(10.4, 0.1);
+  EXPECT_FALSE(out.advance(0.1));
+  out.set_target(9.6, 0.2);
+  EXPECT_FALSE(out.advance(0.2));
+  out.set_target(10.6, 0.3);  // measured from the last accepted target, 10
+  EXPECT_EQ(out.advance(0.3), 10.6);
+}
+
+TEST(OutputChain, ParkSlewsToTheParkValueAndUnparkSlewsBack) {
+  OutputParams p;
+  p.slew = 100;
+  p.park = 0;
+  auto out = make(p);
+  EXPECT_DOUBLE_EQ(out.position(), 0);  // starts parked where stop left it
+  out.set_target(100, 0);
+  out.advance(0);
+  out.advance(1);
+  EXPECT_DOUBLE_EQ(out.position(), 100);
+  out.park(1);
+  EXPECT_TRUE(out.parked());
+  EXPECT_DOUBLE_EQ(*out.advance(1.5), 50);  // slews, never jumps
+  out.set_target(80, 1.6);                  // recorded, not followed while parked
+  out.advance(2.0);
+  EXPECT_DOUBLE_EQ(out.position(), 0);
+  out.unpark(2.0);
+  EXPECT_DOUBLE_EQ(*out.advance(2.5), 50);
+  EXPECT_DOUBLE_EQ(*out.advance(3.0), 80);
+  EXPECT_FALSE(out.settling());
+}
+
+TEST(OutputChain, ParkWithoutParkValueHolds) {
+  auto out = make({});
+  out.set_target(7, 0);
+  out.advance(0);
+  out.park(1);
+  out.set_target(9, 1);
+  EXPECT_FALSE(out.advance(1));
+  EXPECT_EQ(out.position(), 7);
+  out.unpark(2);
+  EXPECT_EQ(out.advance(2), 9);
+}
+
+TEST(OutputChain, ParkValueGoesThroughCalibrationAndLimits) {
+  OutputParams p;
+  p.calibrate = table({{0, 1000}, {100, 2000}});
+  p.limits = {{1100, 1900}};
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(50, 0);
+  out.advance(0);
+  out.park(1);
+  EXPECT_EQ(out.advance(1), 1100);  // park 0 -> 1000 us -> limited to 1100
+}
+
+TEST(OutputChain, SetPositionThenSlewFromThere) {
+  OutputParams p;
+  p.slew = 10;
+  auto out = make(p);
+  out.set_target(0, 0);
+  out.advance(0);
+  out.set_position(50);  // after a reconnect the device reports 50
+  EXPECT_EQ(out.advance(0), 50);
+  EXPECT_DOUBLE_EQ(*out.advance(1), 40);
+  EXPECT_DOUBLE_EQ(*out.advance(2), 30);
+}
+
+TEST(OutputChain, SetDevicePositionUsesTheInverseCalibration) {
+  OutputParams p;
+  p.slew = 10;
+  p.calibrate = table({{0, 1000}, {100, 2000}});
+  auto out = make(p);
+  ASSERT_TRUE(out.set_device_position(1500));
+  EXPECT_DOUBLE_EQ(out.position(), 50);
+  out.set_target(60, 0);
+  out.advance(0);
+  EXPECT_DOUBLE_EQ(*out.advance(0.5), 1550);
+}
+
+TEST(OutputChain, SetDevicePositionFailsWithoutAnInverse) {
+  OutputParams p;
+  p.calibrate = table({{0, 1000}, {50, 1500}, {100, 1000}});
+  auto out = make(p);
+  EXPECT_FALSE(out.set_device_position(1200));
+  EXPECT_FALSE(out.position_known());
+}
+
+TEST(OutputChain, TimeGoingBackwardsMovesNothing) {
+  OutputParams p;
+  p.slew = 10;
+  auto out = make(p);
+  out.set_position(0);
+  out.set_target(100, 1.0);
+  out.advance(1.0);
+  EXPECT_FALSE(out.advance(0.5));
+  EXPECT_EQ(out.position(), 0);
+}
+
+TEST(OutputChain, ParkAndUnparkBypassTheDeadband) {
+  OutputParams p;
+  p.deadband = 5;
+  p.park = 10;
+  auto out = make(p);
+  out.set_target(12, 0);  // within the deadband of nothing: the first target is accepted
+  EXPECT_EQ(out.advance(0), 12);
+  out.park(1);
+  EXPECT_EQ(out.advance(1), 10);  // 2 from 12, less than the deadband: parks anyway
+  out.unpark(2);
+  EXPECT_EQ(out.advance(2), 12);
+}
+
+TEST(OutputChain, TimerDrivenSettlingReachesTheTargetExactly) {
+  OutputParams p;
+  p.slew = 7;
+  auto out = make(p);
+  out.set_position(0);
+  out.set_target(10, 0);
+  double t = 0;
+  int writes = 0;
+  while (out.settling() && t < 10) {
+    t += 0.02;
+    if (out.advance(t)) ++writes;
+  }
+  EXPECT_EQ(out.position(), 10);
+  EXPECT_EQ(out.device_value(), 10);
+  EXPECT_GT(writes, 10);  // it moved in steps, not in one jump
+  EXPECT_NEAR(t, 10.0 / 7, 0.021);
+}
+
+TEST(OutputChain, NonFiniteTargetsAreRejected) {
+  auto out = make({});
+  out.set_target(3, 0);
+  out.advance(0);
+  out.set_target(std::nan(""), 0.1);
+  out.set_target(INFINITY, 0.1);
+  EXPECT_FALSE(out.advance(0.1));
+  EXPECT_EQ(out.rejected_targets(), 2u);
+}
+
+TEST(OutputChain, ValidateRejectsBadParameters) {
+  OutputParams p;
+  p.slew = -1;
+  EXPECT_TRUE(OutputChain::validate(p));
+  p = {};
+  p.limits = {{10, 0}};
+  auto err = OutputChain::validate(p);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->find("lo <= hi"), std::string::npos) << *err;
+  p = {};
+  p.deadband = -0.1;
+  EXPECT_TRUE(OutputChain::validate(p));
+}
+
+}  // namespace
+}  // namespace pb

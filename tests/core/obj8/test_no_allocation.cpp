@@ -1,0 +1,61 @@
+// The evaluation path allocates nothing (architecture: values on every change, at bus rate).
+// Counts calls of the global operator new while evaluate_all / evaluate_changed run; its own
+// executable, since it replaces operator new for the whole program.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "obj8_test_util.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pb::obj8::test {
+namespace {
+
+TEST(Obj8NoAllocation, EvaluateAllAndChangedAllocateNothing) {
+  std::string text;
+  for (int i = 0; i < 200; ++i) {
+    std::string d = "sim/d[" + std::to_string(i % 17) + "]";
+    text += "ANIM_begin\nANIM_rotate_begin 0 0 1 " + d + "\nANIM_rotate_key 0 0\nANIM_rotate_key 1 90\nANIM_rotate_key 3 100\n"
+            "ANIM_rotate_end\nANIM_keyframe_loop 2\nANIM_begin\nANIM_hide 0.5 1 " + d + "\nANIM_trans 0 0 0 1 1 1 0 1 " + d +
+            "\nANIM_end\nANIM_end\n";
+  }
+  Scene s(text);
+  ASSERT_TRUE(s.ok()) << s.messages();
+  Evaluator ev(*s.model);
+  std::vector<double> v(s.names.size(), 0.25);
+  std::vector<DatarefId> all(s.names.size());
+  for (DatarefId i = 0; i < all.size(); ++i) all[i] = i;
+
+  g_allocations = 0;
+  g_counting = true;
+  std::size_t reported = 0;
+  for (int round = 0; round < 50; ++round) {
+    for (auto& x : v) x += 0.1;
+    ev.evaluate_all(v);
+    for (auto& x : v) x -= 0.07;
+    reported += ev.evaluate_changed(all, v).size();
+    DatarefId one[] = {static_cast<DatarefId>(round % all.size()), 12345, kNoDataref};
+    v[one[0]] += 1;
+    reported += ev.evaluate_changed(one, v).size();
+    (void)ev.rotation_about(3, {0, 0, 1});
+    (void)ev.visible(5);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(reported, 0u) << "the loop did change something";
+}
+
+}  // namespace
+}  // namespace pb::obj8::test

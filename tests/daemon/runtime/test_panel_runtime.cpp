@@ -1,0 +1,156 @@
+// PanelRuntime in one process: sim devices, a real Asio loop, the recorder as the witness.
+#include <gtest/gtest.h>
+
+#include <boost/asio/io_context.hpp>
+#include <cmath>
+
+#include "daemon/panel_runtime.hpp"
+#include "drivers/sim/sim_driver.hpp"
+
+namespace pb::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+
+const char* kPanel = R"(panel: t
+devices:
+  engine: { driver: sim, channels: { rpm: { generate: none }, oil: { generate: none } } }
+  gauges: { driver: sim }
+inputs:
+  - { from: engine/rpm, to: "sim/rpm[0]" }
+  - { from: engine/oil, to: sim/oil }
+animations:
+  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
+  oil: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 100 0 100 sim/oil\nANIM_end" }
+outputs:
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
+  - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }
+)";
+
+struct Fixture : ::testing::Test {
+  boost::asio::io_context loop;
+  std::shared_ptr<sim::OutputRecorder> recorder = std::make_shared<sim::OutputRecorder>();
+  std::unique_ptr<PanelRuntime> rt;
+
+  void build(std::string text, std::string slew = "") {
+    auto pos = text.find("%SLEW%");
+    text.replace(pos, 6, slew);
+    Diagnostics diags;
+    auto panel = config::load_panel_text(text, "t.yaml", diags);
+    ASSERT_TRUE(panel) << diags.format();
+    PanelRuntime::Options o;
+    o.recorder = recorder;
+    rt = PanelRuntime::build(*panel, loop, o, diags);
+    ASSERT_TRUE(rt) << diags.format();
+    rt->start();
+    spin(20ms);
+  }
+  // run_for() leaves the context stopped once it runs out of work: restart before each spin.
+  std::size_t spin(std::chrono::milliseconds d) {
+    loop.restart();
+    return loop.run_for(d);
+  }
+  sim::SimDriver& sim(const char* name) { return dynamic_cast<sim::SimDriver&>(*rt->device(name)); }
+  std::vector<sim::Record> writes(const std::string& channel) {
+    std::vector<sim::Record> out;
+    for (auto& r : recorder->records())
+      if (r.channel == channel) out.push_back(r);
+    return out;
+  }
+};
+
+TEST_F(Fixture, SampleReachesItsOutputThroughEngineAndCalibration) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);  // 135 degrees -> 1500 us
+  spin(20ms);
+  ASSERT_FALSE(writes("servo.0").empty());
+  EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
+TEST_F(Fixture, OnlyOutputsReadingTheChangedDatarefAreWritten) {
+  build(kPanel);
+  const auto oil_before = writes("servo.1").size();
+  sim("engine").inject("rpm", 3500);
+  spin(20ms);
+  EXPECT_NEAR(writes("servo.0").back().value, 2000.0, 1e-9);
+  EXPECT_EQ(writes("servo.1").size(), oil_before);
+}
+
+TEST_F(Fixture, IdlePanelRunsNoHandlers) {
+  build(kPanel);
+  // Nothing changes, nothing settles: the loop has nothing to do (no polling, no fixed tick).
+  EXPECT_EQ(spin(100ms), 0u);
+}
+
+TEST_F(Fixture, SlewLimitIsNeverExceeded) {
+  build(kPanel, ", slew: 90");  // 90 deg/s = 333.3 us/s through the table
+  sim("engine").inject("rpm", 3500);  // 270 degrees away: 3 s of travel
+  spin(500ms);
+  auto w = writes("servo.0");
+  ASSERT_GE(w.size(), 10u);
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    const double dt = w[i].t - w[i - 1].t;
+    EXPECT_LE(std::abs(w[i].value - w[i - 1].value), 1000.0 / 270.0 * 90.0 * (dt + 0.002) + 1e-6) << i;
+  }
+  EXPECT_LT(w.back().value, 1300.0);  // still on its way after half a second
+}
+
+TEST_F(Fixture, StopWritesParkValuesLast) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  sim("engine").inject("oil", 50);
+  spin(20ms);
+  rt->stop();
+  EXPECT_NEAR(writes("servo.0").back().value, 1000.0, 1e-9);
+  EXPECT_NEAR(writes("servo.1").back().value, 1000.0, 1e-9);
+}
+
+TEST_F(Fixture, HandoverCarriesPositionsSoTheNextPanelDoesNotJump) {
+  build(kPanel, ", slew: 90");
+  sim("engine").inject("rpm", 1750);
+  spin(300ms);
+  auto positions = rt->handover();
+  ASSERT_EQ(positions.count("gauges/servo.0"), 1u);
+  const double where = positions["gauges/servo.0"].from;
+  EXPECT_GT(where, 10.0);
+  EXPECT_LT(where, 135.0);
+  // A new runtime for the same panel slews on from there instead of starting at park.
+  Diagnostics diags;
+  std::string text = kPanel;
+  text.replace(text.find("%SLEW%"), 6, ", slew: 90");
+  auto panel = config::load_panel_text(text, "t.yaml", diags);
+  PanelRuntime::Options o;
+  o.recorder = recorder;
+  auto next = PanelRuntime::build(*panel, loop, o, diags);
+  ASSERT_TRUE(next);
+  next->adopt_positions(positions);
+  const auto before = writes("servo.0").size();
+  next->start();
+  auto w = writes("servo.0");
+  ASSERT_GT(w.size(), before);
+  EXPECT_NEAR(w[before].value, 1000.0 + where * 1000.0 / 270.0, 1.0);
+}
+
+TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {
+  const std::string panel = R"(panel: t
+devices:
+  engine: { driver: sim, channels: { rpm: { generate: constant, value: 1750 } }, faults: [ { kind: dropout, at: 0.2, duration: 0.3 } ] }
+  gauges: { driver: sim }
+inputs:
+  - { from: engine/rpm, to: "sim/rpm[0]" }
+animations:
+  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
+outputs:
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
+)";
+  build(panel);
+  EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+  spin(300ms);  // t ~ 0.32: inside the dropout
+  EXPECT_NEAR(writes("servo.0").back().value, 1000.0, 1e-9);
+  EXPECT_NE(rt->status().line().find("devices 1/2 online"), std::string::npos) << rt->status().line();
+  spin(400ms);  // t ~ 0.72: back
+  EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace pb::daemon

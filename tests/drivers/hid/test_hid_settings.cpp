@@ -1,0 +1,103 @@
+// The YAML device entry of a HID device: what is accepted, and the messages for what is not.
+#include "drivers/hid/hid_settings.hpp"
+
+#include <gtest/gtest.h>
+
+#include "config/yaml_reader.hpp"
+
+namespace pb::hid {
+namespace {
+
+struct Parsed {
+  std::optional<HidSettings> settings;
+  std::string messages;
+};
+
+Parsed parse(const std::string& yaml) {
+  Diagnostics d;
+  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.stick");
+  Parsed p;
+  p.settings = parse_hid_settings(r);
+  p.messages = d.format();
+  return p;
+}
+
+TEST(HidSettings, FullMatchWithHexIds) {
+  auto p = parse("driver: hid\nmatch: { vid: 0x068e, pid: 0x00f2, serial: \"A1\", usage_page: 0x01, usage: 4, interface: 0 }\n"
+                 "reconnect_ms: [100, 2000]\n");
+  ASSERT_TRUE(p.settings) << p.messages;
+  const auto& m = p.settings->match;
+  EXPECT_EQ(m.vid, 0x068e);
+  EXPECT_EQ(m.pid, 0x00f2);
+  EXPECT_EQ(m.serial, "A1");
+  EXPECT_EQ(m.usage_page, 1);
+  EXPECT_EQ(m.usage, 4);
+  EXPECT_EQ(m.interface, 0);
+  EXPECT_EQ(p.settings->reconnect_initial.count(), 100);
+  EXPECT_EQ(p.settings->reconnect_max.count(), 2000);
+  EXPECT_EQ(describe(m), "vid 0x068e pid 0x00f2 serial \"A1\" usage_page 0x0001 usage 0x0004 interface 0");
+}
+
+TEST(HidSettings, PathAloneIsEnough) {
+  auto p = parse("match: { path: /dev/hidraw3 }\n");
+  ASSERT_TRUE(p.settings) << p.messages;
+  EXPECT_EQ(p.settings->match.path, "/dev/hidraw3");
+  EXPECT_EQ(p.settings->reconnect_initial.count(), 250);
+}
+
+TEST(HidSettings, MissingMatchIsAnError) {
+  auto p = parse("driver: hid\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("missing required key 'match'"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, MatchWithoutVidOrPathSaysWhatIsNeeded) {
+  auto p = parse("match: { serial: X }\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("panel.yaml:1:"), std::string::npos) << p.messages;
+  EXPECT_NE(p.messages.find("match needs vid"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, VidOutOfRange) {
+  auto p = parse("match: { vid: 0x10000 }\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("devices.stick.match.vid"), std::string::npos) << p.messages;
+  EXPECT_NE(p.messages.find("out of range"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, UnknownMatchKeySuggestsTheClosest) {
+  auto p = parse("match: { vid: 1, seriel: X }\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("unknown key 'seriel'"), std::string::npos) << p.messages;
+  EXPECT_NE(p.messages.find("serial"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, PathMustBeAHidrawNode) {
+  auto p = parse("match: { path: /dev/ttyACM0 }\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("expected a hidraw node"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, PidWithoutVid) {
+  auto p = parse("match: { pid: 2, path: /dev/hidraw0 }\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("pid needs vid"), std::string::npos) << p.messages;
+}
+
+TEST(HidSettings, ReconnectDelaysChecked) {
+  auto p = parse("match: { vid: 1 }\nreconnect_ms: [5000, 100]\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("first <= longest"), std::string::npos) << p.messages;
+  auto q = parse("match: { vid: 1 }\nreconnect_ms: 100\n");
+  EXPECT_FALSE(q.settings);
+  EXPECT_NE(q.messages.find("[first, longest]"), std::string::npos) << q.messages;
+}
+
+TEST(HidSettings, UnknownDeviceKeyIsAnError) {
+  auto p = parse("match: { vid: 1 }\nreconect_ms: [1, 2]\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("unknown key 'reconect_ms'"), std::string::npos) << p.messages;
+}
+
+}  // namespace
+}  // namespace pb::hid

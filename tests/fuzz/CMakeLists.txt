@@ -1,0 +1,26 @@
+# libFuzzer targets: built only with -DPB_FUZZ=ON and clang (scripts/run-fuzzers.sh does that in
+# build-fuzz). Each target is pb_fuzz_<name>; scripts/run-fuzzers.sh runs every one it finds.
+if(NOT PB_FUZZ)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PB_FUZZ=ON needs clang++ (libFuzzer); configure with CXX=clang++-14")
+endif()
+
+# pb_fuzz_target(NAME obj8_parser SOURCES f.cpp LIBS pb_core): one line per target.
+function(pb_fuzz_target)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(pb_fuzz_${F_NAME} ${F_SOURCES})
+  target_compile_options(pb_fuzz_${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(pb_fuzz_${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(pb_fuzz_${F_NAME} PRIVATE ${F_LIBS})
+  set_target_properties(pb_fuzz_${F_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  set_property(GLOBAL APPEND PROPERTY PB_FUZZ_TARGETS pb_fuzz_${F_NAME})
+endfunction()
+
+pb_fuzz_target(NAME obj8_parser SOURCES fuzz_obj8_parser.cpp LIBS pb_core)
+pb_fuzz_target(NAME hid_descriptor SOURCES fuzz_hid_descriptor.cpp LIBS pb_hid_descriptor)
+
+# `cmake --build build-fuzz --target pb_fuzzers` builds every target above (and only those).
+get_property(_pb_fuzz_targets GLOBAL PROPERTY PB_FUZZ_TARGETS)
+add_custom_target(pb_fuzzers DEPENDS ${_pb_fuzz_targets})

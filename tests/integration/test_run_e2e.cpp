@@ -1,0 +1,167 @@
+// `panelbridge run` as a process: a replay file in, the recorded outputs out, signals.
+// Expected values are computed here from the panel's numbers, not by the engine.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support/child_process.hpp"
+
+namespace pb::test {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+struct Rec {
+  double t;
+  std::string channel;
+  double value;
+};
+
+std::vector<Rec> read_records(const fs::path& p, const std::string& channel) {
+  std::vector<Rec> out;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["device"], "gauges");
+    if (j["channel"] == channel) out.push_back({j["t"].get<double>(), j["channel"], j["value"].get<double>()});
+  }
+  return out;
+}
+
+struct Workdir {
+  fs::path dir = fs::temp_directory_path() / ("pb-e2e-" + std::to_string(getpid()) + "-" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  Workdir() { fs::create_directories(dir); }
+  ~Workdir() { fs::remove_all(dir); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+};
+
+// The gauge: rpm 0..3500 is 0..270 degrees (extrapolated past the ends, R3), the table maps
+// 0..270 degrees to lo..hi us and holds its end values outside, the limits clamp last.
+double golden_us(double rpm, double lim_lo = 900, double lim_hi = 2100, double lo = 1000, double hi = 2000) {
+  const double deg = std::clamp(rpm / 3500.0 * 270.0, 0.0, 270.0);
+  return std::clamp(lo + deg / 270.0 * (hi - lo), lim_lo, lim_hi);
+}
+
+std::string panel(const std::string& engine, const std::string& output_extra, double hi_us = 2000,
+                  const std::string& limits = "[900, 2100]") {
+  return "panel: e2e\n"
+         "devices:\n"
+         "  engine: " + engine + "\n"
+         "  gauges: { driver: sim, outputs: [servo.0] }\n"
+         "inputs:\n"
+         "  - { from: engine/rpm, to: \"sim/cockpit2/engine/indicators/engine_speed_rpm[0]\" }\n"
+         "animations:\n"
+         "  rpm:\n"
+         "    anim: |\n"
+         "      ANIM_begin\n"
+         "        ANIM_rotate 0 0 -1 0 270 0 3500 sim/cockpit2/engine/indicators/engine_speed_rpm[0]\n"
+         "      ANIM_end\n"
+         "outputs:\n"
+         "  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, " + std::to_string(hi_us) +
+         "]], limits: " + limits + ", park: 0" + output_extra + " }\n";
+}
+
+TEST(RunE2E, ReplayedInputsGiveTheGoldenOutputSequenceThenPark) {
+  Workdir w;
+  w.write("rpm.jsonl",
+          "{\"t\":0.3,\"channel\":\"rpm\",\"value\":0}\n"
+          "{\"t\":0.6,\"channel\":\"rpm\",\"value\":1000}\n"
+          "{\"t\":0.9,\"channel\":\"rpm\",\"value\":4000}\n"   // past the table: its end, 2000, then the limit 1900
+          "{\"t\":1.2,\"channel\":\"rpm\",\"value\":3000}\n"
+          "{\"t\":1.5,\"channel\":\"rpm\",\"value\":2000}\n");
+  auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: none } }, replay: rpm.jsonl }", "",
+                                     2000, "[1100, 1900]"));
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--duration", "2.2", "--record",
+                  (w.dir / "out.jsonl").string()});
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  auto recs = read_records(w.dir / "out.jsonl", "servo.0");
+  auto g = [](double rpm) { return golden_us(rpm, 1100, 1900); };
+  std::vector<double> expected = {g(0), g(1000), g(4000), g(3000), g(2000), g(0) /* park */};
+  ASSERT_EQ(recs.size(), expected.size()) << p.err();
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(recs[i].value, expected[i], 1e-6) << i;
+  EXPECT_NEAR(recs[0].value, 1100.0, 1e-9);  // the hard limits held at both ends
+  EXPECT_NEAR(recs[2].value, 1900.0, 1e-9);
+  for (std::size_t i = 1; i + 1 < recs.size(); ++i)  // written when its replay line came
+    EXPECT_NEAR(recs[i].t, 0.3 + 0.3 * static_cast<double>(i), 0.25) << i;
+}
+
+TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
+  Workdir w;
+  auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  std::this_thread::sleep_for(500ms);
+  p.signal(SIGTERM);
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  auto recs = read_records(w.dir / "out.jsonl", "servo.0");
+  ASSERT_GE(recs.size(), 2u) << p.err();
+  EXPECT_NEAR(recs.front().value, golden_us(1750), 1e-6);
+  EXPECT_NEAR(recs.back().value, golden_us(0), 1e-6);  // park recorded last
+  EXPECT_NE(p.err().find("stopping: SIGTERM"), std::string::npos) << p.err();
+}
+
+TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
+  Workdir w;
+  const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }";
+  auto cfg = w.write("p.yaml", panel(engine, ", slew: 100"));
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  std::this_thread::sleep_for(2000ms);  // 135 degrees at 100 deg/s: settled at 1500 us
+  w.write("p.yaml", panel(engine, ", slew: 100", 1500));  // same angle is now 1250 us
+  p.signal(SIGHUP);
+  std::this_thread::sleep_for(2000ms);
+  p.signal(SIGTERM);
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  auto recs = read_records(w.dir / "out.jsonl", "servo.0");
+  ASSERT_GE(recs.size(), 4u);
+  recs.pop_back();  // the park at stop is written at once by design
+  bool saw_1500 = false;
+  for (std::size_t i = 1; i < recs.size(); ++i) {
+    const double dt = recs[i].t - recs[i - 1].t;
+    // The fastest the device may move: 100 deg/s through the steeper (old) table, 3.70 us/deg.
+    EXPECT_LE(std::abs(recs[i].value - recs[i - 1].value), 1000.0 / 270.0 * 100.0 * (dt + 0.01) + 1e-6)
+        << "jump at record " << i << " t=" << recs[i].t;
+    saw_1500 = saw_1500 || std::abs(recs[i].value - 1500.0) < 1e-6;
+  }
+  EXPECT_TRUE(saw_1500);
+  EXPECT_NEAR(recs.back().value, 1250.0, 1e-6) << "settled on the new calibration";
+  EXPECT_NE(p.err().find("reloaded"), std::string::npos) << p.err();
+}
+
+TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
+  Workdir w;
+  auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  std::this_thread::sleep_for(500ms);
+  w.write("p.yaml", "panel: e2e\ndevices:\n  engine: { driver: sim, rate_hz: fast }\n");
+  p.signal(SIGHUP);
+  std::this_thread::sleep_for(500ms);
+  p.signal(SIGTERM);
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  const auto err = p.err();
+  EXPECT_NE(err.find(cfg.string() + ":3:35: error: devices.engine.rate_hz: expected a number, got 'fast'"),
+            std::string::npos) << err;
+  EXPECT_NE(err.find("keeping the running panel"), std::string::npos) << err;
+  auto recs = read_records(w.dir / "out.jsonl", "servo.0");
+  ASSERT_EQ(recs.size(), 2u);  // 1500 while running, park at the stop: the old panel ran on
+  EXPECT_NEAR(recs[0].value, golden_us(1750), 1e-6);
+}
+
+TEST(RunE2E, InvalidPanelAtStartExitsTwoWithFileLineColumn) {
+  Workdir w;
+  auto cfg = w.write("p.yaml", "panel: e2e\ndevices: {}\noutputs:\n  - { from: nope.rotation, to: x/y }\n");
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string()});
+  EXPECT_EQ(p.wait(), 2);
+  EXPECT_NE(p.err().find(cfg.string() + ":4:"), std::string::npos) << p.err();
+}
+
+}  // namespace
+}  // namespace pb::test

@@ -1,0 +1,31 @@
+# Kernel-in-the-loop tests: Debian's own kernel boots under qemu (TCG) with the host's root
+# read-only plus a tmpfs overlay, so test programs built here run inside it against real
+# kernel interfaces (uhid, hidraw, dummy_hcd + USB gadgets). ctest label `kernel`.
+#   kernel_vm_setup   the fixture: downloads and prepares the kernel (setup.sh; cached)
+#   kernel.*          each boots one VM (runvm.sh) and runs one program in it
+set(PB_KERNEL_VM_DIR ${CMAKE_BINARY_DIR}/kernel-vm CACHE PATH "Where setup.sh keeps the test kernel")
+set(_vm ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME kernel_vm_setup COMMAND sh ${_vm}/setup.sh ${PB_KERNEL_VM_DIR})
+set_tests_properties(kernel_vm_setup PROPERTIES FIXTURES_SETUP kernel_vm LABELS kernel TIMEOUT 1200)
+
+# pb_kernel_test(NAME n MODULES m... COMMAND program args...): boot a VM, load the modules,
+# run the command; the test passes when the command exits 0 inside the VM.
+function(pb_kernel_test)
+  cmake_parse_arguments(K "" "NAME" "MODULES;COMMAND" ${ARGN})
+  add_test(NAME kernel.${K_NAME}
+    COMMAND sh ${_vm}/runvm.sh ${PB_KERNEL_VM_DIR} ${_vm}/guest/run-with-modules.sh ${K_MODULES} -- ${K_COMMAND})
+  set_tests_properties(kernel.${K_NAME} PROPERTIES FIXTURES_REQUIRED kernel_vm LABELS kernel TIMEOUT 600
+    PROCESSORS 2)
+endfunction()
+
+add_executable(vm_hid_driver_test vm_hid_driver_test.cpp)
+set_target_properties(vm_hid_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_hid_driver_test PRIVATE pb_driver_hid GTest::gtest_main)
+pb_kernel_test(NAME hid_uhid_driver MODULES uhid hid-generic COMMAND $<TARGET_FILE:vm_hid_driver_test>)
+
+add_executable(vm_hid_gadget_test vm_hid_gadget_test.cpp)
+set_target_properties(vm_hid_gadget_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_hid_gadget_test PRIVATE pb_driver_hid GTest::gtest_main)
+pb_kernel_test(NAME hid_usb_gadget MODULES dummy_hcd libcomposite usb_f_hid usbhid hid-generic
+  COMMAND $<TARGET_FILE:vm_hid_gadget_test>)

@@ -1,0 +1,250 @@
+// Runs INSIDE the test VM (tests/kernel/runvm.sh), against the real kernel: virtual devices
+// made with /dev/uhid appear as /dev/hidrawN, and the HID driver finds them by match, reads
+// them through the contract, writes output reports to them, and follows unplug and replug.
+#include <boost/asio/io_context.hpp>
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <thread>
+#include <variant>
+
+#include "../drivers/hid/real_descriptors.hpp"
+#include "drivers/hid/hid_driver.hpp"
+#include "drivers/hid/hid_enumeration.hpp"
+#include "uhid_device.hpp"
+
+namespace pb::hid {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::ChannelId;
+using drivers::DeviceState;
+using pb::testing::UhidDevice;
+
+// Leonardo-style ids for the ArduinoJoystickLibrary board; the serials are per test.
+constexpr std::uint16_t leonardo_vid = 0x2341, leonardo_pid = 0x8036;
+
+struct Recorder : drivers::DriverEvents {
+  struct Sample {
+    ChannelId channel;
+    double value;
+  };
+  std::vector<Sample> samples;
+  std::vector<std::pair<DeviceState, std::string>> states;
+  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.push_back({c, v}); }
+  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
+  std::optional<double> last(ChannelId c) const {
+    for (auto it = samples.rbegin(); it != samples.rend(); ++it)
+      if (it->channel == c) return it->value;
+    return std::nullopt;
+  }
+  std::size_t count(ChannelId c) const {
+    std::size_t n = 0;
+    for (const auto& s : samples) n += s.channel == c;
+    return n;
+  }
+};
+
+// Runs the loop until `done` holds; the limit only keeps a broken kernel from hanging the test.
+bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::seconds limit = 20s) {
+  auto end = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    loop.restart();
+    loop.run_for(20ms);
+  }
+  return true;
+}
+
+ChannelId id(const drivers::BindResult& r) {
+  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << (std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : "");
+  return std::holds_alternative<ChannelId>(r) ? std::get<ChannelId>(r) : 0;
+}
+
+// uhid creates the hidraw node asynchronously: wait until enumeration sees it.
+bool wait_for_serial(const std::string& serial) {
+  for (int i = 0; i < 200; ++i) {
+    for (const auto& d : enumerate_hid())
+      if (d.serial == serial) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+HidSettings leonardo(const std::string& serial) {
+  HidSettings s;
+  s.match.vid = leonardo_vid;
+  s.match.pid = leonardo_pid;
+  s.match.serial = serial;
+  s.reconnect_initial = 50ms;
+  s.reconnect_max = 200ms;
+  return s;
+}
+
+std::vector<std::uint8_t> joystick_report(std::uint8_t buttons0, std::uint8_t hats, std::uint16_t x, std::uint16_t rz) {
+  std::vector<std::uint8_t> r(28, 0);
+  r[0] = 0x03;
+  r[1] = buttons0;
+  r[5] = hats;
+  r[6] = std::uint8_t(x), r[7] = std::uint8_t(x >> 8);
+  r[16] = std::uint8_t(rz), r[17] = std::uint8_t(rz >> 8);
+  return r;
+}
+
+TEST(HidDriverInKernel, FindsJoystickByIdsAndReadsAxesButtonsHat) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-READ");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-READ"));
+  auto x = id(drv.bind_input("axis.X"));
+  auto b1 = id(drv.bind_input("button.1"));
+  auto b2 = id(drv.bind_input("button.2"));
+  auto hat = id(drv.bind_input("hat.1"));
+  auto rz = id(drv.bind_input("axis.RZ.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "never online";
+  EXPECT_EQ(drv.path().rfind("/dev/hidraw", 0), 0u) << drv.path();
+  dev.input(joystick_report(0x01, 0x86, 0xffff, 1234));  // button 1, hat 1 = 6 (west)
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz).has_value(); }));
+  EXPECT_EQ(rec.last(x), 1.0);
+  EXPECT_EQ(rec.last(b1), 1.0);
+  EXPECT_EQ(rec.last(b2), 0.0);
+  EXPECT_EQ(rec.last(hat), 270.0);
+  EXPECT_EQ(rec.last(rz), 1234.0);
+  // Only changes are delivered after the first report.
+  dev.input(joystick_report(0x00, 0x88, 0xffff, 1234));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(b1) == 2; }));
+  run_until(loop, [&] { return rec.count(hat) == 2; });
+  EXPECT_EQ(rec.last(b1), 0.0);
+  EXPECT_EQ(rec.last(hat), -1.0);  // released
+  EXPECT_EQ(rec.count(x), 1u);
+  EXPECT_EQ(drv.counters().samples_in, 2u);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, SerialPicksOneOfTwoIdenticalBoards) {
+  UhidDevice a(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-A");
+  UhidDevice b(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-B");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("right", leonardo("PB-B"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  a.input(joystick_report(0, 0x88, 111, 0));
+  b.input(joystick_report(0, 0x88, 222, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x).has_value(); }));
+  loop.restart();
+  loop.run_for(200ms);  // give a wrongly matched board's report a chance to show up
+  EXPECT_EQ(rec.last(x), 222.0);
+  EXPECT_EQ(rec.count(x), 1u);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, OutputReportReachesTheDevice) {
+  UhidDevice dev(testdata::asus_gamepad, 0x0b05, 0x4500, "Asus gamepad", "PB-LED");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidSettings s;
+  s.match.vid = 0x0b05;
+  s.match.serial = "PB-LED";
+  HidDriver drv("pad", s);
+  auto led2 = id(drv.bind_output("led.2"));
+  auto led4 = id(drv.bind_output("led.4"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  drv.write(led2, 1.0);
+  drv.write(led4, 1.0);  // coalesced with led.2 into one report
+  loop.restart();
+  loop.run_for(50ms);
+  auto out = dev.wait_output(5s);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(*out, (std::vector<std::uint8_t>{0x02, 0x0a}));
+  EXPECT_EQ(drv.counters().writes_out, 1u);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, UnplugGoesOfflineReplugComesBackAndReReadsState) {
+  UhidDevice dev(testdata::asus_gamepad, 0x0b05, 0x4501, "Asus gamepad", "PB-PLUG");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidSettings s;
+  s.match.vid = 0x0b05;
+  s.match.pid = 0x4501;
+  // Retries a minute apart: coming back within the test's limit needs the udev monitor.
+  s.reconnect_initial = 60s;
+  s.reconnect_max = 60s;
+  HidDriver drv("pad", s);
+  auto x = id(drv.bind_input("axis.X.raw"));
+  auto led1 = id(drv.bind_output("led.1"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  std::vector<std::uint8_t> rep = {0x01, 0, 0, 42, 0, 0, 0, 0, 0};
+  dev.input(rep);
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(x) == 1; }));
+
+  dev.destroy();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::offline; })) << "no offline after unplug";
+  EXPECT_EQ(rec.states.back().first, DeviceState::offline);
+  drv.write(led1, 1.0);  // parked while unplugged, sent on replug
+
+  dev.create();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "no online after replug";
+  EXPECT_EQ(drv.counters().reconnects, 1u);
+  auto out = dev.wait_output(5s);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(*out, (std::vector<std::uint8_t>{0x02, 0x01}));
+  dev.input(rep);  // same value as before the unplug: delivered again after a reconnect
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(x) == 2; }));
+  EXPECT_EQ(rec.last(x), 42.0);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, UnknownChannelNamesTheDeviceAndWhatIsValid) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-NAMES");
+  ASSERT_TRUE(wait_for_serial("PB-NAMES"));
+  HidDriver drv("stick", leonardo("PB-NAMES"));
+  auto r = drv.bind_input("button.40");
+  ASSERT_TRUE(std::holds_alternative<std::string>(r));
+  const auto& e = std::get<std::string>(r);
+  EXPECT_NE(e.find("device 'stick'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'button.40'"), std::string::npos) << e;
+  EXPECT_NE(e.find("button.1..button.32"), std::string::npos) << e;
+  EXPECT_TRUE(std::holds_alternative<std::string>(drv.bind_output("axis.X")));  // an input, not an output
+}
+
+TEST(HidDriverInKernel, BindingsMadeBeforePlugAreCheckedWhenItAppears) {
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("late", leonardo("PB-LATE"));
+  EXPECT_TRUE(std::holds_alternative<ChannelId>(drv.bind_input("axis.X")));
+  EXPECT_TRUE(std::holds_alternative<ChannelId>(drv.bind_input("button.40")));  // plausible, not there
+  EXPECT_TRUE(std::holds_alternative<std::string>(drv.bind_input("axle.X")));   // not a HID name
+  drv.start(loop, rec);
+  EXPECT_EQ(drv.state(), DeviceState::offline);
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LATE");
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::degraded; }));
+  EXPECT_NE(rec.states.back().second.find("no channel button.40"), std::string::npos) << rec.states.back().second;
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, DevicesListingShowsIdsSerialAndChannels) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LIST");
+  ASSERT_TRUE(wait_for_serial("PB-LIST"));
+  std::optional<HidDeviceInfo> found;
+  for (auto& d : list_hid_devices())
+    if (d.serial == "PB-LIST") found = d;
+  ASSERT_TRUE(found);
+  EXPECT_EQ(found->vid, leonardo_vid);
+  EXPECT_EQ(found->pid, leonardo_pid);
+  EXPECT_EQ(found->usage_page, 0x01);
+  EXPECT_EQ(found->usage, 0x04);
+  EXPECT_EQ(found->path.rfind("/dev/hidraw", 0), 0u);
+  EXPECT_TRUE(found->error.empty()) << found->error;
+  bool has_hat2 = false;
+  for (const auto& c : found->channels) has_hat2 = has_hat2 || c.name == "hat.2";
+  EXPECT_TRUE(has_hat2);
+}
+
+}  // namespace
+}  // namespace pb::hid

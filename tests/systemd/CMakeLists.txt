@@ -1,0 +1,25 @@
+# The systemd side, checked with the real tools (systemd-analyze, systemd-sysusers, cpack,
+# dpkg-deb). Shell scripts, one per rule; exit 77 = the tool is missing here (ctest: skipped).
+set(_pb_sd ${CMAKE_SOURCE_DIR}/systemd)
+set(_pb_here ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(pb_systemd_test name script)
+  add_test(NAME ${name} COMMAND sh ${_pb_here}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "systemd" SKIP_RETURN_CODE 77 TIMEOUT 120)
+endfunction()
+
+# Exposure of the unit as written must stay in systemd-analyze's "OK" band (<= 2.0).
+pb_systemd_test(systemd_unit_security unit_security.sh ${_pb_sd}/panelbridge@.service 2.0)
+# systemd-sysusers creates the user, its group and the dialout membership in a scratch root.
+pb_systemd_test(systemd_sysusers_creates_user sysusers.sh ${_pb_sd}/panelbridge.sysusers)
+# The udev rules, the sysusers file and the unit agree on one group, with 0660 nodes.
+pb_systemd_test(systemd_udev_rules_grant_group udev_rules.sh ${_pb_sd})
+# `cmake --install` into a DESTDIR: the layout, the prefix-rewritten ExecStart, and
+# systemd-analyze verify on the installed unit. Needs the panelbridge binary built.
+pb_systemd_test(systemd_install_layout_and_verify install_verify.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(systemd_install_layout_and_verify PROPERTIES LABELS "systemd;install")
+# cpack -G DEB into a temp dir, then dpkg-deb -c/-I/-e. Needs the whole build complete (cpack's
+# preinstall step would otherwise build what is missing).
+pb_systemd_test(systemd_deb_package deb_package.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(systemd_deb_package PROPERTIES LABELS "systemd;package" TIMEOUT 600
+                     RESOURCE_LOCK pb_cpack)
