@@ -18,6 +18,11 @@ option(PB_BUILD_BENCH "Build the benchmarks" ON)
 option(PB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # g++ 12 at -O3 reports std::string appends as overlapping memcpy (GCC bug 105329, a false
+  # positive inside libstdc++); it stays a warning, every other warning stays an error.
+  add_compile_options(-Wno-error=restrict)
+endif()
 if(PB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -4,6 +4,8 @@
 # Example panels: whatever config/examples holds when installing (install(DIRECTORY) reads the
 # folder then, not at configure time).
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/examples/ DESTINATION share/panelbridge/examples)
+# The JSON Schema of the panel file, for editors (yaml-language-server).
+install(FILES ${CMAKE_SOURCE_DIR}/config/panel.schema.json DESTINATION share/panelbridge)
 
 # Docs found at install time (README, LICENSE, docs/*.md); none of them is required.
 install(CODE "set(_pb_src \"${CMAKE_SOURCE_DIR}\")")
@@ -20,7 +22,7 @@ install(CODE [[
 # config/examples/*.yaml, or PB_ETC_EXAMPLE to choose another, or a comment-only stub while the
 # examples folder is empty. Always /etc, whatever the prefix: that is where the unit reads
 # /etc/panelbridge/%i.yaml.
-set(PB_ETC_EXAMPLE "" CACHE STRING "Example in config/examples/ installed as /etc/panelbridge/example.yaml")
+set(PB_ETC_EXAMPLE "demo.yaml" CACHE STRING "Example in config/examples/ installed as /etc/panelbridge/example.yaml")
 install(CODE "set(_pb_etc_example \"${PB_ETC_EXAMPLE}\")
 set(_pb_etc_stub \"${CMAKE_SOURCE_DIR}/systemd/example.yaml\")
 set(_pb_etc_out \"${CMAKE_BINARY_DIR}/packaging/example.yaml\")")

@@ -1,4 +1,3 @@
-# NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 # Small helpers so each folder declares itself in a few lines and parallel work never edits
 # one shared list.
 

@@ -142,7 +142,7 @@ std::optional<InputSpec> read_input(const YAML::Node& node, std::size_t index, P
         if (auto r = read_channel_ref(pos[i], cfg, diags, in.key_path("positions"))) spec.from.push_back(*r);
     }
     auto vals = in.node("values");
-    if (vals.IsDefined()) {
+    if (vals.IsDefined() && !vals.IsNull()) {  // node() gives a null node for an absent key
       if (!vals.IsSequence() || vals.size() != pos.size()) {
         in.error("values", "give one value per position (" + std::to_string(pos.size()) + ")");
       } else {

@@ -1,4 +1,3 @@
-// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 // Command line: `panelbridge <command> [options]`. The only file that includes CLI11.
 #include <CLI/CLI.hpp>
 
@@ -47,6 +46,11 @@ int cli_main(int argc, char** argv) {
   m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
   m->add_option("--duration", monitor.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
 
+  UdevRulesArgs udev;
+  auto* u = app.add_subcommand("udev-rules", "Print udev rules that give the service access to exactly this panel's devices");
+  u->add_option("--config,-c", udev.config, "Panel YAML file")->required();
+  u->add_option("--group", udev.group, "Group to grant (default panelbridge)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& err) {
@@ -58,6 +62,7 @@ int cli_main(int argc, char** argv) {
   if (r->parsed()) return run_run(run);
   if (d->parsed()) return run_demo(demo);
   if (dv->parsed()) return run_devices(devices);
+  if (u->parsed()) return run_udev_rules(udev);
   if (m->parsed()) {
     if (!monitor.device && !monitor.sim) {
       std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);

@@ -1,4 +1,3 @@
-// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // The subcommands of the one executable. cli.cpp parses argv (CLI11, in that file only) into
 // these plain structs; each command lives in its own file and returns the process exit code.
@@ -49,5 +48,11 @@ struct MonitorArgs {
   std::optional<double> duration;
 };
 int run_monitor(const MonitorArgs& args);
+
+struct UdevRulesArgs {
+  std::string config;
+  std::string group = "panelbridge";  // the service's group (systemd/panelbridge.sysusers)
+};
+int run_udev_rules(const UdevRulesArgs& args);
 
 }  // namespace pb::daemon

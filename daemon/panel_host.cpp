@@ -104,8 +104,10 @@ bool PanelHost::reload() {
     auto positions = runtime_->handover();
     next->adopt_positions(positions);
     runtime_ = std::move(next);
-    runtime_->start();
+    // The link first: the new runtime's first evaluation then has the sim's last values and
+    // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
+    runtime_->start();
     log::notice("reloaded: " + runtime_->status().line());
   }
   notifier_.ready();

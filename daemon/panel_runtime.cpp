@@ -42,10 +42,12 @@ void PanelRuntime::start() {
   arm_tick();
 }
 
-void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value) {
+void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when) {
   if (ch >= d.routes.size()) return;
   d.raw[ch] = value;
-  const double t = now();
+  // The device's own time stamp: filters see when the value was measured, and the hot path
+  // reads no clock.
+  const double t = std::chrono::duration<double>(when - options_.epoch).count();
   for (const auto& route : d.routes[ch]) {
     Input& in = *inputs_[route.input];
     in.raw = value;
@@ -64,8 +66,8 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value) {
       link_->send_command(in.spec->command);
     }
     if (v) publish(in, *v);
+    if (in.axis && in.axis->settling()) request_tick();
   }
-  arm_tick();
 }
 
 void PanelRuntime::on_stale(Device&, drivers::ChannelId) {
@@ -143,18 +145,31 @@ void PanelRuntime::propagate() {
       touched_.push_back(o);
     }
   };
-  for (auto& a : animations_)
-    for (auto b : a->evaluator.evaluate_changed(changed, bus_.values()))
-      for (auto o : outputs_of_block_[a->flat_base + b]) touch(o);
+  // Wake only the evaluators that read a changed dataref, each once, with just its ids.
+  woken_.clear();
+  for (auto id : changed)
+    if (id < animations_reading_.size())
+      for (auto a : animations_reading_[id]) {
+        if (pending_[a].empty()) woken_.push_back(a);
+        pending_[a].push_back(id);
+      }
+  for (auto ai : woken_) {
+    auto& a = *animations_[ai];
+    for (auto b : a.evaluator.evaluate_changed(pending_[ai], bus_.values()))
+      for (auto o : outputs_of_block_[a.flat_base + b]) touch(o);
+    pending_[ai].clear();
+  }
   for (auto id : changed)
     for (auto o : bus_.subscribers(id)) touch(o);
   bus_.clear_changed();
+  bool settling = false;
   for (auto o : touched_) {
     touched_flag_[o] = 0;
     update_output(*outputs_[o], t);
     drive(*outputs_[o], t);
+    settling = settling || outputs_[o]->chain.settling();
   }
-  arm_tick();
+  if (settling) request_tick();
 }
 
 double PanelRuntime::source_value(const Output& out) const {
@@ -196,7 +211,13 @@ void PanelRuntime::arm_tick() {
   bool settling = false;
   for (const auto& in : inputs_) settling = settling || (in->axis && in->axis->settling());
   for (const auto& out : outputs_) settling = settling || out->chain.settling();
-  if (!settling) return;
+  if (settling) request_tick();
+}
+
+void PanelRuntime::request_tick() {
+  // Armed without scanning: the tick itself finds what settles (and re-arms only then), so
+  // the per-sample path never walks every input and output.
+  if (tick_armed_ || !tick_timer_) return;
   tick_armed_ = true;
   tick_timer_->expires_after(std::chrono::duration_cast<drivers::Clock::duration>(
       std::chrono::duration<double>(1.0 / options_.tick_hz)));

@@ -108,7 +108,7 @@ class PanelRuntime {
 
  private:
   PanelRuntime();
-  void on_sample(Device& d, drivers::ChannelId ch, double value);
+  void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
   void publish(Input& in, double value);
@@ -117,7 +117,8 @@ class PanelRuntime {
   void update_output(Output& out, double t);
   void drive(Output& out, double t);
   void refresh_parking(double t);
-  void arm_tick();
+  void arm_tick();      // arms the settling timer if anything settles (scans)
+  void request_tick();  // arms it unconditionally (cheap); tick() re-arms only if needed
   void tick();
   double source_value(const Output& out) const;
 
@@ -132,6 +133,9 @@ class PanelRuntime {
   std::vector<std::unique_ptr<Output>> outputs_;
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per (animation, block) flat index
+  std::vector<std::vector<std::uint32_t>> animations_reading_;  // per dataref id
+  std::vector<std::vector<DatarefId>> pending_;  // per animation: changed ids it reads
+  std::vector<std::uint32_t> woken_;          // animations with pending ids
   std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
   std::vector<char> touched_flag_;
   std::unique_ptr<boost::asio::steady_timer> tick_timer_;

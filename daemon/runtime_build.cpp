@@ -263,6 +263,17 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   }
   rt->bus_.resize(rt->names_->size());
   rt->sim_sourced_.resize(rt->names_->size(), 0);
+  // Which animations read each dataref: a change wakes only those (not every evaluator).
+  rt->animations_reading_.assign(rt->names_->size(), {});
+  rt->pending_.assign(rt->animations_.size(), {});
+  for (std::uint32_t a = 0; a < rt->animations_.size(); ++a) {
+    std::set<DatarefId> ids;
+    for (const auto& c : rt->animations_[a]->spec->model->commands)
+      if (c.dataref != kNoDataref) ids.insert(c.dataref);
+    for (auto id : ids) rt->animations_reading_[id].push_back(a);
+    rt->pending_[a].reserve(ids.size());
+  }
+  rt->woken_.reserve(rt->animations_.size());
   rt->touched_flag_.assign(rt->outputs_.size(), 0);
   rt->touched_.reserve(rt->outputs_.size());
   if (diags.error_count() > errors) return nullptr;

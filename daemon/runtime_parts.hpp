@@ -22,8 +22,8 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   std::vector<std::string> input_names;    // per bound input channel
   std::vector<double> raw;                 // last raw value per bound input channel
 
-  void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point) override {
-    runtime->on_sample(*this, ch, value);
+  void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point t) override {
+    runtime->on_sample(*this, ch, value, t);
   }
   void on_stale(drivers::ChannelId ch) override { runtime->on_stale(*this, ch); }
   void on_state(drivers::DeviceState s, std::string_view why) override { runtime->on_device_state(*this, s, why); }

@@ -1,5 +1,8 @@
 #include "daemon/xplane_bridge.hpp"
 
+#include <cmath>
+#include <unordered_map>
+
 #include "daemon/log.hpp"
 
 namespace pb::daemon {
@@ -28,11 +31,20 @@ std::optional<std::string> XPlaneBridge::start() { return link_->start(); }
 void XPlaneBridge::attach(PanelRuntime& runtime) {
   runtime_ = &runtime;
   runtime.set_sim_link(this);
+  std::unordered_map<std::string, double> known;  // what the previous runtime was given
+  for (std::size_t s = 0; s < slot_names_.size(); ++s)
+    if (!std::isnan(slot_values_[s])) known.emplace(slot_names_[s], slot_values_[s]);
   std::vector<xplane::Subscription> wanted;
   slot_ids_.clear();
-  for (const auto& name : runtime.sim_datarefs()) {
-    wanted.push_back({name, config_.rate_hz});
-    slot_ids_.push_back(*runtime.names().find(name));
+  slot_names_ = runtime.sim_datarefs();
+  slot_values_.assign(slot_names_.size(), std::nan(""));
+  for (std::size_t s = 0; s < slot_names_.size(); ++s) {
+    wanted.push_back({slot_names_[s], config_.rate_hz});
+    slot_ids_.push_back(*runtime.names().find(slot_names_[s]));
+    if (auto it = known.find(slot_names_[s]); it != known.end()) {
+      slot_values_[s] = it->second;
+      runtime.on_sim_value(slot_ids_[s], it->second);
+    }
   }
   for (const auto& problem : link_->set_subscriptions(wanted)) log::warning("X-Plane link: " + problem);
   runtime.on_sim_state(link_->live(), link_->live() ? "X-Plane data flowing" : "waiting for X-Plane data");
@@ -53,7 +65,9 @@ void XPlaneBridge::write_dataref(const std::string& name, double value) { link_-
 void XPlaneBridge::send_command(const std::string& command) { link_->send_command(command); }
 
 void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
-  if (runtime_ && slot < slot_ids_.size()) runtime_->on_sim_value(slot_ids_[slot], value);
+  if (slot >= slot_ids_.size()) return;
+  slot_values_[slot] = value;
+  if (runtime_) runtime_->on_sim_value(slot_ids_[slot], value);
 }
 
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {

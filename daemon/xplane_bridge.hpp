@@ -21,7 +21,9 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   ~XPlaneBridge() override;
   // Starts the link; nullopt or why it could not (the panel runs on, the link retries).
   std::optional<std::string> start();
-  // Points the link at a (new) runtime: subscriptions follow what it reads.
+  // Points the link at a (new) runtime: subscriptions follow what it reads, and what the sim
+  // last sent for a dataref it still reads is set on its bus. On a reload, call it before the
+  // new runtime's start(): its first evaluation then sees the sim's values and the link's state.
   void attach(PanelRuntime& runtime);
   void detach();
   void stop();
@@ -39,6 +41,10 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   std::unique_ptr<xplane::XPlaneLink> link_;
   PanelRuntime* runtime_ = nullptr;
   std::vector<DatarefId> slot_ids_;  // subscription slot -> dataref id in the runtime
+  // The sim's last value per slot (NaN: none yet). A reload hands the kept datarefs' values to
+  // the new runtime, so its gauges do not park or read 0 until the next packet.
+  std::vector<std::string> slot_names_;
+  std::vector<double> slot_values_;
 };
 
 }  // namespace pb::daemon

@@ -1,4 +1,3 @@
-// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // The interning table of dataref names. Every name ("name" or "name[i]") that a panel, an OBJ8
 // file or a link mentions is interned once at load and from then on is a small integer, so the

@@ -1,4 +1,3 @@
-// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // Diagnostics: what went wrong, where (FILE:LINE:COL, 1-based), and what would be valid.
 // core never prints them; the daemon decides where they go.

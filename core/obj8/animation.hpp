@@ -1,4 +1,3 @@
-// NOTE TO HELPERS (remove before commit): read /tmp/common.md now: ground rules (no git commands; build in /work/main/build-<you>; deadline 14:05 UTC).
 #pragma once
 // Public surface of the OBJ8 animation engine (rules R0-R10 of
 // ../shared/design/animation-semantics.md). Everything here is pure: text in, numbers out.

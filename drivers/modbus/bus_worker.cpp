@@ -9,6 +9,7 @@
 namespace pb::modbus {
 namespace {
 
+constexpr auto kMaxLag = std::chrono::milliseconds(20);
 constexpr std::uint32_t kOutputRequest = 0x80000000u;  // health request ids: reads i, outputs this|j
 
 HealthPolicy policy_of(const ModbusSettings& s) { return {s.offline_after, s.backoff_initial, s.backoff_max}; }
@@ -84,7 +85,8 @@ void BusWorker::run() {
   std::unique_lock lk(mutex_);
   publish_state(link_.description() + ": connecting");
   while (!stopping_) {
-    callbacks_.flush(false);
+    // Hold samples back only while exchanges are quick: before a slow one, deliver.
+    callbacks_.flush(last_exchange_ > kBatchWindow);
     if (!ensure_connected(lk)) continue;
     const auto now = Clock::now();
     if (do_writes(lk, now, false)) continue;
@@ -187,14 +189,16 @@ bool BusWorker::do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now)
     if (r.outcome != Outcome::no_answer || !retry || retried >= settings_.retries) break;
   }
   const auto t = Clock::now();
+  last_exchange_ = t - now;
   lk.lock();
   counters_.errors += std::uint64_t(retried);  // the attempts a retry made up for still count
   unit(read.unit).status.failures += std::uint64_t(retried);
   auto& req = reads_[best_index];
-  // Keep the cadence through small delays; a request more than a period behind (a slow or
-  // dead unit, a busy machine) restarts from now rather than firing a catch-up burst.
+  // Keep the cadence through small delays (a busy machine wakes the thread late); a request
+  // further behind than kMaxLag or a period (a slow or dead unit) restarts from now instead
+  // of firing a catch-up burst that would crowd out the others.
   req.next_due += req.period;
-  if (req.next_due + req.period < t) req.next_due = t;
+  if (req.next_due + std::max<Clock::duration>(req.period, kMaxLag) < t) req.next_due = t;
   record(read.unit, std::uint32_t(best_index), r, t);
   if (r.outcome == Outcome::ok) {
     ++counters_.reads;

@@ -34,6 +34,10 @@
 
 namespace pb::modbus {
 
+// Samples of exchanges that come faster than this may be delivered together (see
+// modbus_driver.cpp); slower ones, and everything before the worker sleeps, go out at once.
+inline constexpr auto kBatchWindow = std::chrono::microseconds(250);
+
 struct Sample {
   std::size_t channel;  // index into ModbusSettings::channels
   double value;
@@ -125,6 +129,7 @@ class BusWorker {
   Backoff bus_backoff_;
   Clock::time_point reconnect_at_ = Clock::time_point::min();
   bool ever_connected_ = false;
+  Clock::duration last_exchange_{};  // how long the last read took: predicts the next one
   std::optional<drivers::DeviceState> published_;
 
   std::thread thread_;              // last: started after everything it uses exists

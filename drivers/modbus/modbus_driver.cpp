@@ -14,11 +14,9 @@ namespace pb::modbus {
 // Events cross from the worker thread to the loop through one queue and at most one posted
 // handler at a time, and the handler drains everything queued. When exchanges are fast (a
 // saturated TCP link answers in ~20 us), waking the loop for each one would cost more CPU than
-// the exchange itself, so after a delivery the next one waits until kBatchWindow has passed
-// or the worker goes idle: the added latency is bounded by the window, and at panel poll
-// rates (exchanges milliseconds apart) every sample goes out at once.
-constexpr auto kBatchWindow = std::chrono::microseconds(250);
-
+// the exchange itself, so after a delivery the next one waits until kBatchWindow has passed,
+// the worker is about to sleep, or the next exchange is expected to be slow: the added latency
+// is bounded by the window, and at panel poll rates every sample goes out at once.
 struct ModbusDriver::Relay {
   struct Event {
     enum Kind : std::uint8_t { sample, stale, state } kind;

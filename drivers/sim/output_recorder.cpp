@@ -34,6 +34,7 @@ void write_json_string(std::FILE* f, const std::string& s) {
 
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
   std::lock_guard lock(mutex_);
+  if (observer_) observer_(t, device, channel, value);
   if (keep_) records_.push_back({t, device, channel, value});
   if (!file_) return;
   std::fprintf(file_, "{\"t\":%.6f,\"device\":", t);

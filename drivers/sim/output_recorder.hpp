@@ -4,6 +4,7 @@
 // One recorder serves every sim device of a run and outlives reloads, so a run's file is one
 // continuous record.
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -30,12 +31,17 @@ class OutputRecorder {
   void flush();
   std::vector<Record> records() const;
   void keep_in_memory(bool keep) { keep_ = keep; }
+  // Called on every record (benchmarks measure write times with it); not thread-safe to set
+  // while recording.
+  using Observer = std::function<void(double t, const std::string& device, const std::string& channel, double value)>;
+  void set_observer(Observer o) { observer_ = std::move(o); }
 
  private:
   mutable std::mutex mutex_;
   std::FILE* file_ = nullptr;
   bool keep_ = true;
   std::vector<Record> records_;
+  Observer observer_;
 };
 
 }  // namespace pb::sim

@@ -62,6 +62,7 @@ BindResult SimDriver::bind_input(std::string_view channel) {
              (known.empty() ? "(none declared yet)" : "(declared: " + known + ")");
     }
   }
+  input_index_.emplace(in.name, inputs_.size());
   inputs_.push_back(std::move(in));
   return static_cast<ChannelId>(inputs_.size() - 1);
 }
@@ -126,13 +127,25 @@ void SimDriver::update_dropout(double t) {
   }
 }
 
-void SimDriver::deliver(ChannelId id, double value) {
+void SimDriver::deliver(ChannelId id, double value, drivers::Clock::time_point when) {
   ++counters_.samples_in;
-  events_->on_sample(id, value, drivers::Clock::now());
+  events_->on_sample(id, value, when);
+}
+
+drivers::Clock::time_point SimDriver::at(double t) const {
+  return context_.epoch + std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(t));
 }
 
 void SimDriver::emit(Input& in, double value, double t) {
   if (state_ != DeviceState::online) return;
+  const auto id = static_cast<ChannelId>(&in - inputs_.data());
+  if (settings_.faults.empty()) {  // the common case, without the fault bookkeeping
+    if (in.sent && value == in.last) return;
+    in.last = value;
+    in.sent = true;
+    deliver(id, value, at(t));
+    return;
+  }
   if (const FaultSpec* f = nullptr; in_fault(FaultKind::stuck, in.name, t, &f)) {
     auto [it, fresh] = stuck_at_.emplace(in.name, in.last);
     value = it->second;
@@ -144,16 +157,15 @@ void SimDriver::emit(Input& in, double value, double t) {
   if (in.sent && value == in.last) return;
   in.last = value;
   in.sent = true;
-  const auto id = static_cast<ChannelId>(&in - inputs_.data());
   if (const FaultSpec* f = nullptr; in_fault(FaultKind::latency, in.name, t, &f) && f->amount > 0) {
     auto delayed = std::make_shared<boost::asio::steady_timer>(*loop_, std::chrono::duration_cast<drivers::Clock::duration>(
                                                                             std::chrono::duration<double>(f->amount)));
     delayed->async_wait([this, id, value, delayed, alive = alive_](const boost::system::error_code& ec) {
-      if (!ec && *alive && state_ == DeviceState::online) deliver(id, value);
+      if (!ec && *alive && state_ == DeviceState::online) deliver(id, value, drivers::Clock::now());
     });
     return;
   }
-  deliver(id, value);
+  deliver(id, value, at(t));
 }
 
 void SimDriver::tick() {
@@ -220,8 +232,7 @@ std::vector<drivers::ChannelInfo> SimDriver::channels() const {
 }
 
 void SimDriver::inject(std::string_view channel, double value) {
-  for (auto& in : inputs_)
-    if (in.name == channel) emit(in, value, now());
+  if (auto it = input_index_.find(channel); it != input_index_.end()) emit(inputs_[it->second], value, now());
 }
 
 double SimDriver::last_output(std::string_view channel) const {

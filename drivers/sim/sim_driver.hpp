@@ -55,7 +55,8 @@ class SimDriver final : public drivers::Driver {
   void tick();
   void arm();
   void emit(Input& in, double value, double t);
-  void deliver(drivers::ChannelId id, double value);
+  void deliver(drivers::ChannelId id, double value, drivers::Clock::time_point when);
+  drivers::Clock::time_point at(double t) const;  // run time -> clock time
   bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
   void update_dropout(double t);
 
@@ -63,6 +64,7 @@ class SimDriver final : public drivers::Driver {
   SimSettings settings_;
   SimContext context_;
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
+  std::map<std::string, std::size_t, std::less<>> input_index_;
   std::vector<std::string> outputs_;        // bound outputs, by ChannelId
   std::vector<double> output_values_;
   std::vector<ReplayLine> replay_;

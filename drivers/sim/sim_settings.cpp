@@ -55,7 +55,8 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   SimSettings s;
-  device.allow({"driver"});
+  // Known even when absent, so that a misspelt one is suggested ("did you mean 'channels'?").
+  device.allow({"driver", "channels", "outputs", "faults"});
   if (auto v = device.number("rate_hz", config::Need::optional, 0.1, 10000.0)) s.rate_hz = *v;
   if (device.has("channels")) {
     auto ch = device.node("channels");

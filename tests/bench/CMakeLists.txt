@@ -15,3 +15,14 @@ set_target_properties(bench_engine PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(bench_xplane bench_xplane.cpp)
 target_link_libraries(bench_xplane PRIVATE pb_fake_xplane)
 set_target_properties(bench_xplane PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# A whole panel under load (table-printing program). build/bin/bench_runtime [seconds] [rate] [channels]
+add_executable(bench_runtime bench_runtime.cpp)
+target_link_libraries(bench_runtime PRIVATE pb_daemon)
+set_target_properties(bench_runtime PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The whole X-Plane path (fake sim -> bridge -> bus -> engine -> sim outputs) under load, in one
+# process. build/bin/bench_xplane_panel
+add_executable(bench_xplane_panel bench_xplane_panel.cpp)
+target_link_libraries(bench_xplane_panel PRIVATE pb_daemon pb_fake_xplane)
+set_target_properties(bench_xplane_panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -42,14 +42,14 @@ TEST(ChannelBinding, ValidPanelBuilds) {
 TEST(ChannelBinding, UnknownInputChannelOnASimDevice) {
   bool ok = true;
   EXPECT_EQ(with_devices("inputs:\n  - { from: quadrant/axis.X, to: sim/a }\n", &ok),
-            Lines{"p.yaml:10:11: error: device quadrant (sim) has no input channel 'axis.X'; declare it under "
+            Lines{"p.yaml:10:13: error: device quadrant (sim) has no input channel 'axis.X'; declare it under "
                   "channels: (declared: axis.Z, button.3)"});
   EXPECT_FALSE(ok);
 }
 
 TEST(ChannelBinding, UnknownInputChannelOnADeviceWithoutChannels) {
   EXPECT_EQ(with_devices("inputs:\n  - { from: gauges/knob, to: sim/a }\n"),
-            Lines{"p.yaml:10:11: error: device gauges (sim) has no input channel 'knob'; declare it under channels: "
+            Lines{"p.yaml:10:13: error: device gauges (sim) has no input channel 'knob'; declare it under channels: "
                   "(none declared yet)"});
 }
 

@@ -39,7 +39,9 @@ TEST_P(ExamplePanel, ReferencesNothingOutsideItsFolder) {
   for (int n = 1; std::getline(text, line); ++n) {
     EXPECT_EQ(line.find("../shared"), std::string::npos) << "line " << n << ": " << line;
     const bool names_a_file = line.find("obj:") != std::string::npos || line.find("replay:") != std::string::npos;
-    if (names_a_file) EXPECT_EQ(line.find("../"), std::string::npos) << "line " << n << ": " << line;
+    if (names_a_file) {
+      EXPECT_EQ(line.find("../"), std::string::npos) << "line " << n << ": " << line;
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "daemon/panel_runtime.hpp"
+#include "daemon/xplane_bridge.hpp"
 #include "panel_text.hpp"
 
 namespace pb::config {
@@ -23,9 +24,11 @@ struct Checked {
 Checked check_file(const std::string& path) {
   Diagnostics d;
   Checked c;
-  if (auto cfg = load_panel(path, d)) {
+  if (auto cfg = load_panel(path, d)) {  // what run_check does, without printing
+    bool sim_invalid = false;
+    daemon::parse_sim_section(*cfg, d, &sim_invalid);
     boost::asio::io_context loop;
-    c.ok = daemon::PanelRuntime::build(*cfg, loop, {}, d) != nullptr;
+    c.ok = daemon::PanelRuntime::build(*cfg, loop, {}, d) != nullptr && !sim_invalid;
   }
   c.lines = test::lines_of(d);
   return c;
@@ -114,6 +117,10 @@ TEST(InvalidFixture, ThreeErrors) {
                   "names the systemd instance)",
                   "7:11: error: inputs[0].from: no device named 'bx' (did you mean 'box'?); devices: box",
                   "12:13: error: outputs[0].limits: expected [low, high] in device units with low < high"});
+}
+
+TEST(InvalidFixture, XplanePort) {
+  expect_invalid("xplane-port", {"4:31: error: sim.xplane.port: 0 is out of range; valid: from 1 to 65535"});
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ class RtuDriver : public ::testing::Test {
   }
   void TearDown() override {
     if (driver) driver->stop();
+    if (server) server->stop();
+    line.kill();
+    std::filesystem::remove_all(dir);
   }
   ModbusDriver& make() {
     driver = std::make_unique<ModbusDriver>("panel", with_units(settings));
@@ -45,7 +48,8 @@ class RtuDriver : public ::testing::Test {
   }
   void start() { driver->start(loop.io, rec); }
 
-  SocatPair line{temp_dir()};
+  std::string dir = temp_dir();
+  SocatPair line{dir};
   std::unique_ptr<TestServer> server;
   ModbusSettings settings;
   EventRecorder rec;

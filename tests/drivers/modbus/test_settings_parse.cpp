@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "config/yaml_reader.hpp"
@@ -24,6 +25,7 @@ Parsed parse(const std::string& yaml) {
   p.file = ::testing::TempDir() + "modbus_settings_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".yaml";
   std::ofstream(p.file) << yaml;
   const YAML::Node root = YAML::LoadFile(p.file);
+  std::remove(p.file.c_str());  // positions live in the nodes; the file has done its part
   config::MapReader r(root["devices"]["io"], p.file, p.diags, "devices.io");
   r.allow({"driver"});
   p.settings = parse_modbus_settings(r);

@@ -1,0 +1,53 @@
+// udev rules for exactly the devices a panel names (issue 4: no hand-written rules).
+#include <gtest/gtest.h>
+
+#include "daemon/udev_rules.hpp"
+
+namespace pb::daemon {
+namespace {
+
+std::string rules_for(const std::string& yaml) {
+  Diagnostics diags;
+  auto panel = config::load_panel_text(yaml, "p.yaml", diags);
+  EXPECT_TRUE(panel) << diags.format();
+  if (!panel) return "";
+  auto devices = parse_devices(*panel, diags);
+  EXPECT_FALSE(diags.has_errors()) << diags.format();
+  return udev_rules_for(*panel, devices, "panelbridge");
+}
+
+TEST(UdevRules, HidDevicesAreMatchedByTheirIdsAndSerial) {
+  auto r = rules_for(
+      "panel: p\ndevices:\n"
+      "  yoke: { driver: hid, match: { vid: 0x068e, pid: 0x00f2, serial: \"A1B2\" } }\n"
+      "  node: { driver: hid, match: { path: /dev/hidraw7 } }\n");
+  EXPECT_NE(r.find("# device yoke (hid)\nSUBSYSTEM==\"hidraw\", ATTRS{idVendor}==\"068e\", ATTRS{idProduct}==\"00f2\", "
+                   "ATTRS{serial}==\"A1B2\", GROUP=\"panelbridge\", MODE=\"0660\"\n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("SUBSYSTEM==\"hidraw\", KERNEL==\"hidraw7\", GROUP=\"panelbridge\", MODE=\"0660\"\n"),
+            std::string::npos)
+      << r;
+}
+
+TEST(UdevRules, SerialPortsByKernelNameOrByLink) {
+  const std::string channels = ", channels: [ { name: rpm, unit: 1, table: holding, address: 0, type: u16 } ] }\n";
+  auto r = rules_for("panel: p\ndevices:\n"
+                     "  io: { driver: modbus, rtu: { port: /dev/ttyUSB0 }" + channels +
+                     "  io2: { driver: modbus, rtu: { port: /dev/serial/by-id/usb-FTDI_RS485-if00 }" + channels +
+                     "  net: { driver: modbus, tcp: { host: 127.0.0.1, port: 1502 }" + channels +
+                     "  gauges: { driver: sim }\n");
+  EXPECT_NE(r.find("SUBSYSTEM==\"tty\", KERNEL==\"ttyUSB0\", GROUP=\"panelbridge\", MODE=\"0660\"\n"), std::string::npos) << r;
+  EXPECT_NE(r.find("SUBSYSTEM==\"tty\", SYMLINK==\"serial/by-id/usb-FTDI_RS485-if00\", GROUP=\"panelbridge\""),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("# device net (modbus)\n# Modbus TCP: a network peer, no device node\n"), std::string::npos) << r;
+  EXPECT_NE(r.find("# device gauges (sim)\n# no device node (simulated)\n"), std::string::npos) << r;
+  // Exactly one rule line per device node: nothing for the others.
+  std::size_t rules = 0;
+  for (std::size_t p = r.find("GROUP="); p != std::string::npos; p = r.find("GROUP=", p + 1)) ++rules;
+  EXPECT_EQ(rules, 2u);
+}
+
+}  // namespace
+}  // namespace pb::daemon

@@ -1,0 +1,2 @@
+pb_test(NAME test_sim_generator SOURCES test_sim_generator.cpp LIBS pb_driver_sim)
+pb_test(NAME test_sim_driver SOURCES test_sim_driver.cpp LIBS pb_driver_sim)

@@ -1,0 +1,174 @@
+// The sim driver behind the driver contract, on a real Asio loop.
+#include <gtest/gtest.h>
+
+#include <boost/asio/io_context.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "drivers/sim/sim_driver.hpp"
+
+namespace pb::sim {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::ChannelId;
+using drivers::DeviceState;
+
+struct Events : drivers::DriverEvents {
+  std::vector<std::pair<ChannelId, double>> samples;
+  std::vector<drivers::Clock::time_point> times;
+  std::vector<DeviceState> states;
+  int stale = 0;
+  void on_sample(ChannelId c, double v, drivers::Clock::time_point t) override {
+    samples.emplace_back(c, v);
+    times.push_back(t);
+  }
+  void on_stale(ChannelId) override { ++stale; }
+  void on_state(DeviceState s, std::string_view) override { states.push_back(s); }
+};
+
+struct SimFixture : ::testing::Test {
+  boost::asio::io_context loop;
+  Events events;
+  SimContext ctx{drivers::Clock::now(), std::make_shared<OutputRecorder>()};
+  void spin(std::chrono::milliseconds d) {
+    loop.restart();
+    loop.run_for(d);
+  }
+  static SimSettings with_input(const std::string& name, GeneratorKind k = GeneratorKind::none) {
+    SimSettings s;
+    s.inputs[name].kind = k;
+    return s;
+  }
+};
+
+TEST_F(SimFixture, UnknownChannelsAreErrorsThatListTheDeclaredOnes) {
+  auto s = with_input("axis.Z");
+  s.outputs = {"servo.0"};
+  SimDriver d("quadrant", s, ctx);
+  auto in = d.bind_input("axis.Q");
+  ASSERT_TRUE(std::holds_alternative<std::string>(in));
+  EXPECT_EQ(std::get<std::string>(in),
+            "device quadrant (sim) has no input channel 'axis.Q'; declare it under channels: (declared: axis.Z)");
+  auto out = d.bind_output("servo.9");
+  ASSERT_TRUE(std::holds_alternative<std::string>(out));
+  EXPECT_EQ(std::get<std::string>(out), "device quadrant (sim) has no output channel 'servo.9'; its outputs: servo.0");
+  EXPECT_TRUE(std::holds_alternative<ChannelId>(d.bind_output("servo.0")));
+}
+
+TEST_F(SimFixture, StartReportsOnlineAndTheStateOfEveryInput) {
+  auto s = with_input("button.1", GeneratorKind::constant);
+  s.inputs["button.1"].value = 1;
+  SimDriver d("panel", s, ctx);
+  ASSERT_EQ(std::get<ChannelId>(d.bind_input("button.1")), 0u);
+  d.start(loop, events);
+  ASSERT_EQ(events.states.size(), 1u);
+  EXPECT_EQ(events.states[0], DeviceState::online);
+  ASSERT_EQ(events.samples.size(), 1u);  // switches report their state at start
+  EXPECT_EQ(events.samples[0].second, 1.0);
+  spin(50ms);
+  EXPECT_EQ(events.samples.size(), 1u);  // a constant never fires again
+}
+
+TEST_F(SimFixture, InjectDeliversOnlyChanges) {
+  SimDriver d("panel", with_input("x"), ctx);
+  d.bind_input("x");
+  d.start(loop, events);
+  events.samples.clear();
+  d.inject("x", 5);
+  d.inject("x", 5);
+  d.inject("x", 6);
+  ASSERT_EQ(events.samples.size(), 2u);
+  EXPECT_EQ(events.samples[1].second, 6.0);
+}
+
+TEST_F(SimFixture, ReplayLinesArriveInOrderAtTheirTimes) {
+  const auto path = std::filesystem::temp_directory_path() / ("pb-replay-" + std::to_string(getpid()) + ".jsonl");
+  std::ofstream(path) << "{\"t\":0.10,\"channel\":\"x\",\"value\":2}\n\n{\"t\":0.05,\"channel\":\"x\",\"value\":1}\n";
+  auto s = with_input("x");
+  s.replay = path.string();
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  d.start(loop, events);
+  spin(300ms);
+  std::filesystem::remove(path);
+  ASSERT_EQ(events.samples.size(), 3u);  // 0 at start (generate: none), then the two lines
+  EXPECT_EQ(events.samples[1].second, 1.0);
+  EXPECT_EQ(events.samples[2].second, 2.0);
+  EXPECT_GE(events.times[2] - ctx.epoch, 100ms);
+}
+
+TEST_F(SimFixture, BadReplayLineNamesTheFileAndLine) {
+  const auto path = std::filesystem::temp_directory_path() / ("pb-replay-bad-" + std::to_string(getpid()) + ".jsonl");
+  std::ofstream(path) << "{\"t\":0.1,\"channel\":\"x\",\"value\":2}\n{\"t\":\"soon\"}\n";
+  std::string why;
+  EXPECT_FALSE(read_replay(path.string(), &why).has_value());
+  EXPECT_EQ(why, path.string() + ":2: expected {\"t\":SECONDS,\"channel\":\"NAME\",\"value\":NUMBER}");
+  std::filesystem::remove(path);
+}
+
+TEST_F(SimFixture, StuckFaultHoldsTheValueThenReleasesIt) {
+  auto s = with_input("x");
+  s.faults.push_back({FaultKind::stuck, 0.0, 0.2, "x", 0});
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  d.start(loop, events);
+  d.inject("x", 7);  // held at the value before the fault: 0
+  EXPECT_EQ(events.samples.back().second, 0.0);
+  spin(300ms);
+  d.inject("x", 7);
+  EXPECT_EQ(events.samples.back().second, 7.0);
+}
+
+TEST_F(SimFixture, NoiseFaultAddsAtMostItsAmount) {
+  auto s = with_input("x");
+  s.faults.push_back({FaultKind::noise, 0.0, 10.0, "x", 0.5});
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  d.start(loop, events);
+  for (int i = 0; i < 20; ++i) {
+    d.inject("x", 100.0 + i);
+    EXPECT_LE(std::abs(events.samples.back().second - (100.0 + i)), 0.5);
+  }
+}
+
+TEST_F(SimFixture, LatencyFaultDelaysDelivery) {
+  auto s = with_input("x");
+  s.faults.push_back({FaultKind::latency, 0.0, 10.0, "", 0.1});
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  d.start(loop, events);
+  spin(150ms);
+  events.samples.clear();
+  events.times.clear();
+  const auto sent = drivers::Clock::now();
+  d.inject("x", 3);
+  EXPECT_TRUE(events.samples.empty());
+  spin(300ms);
+  ASSERT_EQ(events.samples.size(), 1u);
+  EXPECT_GE(events.times[0] - sent, 100ms);
+}
+
+TEST_F(SimFixture, DropoutGoesOfflineLosesWritesAndComesBack) {
+  auto s = with_input("x");
+  s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  auto out = std::get<ChannelId>(d.bind_output("servo.0"));
+  d.start(loop, events);
+  spin(80ms);
+  ASSERT_EQ(d.state(), DeviceState::offline);
+  EXPECT_EQ(events.stale, 1);  // its inputs went stale
+  d.write(out, 1500);
+  EXPECT_EQ(d.counters().errors, 1u);
+  EXPECT_TRUE(ctx.recorder->records().empty());
+  spin(150ms);
+  ASSERT_EQ(d.state(), DeviceState::online);
+  d.write(out, 1500);
+  ASSERT_EQ(ctx.recorder->records().size(), 1u);
+  EXPECT_EQ(ctx.recorder->records()[0].channel, "servo.0");
+  EXPECT_EQ(events.states, (std::vector<DeviceState>{DeviceState::online, DeviceState::offline, DeviceState::online}));
+}
+
+}  // namespace
+}  // namespace pb::sim

@@ -1,0 +1,83 @@
+// The sim device's generators: pure functions of time.
+#include <gtest/gtest.h>
+
+#include "drivers/sim/sim_generator.hpp"
+
+namespace pb::sim {
+namespace {
+
+GeneratorSpec gen(GeneratorKind k, double min = 0, double max = 10, double period = 4) {
+  GeneratorSpec g;
+  g.kind = k;
+  g.min = min;
+  g.max = max;
+  g.period = period;
+  return g;
+}
+
+TEST(SimGenerator, SineStartsAtMinAndPeaksAtHalfPeriod) {
+  auto g = gen(GeneratorKind::sine);
+  EXPECT_NEAR(generate(g, 0), 0, 1e-12);
+  EXPECT_NEAR(generate(g, 1), 5, 1e-12);
+  EXPECT_NEAR(generate(g, 2), 10, 1e-12);
+  EXPECT_NEAR(generate(g, 4), 0, 1e-9);
+  g.phase = 0.5;
+  EXPECT_NEAR(generate(g, 0), 10, 1e-12);
+}
+
+TEST(SimGenerator, SquareIsMinThenMax) {
+  auto g = gen(GeneratorKind::square);
+  EXPECT_EQ(generate(g, 0), 0);
+  EXPECT_EQ(generate(g, 1.99), 0);
+  EXPECT_EQ(generate(g, 2), 10);
+  EXPECT_EQ(generate(g, 4.5), 0);
+}
+
+TEST(SimGenerator, RampRepeatsOrHolds) {
+  auto g = gen(GeneratorKind::ramp, 0, 100, 10);
+  EXPECT_NEAR(generate(g, 2.5), 25, 1e-12);
+  EXPECT_NEAR(generate(g, 12.5), 25, 1e-9);
+  g.repeat = false;
+  EXPECT_NEAR(generate(g, 12.5), 100, 1e-12);
+  EXPECT_FALSE(next_change(g, 12.5, 100).has_value());  // done: no more timer
+}
+
+TEST(SimGenerator, StepsHoldEachValueFromItsTime) {
+  GeneratorSpec g;
+  g.kind = GeneratorKind::steps;
+  g.steps = {{0, 1}, {1, 5}, {3, 7}};
+  EXPECT_EQ(generate(g, 0.5), 1);
+  EXPECT_EQ(generate(g, 1), 5);
+  EXPECT_EQ(generate(g, 10), 7);
+  EXPECT_EQ(next_change(g, 0.5, 100), 1.0);  // wakes exactly at the next step
+  EXPECT_EQ(next_change(g, 1.0, 100), 3.0);
+  EXPECT_FALSE(next_change(g, 3.0, 100).has_value());
+}
+
+TEST(SimGenerator, NoiseStaysInRangeAndRepeatsForTheSameSeed) {
+  auto g = gen(GeneratorKind::noise, -2, 2);
+  bool varied = false;
+  for (int i = 0; i < 1000; ++i) {
+    const double v = generate(g, i * 0.01);
+    EXPECT_GE(v, -2);
+    EXPECT_LE(v, 2);
+    EXPECT_EQ(v, generate(g, i * 0.01));
+    varied = varied || v != generate(g, 0);
+  }
+  EXPECT_TRUE(varied);
+}
+
+TEST(SimGenerator, StaticKindsNeedNoTimer) {
+  GeneratorSpec c;
+  c.kind = GeneratorKind::constant;
+  c.value = 3;
+  EXPECT_EQ(generate(c, 99), 3);
+  EXPECT_FALSE(next_change(c, 0, 100).has_value());
+  auto s = gen(GeneratorKind::sine);
+  EXPECT_NEAR(*next_change(s, 1.0, 100), 1.01, 1e-12);
+  s.rate_hz = 10;
+  EXPECT_NEAR(*next_change(s, 1.0, 100), 1.1, 1e-12);
+}
+
+}  // namespace
+}  // namespace pb::sim
