@@ -1,5 +1,7 @@
 #include "daemon/driver_registry.hpp"
 
+#include "drivers/can/can_driver.hpp"
+#include "drivers/can/can_settings.hpp"
 #include "drivers/hid/hid_driver.hpp"
 #include "drivers/hid/hid_settings.hpp"
 #include "drivers/modbus/modbus_driver.hpp"
@@ -34,6 +36,14 @@ const std::vector<DriverFamily>& driver_families() {
        },
        [](const std::string& device, const std::any& settings, const DriverContext&) {
          return modbus::make_modbus_driver(device, std::any_cast<const modbus::ModbusSettings&>(settings));
+       }},
+      {"can", "SocketCAN interface: DBC-style signals and the CANaerospace profile (raw socket in the loop)",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = can::parse_can_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext&) {
+         return can::make_can_driver(device, std::any_cast<const can::CanSettings&>(settings));
        }},
   };
   return families;

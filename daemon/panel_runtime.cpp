@@ -34,7 +34,7 @@ void PanelRuntime::start() {
   // The first evaluation: every block and every output, so the gauges show the panel's state
   // before the first sample arrives.
   const double t = now();
-  for (auto& a : animations_) a->evaluator.evaluate_all(bus_.values());
+  evaluator_->evaluate_all(bus_.values());
   bus_.clear_changed();
   for (auto& out : outputs_) update_output(*out, t);
   refresh_parking(t);
@@ -145,20 +145,8 @@ void PanelRuntime::propagate() {
       touched_.push_back(o);
     }
   };
-  // Wake only the evaluators that read a changed dataref, each once, with just its ids.
-  woken_.clear();
-  for (auto id : changed)
-    if (id < animations_reading_.size())
-      for (auto a : animations_reading_[id]) {
-        if (pending_[a].empty()) woken_.push_back(a);
-        pending_[a].push_back(id);
-      }
-  for (auto ai : woken_) {
-    auto& a = *animations_[ai];
-    for (auto b : a.evaluator.evaluate_changed(pending_[ai], bus_.values()))
-      for (auto o : outputs_of_block_[a.flat_base + b]) touch(o);
-    pending_[ai].clear();
-  }
+  for (auto b : evaluator_->evaluate_changed(changed, bus_.values()))
+    for (auto o : outputs_of_block_[b]) touch(o);
   for (auto id : changed)
     for (auto o : bus_.subscribers(id)) touch(o);
   bus_.clear_changed();
@@ -174,7 +162,7 @@ void PanelRuntime::propagate() {
 
 double PanelRuntime::source_value(const Output& out) const {
   if (out.animation == kNone) return bus_.get(out.dataref);
-  const auto& ev = animations_[out.animation]->evaluator;
+  const auto& ev = *evaluator_;
   switch (out.spec->source) {
     case config::OutputSource::rotation: return ev.rotation_about(out.block, out.axis);
     case config::OutputSource::translation: return ev.translation_along(out.block, out.axis);
@@ -304,10 +292,10 @@ RuntimeView PanelRuntime::view() const {
   for (const auto& in : inputs_) v.inputs.push_back({in->label, in->raw, in->value, ""});
   for (DatarefId id = 0; id < names_->size(); ++id) v.datarefs.push_back({names_->name(id), bus_.get(id), 0, ""});
   for (const auto& a : animations_) {
-    const auto b = a->spec->block;
-    const auto axis = a->evaluator.default_axis(b);
-    v.blocks.push_back({a->spec->name + " (line " + std::to_string(a->spec->model->blocks[b].line) + ")",
-                        axis ? a->evaluator.rotation_about(b, *axis) : 0.0, a->evaluator.visible(b) ? 1.0 : 0.0, ""});
+    const auto b = a->block();
+    const auto axis = evaluator_->default_axis(b);
+    v.blocks.push_back({a->spec->name + " (line " + std::to_string(model_->blocks[b].line) + ")",
+                        axis ? evaluator_->rotation_about(b, *axis) : 0.0, evaluator_->visible(b) ? 1.0 : 0.0, ""});
   }
   for (const auto& out : outputs_)
     v.outputs.push_back({out->label, out->from_value, out->chain.device_value(), out->chain.parked() ? "parked" : ""});

@@ -130,12 +130,14 @@ class PanelRuntime {
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<std::unique_ptr<Input>> inputs_;
   std::vector<std::unique_ptr<Animation>> animations_;
+  // Every animation of the panel as one model (obj8::append_model) and one evaluator over it:
+  // a change is one incremental pass, whatever the number of animations. The model is
+  // declared first: the evaluator points into it.
+  std::unique_ptr<obj8::AnimModel> model_;
+  std::unique_ptr<obj8::Evaluator> evaluator_;
   std::vector<std::unique_ptr<Output>> outputs_;
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
-  std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per (animation, block) flat index
-  std::vector<std::vector<std::uint32_t>> animations_reading_;  // per dataref id
-  std::vector<std::vector<DatarefId>> pending_;  // per animation: changed ids it reads
-  std::vector<std::uint32_t> woken_;          // animations with pending ids
+  std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_
   std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
   std::vector<char> touched_flag_;
   std::unique_ptr<boost::asio::steady_timer> tick_timer_;

@@ -187,15 +187,16 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     rt->inputs_.push_back(std::move(in));
   }
 
-  // Animations.
-  std::uint32_t flat = 0;
+  // Animations: one combined model, one evaluator.
+  rt->model_ = std::make_unique<obj8::AnimModel>();
   for (const auto& spec : cfg.animations) {
-    auto a = std::make_unique<Animation>(spec);
-    a->flat_base = flat;
-    flat += static_cast<std::uint32_t>(spec.model->blocks.size());
+    auto a = std::make_unique<Animation>();
+    a->spec = &spec;
+    a->base = obj8::append_model(*rt->model_, *spec.model);
     rt->animations_.push_back(std::move(a));
   }
-  rt->outputs_of_block_.resize(flat);
+  rt->evaluator_ = std::make_unique<obj8::Evaluator>(*rt->model_);
+  rt->outputs_of_block_.resize(rt->model_->blocks.size());
 
   // Which datarefs come from the sim: read by something, written by no local input.
   rt->bus_.resize(rt->names_->size());
@@ -229,10 +230,10 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
       for (std::uint32_t i = 0; i < rt->animations_.size(); ++i)
         if (rt->animations_[i]->spec->name == spec.animation) out->animation = i;
       const auto& anim = *rt->animations_[out->animation];
-      out->block = anim.spec->block;
-      chain_datarefs(*anim.spec->model, out->block, reads);
+      out->block = anim.block();
+      chain_datarefs(*rt->model_, out->block, reads);
       if (spec.axis) out->axis = *spec.axis;
-      else if (auto ax = anim.evaluator.default_axis(out->block)) out->axis = *ax;
+      else if (auto ax = rt->evaluator_->default_axis(out->block)) out->axis = *ax;
     }
     // Bind the device channel.
     auto it = device_index.find(spec.to.device);
@@ -256,24 +257,13 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     out->source_devices.assign(sources.begin(), sources.end());
     const auto index = static_cast<std::uint32_t>(rt->outputs_.size());
     if (out->animation != kNone)
-      rt->outputs_of_block_[rt->animations_[out->animation]->flat_base + out->block].push_back(index);
+      rt->outputs_of_block_[out->block].push_back(index);
     else
       rt->bus_.subscribe(out->dataref, index);
     rt->outputs_.push_back(std::move(out));
   }
   rt->bus_.resize(rt->names_->size());
   rt->sim_sourced_.resize(rt->names_->size(), 0);
-  // Which animations read each dataref: a change wakes only those (not every evaluator).
-  rt->animations_reading_.assign(rt->names_->size(), {});
-  rt->pending_.assign(rt->animations_.size(), {});
-  for (std::uint32_t a = 0; a < rt->animations_.size(); ++a) {
-    std::set<DatarefId> ids;
-    for (const auto& c : rt->animations_[a]->spec->model->commands)
-      if (c.dataref != kNoDataref) ids.insert(c.dataref);
-    for (auto id : ids) rt->animations_reading_[id].push_back(a);
-    rt->pending_[a].reserve(ids.size());
-  }
-  rt->woken_.reserve(rt->animations_.size());
   rt->touched_flag_.assign(rt->outputs_.size(), 0);
   rt->touched_.reserve(rt->outputs_.size());
   if (diags.error_count() > errors) return nullptr;

@@ -43,9 +43,8 @@ struct PanelRuntime::Input {
 
 struct PanelRuntime::Animation {
   const config::AnimationSpec* spec = nullptr;
-  obj8::Evaluator evaluator;
-  std::uint32_t flat_base = 0;  // index of block 0 in outputs_of_block_
-  explicit Animation(const config::AnimationSpec& s) : spec(&s), evaluator(*s.model) {}
+  obj8::BlockIndex base = 0;  // where its block 0 stands in the panel's combined model
+  obj8::BlockIndex block() const { return base + spec->block; }  // the selected block, combined
 };
 
 struct PanelRuntime::Output {
@@ -53,7 +52,7 @@ struct PanelRuntime::Output {
   std::string label;
   OutputChain chain;
   std::uint32_t animation = kNone;
-  obj8::BlockIndex block = obj8::kNoBlock;
+  obj8::BlockIndex block = obj8::kNoBlock;  // in the combined model
   obj8::Vec3 axis;
   DatarefId dataref = kNoDataref;
   std::uint32_t device = kNone;

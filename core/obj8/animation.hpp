@@ -78,6 +78,14 @@ struct ParseOptions {
 std::optional<AnimModel> parse(std::string_view text, const ParseOptions& options,
                                DatarefTable& names, Diagnostics& diags);
 
+// Appends `part` to `into` as further top-level blocks (block and command indices shifted),
+// and returns the index `part`'s block 0 got. Top-level blocks are independent (R7 restores
+// the flag at every ANIM_end, R8 starts each frame at the root), so one evaluator over the
+// concatenation gives each part exactly what its own evaluator would, and a panel of many
+// small animations is evaluated as one model: one incremental pass per change, one block
+// lookup per dataref, instead of one evaluator call per animation.
+BlockIndex append_model(AnimModel& into, const AnimModel& part);
+
 // Which block an output binds to (panel config `block:`). Exactly one field is set.
 struct BlockSelector {
   std::optional<int> line{};               // line of the block's ANIM_begin
