@@ -29,3 +29,8 @@ set_target_properties(vm_hid_gadget_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 target_link_libraries(vm_hid_gadget_test PRIVATE pb_driver_hid GTest::gtest_main)
 pb_kernel_test(NAME hid_usb_gadget MODULES dummy_hcd libcomposite usb_f_hid usbhid hid-generic
   COMMAND $<TARGET_FILE:vm_hid_gadget_test>)
+
+add_executable(vm_can_driver_test vm_can_driver_test.cpp)
+set_target_properties(vm_can_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_can_driver_test PRIVATE pb_driver_can GTest::gtest_main)
+pb_kernel_test(NAME can_vcan_driver MODULES can can_raw vcan COMMAND $<TARGET_FILE:vm_can_driver_test>)

@@ -1,0 +1,486 @@
+#include "drivers/can/can_driver.hpp"
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <unordered_map>
+
+#include "config/yaml_reader.hpp"
+#include "drivers/can/canaerospace.hpp"
+
+namespace pb::can {
+
+namespace asio = boost::asio;
+using drivers::Clock;
+using drivers::ChannelId;
+using drivers::DeviceState;
+
+namespace {
+
+constexpr std::string_view kCasPrefix = "canaerospace.";
+
+std::uint64_t frame_key(std::uint32_t id, bool extended) { return (std::uint64_t{extended} << 32) | id; }
+
+Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); }
+
+}  // namespace
+
+struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
+  struct Binding {
+    bool input = true;
+    bool is_cas = false;
+    std::size_t frame = 0, signal = 0;      // a signal
+    const cas::NamedId* named = nullptr;    // a CANaerospace id
+    std::optional<double> timeout, period;
+    std::optional<double> last;             // input: last delivered; output: last written
+    Clock::time_point last_rx{};
+    bool stale = false;
+    bool deliver_next = true;               // deliver the next value even if unchanged
+    std::unique_ptr<asio::steady_timer> period_timer;
+  };
+
+  std::string name;
+  CanSettings settings;
+  SocketOpener opener;
+  std::vector<FrameCodec> codecs;
+  std::vector<std::vector<std::optional<ChannelId>>> frame_inputs;  // [frame][signal]
+  std::vector<bool> frame_written;                                   // an output was set
+  std::vector<Binding> bindings;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> exact_frames;  // full-mask frames
+  std::vector<std::size_t> masked_frames;
+  std::unordered_map<std::uint32_t, ChannelId> cas_inputs;
+  cas::MessageCounter cas_counter;
+
+  asio::io_context* loop = nullptr;
+  drivers::DriverEvents* events = nullptr;
+  std::optional<asio::posix::stream_descriptor> stream;
+  std::optional<asio::steady_timer> retry_timer, stale_timer;
+  bool stale_armed = false;
+  bool stopped = false;
+  bool opened_once = false;
+  Clock::duration backoff{};
+  DeviceState state = DeviceState::offline;
+  drivers::Counters counters;
+
+  Impl(std::string n, CanSettings s, SocketOpener o) : name(std::move(n)), settings(std::move(s)), opener(std::move(o)) {
+    for (const auto& f : settings.frames) {
+      codecs.emplace_back(f.spec);
+      frame_inputs.emplace_back(f.spec.signals.size());
+      frame_written.push_back(false);
+    }
+    if (!opener) {
+      const std::string iface = settings.interface;
+      const bool fd = settings.fd;
+      opener = [iface, fd](const std::vector<KernelFilter>& filters, std::string& why) {
+        return open_can_socket(iface, fd, filters, why);
+      };
+    }
+    backoff = settings.reconnect_initial;
+  }
+
+  std::string valid_names(bool input) const {
+    std::string out;
+    for (const auto& f : settings.frames)
+      for (std::size_t i = 0; i < f.spec.signals.size(); ++i)
+        if ((f.uses[i].direction == SignalDirection::input) == input) out += (out.empty() ? "" : ", ") + f.spec.signals[i].name;
+    if (settings.canaerospace) out += std::string(out.empty() ? "" : ", ") + "canaerospace.<name> (e.g. canaerospace.indicated_airspeed)";
+    return out.empty() ? "none" : out;
+  }
+
+  drivers::BindResult bind(std::string_view channel, bool input) {
+    Binding b;
+    b.input = input;
+    if (channel.starts_with(kCasPrefix) && settings.canaerospace) {
+      const auto* named = cas::find_named(channel.substr(kCasPrefix.size()));
+      if (!named) {
+        std::vector<std::string> names;
+        for (const auto& n : cas::named_ids()) names.emplace_back(n.name);
+        return "device '" + name + "' (can): no CANaerospace id named '" + std::string(channel.substr(kCasPrefix.size())) +
+               "'" + config::did_you_mean(channel.substr(kCasPrefix.size()), names);
+      }
+      b.is_cas = true;
+      b.named = named;
+      b.timeout = input ? settings.canaerospace->timeout : std::nullopt;
+      b.period = input ? std::nullopt : settings.canaerospace->period;
+    } else {
+      const auto found = find_signal(settings, channel);
+      const bool right_way = found && (settings.frames[found->first].uses[found->second].direction ==
+                                       (input ? SignalDirection::input : SignalDirection::output));
+      if (!right_way)
+        return "device '" + name + "' (can) has no " + (input ? "input" : "output") + " channel '" + std::string(channel) +
+               "'" + (found ? " (it is declared as " + std::string(input ? "an output" : "an input") + ")" : "") +
+               "; " + (input ? "inputs: " : "outputs: ") + valid_names(input);
+      b.frame = found->first;
+      b.signal = found->second;
+      const auto& use = settings.frames[b.frame].uses[b.signal];
+      b.timeout = use.timeout;
+      b.period = use.period;
+    }
+    // The same channel bound twice is the same binding.
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      const auto& o = bindings[i];
+      if (o.input == b.input && o.is_cas == b.is_cas && o.named == b.named && (b.is_cas || (o.frame == b.frame && o.signal == b.signal)))
+        return static_cast<ChannelId>(i);
+    }
+    const auto id = static_cast<ChannelId>(bindings.size());
+    if (input) {
+      if (b.is_cas) cas_inputs[b.named->can_id] = id;
+      else frame_inputs[b.frame][b.signal] = id;
+    }
+    bindings.push_back(std::move(b));
+    return id;
+  }
+
+  std::vector<KernelFilter> filters() const {
+    std::vector<KernelFilter> out;
+    for (std::size_t f = 0; f < codecs.size(); ++f) {
+      if (std::none_of(frame_inputs[f].begin(), frame_inputs[f].end(), [](const auto& c) { return c.has_value(); })) continue;
+      const auto& spec = codecs[f].spec();
+      const std::uint32_t ext = spec.id.extended ? CAN_EFF_FLAG : 0;
+      out.push_back({spec.id.id | ext, settings.frames[f].mask | CAN_EFF_FLAG | CAN_RTR_FLAG});
+    }
+    for (const auto& [id, ch] : cas_inputs) out.push_back({id, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
+    return out;
+  }
+
+  void index_frames() {
+    for (std::size_t f = 0; f < codecs.size(); ++f) {
+      const auto& spec = codecs[f].spec();
+      const std::uint32_t full = spec.id.extended ? CAN_EFF_MASK : CAN_SFF_MASK;
+      if (settings.frames[f].mask == full) exact_frames[frame_key(spec.id.id, spec.id.extended)].push_back(f);
+      else masked_frames.push_back(f);
+    }
+  }
+
+  void set_state(DeviceState s, const std::string& reason) {
+    if (s == state) return;
+    state = s;
+    if (events) events->on_state(s, "device '" + name + "': " + reason);
+  }
+
+  void open() {
+    if (stopped) return;
+    std::string why;
+    const int fd = opener(filters(), why);
+    if (fd < 0) {
+      set_state(DeviceState::offline, why);
+      schedule_retry();
+      return;
+    }
+    stream.emplace(*loop, fd);
+    if (opened_once) ++counters.reconnects;
+    opened_once = true;
+    backoff = settings.reconnect_initial;
+    const auto now = Clock::now();
+    for (auto& b : bindings) {
+      b.last_rx = now;  // a timeout counts from the (re)open: a silent node goes stale
+      b.deliver_next = true;
+    }
+    set_state(DeviceState::online, "open on " + settings.interface);
+    resend_all();
+    arm_stale(now);
+    arm_read();
+  }
+
+  void schedule_retry() {
+    retry_timer->expires_after(backoff);
+    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
+    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock(); self && !ec) self->open();
+    });
+  }
+
+  void lost(const std::string& reason) {
+    ++counters.errors;
+    boost::system::error_code ignored;
+    if (stream) stream->close(ignored);
+    stream.reset();
+    set_state(DeviceState::offline, reason);
+    schedule_retry();
+  }
+
+  void arm_read() {
+    stream->async_wait(asio::posix::descriptor_base::wait_read, [w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock()) self->on_readable(ec);
+    });
+  }
+
+  void on_readable(const boost::system::error_code& ec) {
+    if (ec == asio::error::operation_aborted || stopped || !stream) return;
+    if (ec) return lost("wait: " + ec.message());
+    const auto now = Clock::now();
+    // Drain what is queued, kBatch frames per recvmmsg (one syscall instead of one per frame),
+    // bounded so other handlers of the loop get their turn.
+    constexpr unsigned kBatch = 64;
+    std::array<canfd_frame, kBatch> frames;
+    std::array<iovec, kBatch> iov;
+    std::array<mmsghdr, kBatch> msgs{};
+    for (unsigned i = 0; i < kBatch; ++i) {
+      iov[i] = {&frames[i], sizeof(canfd_frame)};
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+    }
+    for (int round = 0; round < 64; ++round) {
+      const int n = ::recvmmsg(stream->native_handle(), msgs.data(), kBatch, MSG_DONTWAIT, nullptr);
+      if (n < 0) {
+        if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+        if (errno == EINTR) continue;
+        return lost(std::string("read: ") + std::strerror(errno));  // ENETDOWN when the link goes down
+      }
+      if (n == 0) return lost("socket closed");
+      for (int i = 0; i < n; ++i) {
+        if (msgs[i].msg_len == 0) return lost("socket closed");  // the peer of a socketpair went away
+        handle(frames[i], msgs[i].msg_len, now);
+        if (!stream) return;  // an event handler stopped us
+      }
+      if (static_cast<unsigned>(n) < kBatch) break;
+    }
+    arm_read();
+  }
+
+  void handle(const canfd_frame& f, std::size_t n, Clock::time_point now) {
+    if ((n != CAN_MTU && n != CANFD_MTU) || f.len > kMaxPayload || (n == CAN_MTU && f.len > 8)) {
+      ++counters.dropped;
+      return;
+    }
+    if (f.can_id & CAN_ERR_FLAG) return error_frame(f);
+    if (f.can_id & CAN_RTR_FLAG) {
+      ++counters.dropped;
+      return;
+    }
+    const bool ext = f.can_id & CAN_EFF_FLAG;
+    const std::uint32_t id = f.can_id & (ext ? CAN_EFF_MASK : CAN_SFF_MASK);
+    const std::span<const std::uint8_t> payload(f.data, f.len);
+    bool matched = false;
+    if (auto it = exact_frames.find(frame_key(id, ext)); it != exact_frames.end())
+      for (auto fi : it->second) matched |= deliver_frame(fi, payload, now);
+    for (auto fi : masked_frames) {
+      const auto& spec = codecs[fi].spec();
+      const auto mask = settings.frames[fi].mask;
+      if (spec.id.extended == ext && (id & mask) == (spec.id.id & mask)) matched |= deliver_frame(fi, payload, now);
+    }
+    if (!ext)
+      if (auto it = cas_inputs.find(id); it != cas_inputs.end()) matched |= deliver_cas(it->second, id, payload, now);
+    if (!matched) ++counters.dropped;
+  }
+
+  bool deliver_frame(std::size_t fi, std::span<const std::uint8_t> payload, Clock::time_point now) {
+    if (payload.size() != codecs[fi].spec().length) return false;  // wrong length: dropped
+    ++counters.samples_in;
+    codecs[fi].decode(payload, [&](std::size_t si, double v) {
+      if (const auto& ch = frame_inputs[fi][si]) deliver(*ch, v, now);
+    });
+    return true;
+  }
+
+  bool deliver_cas(ChannelId ch, std::uint32_t id, std::span<const std::uint8_t> payload, Clock::time_point now) {
+    const auto d = cas::parse(id, payload);
+    if (!d.message) return false;
+    if (settings.canaerospace->from_node && d.message->node_id != *settings.canaerospace->from_node) return false;
+    const auto v = cas::value_of(*d.message);
+    if (!v) return false;
+    ++counters.samples_in;
+    deliver(ch, *v, now);
+    return true;
+  }
+
+  void deliver(ChannelId ch, double v, Clock::time_point now) {
+    auto& b = bindings[ch];
+    b.last_rx = now;
+    if (b.stale) {
+      b.stale = false;
+      arm_stale(now);
+    }
+    if (!b.deliver_next && b.last == v) return;
+    b.last = v;
+    b.deliver_next = false;
+    events->on_sample(ch, v, now);
+  }
+
+  void error_frame(const canfd_frame& f) {
+    ++counters.errors;
+    const auto cls = f.can_id & CAN_ERR_MASK;
+    const std::uint8_t ctrl = f.len > 1 ? f.data[1] : 0;
+    if (cls & CAN_ERR_BUSOFF) return set_state(DeviceState::degraded, "bus off");
+    if (cls & CAN_ERR_RESTARTED) return set_state(DeviceState::online, "controller restarted");
+    if (cls & CAN_ERR_CRTL) {
+      if (ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) return set_state(DeviceState::degraded, "error passive");
+      if (ctrl & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) return set_state(DeviceState::degraded, "error warning");
+      if (ctrl == CAN_ERR_CRTL_ACTIVE) return set_state(DeviceState::online, "error active again");
+    }
+    // Other classes (lost arbitration, protocol violations, no ack) are counted only.
+  }
+
+  // The stale timer runs only while some input with a timeout is fresh.
+  void arm_stale(Clock::time_point now) {
+    if (stale_armed || stopped) return;
+    std::optional<Clock::time_point> next;
+    for (const auto& b : bindings)
+      if (b.input && b.timeout && !b.stale) {
+        const auto d = b.last_rx + seconds(*b.timeout);
+        if (!next || d < *next) next = d;
+      }
+    if (!next) return;
+    stale_armed = true;
+    stale_timer->expires_at(std::max(*next, now));
+    stale_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock(); self && !ec) self->check_stale();
+    });
+  }
+
+  void check_stale() {
+    stale_armed = false;
+    if (stopped) return;
+    const auto now = Clock::now();
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      auto& b = bindings[i];
+      if (!b.input || !b.timeout || b.stale) continue;
+      if (b.last_rx + seconds(*b.timeout) <= now) {
+        b.stale = true;
+        b.deliver_next = true;
+        events->on_stale(static_cast<ChannelId>(i));
+      }
+    }
+    arm_stale(now);
+  }
+
+  void send_raw(std::uint32_t can_id, std::span<const std::uint8_t> payload) {
+    if (!stream) return;  // offline: the value is kept and sent on reopen
+    canfd_frame f{};
+    f.can_id = can_id;
+    f.len = static_cast<std::uint8_t>(payload.size());
+    if (!payload.empty()) std::memcpy(f.data, payload.data(), payload.size());
+    const std::size_t size = (settings.fd && payload.size() > 8) ? CANFD_MTU : CAN_MTU;
+    if (::write(stream->native_handle(), &f, size) == static_cast<ssize_t>(size)) ++counters.writes_out;
+    else ++counters.errors;  // ENOBUFS: the tx queue is full; the next change or period re-sends
+  }
+
+  void send_frame(std::size_t fi) {
+    const auto& spec = codecs[fi].spec();
+    send_raw(spec.id.id | (spec.id.extended ? CAN_EFF_FLAG : 0), codecs[fi].bytes());
+  }
+
+  void send_cas(const Binding& b) {
+    const auto& c = *settings.canaerospace;
+    cas::Message m{b.named->can_id, c.node_id, static_cast<std::uint8_t>(b.named->type), c.service_code,
+                   cas_counter.next(b.named->can_id), cas::data_for(b.named->type, *b.last)};
+    std::array<std::uint8_t, 8> bytes{};
+    const auto n = cas::serialize(m, bytes);
+    send_raw(b.named->can_id, std::span<const std::uint8_t>(bytes.data(), n));
+  }
+
+  void send_binding(const Binding& b) {
+    if (b.is_cas) send_cas(b);
+    else send_frame(b.frame);
+  }
+
+  void resend_all() {
+    for (std::size_t f = 0; f < codecs.size(); ++f)
+      if (frame_written[f]) send_frame(f);
+    for (const auto& b : bindings)
+      if (!b.input && b.is_cas && b.last) send_cas(b);
+  }
+
+  void write(ChannelId ch, double v) {
+    if (ch >= bindings.size() || bindings[ch].input) return;
+    auto& b = bindings[ch];
+    const bool first = !b.last;
+    bool changed;
+    if (b.is_cas) {
+      changed = b.last != v;
+      b.last = v;
+    } else {
+      changed = codecs[b.frame].set(b.signal, v) || !frame_written[b.frame];
+      frame_written[b.frame] = true;
+      b.last = v;
+    }
+    if (changed) send_binding(b);
+    if (first && b.period) arm_period(ch);
+  }
+
+  void arm_period(ChannelId ch) {
+    auto& b = bindings[ch];
+    if (!b.period_timer) b.period_timer = std::make_unique<asio::steady_timer>(*loop);
+    b.period_timer->expires_after(seconds(*b.period));
+    b.period_timer->async_wait([w = weak_from_this(), ch](const boost::system::error_code& ec) {
+      auto self = w.lock();
+      if (!self || ec || self->stopped) return;
+      self->send_binding(self->bindings[ch]);
+      self->arm_period(ch);
+    });
+  }
+
+  void stop() {
+    stopped = true;
+    boost::system::error_code ignored;
+    if (retry_timer) retry_timer->cancel();
+    if (stale_timer) stale_timer->cancel();
+    for (auto& b : bindings)
+      if (b.period_timer) b.period_timer->cancel();
+    if (stream) stream->close(ignored);
+    stream.reset();
+    set_state(DeviceState::offline, "stopped");
+  }
+};
+
+CanDriver::CanDriver(std::string name, CanSettings settings, SocketOpener opener)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(opener))) {}
+
+CanDriver::~CanDriver() {
+  impl_->events = nullptr;  // the daemon's events may already be gone
+  if (!impl_->stopped && impl_->loop) impl_->stop();
+}
+
+drivers::BindResult CanDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
+drivers::BindResult CanDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
+
+void CanDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
+  impl_->loop = &loop;
+  impl_->events = &events;
+  impl_->retry_timer.emplace(loop);
+  impl_->stale_timer.emplace(loop);
+  impl_->index_frames();
+  impl_->open();
+}
+
+void CanDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void CanDriver::stop() { impl_->stop(); }
+DeviceState CanDriver::state() const { return impl_->state; }
+drivers::Counters CanDriver::counters() const { return impl_->counters; }
+
+std::vector<drivers::ChannelInfo> CanDriver::channels() const {
+  std::vector<drivers::ChannelInfo> out;
+  for (const auto& f : impl_->settings.frames)
+    for (std::size_t i = 0; i < f.spec.signals.size(); ++i) {
+      const auto& s = f.spec.signals[i];
+      char id[16];
+      std::snprintf(id, sizeof id, f.spec.id.extended ? "0x%08X" : "0x%03X", f.spec.id.id);
+      out.push_back({s.name,
+                     f.uses[i].direction == SignalDirection::input ? drivers::Direction::input : drivers::Direction::output,
+                     std::string("id ") + id + ", bits " + std::to_string(s.field.start_bit) + "+" +
+                         std::to_string(s.field.length) + (s.field.order == ByteOrder::intel ? " intel" : " motorola")});
+    }
+  if (impl_->settings.canaerospace)
+    for (const auto& n : cas::named_ids())
+      out.push_back({std::string(kCasPrefix) + std::string(n.name), drivers::Direction::input,
+                     "CANaerospace id " + std::to_string(n.can_id) + " " + cas::data_type_name(static_cast<std::uint8_t>(n.type)) +
+                         " (also an output)"});
+  return out;
+}
+
+std::unique_ptr<drivers::Driver> make_can_driver(std::string name, const CanSettings& settings) {
+  return std::make_unique<CanDriver>(std::move(name), settings);
+}
+
+}  // namespace pb::can

@@ -1,0 +1,52 @@
+#pragma once
+// A SocketCAN interface in the Asio loop: DBC-style signals and CANaerospace messages as channels.
+//
+// Channels: each signal's `name` (its direction as declared), and `canaerospace.<name>` for the
+// profile's named normal-operation ids (cas::named_ids()) when `canaerospace:` is set.
+// States:
+//   offline   the interface is missing or down, or the socket failed: reopened with backoff;
+//             output values are kept (latest per signal) and sent when it is back;
+//   online    the socket is open and the controller is error-active;
+//   degraded  an error frame said bus-off, error-passive or warning; back to online when the
+//             controller reports restart or error-active again.
+// Inputs are delivered when their value changes, and always the first time after start, a
+// reopen or a timeout. Frames of a bound id with the wrong length, malformed CANaerospace
+// messages and remote frames are counted in `dropped`. An input with a timeout that sees no
+// frame for that long gets on_stale once.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "drivers/can/can_settings.hpp"
+#include "drivers/can/can_socket.hpp"
+#include "drivers/driver.hpp"
+
+namespace pb::can {
+
+// Opens the device's socket: the filters are those of the bound inputs. Returns -1 and sets
+// `why` on failure. Injectable so tests can hand in one end of a socketpair(SOCK_SEQPACKET).
+using SocketOpener = std::function<int(const std::vector<KernelFilter>& filters, std::string& why)>;
+
+class CanDriver final : public drivers::Driver {
+ public:
+  CanDriver(std::string name, CanSettings settings, SocketOpener opener = {});
+  ~CanDriver() override;
+
+  drivers::BindResult bind_input(std::string_view channel) override;
+  drivers::BindResult bind_output(std::string_view channel) override;
+  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
+  void write(drivers::ChannelId channel, double value) override;
+  void stop() override;
+
+  drivers::DeviceState state() const override;
+  drivers::Counters counters() const override;
+  std::vector<drivers::ChannelInfo> channels() const override;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
+};
+
+std::unique_ptr<drivers::Driver> make_can_driver(std::string name, const CanSettings& settings);
+
+}  // namespace pb::can

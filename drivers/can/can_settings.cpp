@@ -1,0 +1,188 @@
+#include "drivers/can/can_settings.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "config/yaml_reader.hpp"
+
+namespace pb::can {
+
+namespace {
+
+const std::vector<std::string> kOrders = {"intel", "motorola"};
+const std::vector<std::string> kDirections = {"input", "output"};
+constexpr std::uint32_t kStdMax = 0x7FF, kExtMax = 0x1FFFFFFF;
+
+bool valid_dlc(long long n, bool fd) {
+  if (n >= 0 && n <= 8) return true;
+  if (!fd) return false;
+  return n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
+}
+
+struct ParsedSignal {
+  YAML::Node node;  // for messages about the layout, reported at the signal
+  std::string path;
+  SignalSpec spec;
+  SignalUse use;
+  CanId id;
+  std::uint32_t mask = 0;
+  std::size_t dlc = 8;
+};
+
+std::optional<ParsedSignal> read_signal(config::MapReader& r, bool fd) {
+  const auto errors = r.diags().error_count();
+  ParsedSignal p;
+  if (auto v = r.string("name", config::Need::required)) p.spec.name = *v;
+  if (auto v = r.boolean("extended")) p.id.extended = *v;
+  const long long id_max = p.id.extended ? kExtMax : kStdMax;
+  if (auto v = r.integer("id", config::Need::required, 0, id_max)) p.id.id = static_cast<std::uint32_t>(*v);
+  p.mask = static_cast<std::uint32_t>(id_max);
+  if (auto v = r.integer("mask", config::Need::optional, 0, id_max)) p.mask = static_cast<std::uint32_t>(*v);
+  if (r.has("dlc")) {
+    if (auto v = r.integer("dlc", config::Need::optional, 0, 64)) {
+      if (!valid_dlc(*v, fd))
+        r.error("dlc", "expected a payload length of 0..8 bytes" +
+                           std::string(fd ? " or 12, 16, 20, 24, 32, 48, 64 (CAN FD)" : " (64 needs fd: true)") +
+                           ", got " + std::to_string(*v));
+      else p.dlc = static_cast<std::size_t>(*v);
+    }
+  }
+  if (auto v = r.integer("start_bit", config::Need::required, 0, 511)) p.spec.field.start_bit = static_cast<unsigned>(*v);
+  if (auto v = r.integer("length", config::Need::required, 1, 64)) p.spec.field.length = static_cast<unsigned>(*v);
+  if (auto v = r.choice("byte_order", kOrders)) p.spec.field.order = *v == "motorola" ? ByteOrder::motorola : ByteOrder::intel;
+  if (auto v = r.boolean("signed")) p.spec.scaling.is_signed = *v;
+  if (auto v = r.number("scale")) {
+    if (*v == 0) r.error("scale", "must not be 0 (a signal with scale 0 carries no value)");
+    p.spec.scaling.scale = *v;
+  }
+  if (auto v = r.number("offset")) p.spec.scaling.offset = *v;
+  p.spec.scaling.min = r.number("min");
+  p.spec.scaling.max = r.number("max");
+  if (p.spec.scaling.min && p.spec.scaling.max && *p.spec.scaling.min > *p.spec.scaling.max)
+    r.error("max", "must not be below min (" + std::to_string(*p.spec.scaling.min) + ")");
+  if (auto v = r.boolean("multiplexer")) p.spec.is_multiplexer = *v;
+  if (auto v = r.integer("mux", config::Need::optional, 0)) p.spec.mux_value = static_cast<std::uint64_t>(*v);
+  if (p.spec.is_multiplexer && p.spec.mux_value) r.error("mux", "a multiplexer signal cannot itself be on a multiplexer page");
+  if (auto v = r.choice("direction", kDirections)) p.use.direction = *v == "output" ? SignalDirection::output : SignalDirection::input;
+  p.use.timeout = r.number("timeout", config::Need::optional, 0.001, 3600.0);
+  p.use.period = r.number("period", config::Need::optional, 0.001, 3600.0);
+  if (p.use.timeout && p.use.direction == SignalDirection::output) r.error("timeout", "only input signals go stale; outputs take `period`");
+  if (p.use.period && p.use.direction == SignalDirection::input) r.error("period", "only output signals are sent; inputs take `timeout`");
+  if (p.spec.name.starts_with("canaerospace."))
+    r.error("name", "names starting with 'canaerospace.' are the CANaerospace profile's channels");
+  r.finish();
+  if (r.diags().error_count() != errors) return std::nullopt;
+  return p;
+}
+
+void read_canaerospace(config::MapReader& r, CanSettings& s) {
+  CanAerospaceSettings c;
+  if (auto v = r.integer("node_id", config::Need::required, 0, 255)) c.node_id = static_cast<std::uint8_t>(*v);
+  if (auto v = r.integer("from_node", config::Need::optional, 0, 255)) c.from_node = static_cast<std::uint8_t>(*v);
+  if (auto v = r.integer("service_code", config::Need::optional, 0, 255)) c.service_code = static_cast<std::uint8_t>(*v);
+  c.timeout = r.number("timeout", config::Need::optional, 0.001, 3600.0);
+  c.period = r.number("period", config::Need::optional, 0.001, 3600.0);
+  r.finish();
+  s.canaerospace = c;
+}
+
+}  // namespace
+
+std::optional<std::pair<std::size_t, std::size_t>> find_signal(const CanSettings& s, std::string_view name) {
+  for (std::size_t f = 0; f < s.frames.size(); ++f)
+    for (std::size_t i = 0; i < s.frames[f].spec.signals.size(); ++i)
+      if (s.frames[f].spec.signals[i].name == name) return std::pair{f, i};
+  return std::nullopt;
+}
+
+std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
+  auto& diags = device.diags();
+  const auto errors = diags.error_count();
+  CanSettings s;
+  device.allow({"driver", "signals"});
+  if (auto v = device.string("interface", config::Need::required)) {
+    // IFNAMSIZ is 16 including the terminator.
+    if (v->empty() || v->size() > 15 || v->find('/') != std::string::npos || v->find(' ') != std::string::npos)
+      device.error("interface", "expected a network interface name of 1..15 characters, e.g. can0 or vcan0");
+    s.interface = *v;
+  }
+  if (auto v = device.boolean("fd")) s.fd = *v;
+  if (device.has("reconnect_ms")) {
+    auto p = device.node("reconnect_ms");
+    if (!p.IsSequence() || p.size() != 2) {
+      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
+    } else {
+      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
+      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
+      if (a && b) {
+        if (*a < 10 || *b < *a || *b > 600000)
+          device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
+        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
+        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
+      }
+    }
+  }
+  std::vector<ParsedSignal> signals;
+  if (device.has("signals")) {
+    auto list = device.node("signals");
+    if (!list.IsSequence()) {
+      device.error("signals", "expected a list of { name, id, start_bit, length, byte_order, ... }");
+    } else {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = device.key_path("signals") + "[" + std::to_string(i) + "]";
+        config::MapReader r(list[i], device.file(), diags, path);
+        if (!r.valid()) continue;
+        if (auto p = read_signal(r, s.fd)) {
+          p->node = list[i];
+          p->path = path;
+          signals.push_back(std::move(*p));
+        }
+      }
+    }
+  }
+  if (device.has("canaerospace")) {
+    auto r = device.map("canaerospace");
+    if (r.valid()) read_canaerospace(r, s);
+  }
+  device.finish();
+
+  // Names are channels: one each.
+  std::set<std::string, std::less<>> names;
+  for (const auto& p : signals)
+    if (!names.insert(p.spec.name).second)
+      device.error_at(p.node, p.path + ": signal name '" + p.spec.name + "' is already used by another signal of this device");
+
+  // Group into frames: same id, extended flag and mask.
+  std::vector<std::vector<const ParsedSignal*>> members;
+  for (const auto& p : signals) {
+    auto it = std::find_if(s.frames.begin(), s.frames.end(), [&](const CanFrameSettings& f) {
+      return f.spec.id == p.id && f.mask == p.mask;
+    });
+    if (it == s.frames.end()) {
+      CanFrameSettings f;
+      f.spec.id = p.id;
+      f.spec.length = p.dlc;
+      f.mask = p.mask;
+      s.frames.push_back(std::move(f));
+      members.emplace_back();
+      it = s.frames.end() - 1;
+    }
+    const auto fi = static_cast<std::size_t>(it - s.frames.begin());
+    if (it->spec.length != p.dlc)
+      device.error_at(p.node, p.path + ": dlc " + std::to_string(p.dlc) + " differs from the " +
+                                  std::to_string(it->spec.length) + " given by signal '" + members[fi].front()->spec.name +
+                                  "' of the same frame; a frame has one length");
+    it->spec.signals.push_back(p.spec);
+    it->uses.push_back(p.use);
+    members[fi].push_back(&p);
+  }
+  for (std::size_t f = 0; f < s.frames.size(); ++f)
+    for (const auto& problem : check_layout(s.frames[f].spec)) {
+      const auto* p = members[f][problem.signal];
+      device.error_at(p->node, p->path + ": " + problem.message);
+    }
+  if (diags.error_count() != errors) return std::nullopt;
+  return s;
+}
+
+}  // namespace pb::can

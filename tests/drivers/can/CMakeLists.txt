@@ -1,0 +1,13 @@
+# The pure CAN parts (codec, frame layouts, CANaerospace), against frames written out by hand.
+pb_test(NAME test_can_signal_codec SOURCES test_signal_codec.cpp LIBS pb_can_codec)
+pb_test(NAME test_can_frame_codec SOURCES test_frame_codec.cpp LIBS pb_can_codec)
+pb_test(NAME test_can_canaerospace SOURCES test_canaerospace.cpp LIBS pb_can_codec)
+pb_test(NAME test_can_settings SOURCES test_can_settings.cpp LIBS pb_can_settings)
+pb_test(NAME test_can_driver SOURCES test_can_driver.cpp LIBS pb_driver_can)
+
+# build/bin/bench_can [frames]: frames/s read, decoded and delivered over a socketpair (no pass/fail).
+if(PB_BUILD_BENCH)
+  add_executable(bench_can bench_can.cpp)
+  target_link_libraries(bench_can PRIVATE pb_driver_can GTest::gtest)
+  set_target_properties(bench_can PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
