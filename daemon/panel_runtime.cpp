@@ -48,9 +48,12 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
   // The device's own time stamp: filters see when the value was measured, and the hot path
   // reads no clock.
   const double t = std::chrono::duration<double>(when - options_.epoch).count();
+  bool refreshed = false;
   for (const auto& route : d.routes[ch]) {
     Input& in = *inputs_[route.input];
     in.raw = value;
+    refreshed = refreshed || in.stale;
+    in.stale = false;
     std::optional<double> v;
     const bool press = value != 0;
     const bool edge = press && !in.pressed[route.role];
@@ -68,10 +71,27 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
     if (v) publish(in, *v);
     if (in.axis && in.axis->settling()) request_tick();
   }
+  if (refreshed && started_) {  // fresh again: the outputs it feeds slew back
+    refresh_parking(t);
+    for (auto& out : outputs_) drive(*out, t);
+    arm_tick();
+  }
 }
 
-void PanelRuntime::on_stale(Device&, drivers::ChannelId) {
-  // Inputs hold their last value; the outputs they feed park through the device state.
+void PanelRuntime::on_stale(Device& d, drivers::ChannelId ch) {
+  // The input holds its last value on the bus, but the outputs it feeds park (or hold, per
+  // output) until a fresh sample comes: a needle never shows a value nobody measured.
+  if (ch >= d.routes.size() || !started_) return;
+  bool changed = false;
+  for (const auto& route : d.routes[ch]) {
+    changed = changed || !inputs_[route.input]->stale;
+    inputs_[route.input]->stale = true;
+  }
+  if (!changed) return;
+  const double t = now();
+  refresh_parking(t);
+  for (auto& out : outputs_) drive(*out, t);
+  arm_tick();
 }
 
 void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::string_view why) {
@@ -189,6 +209,7 @@ void PanelRuntime::refresh_parking(double t) {
   for (auto& out : outputs_) {
     bool stale = out->sim_dependent && !sim_live_;
     for (auto d : out->source_devices) stale = stale || devices_[d]->state == drivers::DeviceState::offline;
+    for (auto i : out->source_inputs) stale = stale || inputs_[i]->stale;
     if (stale && !out->spec->hold_when_stale && !out->chain.parked()) out->chain.park(t);
     else if (!stale && out->chain.parked()) out->chain.unpark(t);
   }

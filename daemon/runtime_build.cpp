@@ -149,6 +149,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
 
   // Inputs.
   std::map<DatarefId, std::set<std::uint32_t>> devices_writing;  // dataref -> devices feeding it
+  std::map<DatarefId, std::uint32_t> input_writing;               // dataref -> its one input
   for (const auto& spec : cfg.inputs) {
     auto in = std::make_unique<Input>();
     in->spec = &spec;
@@ -172,6 +173,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     }
     if (!ok) continue;
     const auto index = static_cast<std::uint32_t>(rt->inputs_.size());
+    if (in->dataref != kNoDataref) input_writing[in->dataref] = index;
     in->pressed.assign(4, 0);
     for (std::uint32_t role = 0; role < spec.from.size(); ++role) {
       std::uint32_t r = role;
@@ -248,6 +250,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     std::set<std::uint32_t> sources;
     for (auto id : reads) {
       if (auto w = devices_writing.find(id); w != devices_writing.end()) sources.insert(w->second.begin(), w->second.end());
+      if (auto w = input_writing.find(id); w != input_writing.end()) out->source_inputs.push_back(w->second);
       if (!local.count(id)) {
         out->sim_dependent = true;
         if (id >= rt->sim_sourced_.size()) rt->sim_sourced_.resize(id + 1, 0);

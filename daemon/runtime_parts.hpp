@@ -39,6 +39,7 @@ struct PanelRuntime::Input {
   std::vector<char> pressed;  // per role, for edge detection (encoder buttons, commands)
   double raw = 0;
   double value = 0;
+  bool stale = false;  // its channel reported no fresh value; cleared by the next sample
 };
 
 struct PanelRuntime::Animation {
@@ -58,6 +59,7 @@ struct PanelRuntime::Output {
   std::uint32_t device = kNone;
   drivers::ChannelId channel = 0;
   std::vector<std::uint32_t> source_devices;  // devices whose inputs feed it
+  std::vector<std::uint32_t> source_inputs;   // inputs that write what it reads
   bool sim_dependent = false;                 // reads a dataref that comes from the sim
   double from_value = 0;
   explicit Output(OutputParams p) : chain(std::move(p)) {}

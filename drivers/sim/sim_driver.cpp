@@ -172,8 +172,10 @@ void SimDriver::tick() {
   const double t = now();
   update_dropout(t);
   for (auto& in : inputs_)
-    // `generate: none` channels (replayed or injected) report 0 once, then only what is given.
-    if (in.generator && (in.generator->kind != GeneratorKind::none || !in.sent)) emit(in, generate(*in.generator, t), t);
+    // `generate: none` channels (replayed or injected) report their value on start and after
+    // a dropout, otherwise only what is given.
+    if (in.generator && in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
+    else if (in.generator && !in.sent) emit(in, in.last, t);  // start, or back after a dropout
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
     for (auto& in : inputs_)
@@ -233,6 +235,13 @@ std::vector<drivers::ChannelInfo> SimDriver::channels() const {
 
 void SimDriver::inject(std::string_view channel, double value) {
   if (auto it = input_index_.find(channel); it != input_index_.end()) emit(inputs_[it->second], value, now());
+}
+
+void SimDriver::report_stale(std::string_view channel) {
+  if (auto it = input_index_.find(channel); it != input_index_.end()) {
+    inputs_[it->second].sent = false;  // the next value is reported even if unchanged
+    events_->on_stale(static_cast<ChannelId>(it->second));
+  }
 }
 
 double SimDriver::last_output(std::string_view channel) const {

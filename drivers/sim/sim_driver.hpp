@@ -43,6 +43,8 @@ class SimDriver final : public drivers::Driver {
   // Test hook: a new value of an input channel, delivered at once (as a real device would).
   void inject(std::string_view channel, double value);
   double last_output(std::string_view channel) const;
+  // Test hook: the channel has no fresh value (as a CAN signal past its timeout reports).
+  void report_stale(std::string_view channel);
 
  private:
   struct Input {

@@ -131,6 +131,22 @@ TEST_F(Fixture, HandoverCarriesPositionsSoTheNextPanelDoesNotJump) {
   EXPECT_NEAR(w[before].value, 1000.0 + where * 1000.0 / 270.0, 1.0);
 }
 
+TEST_F(Fixture, StaleInputParksTheOutputsItFeedsUntilAFreshSample) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  sim("engine").inject("oil", 50);
+  spin(20ms);
+  ASSERT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+  const auto oil_writes = writes("servo.1").size();
+  sim("engine").report_stale("rpm");  // e.g. a CAN signal past its timeout
+  spin(20ms);
+  EXPECT_NEAR(writes("servo.0").back().value, 1000.0, 1e-9);  // parked
+  EXPECT_EQ(writes("servo.1").size(), oil_writes);             // the oil gauge is not touched
+  sim("engine").inject("rpm", 1750);  // the same value, fresh again
+  spin(20ms);
+  EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
 TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {
   const std::string panel = R"(panel: t
 devices:
