@@ -135,6 +135,13 @@ std::optional<OutputSpec> read_output(const YAML::Node& node, std::size_t index,
   if (auto v = r.number("deadband", Need::optional, 0.0)) out.deadband = *v;
   if (auto v = r.number("park")) out.park = *v;
   if (auto v = r.choice("on_stale", {"park", "hold"})) out.hold_when_stale = *v == "hold";
+  if (auto v = r.boolean("off_when_parked")) out.off_when_parked = *v;
+  out.threshold = r.number("threshold");
+  if (auto v = r.choice("lit_when", {"above", "below"})) out.lit_below = *v == "below";
+  if (auto v = r.number("hysteresis", Need::optional, 0.0)) out.hysteresis = *v;
+  if (!out.threshold)
+    for (const char* key : {"lit_when", "hysteresis"})
+      if (r.has(key)) r.error(key, std::string(key) + " needs a threshold: (the level that lights the lamp)");
   r.finish();
   if (!usable || diags.error_count() > errors) return std::nullopt;
   return out;

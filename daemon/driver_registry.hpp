@@ -19,6 +19,8 @@ namespace pb::daemon {
 struct DriverContext {
   drivers::Clock::time_point epoch;
   std::shared_ptr<sim::OutputRecorder> recorder;
+  // Outlives reloads (owned by the host): what drivers hand to their successors.
+  std::shared_ptr<drivers::DriverMemory> memory;
 };
 
 struct DriverFamily {

@@ -32,6 +32,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   PanelRuntime::Options ro;
   ro.epoch = epoch_;
   ro.recorder = recorder_;
+  ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
   return out;

@@ -56,6 +56,7 @@ class PanelHost {
   boost::asio::io_context loop_;
   drivers::Clock::time_point epoch_ = drivers::Clock::now();
   std::shared_ptr<sim::OutputRecorder> recorder_ = std::make_shared<sim::OutputRecorder>();
+  std::shared_ptr<drivers::DriverMemory> memory_ = std::make_shared<drivers::DriverMemory>();  // across reloads
   std::unique_ptr<PanelRuntime> runtime_;
   // Declared after runtime_: destroyed first, so it never points at a dead runtime.
   std::unique_ptr<XPlaneBridge> xplane_;

@@ -37,9 +37,7 @@ void PanelRuntime::start() {
   evaluator_->evaluate_all(bus_.values());
   bus_.clear_changed();
   for (auto& out : outputs_) update_output(*out, t);
-  refresh_parking(t);
-  for (auto& out : outputs_) drive(*out, t);
-  arm_tick();
+  repark_all(t);
 }
 
 void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when) {
@@ -72,9 +70,7 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
     if (in.axis && in.axis->settling()) request_tick();
   }
   if (refreshed && started_) {  // fresh again: the outputs it feeds slew back
-    refresh_parking(t);
-    for (auto& out : outputs_) drive(*out, t);
-    arm_tick();
+    repark_all(t);
   }
 }
 
@@ -89,9 +85,7 @@ void PanelRuntime::on_stale(Device& d, drivers::ChannelId ch) {
   }
   if (!changed) return;
   const double t = now();
-  refresh_parking(t);
-  for (auto& out : outputs_) drive(*out, t);
-  arm_tick();
+  repark_all(t);
 }
 
 void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::string_view why) {
@@ -111,9 +105,7 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
   if (s != drivers::DeviceState::offline && before == drivers::DeviceState::offline)
     for (auto& out : outputs_)
       if (devices_[out->device].get() == &d && out->chain.position_known()) out->chain.set_position(out->chain.position());
-  refresh_parking(t);
-  for (auto& out : outputs_) drive(*out, t);
-  arm_tick();
+  repark_all(t);
 }
 
 void PanelRuntime::publish(Input& in, double value) {
@@ -140,9 +132,7 @@ void PanelRuntime::on_sim_state(bool live, std::string_view why) {
   if (!live) last_error_ = "sim stale: " + std::string(why);
   if (!started_) return;
   const double t = now();
-  refresh_parking(t);
-  for (auto& out : outputs_) drive(*out, t);
-  arm_tick();
+  repark_all(t);
 }
 
 void PanelRuntime::schedule_propagate() {
@@ -194,15 +184,35 @@ double PanelRuntime::source_value(const Output& out) const {
 
 void PanelRuntime::update_output(Output& out, double t) {
   out.from_value = source_value(out);
+  if (out.threshold) out.from_value = out.threshold->apply(out.from_value);
   out.chain.set_target(out.from_value, t);
 }
 
 void PanelRuntime::drive(Output& out, double t) {
   auto v = out.chain.advance(t);
-  if (!v) return;
   Device& d = *devices_[out.device];
   // A device that is not there loses the write; set_position() on its return rewrites it.
-  if (d.state != drivers::DeviceState::offline) d.driver->write(out.channel, *v);
+  if (d.state == drivers::DeviceState::offline) {
+    out.released = false;  // a device that returns is driven again, then released again
+    return;
+  }
+  if (v) {
+    d.driver->write(out.channel, *v);
+    out.released = false;
+  }
+  // `off_when_parked`: once the park value is reached, the device stops driving it (a servo
+  // with no pulse does not jitter at rest, stepper coils go cold).
+  if (out.spec->off_when_parked && !out.released && out.chain.parked() && !out.chain.settling() &&
+      out.chain.position_known()) {
+    d.driver->release(out.channel);
+    out.released = true;
+  }
+}
+
+void PanelRuntime::repark_all(double t) {
+  refresh_parking(t);
+  for (auto& out : outputs_) drive(*out, t);
+  arm_tick();
 }
 
 void PanelRuntime::refresh_parking(double t) {

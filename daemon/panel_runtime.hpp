@@ -61,6 +61,8 @@ class PanelRuntime {
   struct Options {
     drivers::Clock::time_point epoch = drivers::Clock::now();
     std::shared_ptr<sim::OutputRecorder> recorder;
+    // What drivers keep across reloads (a stepper's position); the host owns one for its life.
+    std::shared_ptr<drivers::DriverMemory> memory = std::make_shared<drivers::DriverMemory>();
     double tick_hz = 250;  // settling timer rate (smoothing, slew)
     // With a sim link, what comes from the sim is stale until its first data arrives (the
     // outputs that read it rest at park); without one, such datarefs simply read 0 (R5).
@@ -117,6 +119,7 @@ class PanelRuntime {
   void update_output(Output& out, double t);
   void drive(Output& out, double t);
   void refresh_parking(double t);
+  void repark_all(double t);  // parking follows staleness, then every output is driven
   void arm_tick();      // arms the settling timer if anything settles (scans)
   void request_tick();  // arms it unconditionally (cheap); tick() re-arms only if needed
   void tick();

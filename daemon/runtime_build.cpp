@@ -113,7 +113,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
 
   // Devices: parse each family's settings, create the driver (nothing is opened yet).
   std::map<std::string, std::uint32_t> device_index;
-  DriverContext ctx{rt->options_.epoch, rt->options_.recorder};
+  DriverContext ctx{rt->options_.epoch, rt->options_.recorder, rt->options_.memory};
   for (auto& parsed : parse_devices(cfg, diags)) {
     auto dev = std::make_unique<Device>();
     dev->runtime = rt.get();
@@ -224,6 +224,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     auto out = std::make_unique<Output>(std::move(p));
     out->spec = &spec;
     out->label = spec.from_text + " -> " + spec.to.text();
+    if (spec.threshold) out->threshold.emplace(*spec.threshold, spec.lit_below, spec.hysteresis);
     std::set<DatarefId> reads;
     if (spec.source == config::OutputSource::dataref) {
       out->dataref = rt->names_->intern(spec.dataref);

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "daemon/panel_runtime.hpp"
+#include "io/threshold.hpp"
 
 namespace pb::daemon {
 
@@ -62,6 +63,8 @@ struct PanelRuntime::Output {
   std::vector<std::uint32_t> source_inputs;   // inputs that write what it reads
   bool sim_dependent = false;                 // reads a dataref that comes from the sim
   double from_value = 0;
+  std::optional<Threshold> threshold;         // a lamp lit above (or below) a level
+  bool released = false;                      // release() sent since the last write
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 

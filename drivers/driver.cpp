@@ -11,4 +11,14 @@ const char* to_string(DeviceState s) {
   return "unknown";
 }
 
+void DriverMemory::put(const std::string& key, double value) { values_[key] = value; }
+
+std::optional<double> DriverMemory::get(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+void DriverMemory::forget(const std::string& key) { values_.erase(key); }
+
 }  // namespace pb::drivers

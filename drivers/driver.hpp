@@ -11,10 +11,15 @@
 //   4. write() any number of times: writes are coalesced per device (the latest value per
 //      channel wins) and flushed by the driver (at once, or at its bus's pace);
 //   5. stop(): the daemon has already written park values; the driver flushes them and closes.
+// release(channel) asks an output to stop driving (servo pulse off, stepper coils off) where it
+// is; the next write() drives it again. The daemon calls it after a park value was written to
+// an output whose panel entry says `off_when_parked: true`.
 // Samples and state changes are delivered to DriverEvents on the loop thread.
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -59,6 +64,20 @@ class DriverEvents {
   virtual void on_state(DeviceState state, std::string_view reason) = 0;
 };
 
+// What a driver must remember across a reload of its panel (a reload recreates every driver):
+// a stepper's position, so a needle is not homed again. Keys are the driver's own ("device/
+// channel"); the daemon keeps one DriverMemory for the life of the process (not across a
+// restart: after one, the position is unknown and homing is right).
+class DriverMemory {
+ public:
+  void put(const std::string& key, double value);
+  std::optional<double> get(const std::string& key) const;
+  void forget(const std::string& key);
+
+ private:
+  std::map<std::string, double> values_;
+};
+
 // Either a bound channel id or the reason it could not be bound.
 using BindResult = std::variant<ChannelId, std::string>;
 
@@ -73,6 +92,7 @@ class Driver {
   virtual BindResult bind_output(std::string_view channel) = 0;
   virtual void start(boost::asio::io_context& loop, DriverEvents& events) = 0;
   virtual void write(ChannelId channel, double value) = 0;
+  virtual void release(ChannelId /*channel*/) {}
   virtual void stop() = 0;
 
   virtual DeviceState state() const = 0;

@@ -1,3 +1,4 @@
+#include <cmath>
 #include "drivers/sim/output_recorder.hpp"
 
 #include <cerrno>
@@ -35,13 +36,25 @@ void write_json_string(std::FILE* f, const std::string& s) {
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
   std::lock_guard lock(mutex_);
   if (observer_) observer_(t, device, channel, value);
-  if (keep_) records_.push_back({t, device, channel, value});
+  if (keep_) records_.push_back({t, device, channel, value, false});
   if (!file_) return;
+  write_head(t, device, channel);
+  std::fprintf(file_, ",\"value\":%.15g}\n", value);
+}
+
+void OutputRecorder::record_release(double t, const std::string& device, const std::string& channel) {
+  std::lock_guard lock(mutex_);
+  if (keep_) records_.push_back({t, device, channel, std::nan(""), true});
+  if (!file_) return;
+  write_head(t, device, channel);
+  std::fputs(",\"released\":true}\n", file_);
+}
+
+void OutputRecorder::write_head(double t, const std::string& device, const std::string& channel) {
   std::fprintf(file_, "{\"t\":%.6f,\"device\":", t);
   write_json_string(file_, device);
   std::fputs(",\"channel\":", file_);
   write_json_string(file_, channel);
-  std::fprintf(file_, ",\"value\":%.15g}\n", value);
 }
 
 void OutputRecorder::flush() {

@@ -219,6 +219,11 @@ void SimDriver::write(ChannelId channel, double value) {
   if (context_.recorder) context_.recorder->record(now(), name_, outputs_[channel], value);
 }
 
+void SimDriver::release(ChannelId channel) {
+  if (channel >= outputs_.size() || state_ != DeviceState::online) return;
+  if (context_.recorder) context_.recorder->record_release(now(), name_, outputs_[channel]);
+}
+
 void SimDriver::stop() {
   if (timer_) timer_->cancel();
   timer_.reset();

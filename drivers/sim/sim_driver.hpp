@@ -35,6 +35,7 @@ class SimDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void release(drivers::ChannelId channel) override;  // recorded as {"released":true}
   void stop() override;
   drivers::DeviceState state() const override { return state_; }
   drivers::Counters counters() const override { return counters_; }

@@ -82,12 +82,38 @@ TEST(OutputsReader, CalibrateNotIncreasing) {
 TEST(OutputsReader, UnknownKeySuggests) {
   EXPECT_EQ(outputs("  - from: rpm.rotation\n    to: gauges/servo.0\n    slw: 360\n"),
             Lines{"p.yaml:15:5: error: outputs[0]: unknown key 'slw' (did you mean 'slew'?); valid keys: calibrate, "
-                  "deadband, from, limits, on_stale, park, slew or to"});
+                  "deadband, from, hysteresis, limits, lit_when, off_when_parked, on_stale, park, slew, "
+                  "threshold or to"});
 }
 
 TEST(OutputsReader, OnStaleChoice) {
   EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, on_stale: keep }\n"),
             Lines{"p.yaml:13:57: error: outputs[0].on_stale: unknown value 'keep'; valid: park or hold"});
+}
+
+TEST(OutputsReader, ThresholdLampAndOffWhenParked) {
+  Diagnostics d;
+  auto cfg = load_panel_text(
+      panel("  - { from: 'sim/volts', to: gauges/lamp.0, threshold: 24, lit_when: below, hysteresis: 0.5 }\n"
+            "  - { from: rpm.rotation, to: gauges/servo.0, off_when_parked: true }\n"),
+      "p.yaml", d);
+  ASSERT_TRUE(cfg) << d.format();
+  ASSERT_EQ(cfg->outputs.size(), 2u);
+  ASSERT_TRUE(cfg->outputs[0].threshold);
+  EXPECT_EQ(*cfg->outputs[0].threshold, 24.0);
+  EXPECT_TRUE(cfg->outputs[0].lit_below);
+  EXPECT_EQ(cfg->outputs[0].hysteresis, 0.5);
+  EXPECT_FALSE(cfg->outputs[0].off_when_parked);
+  EXPECT_TRUE(cfg->outputs[1].off_when_parked);
+  EXPECT_FALSE(cfg->outputs[1].threshold);
+}
+
+TEST(OutputsReader, LitWhenWithoutThresholdAndBadChoice) {
+  EXPECT_EQ(outputs("  - { from: 'sim/volts', to: gauges/lamp.0, lit_when: below }\n"),
+            Lines{"p.yaml:13:55: error: outputs[0].lit_when: lit_when needs a threshold: (the level that lights "
+                  "the lamp)"});
+  EXPECT_EQ(outputs("  - { from: 'sim/volts', to: gauges/lamp.0, threshold: 1, lit_when: under }\n"),
+            Lines{"p.yaml:13:69: error: outputs[0].lit_when: unknown value 'under'; valid: above or below"});
 }
 
 TEST(OutputsReader, NegativeSlewOutOfRange) {

@@ -7,6 +7,8 @@
 #   the ABI changes with security updates, so the version is read, never written down;
 # - keeps only vmlinuz and the modules listed in modules.txt (with their dependencies), plus
 #   a 1-2 MB initramfs of static busybox and the virtio/9p/overlay modules;
+# - builds gpio-sim (with irq_sim) out of tree when modules.txt names it: Debian's kernel
+#   does not enable them (build-gpio-sim.sh; cached per kernel version);
 # - is idempotent: when the kernel version, modules.txt and initramfs-init are unchanged, it
 #   reuses CACHE_DIR and takes well under a second.
 set -eu
@@ -41,7 +43,7 @@ fi
 KV=${KPKG#linux-image-}
 
 # The inputs that decide the cache's contents; any change rebuilds it.
-KEY="$KV $(cksum < "$HERE/modules.txt") $(cksum < "$HERE/initramfs-init")"
+KEY="$KV $(cksum < "$HERE/modules.txt") $(cksum < "$HERE/initramfs-init") $(cksum < "$HERE/build-gpio-sim.sh")"
 if [ -f "$CACHE/key" ] && [ "$(cat "$CACHE/key")" = "$KEY" ] && [ -f "$CACHE/initramfs.cpio.gz" ] \
    && [ -f "$CACHE/vmlinuz" ]; then
   say "cached kernel $KV in $CACHE"
@@ -62,6 +64,11 @@ fi
 FULL="$CACHE/unpacked"
 rm -rf "$FULL"
 dpkg -x "$DL/${KPKG}_"*.deb "$FULL"
+if grep -qx 'gpio-sim' "$HERE/modules.txt"; then
+  sh "$HERE/build-gpio-sim.sh" "$KV" "$CACHE/gpio-sim"
+  mkdir -p "$FULL/lib/modules/$KV/extra"
+  cp "$CACHE/gpio-sim/"*.ko "$FULL/lib/modules/$KV/extra/"
+fi
 depmod -b "$FULL" "$KV"
 
 # Only what the tests load: a small module tree the guest bind-mounts at /lib/modules/$KV.

@@ -1,3 +1,6 @@
-foreach(unit number_text piecewise_linear axis_input switch_input encoder_input output_chain)
-  pb_test(NAME test_${unit} SOURCES test_${unit}.cpp LIBS pb_core)
+# One test executable per unit of core/io: every test_<unit>.cpp here.
+file(GLOB _units CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${_units})
+  get_filename_component(name ${src} NAME_WE)
+  pb_test(NAME ${name} SOURCES ${src} LIBS pb_core)
 endforeach()

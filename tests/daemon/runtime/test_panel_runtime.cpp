@@ -168,5 +168,72 @@ outputs:
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
 }
 
+const char* kLampPanel = R"(panel: t
+devices:
+  engine: { driver: sim, channels: { volts: { generate: none }, rpm: { generate: none } } }
+  gauges: { driver: sim }
+inputs:
+  - { from: engine/volts, to: sim/volts }
+  - { from: engine/rpm, to: "sim/rpm[0]" }
+animations:
+  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
+outputs:
+  - { from: sim/volts, to: gauges/lamp.low_volts, threshold: 24, lit_when: below, hysteresis: 0.5 }
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0, off_when_parked: true }
+)";
+
+TEST_F(Fixture, ThresholdLightsALampBelowTheLevelWithHysteresis) {
+  build(kLampPanel);
+  auto lamp = [&] { return writes("lamp.low_volts").back().value; };
+  sim("engine").inject("volts", 28);
+  spin(20ms);
+  EXPECT_EQ(lamp(), 0.0);
+  sim("engine").inject("volts", 23.9);
+  spin(20ms);
+  EXPECT_EQ(lamp(), 1.0);
+  sim("engine").inject("volts", 24.3);  // within the hysteresis: stays lit
+  spin(20ms);
+  EXPECT_EQ(lamp(), 1.0);
+  sim("engine").inject("volts", 24.6);
+  spin(20ms);
+  EXPECT_EQ(lamp(), 0.0);
+}
+
+TEST_F(Fixture, OffWhenParkedReleasesTheChannelOnceParkIsReachedAndDrivesItAgainAfter) {
+  build(kLampPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  auto w = writes("servo.0");
+  ASSERT_FALSE(w.empty());
+  EXPECT_FALSE(w.back().released);
+  EXPECT_NEAR(w.back().value, 1500.0, 1e-9);
+  sim("engine").report_stale("rpm");  // parks: park value written, then released
+  spin(20ms);
+  w = writes("servo.0");
+  ASSERT_GE(w.size(), 2u);
+  EXPECT_TRUE(w.back().released);
+  EXPECT_NEAR(w[w.size() - 2].value, 1000.0, 1e-9);
+  const auto n = w.size();
+  spin(50ms);
+  EXPECT_EQ(writes("servo.0").size(), n);  // released once, not again and again
+  sim("engine").inject("rpm", 3500);  // fresh: driven again
+  spin(20ms);
+  w = writes("servo.0");
+  EXPECT_FALSE(w.back().released);
+  EXPECT_NEAR(w.back().value, 2000.0, 1e-9);
+  rt->stop();  // a stop parks and releases last
+  w = writes("servo.0");
+  EXPECT_TRUE(w.back().released);
+  EXPECT_NEAR(w[w.size() - 2].value, 1000.0, 1e-9);
+}
+
+TEST_F(Fixture, WithoutOffWhenParkedNothingIsReleased) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  rt->stop();
+  for (const auto& r : recorder->records()) EXPECT_FALSE(r.released) << r.channel;
+}
+
 }  // namespace
 }  // namespace pb::daemon
