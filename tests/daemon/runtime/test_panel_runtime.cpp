@@ -33,8 +33,7 @@ struct Fixture : ::testing::Test {
   std::unique_ptr<PanelRuntime> rt;
 
   void build(std::string text, std::string slew = "") {
-    auto pos = text.find("%SLEW%");
-    text.replace(pos, 6, slew);
+    if (auto pos = text.find("%SLEW%"); pos != std::string::npos) text.replace(pos, 6, slew);
     Diagnostics diags;
     auto panel = config::load_panel_text(text, "t.yaml", diags);
     ASSERT_TRUE(panel) << diags.format();
