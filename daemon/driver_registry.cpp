@@ -2,11 +2,19 @@
 
 #include "drivers/can/can_driver.hpp"
 #include "drivers/can/can_settings.hpp"
+#include "drivers/gpio/gpio_driver.hpp"
+#include "drivers/gpio/gpio_settings.hpp"
 #include "drivers/hid/hid_driver.hpp"
 #include "drivers/hid/hid_settings.hpp"
+#include "drivers/maestro/maestro_driver.hpp"
+#include "drivers/maestro/maestro_settings.hpp"
+#include "drivers/i2c/pca9685_driver.hpp"
+#include "drivers/i2c/pca9685_settings.hpp"
 #include "drivers/modbus/modbus_driver.hpp"
 #include "drivers/modbus/settings.hpp"
 #include "drivers/sim/sim_driver.hpp"
+#include "drivers/stepper/stepper_driver.hpp"
+#include "drivers/stepper/stepper_settings.hpp"
 
 namespace pb::daemon {
 
@@ -44,6 +52,38 @@ const std::vector<DriverFamily>& driver_families() {
        },
        [](const std::string& device, const std::any& settings, const DriverContext&) {
          return can::make_can_driver(device, std::any_cast<const can::CanSettings&>(settings));
+       }},
+      {"gpio", "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs (event fds in the loop)",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = gpio::parse_gpio_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext&) {
+         return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings));
+       }},
+      {"maestro", "Pololu Maestro servo controller: serial command port (compact/Pololu protocol) or native USB (libusb)",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = maestro::parse_maestro_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext&) {
+         return maestro::make_maestro_driver(device, std::any_cast<const maestro::MaestroSettings&>(settings));
+       }},
+      {"pca9685", "PCA9685 16-channel servo/PWM controller on a Linux I2C bus (/dev/i2c-N, i2c-dev ioctls)",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = i2c::parse_pca9685_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext&) {
+         return i2c::make_pca9685_driver(device, std::any_cast<const i2c::Pca9685Settings&>(settings));
+       }},
+      {"stepper", "gauge steppers (X27.168 / Switec X25) on step/dir drivers (VID6606) over GPIO lines (libgpiod)",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = stepper::parse_stepper_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
+         return stepper::make_stepper_driver(device, std::any_cast<const stepper::StepperSettings&>(settings), ctx.memory);
        }},
   };
   return families;

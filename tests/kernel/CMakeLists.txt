@@ -34,3 +34,48 @@ add_executable(vm_can_driver_test vm_can_driver_test.cpp)
 set_target_properties(vm_can_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_link_libraries(vm_can_driver_test PRIVATE pb_driver_can GTest::gtest_main)
 pb_kernel_test(NAME can_vcan_driver MODULES can can_raw vcan COMMAND $<TARGET_FILE:vm_can_driver_test>)
+
+# PCA9685 on i2c-stub (a register file at 0x40 on an SMBus-only adapter): the driver's init
+# bytes, LED bytes and release read back; then the real daemon running a panel on it.
+add_executable(vm_pca9685_driver_test vm_pca9685_driver_test.cpp)
+set_target_properties(vm_pca9685_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_pca9685_driver_test PRIVATE pb_driver_i2c GTest::gtest_main)
+pb_kernel_test(NAME pca9685_stub_driver MODULES i2c-dev i2c-stub chip_addr=0x40
+  COMMAND $<TARGET_FILE:vm_pca9685_driver_test>)
+
+add_executable(vm_pca9685_panel_test vm_pca9685_panel_test.cpp)
+set_target_properties(vm_pca9685_panel_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_pca9685_panel_test PRIVATE pb_config pb_i2c_pure GTest::gtest)
+target_compile_definitions(vm_pca9685_panel_test PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(vm_pca9685_panel_test panelbridge)
+pb_kernel_test(NAME pca9685_panel_run MODULES i2c-dev i2c-stub chip_addr=0x40
+  COMMAND $<TARGET_FILE:vm_pca9685_panel_test> $<TARGET_FILE:panelbridge>)
+
+# Maestro: the serial command port over a real CDC-ACM gadget (/dev/ttyACM0 <-> /dev/ttyGS0),
+# and native USB (libusb) against a FunctionFS gadget that answers as a Micro Maestro 6.
+add_executable(vm_maestro_acm_test vm_maestro_acm_test.cpp)
+set_target_properties(vm_maestro_acm_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_maestro_acm_test PRIVATE pb_driver_maestro GTest::gtest_main)
+pb_kernel_test(NAME maestro_acm_serial MODULES dummy_hcd libcomposite usb_f_acm cdc_acm
+  COMMAND $<TARGET_FILE:vm_maestro_acm_test>)
+add_executable(vm_maestro_ffs_test vm_maestro_ffs_test.cpp)
+set_target_properties(vm_maestro_ffs_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_maestro_ffs_test PRIVATE pb_driver_maestro GTest::gtest_main)
+pb_kernel_test(NAME maestro_ffs_usb MODULES dummy_hcd libcomposite usb_f_fs
+  COMMAND $<TARGET_FILE:vm_maestro_ffs_test> --gtest_filter=*ControlRequestsAndDecodedVariables)
+pb_kernel_test(NAME maestro_ffs_usb_mini MODULES dummy_hcd libcomposite usb_f_fs
+  COMMAND $<TARGET_FILE:vm_maestro_ffs_test> --gtest_filter=*MiniMaestro12*)
+
+# gpio: a gpio-sim chip made over configfs; pulls set and values read through its sysfs files;
+# encoder edges counted by the core's EncoderInput.
+add_executable(vm_gpio_driver_test vm_gpio_driver_test.cpp)
+set_target_properties(vm_gpio_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_gpio_driver_test PRIVATE pb_driver_gpio pb_core GTest::gtest_main)
+pb_kernel_test(NAME gpio_sim_driver MODULES gpio-sim COMMAND $<TARGET_FILE:vm_gpio_driver_test>)
+
+# stepper: step/dir/enable lines on a gpio-sim chip; dir and enable levels read back from the
+# sim's value files, steps from the driver's counters (gpio-sim outputs cannot be watched).
+add_executable(vm_stepper_driver_test vm_stepper_driver_test.cpp)
+set_target_properties(vm_stepper_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_stepper_driver_test PRIVATE pb_driver_stepper GTest::gtest_main)
+pb_kernel_test(NAME stepper_gpio_sim MODULES gpio-sim COMMAND $<TARGET_FILE:vm_stepper_driver_test>)

@@ -1,0 +1,60 @@
+#pragma once
+// GPIO lines of one chip in the Asio loop (libgpiod 1.6, v1 uAPI).
+//
+// Channels (see gpio_channels.hpp): each `inputs:` name (0/1), NAME.R.C for each key of each
+// `matrix:` (0/1, 1 = pressed), each `outputs:` name (write: >= 0.5 is on).
+//
+// Inputs: one edge-event request per line; its event fd joins the loop through a
+//   posix::stream_descriptor (async_wait(wait_read); the fd is libgpiod's, so the descriptor is
+//   released, never closed). Every wakeup reads all pending events, in order, each with the
+//   kernel's timestamp (converted to steady_clock), through the line's Debouncer; a pending
+//   level is committed by one debounce timer. No polling. On each (re)open every input's level
+//   is read and delivered, so switches match the panel at start.
+// Matrix: a timer ticks scan_hz * rows times a second. Each tick reads the columns of the row
+//   driven since the previous tick, debounces per key, then drives the next row. With
+//   `idle_rows: released` (default) rows are requested open-drain (active-low) or open-source
+//   (active-high): the rows not driven are high impedance (chips without open-drain support
+//   get it emulated by the kernel, which switches the line to input), so two keys pressed in
+//   one column cannot short a driven row to an idle one and no current flows through idle
+//   rows. `idle_rows: driven` drives idle rows inactive (push-pull; for matrices with a diode
+//   per key, and for gpio-sim, which cannot show a released line).
+// Outputs: write() sets the line at once; release() does nothing (a lamp stays as written;
+//   write 0 to turn it off). The latest values are driven again after a reopen.
+// States:
+//   offline  the chip is missing or vanished, or a line is unknown or busy (the reason names
+//            the chip and the line, with the chip's line names); reopened with backoff
+//            (reconnect_ms). A vanished chip is noticed by an fd error or by a presence check
+//            every 500 ms (a removed chip does not wake v1 event fds on every kernel).
+//   online   every line is requested.
+#include <memory>
+#include <string>
+
+#include "drivers/driver.hpp"
+#include "drivers/gpio/gpio_settings.hpp"
+
+namespace pb::gpio {
+
+class GpioDriver final : public drivers::Driver {
+ public:
+  GpioDriver(std::string name, GpioSettings settings);
+  ~GpioDriver() override;
+
+  drivers::BindResult bind_input(std::string_view channel) override;
+  drivers::BindResult bind_output(std::string_view channel) override;
+  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
+  void write(drivers::ChannelId channel, double value) override;
+  void release(drivers::ChannelId channel) override;
+  void stop() override;
+
+  drivers::DeviceState state() const override;
+  drivers::Counters counters() const override;
+  std::vector<drivers::ChannelInfo> channels() const override;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
+};
+
+std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings);
+
+}  // namespace pb::gpio

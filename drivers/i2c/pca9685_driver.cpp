@@ -1,0 +1,295 @@
+#include "drivers/i2c/pca9685_driver.hpp"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <algorithm>
+#include <bitset>
+#include <cstdio>
+#include <optional>
+#include <thread>
+
+#include "drivers/i2c/i2c_dev.hpp"
+#include "drivers/i2c/pca9685_image.hpp"
+#include "drivers/i2c/pca9685_init_sequence.hpp"
+#include "drivers/i2c/pca9685_registers.hpp"
+#include "drivers/i2c/pca9685_update_planner.hpp"
+
+namespace pb::i2c {
+
+namespace asio = boost::asio;
+using drivers::ChannelId;
+using drivers::DeviceState;
+namespace chip = pca9685;
+using chip::InitStep;
+
+struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
+  std::string name;
+  Pca9685Settings settings;
+  TransportOpener opener;
+  std::vector<InitStep> init_steps;
+  std::vector<unsigned> bindings;  // ChannelId -> chip channel
+  chip::RegisterImage image;
+  std::bitset<chip::kChannels> release_pending;  // released after their unsent pulse goes out
+
+  asio::io_context* loop = nullptr;
+  drivers::DriverEvents* events = nullptr;
+  std::unique_ptr<I2cTransport> transport;
+  std::optional<asio::steady_timer> retry_timer, init_timer;
+  std::size_t init_next = 0;  // the init step to run next while opening
+  bool ready = false;         // init sequence done on the open transport
+  bool flush_posted = false;
+  bool stopped = false;
+  bool opened_once = false;
+  drivers::Clock::duration backoff{};
+  DeviceState state = DeviceState::offline;
+  std::string last_reason;
+  drivers::Counters counters;
+
+  Impl(std::string n, Pca9685Settings s, TransportOpener o)
+      : name(std::move(n)), settings(std::move(s)), opener(std::move(o)) {
+    init_steps = chip::init_sequence({settings.prescale, settings.totem_pole, settings.invert});
+    if (!opener) {
+      const auto bus = settings.bus;
+      const auto address = settings.address;
+      opener = [bus, address](std::string& why) -> std::unique_ptr<I2cTransport> { return I2cDev::open(bus, address, why); };
+    }
+    backoff = settings.reconnect_initial;
+  }
+
+  std::string outputs_text() const {
+    std::string out;
+    for (auto c : settings.outputs) out += (out.empty() ? "" : ", ") + servo_channel_name(c);
+    return out;
+  }
+
+  drivers::BindResult bind_output(std::string_view channel) {
+    for (auto c : settings.outputs)
+      if (servo_channel_name(c) == channel) {
+        for (std::size_t i = 0; i < bindings.size(); ++i)
+          if (bindings[i] == c) return static_cast<ChannelId>(i);
+        bindings.push_back(c);
+        return static_cast<ChannelId>(bindings.size() - 1);
+      }
+    return "device '" + name + "' (pca9685) has no output channel '" + std::string(channel) + "'; its outputs: " +
+           outputs_text() + (settings.outputs.size() < chip::kChannels ? " (add it to `outputs:`)" : "");
+  }
+
+  // "pca9685 0x40 on /dev/i2c-1: ", the start of every state reason.
+  std::string where() const {
+    char text[64];
+    std::snprintf(text, sizeof text, "pca9685 0x%02X on %s: ", settings.address, settings.bus.c_str());
+    return text;
+  }
+
+  double period() const { return chip::period_us(settings.prescale, settings.oscillator_hz); }
+
+  // Reported when the state or the reason changes: the first failure after start() is news
+  // (the state was already offline), a retry failing the same way is not. The daemon's log line
+  // names the device already ("device servos offline: ..."), so the reason starts at the chip.
+  void set_state(DeviceState s, const std::string& reason) {
+    if (s == state && reason == last_reason) return;
+    state = s;
+    last_reason = reason;
+    if (events) events->on_state(s, reason);
+  }
+
+  void open() {
+    if (stopped) return;
+    std::string why;
+    transport = opener(why);
+    if (!transport) {
+      set_state(DeviceState::offline, where() + why);
+      schedule_retry();
+      return;
+    }
+    ready = false;
+    init_next = 0;
+    run_init();
+  }
+
+  // Runs init steps until a wait (then continues from a timer) or the end.
+  void run_init() {
+    while (init_next < init_steps.size()) {
+      const auto& step = init_steps[init_next++];
+      if (step.kind == InitStep::Kind::wait) {
+        init_timer->expires_after(step.wait);
+        init_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+          if (auto self = w.lock(); self && !ec && !self->stopped && self->transport) self->run_init();
+        });
+        return;
+      }
+      if (!write_step(step)) return;
+    }
+    initialised();
+  }
+
+  // stop() while the oscillator wait is pending: finish it here, blocking 500 us.
+  void finish_init_now() {
+    if (init_next > 0 && init_steps[init_next - 1].kind == InitStep::Kind::wait)
+      std::this_thread::sleep_for(init_steps[init_next - 1].wait);  // the timer's wait, not yet over
+    while (transport && init_next < init_steps.size()) {
+      const auto& step = init_steps[init_next++];
+      if (step.kind == InitStep::Kind::wait) std::this_thread::sleep_for(step.wait);
+      else if (!write_step(step)) return;
+    }
+    if (transport && !ready) initialised();
+  }
+
+  bool write_step(const InitStep& step) {
+    std::string why;
+    const std::uint8_t v = step.value;
+    if (transport->write(step.reg, std::span<const std::uint8_t>(&v, 1), why)) return true;
+    lost(why);
+    return false;
+  }
+
+  void initialised() {
+    ready = true;
+    if (opened_once) ++counters.reconnects;
+    opened_once = true;
+    backoff = settings.reconnect_initial;
+    image.mark_known_changed();
+    char text[96];
+    std::snprintf(text, sizeof text, "online at %.6g Hz (prescale %u, period %.1f us)", 1e6 / period(), settings.prescale,
+                  period());
+    set_state(DeviceState::online, where() + text);
+    flush();
+  }
+
+  void schedule_retry() {
+    if (stopped) return;
+    retry_timer->expires_after(backoff);
+    backoff = std::min(backoff * 2, drivers::Clock::duration(settings.reconnect_max));
+    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock(); self && !ec) self->open();
+    });
+  }
+
+  void lost(const std::string& why) {
+    ++counters.errors;
+    transport.reset();
+    ready = false;
+    if (init_timer) init_timer->cancel();
+    set_state(DeviceState::offline, where() + why);
+    schedule_retry();
+  }
+
+  void request_flush() {
+    if (flush_posted || !loop || stopped) return;
+    flush_posted = true;
+    asio::post(*loop, [w = weak_from_this()] {
+      if (auto self = w.lock()) {
+        self->flush_posted = false;
+        self->flush();
+      }
+    });
+  }
+
+  // Sends what changed; then the releases that waited for their channel's last pulse.
+  void flush() {
+    if (!send_changes()) return;
+    if (release_pending.none()) return;
+    for (unsigned c = 0; c < chip::kChannels; ++c)
+      if (release_pending[c]) image.release(c);
+    release_pending.reset();
+    send_changes();
+  }
+
+  bool send_changes() {
+    if (!ready || !transport) return false;  // kept in the image; sent once initialised
+    auto plan = chip::plan_update(image);
+    if (!plan) return true;
+    std::string why;
+    if (!transport->write(plan->reg, plan->bytes, why)) {
+      lost(why);
+      return false;
+    }
+    ++counters.writes_out;
+    image.clear_changed();
+    return true;
+  }
+
+  void write(ChannelId ch, double us) {
+    if (ch >= bindings.size()) return;
+    const auto counts = chip::off_count(us, settings.prescale, settings.oscillator_hz);
+    if (!counts) {
+      ++counters.errors;  // outside 0 <= pulse < period: the channel keeps its last pulse
+      return;
+    }
+    image.drive(bindings[ch], *counts);
+    release_pending.reset(bindings[ch]);
+    request_flush();
+  }
+
+  // The daemon releases right after writing the park value, often in the same loop turn:
+  // coalescing them would drop the park pulse, so a channel with an unsent pulse is released
+  // by a second transfer after it.
+  void release(ChannelId ch) {
+    if (ch >= bindings.size()) return;
+    const unsigned c = bindings[ch];
+    if (image.changed()[c]) release_pending.set(c);
+    else image.release(c);
+    request_flush();
+  }
+
+  void stop() {
+    if (stopped) return;
+    if (transport && !ready) finish_init_now();
+    flush();  // the park values
+    if (settings.on_stop == StopAction::release) {
+      for (auto c : bindings) image.release(c);
+      flush();
+    }
+    stopped = true;
+    if (retry_timer) retry_timer->cancel();
+    if (init_timer) init_timer->cancel();
+    transport.reset();
+    ready = false;
+    set_state(DeviceState::offline, "stopped");
+  }
+};
+
+Pca9685Driver::Pca9685Driver(std::string name, Pca9685Settings settings, TransportOpener opener)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(opener))) {}
+
+Pca9685Driver::~Pca9685Driver() {
+  impl_->events = nullptr;  // the daemon's events may already be gone
+  if (!impl_->stopped && impl_->loop) impl_->stop();
+}
+
+drivers::BindResult Pca9685Driver::bind_input(std::string_view channel) {
+  return "device '" + impl_->name + "' (pca9685) has no input channels (asked for '" + std::string(channel) +
+         "'); its outputs: " + impl_->outputs_text();
+}
+
+drivers::BindResult Pca9685Driver::bind_output(std::string_view channel) { return impl_->bind_output(channel); }
+
+void Pca9685Driver::start(asio::io_context& loop, drivers::DriverEvents& events) {
+  impl_->loop = &loop;
+  impl_->events = &events;
+  impl_->retry_timer.emplace(loop);
+  impl_->init_timer.emplace(loop);
+  impl_->open();
+}
+
+void Pca9685Driver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void Pca9685Driver::release(ChannelId channel) { impl_->release(channel); }
+void Pca9685Driver::stop() { impl_->stop(); }
+DeviceState Pca9685Driver::state() const { return impl_->state; }
+drivers::Counters Pca9685Driver::counters() const { return impl_->counters; }
+
+std::vector<drivers::ChannelInfo> Pca9685Driver::channels() const {
+  std::vector<drivers::ChannelInfo> out;
+  const double period = impl_->period();
+  char detail[96];
+  std::snprintf(detail, sizeof detail, "pulse 0..%.0f us (less than the period), %.2f us per count", period, period / 4096.0);
+  for (auto c : impl_->settings.outputs) out.push_back({servo_channel_name(c), drivers::Direction::output, detail});
+  return out;
+}
+
+std::unique_ptr<drivers::Driver> make_pca9685_driver(std::string name, const Pca9685Settings& settings) {
+  return std::make_unique<Pca9685Driver>(std::move(name), settings);
+}
+
+}  // namespace pb::i2c

@@ -1,0 +1,61 @@
+#pragma once
+// A PCA9685 16-channel, 12-bit PWM chip on a Linux I2C bus, driving servos (or servo-driven
+// gauges): output channels servo.0 .. servo.15, each taking a pulse width in microseconds.
+//
+// Values: a write of P us sets ON = 0 and OFF = round(P / period x 4096) (see
+// pca9685_registers.hpp); a pulse that is negative or not shorter than the period is refused
+// (counted in `errors`, the channel keeps its last pulse). release(ch) sets the channel full
+// off (LEDn_OFF_H bit 4): no pulse, so a parked servo stops hunting; the next write drives it.
+// A release right after a write whose pulse is unsent goes out in a second transfer after it,
+// so the park pulse is not lost.
+// Writes are coalesced: they update the register image, and one flush per loop turn (posted
+// to the loop) sends every changed channel in ONE auto-increment transfer (update planner).
+//
+// States:
+//   offline   the bus cannot be opened, the chip does not ACK, or a transfer failed: the
+//             reason names the bus and the address; reopened with backoff (reconnect_ms);
+//             writes and releases keep updating the image;
+//   (opening) the init sequence runs (SLEEP, PRE_SCALE, MODE2, wake, 500 us, RESTART): the
+//             state stays offline until it is done;
+//   online    initialised; after every (re)open all channels ever written or released are
+//             sent again (the chip may have lost power and be back at full off).
+// stop(): the daemon has written the park values; they are flushed at once (and the init
+// finished first if it was waiting for the oscillator). Then `on_stop: hold` (default) leaves
+// the chip pulsing the park values (servos hold their position under power), `on_stop:
+// release` sets every bound channel full off. The bus is closed either way.
+// Transfers are blocking ioctls on the loop thread (about 1.6 ms for all sixteen channels at
+// 400 kHz).
+#include <memory>
+#include <string>
+
+#include "drivers/driver.hpp"
+#include "drivers/i2c/i2c_transport.hpp"
+#include "drivers/i2c/pca9685_settings.hpp"
+
+namespace pb::i2c {
+
+class Pca9685Driver final : public drivers::Driver {
+ public:
+  // `opener` defaults to I2cDev::open(settings.bus, settings.address).
+  Pca9685Driver(std::string name, Pca9685Settings settings, TransportOpener opener = {});
+  ~Pca9685Driver() override;
+
+  drivers::BindResult bind_input(std::string_view channel) override;
+  drivers::BindResult bind_output(std::string_view channel) override;
+  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
+  void write(drivers::ChannelId channel, double value) override;
+  void release(drivers::ChannelId channel) override;
+  void stop() override;
+
+  drivers::DeviceState state() const override;
+  drivers::Counters counters() const override;
+  std::vector<drivers::ChannelInfo> channels() const override;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
+};
+
+std::unique_ptr<drivers::Driver> make_pca9685_driver(std::string name, const Pca9685Settings& settings);
+
+}  // namespace pb::i2c

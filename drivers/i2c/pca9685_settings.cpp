@@ -1,0 +1,136 @@
+#include "drivers/i2c/pca9685_settings.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+
+#include "config/yaml_reader.hpp"
+#include "drivers/i2c/pca9685_registers.hpp"
+
+namespace pb::i2c {
+
+namespace {
+
+const std::vector<std::string> kDrives = {"totem_pole", "open_drain"};
+const std::vector<std::string> kStops = {"hold", "release"};
+constexpr std::string_view kPrefix = "servo.";
+
+std::string hex(unsigned v) {
+  char b[8];
+  std::snprintf(b, sizeof b, "0x%02X", v);
+  return b;
+}
+
+std::string number_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::optional<unsigned> channel_number(std::string_view s) {
+  if (!s.starts_with(kPrefix)) return std::nullopt;
+  s.remove_prefix(kPrefix.size());
+  unsigned n = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+  if (ec != std::errc() || p != s.data() + s.size() || s.empty() || n >= pca9685::kChannels) return std::nullopt;
+  return n;
+}
+
+void read_outputs(config::MapReader& device, Pca9685Settings& s) {
+  auto list = device.node("outputs");
+  const std::string what = device.key_path("outputs");
+  const std::string valid = "servo.0 .. servo.15, or a range like servo.0..servo.7";
+  if (!list.IsSequence()) {
+    device.error("outputs", "expected a list of channels, e.g. [servo.0, servo.1] or [servo.0..servo.15]");
+    return;
+  }
+  for (const auto& item : list) {
+    auto text = config::to_string(item, device.file(), device.diags(), what);
+    if (!text) continue;
+    const auto dots = text->find("..");
+    std::optional<unsigned> a, b;
+    if (dots == std::string::npos) a = b = channel_number(*text);
+    else {
+      a = channel_number(std::string_view(*text).substr(0, dots));
+      b = channel_number(std::string_view(*text).substr(dots + 2));
+    }
+    if (!a || !b) {
+      device.error_at(item, what + ": '" + *text + "' is not a PCA9685 channel; valid: " + valid);
+      continue;
+    }
+    if (*b < *a) {
+      device.error_at(item, what + ": the range '" + *text + "' runs backwards; write the lower channel first");
+      continue;
+    }
+    for (unsigned c = *a; c <= *b; ++c) {
+      if (std::find(s.outputs.begin(), s.outputs.end(), c) != s.outputs.end()) {
+        device.error_at(item, what + ": servo." + std::to_string(c) + " is listed twice");
+        continue;
+      }
+      s.outputs.push_back(c);
+    }
+  }
+  std::sort(s.outputs.begin(), s.outputs.end());
+}
+
+}  // namespace
+
+std::string servo_channel_name(unsigned channel) { return std::string(kPrefix) + std::to_string(channel); }
+
+std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device) {
+  auto& diags = device.diags();
+  const auto errors = diags.error_count();
+  Pca9685Settings s;
+  device.allow({"driver", "outputs"});
+  if (device.has("bus")) {
+    auto n = device.node("bus", config::Need::required);
+    const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
+    unsigned number = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
+    if (!text.empty() && ec == std::errc() && p == text.data() + text.size()) s.bus = "/dev/i2c-" + std::to_string(number);
+    else if (text.starts_with("/dev/")) s.bus = text;
+    else device.error("bus", "expected an i2c-dev node like /dev/i2c-1 or its bus number (1), got '" + text + "'");
+  } else {
+    device.node("bus", config::Need::required);  // reports it missing, with the section's position
+  }
+  if (auto v = device.integer("address")) {
+    if (*v < 0x40 || *v > 0x7F)
+      device.error("address", "PCA9685 addresses are 0x40..0x7F (0x40 + the A5..A0 pins), got " +
+                                  (*v >= 0 && *v < 256 ? hex(static_cast<unsigned>(*v)) : std::to_string(*v)));
+    else s.address = static_cast<unsigned>(*v);
+  }
+  if (auto v = device.number("oscillator", config::Need::optional, 1e6, 50e6)) s.oscillator_hz = *v;
+  if (auto v = device.number("frequency", config::Need::optional, 1.0, 10000.0)) s.frequency_hz = *v;
+  const auto pre = pca9685::prescale_for(s.frequency_hz, s.oscillator_hz);
+  if (pre.clamped)
+    device.error(device.has("frequency") ? "frequency" : "oscillator",
+                 "frequency " + number_text(s.frequency_hz) + " Hz at oscillator " + number_text(s.oscillator_hz) +
+                     " Hz is out of range: PRE_SCALE must be 3..255, which allows " +
+                     pca9685::frequency_range_text(s.oscillator_hz));
+  s.prescale = pre.value;
+  if (auto v = device.choice("output_drive", kDrives)) s.totem_pole = *v == "totem_pole";
+  if (auto v = device.boolean("invert")) s.invert = *v;
+  if (device.has("outputs")) read_outputs(device, s);
+  else
+    for (unsigned c = 0; c < pca9685::kChannels; ++c) s.outputs.push_back(c);
+  if (auto v = device.choice("on_stop", kStops)) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
+  if (device.has("reconnect_ms")) {
+    auto p = device.node("reconnect_ms");
+    if (!p.IsSequence() || p.size() != 2) {
+      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
+    } else {
+      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
+      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
+      if (a && b) {
+        if (*a < 10 || *b < *a || *b > 600000) device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
+        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
+        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
+      }
+    }
+  }
+  device.finish();
+  if (diags.error_count() != errors) return std::nullopt;
+  return s;
+}
+
+}  // namespace pb::i2c

@@ -1,0 +1,318 @@
+#include "drivers/maestro/maestro_driver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <charconv>
+#include <optional>
+
+#include "drivers/maestro/protocol.hpp"
+#include "drivers/maestro/serial_link.hpp"
+#include "drivers/maestro/usb_link.hpp"
+
+namespace pb::maestro {
+
+namespace asio = boost::asio;
+using drivers::ChannelId;
+using drivers::Clock;
+using drivers::DeviceState;
+
+namespace {
+
+std::optional<unsigned> index_after(std::string_view channel, std::string_view prefix) {
+  if (!channel.starts_with(prefix)) return std::nullopt;
+  channel.remove_prefix(prefix.size());
+  unsigned n = 0;
+  auto [end, ec] = std::from_chars(channel.data(), channel.data() + channel.size(), n);
+  if (ec != std::errc() || end != channel.data() + channel.size() || channel.empty()) return std::nullopt;
+  return n;
+}
+
+}  // namespace
+
+std::unique_ptr<Link> make_link(asio::io_context& loop, const MaestroSettings& s) {
+  if (s.port) return std::make_unique<SerialLink>(loop, *s.port, Framing{s.device_number});
+  return std::make_unique<UsbLink>(s.model, s.serial);
+}
+
+struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
+  enum class Kind : std::uint8_t { servo, position, errors };
+  struct Binding {
+    Kind kind;
+    unsigned channel = 0;
+    std::optional<double> last;  // input: last delivered
+  };
+
+  std::string name;
+  MaestroSettings settings;
+  LinkFactory factory;
+  std::vector<Binding> bindings;
+  std::array<std::optional<std::uint16_t>, kMaxChannels> targets{};  // latest written, per channel
+  std::array<bool, kMaxChannels> dirty{};
+  bool flush_posted = false;
+
+  asio::io_context* loop = nullptr;
+  drivers::DriverEvents* events = nullptr;
+  std::unique_ptr<Link> link;
+  std::optional<asio::steady_timer> retry_timer, poll_timer;
+  bool querying = false;
+  bool stopped = false;
+  bool opened_once = false;
+  std::string opened_what;
+  Clock::duration backoff{};
+  DeviceState state = DeviceState::offline;
+  std::string state_reason;
+  drivers::Counters counters;
+
+  Impl(std::string n, MaestroSettings s, LinkFactory f)
+      : name(std::move(n)), settings(std::move(s)), factory(std::move(f)), backoff(settings.reconnect_initial) {
+    if (!factory) factory = make_link;
+  }
+
+  std::string prefix() const { return "device '" + name + "' (maestro)"; }
+
+  drivers::BindResult bind(std::string_view channel, bool input) {
+    const unsigned limit = settings.channel_limit();
+    Binding b{Kind::servo, 0, std::nullopt};
+    std::optional<unsigned> n;
+    if (input && channel == "errors") b.kind = Kind::errors;
+    else if (input && (n = index_after(channel, "position.")) && *n < limit) b = {Kind::position, *n, std::nullopt};
+    else if (!input && (n = index_after(channel, "servo.")) && *n < limit) b = {Kind::servo, *n, std::nullopt};
+    else {
+      const std::string last = std::to_string(limit - 1);
+      return prefix() + " has no " + (input ? "input" : "output") + " channel '" + std::string(channel) + "'; " +
+             (input ? "inputs: position.0 .. position." + last + ", errors" : "outputs: servo.0 .. servo." + last) +
+             (settings.model ? std::string(" (") + settings.model->product + ")" : std::string());
+    }
+    for (std::size_t i = 0; i < bindings.size(); ++i)
+      if (bindings[i].kind == b.kind && bindings[i].channel == b.channel) return static_cast<ChannelId>(i);
+    bindings.push_back(b);
+    return static_cast<ChannelId>(bindings.size() - 1);
+  }
+
+  // Reported when the state or its reason changes (the first offline reason too, and a new
+  // reason while offline: the port came back but is not a tty, ...); not on every retry.
+  void set_state(DeviceState s, const std::string& reason) {
+    if (s == state && reason == state_reason) return;
+    state = s;
+    state_reason = reason;
+    if (events) events->on_state(s, prefix() + ": " + reason);
+  }
+
+  std::vector<std::uint8_t> polled_channels() const {
+    std::vector<std::uint8_t> out;
+    for (const auto& b : bindings)
+      if (b.kind == Kind::position) out.push_back(static_cast<std::uint8_t>(b.channel));
+    return out;
+  }
+
+  void open() {
+    if (stopped) return;
+    if (!link) {
+      link = factory(*loop, settings);
+      link->on_lost = [w = weak_from_this()](const std::string& why) {
+        // Posted: the link reports from inside send()/query(); handle it once the call is done.
+        if (auto self = w.lock()) asio::post(*self->loop, [w, why] {
+            if (auto s = w.lock()) s->lost(why);
+          });
+      };
+    }
+    std::string what;
+    if (!link->open(what)) {
+      set_state(DeviceState::offline, what);
+      return schedule_retry();
+    }
+    unsigned highest = 0;
+    for (const auto& b : bindings)
+      if (b.kind != Kind::errors) highest = std::max(highest, b.channel + 1);
+    for (const auto& [ch, c] : settings.channels) highest = std::max(highest, ch + 1);
+    if (highest > link->channel_count()) {
+      link->close();
+      set_state(DeviceState::offline, what + " has " + std::to_string(link->channel_count()) + " channels, but channel " +
+                                          std::to_string(highest - 1) + " is used (set `model:` to the one you have)");
+      return schedule_retry();
+    }
+    if (opened_once) ++counters.reconnects;
+    opened_once = true;
+    opened_what = what;
+    backoff = settings.reconnect_initial;
+    querying = false;
+    std::vector<Command> start;
+    for (const auto& [ch, c] : settings.channels) {
+      if (c.speed) start.push_back({Command::Kind::speed, static_cast<std::uint8_t>(ch), *c.speed});
+      if (c.acceleration) start.push_back({Command::Kind::acceleration, static_cast<std::uint8_t>(ch), *c.acceleration});
+    }
+    for (unsigned ch = 0; ch < kMaxChannels; ++ch)
+      if (targets[ch]) start.push_back({Command::Kind::target, static_cast<std::uint8_t>(ch), *targets[ch]});
+    dirty.fill(false);
+    for (auto& b : bindings) b.last.reset();  // deliver every input afresh after a (re)open
+    set_state(DeviceState::online, "open: " + what);
+    send(start);
+    if (link->is_open()) arm_poll(std::chrono::milliseconds(0));
+  }
+
+  void send(const std::vector<Command>& cmds) {
+    if (cmds.empty() || !link || !link->is_open()) return;
+    counters.writes_out += cmds.size();
+    link->send(cmds);
+  }
+
+  void schedule_retry() {
+    retry_timer->expires_after(backoff);
+    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
+    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock(); self && !ec) self->open();
+    });
+  }
+
+  void lost(const std::string& why) {
+    if (stopped || !link) return;
+    ++counters.errors;
+    link->close();
+    poll_timer->cancel();
+    querying = false;
+    set_state(DeviceState::offline, why);
+    schedule_retry();
+  }
+
+  void arm_poll(Clock::duration after) {
+    poll_timer->expires_after(after);
+    poll_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
+      if (auto self = w.lock(); self && !ec) self->poll();
+    });
+  }
+
+  void poll() {
+    if (stopped || !link || !link->is_open()) return;
+    arm_poll(settings.poll);
+    if (querying) return;
+    querying = true;
+    const auto channels = polled_channels();
+    link->query(channels, [w = weak_from_this(), channels](std::optional<PollResult> r, const std::string& problem) {
+      if (auto self = w.lock()) self->answered(channels, r, problem);
+    });
+  }
+
+  void answered(const std::vector<std::uint8_t>& channels, const std::optional<PollResult>& r, const std::string& problem) {
+    querying = false;
+    if (stopped) return;
+    if (!r) {
+      ++counters.errors;
+      return set_state(DeviceState::degraded, problem);
+    }
+    ++counters.samples_in;
+    const auto now = Clock::now();
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      auto& b = bindings[i];
+      std::optional<double> v;
+      if (b.kind == Kind::errors) v = r->errors;
+      else if (b.kind == Kind::position) {
+        auto it = std::find(channels.begin(), channels.end(), b.channel);
+        if (it != channels.end() && static_cast<std::size_t>(it - channels.begin()) < r->positions.size())
+          v = r->positions[static_cast<std::size_t>(it - channels.begin())] / 4.0;
+      }
+      if (!v || b.last == v) continue;
+      b.last = v;
+      if (events) events->on_sample(static_cast<ChannelId>(i), *v, now);
+    }
+    if (r->errors) set_state(DeviceState::degraded, "errors: " + describe_errors(r->errors));
+    else set_state(DeviceState::online, "open: " + opened_what);
+  }
+
+  void set_target(ChannelId ch, std::uint16_t q) {
+    const unsigned c = bindings[ch].channel;
+    if (targets[c] == q && !dirty[c]) return;
+    targets[c] = q;
+    dirty[c] = true;
+    if (!loop || flush_posted) return;  // before start: sent on open
+    flush_posted = true;
+    asio::post(*loop, [w = weak_from_this()] {
+      if (auto self = w.lock()) self->flush();
+    });
+  }
+
+  void flush() {
+    flush_posted = false;
+    std::vector<Command> cmds;
+    for (unsigned c = 0; c < kMaxChannels; ++c)
+      if (dirty[c] && targets[c]) {
+        cmds.push_back({Command::Kind::target, static_cast<std::uint8_t>(c), *targets[c]});
+        dirty[c] = false;
+      }
+    send(cmds);  // offline: dropped here, every target is resent on open
+  }
+
+  void write(ChannelId ch, double us) {
+    if (ch >= bindings.size() || bindings[ch].kind != Kind::servo) return;
+    auto q = target_from_us(us);
+    if (!q) {
+      ++counters.dropped;  // NaN or outside 0..4095.75 us: not a pulse width the Maestro can make
+      return;
+    }
+    set_target(ch, *q);
+  }
+
+  void stop() {
+    if (stopped) return;
+    if (flush_posted && link && link->is_open()) flush();  // the park values the daemon just wrote
+    stopped = true;
+    if (retry_timer) retry_timer->cancel();
+    if (poll_timer) poll_timer->cancel();
+    if (link) link->close();
+    set_state(DeviceState::offline, "stopped");
+  }
+};
+
+MaestroDriver::MaestroDriver(std::string name, MaestroSettings settings, LinkFactory factory)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(factory))) {}
+
+MaestroDriver::~MaestroDriver() {
+  impl_->events = nullptr;  // the daemon's events may already be gone
+  if (!impl_->stopped && impl_->loop) impl_->stop();
+}
+
+drivers::BindResult MaestroDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
+drivers::BindResult MaestroDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
+
+void MaestroDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
+  impl_->loop = &loop;
+  impl_->events = &events;
+  impl_->retry_timer.emplace(loop);
+  impl_->poll_timer.emplace(loop);
+  impl_->open();
+}
+
+void MaestroDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+
+// Target 0 is the Maestro's "off": no more pulses on that channel (a servo goes limp where it is).
+void MaestroDriver::release(ChannelId channel) {
+  if (channel >= impl_->bindings.size() || impl_->bindings[channel].kind != Impl::Kind::servo) return;
+  impl_->set_target(channel, 0);
+}
+
+void MaestroDriver::stop() { impl_->stop(); }
+DeviceState MaestroDriver::state() const { return impl_->state; }
+drivers::Counters MaestroDriver::counters() const {
+  auto c = impl_->counters;
+  if (impl_->link) c.dropped += impl_->link->dropped();
+  return c;
+}
+
+std::vector<drivers::ChannelInfo> MaestroDriver::channels() const {
+  std::vector<drivers::ChannelInfo> out;
+  const unsigned n = impl_->settings.channel_limit();
+  for (unsigned c = 0; c < n; ++c)
+    out.push_back({"servo." + std::to_string(c), drivers::Direction::output, "pulse width us, 0..4095.75 (0 = off)"});
+  for (unsigned c = 0; c < n; ++c)
+    out.push_back({"position." + std::to_string(c), drivers::Direction::input, "reported position, us"});
+  out.push_back({"errors", drivers::Direction::input, "error register bits (serial_signal .. script_program_counter)"});
+  return out;
+}
+
+std::unique_ptr<drivers::Driver> make_maestro_driver(std::string name, const MaestroSettings& settings) {
+  return std::make_unique<MaestroDriver>(std::move(name), settings);
+}
+
+}  // namespace pb::maestro

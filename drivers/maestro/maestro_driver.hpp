@@ -1,0 +1,60 @@
+#pragma once
+// A Pololu Maestro servo controller: over its serial command port (`port:`) or native USB.
+//
+// Channels:
+//   servo.N      output: pulse width in microseconds (target = us x 4 quarter-us, 0..4095.75);
+//                0 stops the pulses (the Maestro's "off"), as does release().
+//   position.N   input: the position the Maestro reports (us), polled every `poll`.
+//   errors       input: the error register (bits, see protocol.hpp error_names()), polled too.
+// States:
+//   offline   the port or USB device is missing or vanished (the reason names it): reopened
+//             with backoff; targets are kept (latest per channel) and sent when it is back;
+//   online    open, and the last poll read no errors;
+//   degraded  the last poll read errors (the reason names them), or got no answer in time.
+// On every (re)open the configured speeds and accelerations are written first, then every target
+// written so far. Writes are coalesced per loop turn: the latest target per channel wins and all
+// changed channels go out together (one write() on the port).
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "drivers/driver.hpp"
+#include "drivers/maestro/link.hpp"
+#include "drivers/maestro/maestro_settings.hpp"
+
+namespace boost::asio {
+class io_context;
+}
+
+namespace pb::maestro {
+
+// Makes the device's link once the loop is known. Injectable for tests.
+using LinkFactory = std::function<std::unique_ptr<Link>(boost::asio::io_context& loop, const MaestroSettings& s)>;
+
+class MaestroDriver final : public drivers::Driver {
+ public:
+  MaestroDriver(std::string name, MaestroSettings settings, LinkFactory factory = {});
+  ~MaestroDriver() override;
+
+  drivers::BindResult bind_input(std::string_view channel) override;
+  drivers::BindResult bind_output(std::string_view channel) override;
+  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
+  void write(drivers::ChannelId channel, double value) override;
+  void release(drivers::ChannelId channel) override;
+  void stop() override;
+
+  drivers::DeviceState state() const override;
+  drivers::Counters counters() const override;
+  std::vector<drivers::ChannelInfo> channels() const override;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
+};
+
+// The link the settings ask for: SerialLink on `port`, else UsbLink.
+std::unique_ptr<Link> make_link(boost::asio::io_context& loop, const MaestroSettings& s);
+
+std::unique_ptr<drivers::Driver> make_maestro_driver(std::string name, const MaestroSettings& settings);
+
+}  // namespace pb::maestro

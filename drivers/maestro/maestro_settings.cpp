@@ -1,0 +1,125 @@
+#include "drivers/maestro/maestro_settings.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "config/yaml_reader.hpp"
+#include "drivers/maestro/protocol.hpp"
+
+namespace pb::maestro {
+
+std::optional<std::chrono::milliseconds> parse_duration(std::string_view text) {
+  double scale = 0;
+  if (text.ends_with("ms")) scale = 1, text.remove_suffix(2);
+  else if (text.ends_with("s")) scale = 1000, text.remove_suffix(1);
+  else return std::nullopt;
+  double v = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty() || !std::isfinite(v)) return std::nullopt;
+  return std::chrono::milliseconds(std::llround(v * scale));
+}
+
+namespace {
+
+std::string model_names() {
+  std::string out;
+  for (const auto& m : models()) out += (out.empty() ? "" : ", ") + std::string(m.name);
+  return out;
+}
+
+// "servo.N" -> N, when N is a plain decimal below `limit`.
+std::optional<unsigned> servo_index(std::string_view key) {
+  if (!key.starts_with("servo.")) return std::nullopt;
+  key.remove_prefix(6);
+  unsigned n = 0;
+  auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), n);
+  if (ec != std::errc() || end != key.data() + key.size() || key.empty()) return std::nullopt;
+  return n;
+}
+
+void read_channels(config::MapReader& device, MaestroSettings& s) {
+  auto map = device.node("channels");
+  if (!map.IsMap()) {
+    device.error("channels", "expected a mapping of servo.N: { speed, acceleration }");
+    return;
+  }
+  config::check_unique_keys(map, device.file(), device.diags(), device.key_path("channels"));
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const auto key = it->first.as<std::string>();
+    const auto n = servo_index(key);
+    if (!n || *n >= s.channel_limit()) {
+      device.error_at(it->first, device.key_path("channels") + ": unknown channel '" + key + "'; expected servo.0 .. servo." +
+                                     std::to_string(s.channel_limit() - 1) +
+                                     (s.model ? std::string(" (") + s.model->product + ")" : std::string()));
+      continue;
+    }
+    config::MapReader r(it->second, device.file(), device.diags(), device.key_path("channels") + "." + key);
+    if (!r.valid()) continue;
+    ChannelSettings c;
+    if (auto v = r.integer("speed", config::Need::optional, 0, kMaxSpeed)) c.speed = static_cast<std::uint16_t>(*v);
+    if (auto v = r.integer("acceleration", config::Need::optional, 0, kMaxAcceleration))
+      c.acceleration = static_cast<std::uint16_t>(*v);
+    r.finish();
+    s.channels[*n] = c;
+  }
+}
+
+}  // namespace
+
+std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device) {
+  auto& diags = device.diags();
+  const auto errors = diags.error_count();
+  MaestroSettings s;
+  device.allow({"driver"});
+  if (auto v = device.string("port")) {
+    if (v->empty() || v->front() != '/')
+      device.error("port", "expected a device path, e.g. /dev/ttyACM0 (omit `port` for native USB)");
+    s.port = *v;
+  }
+  if (auto v = device.string("serial")) {
+    if (s.port)
+      device.error("serial", "picks a Maestro on native USB; with `port:` the port names the device (omit one of them)");
+    s.serial = *v;
+  }
+  if (auto v = device.integer("device_number", config::Need::optional, 0, kMaxDeviceNumber)) {
+    if (!s.port)
+      device.error("device_number", "selects the Pololu protocol on the serial `port:`; native USB has no device number");
+    s.device_number = static_cast<std::uint8_t>(*v);
+  }
+  if (auto v = device.string("model")) {
+    s.model = model_by_name(*v);
+    if (!s.model) {
+      std::vector<std::string> names;
+      for (const auto& m : models()) names.emplace_back(m.name);
+      device.error("model", "unknown model '" + *v + "'" + config::did_you_mean(*v, names) + "; valid: " + model_names());
+    }
+  }
+  if (device.has("poll")) {
+    auto n = device.node("poll");
+    std::optional<std::chrono::milliseconds> d;
+    if (n.IsScalar()) d = parse_duration(n.Scalar());
+    if (!d || *d < std::chrono::milliseconds(10) || *d > std::chrono::seconds(60))
+      device.error("poll", "expected a period from 10ms to 60s, e.g. 100ms or 0.5s");
+    else s.poll = *d;
+  }
+  if (device.has("reconnect_ms")) {
+    auto p = device.node("reconnect_ms");
+    if (!p.IsSequence() || p.size() != 2) {
+      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
+    } else {
+      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
+      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
+      if (a && b) {
+        if (*a < 10 || *b < *a || *b > 600000) device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
+        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
+        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
+      }
+    }
+  }
+  if (device.has("channels")) read_channels(device, s);
+  device.finish();
+  if (diags.error_count() != errors) return std::nullopt;
+  return s;
+}
+
+}  // namespace pb::maestro

@@ -1,0 +1,163 @@
+#include "drivers/stepper/stepper_settings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "config/yaml_reader.hpp"
+
+namespace pb::stepper {
+
+namespace {
+
+const std::vector<std::string> kPresets = {"x27.168", "x25.168"};
+const std::vector<std::string> kHomeModes = {"at-start", "never"};
+const std::vector<std::string> kLevels = {"high", "low"};
+
+// X27.168 and Switec X25.168 are the same mechanism: 315 degrees in 1/3 degree steps. Speed
+// and acceleration follow the SwitecX25 library's ramp (333 -> 1667 steps/s over 300 steps,
+// about 4500 steps/s^2), kept under its top speed.
+void apply_preset(MotorSettings& m) {
+  m.steps_per_degree = 3;
+  m.range = 315;
+  m.max_speed = 500;
+  m.accel = 1500;
+  m.home_speed = 200;
+}
+
+// "1s", "500ms", "2.5s" or a plain number of seconds.
+std::optional<std::chrono::nanoseconds> read_duration(config::MapReader& r, std::string_view key) {
+  auto n = r.node(key);  // known even when absent: listed among the valid keys
+  if (!r.has(key)) return std::nullopt;
+  const std::string text = n.IsScalar() ? n.Scalar() : std::string();
+  double scale = 1.0;
+  std::string number = text;
+  if (text.size() > 2 && text.ends_with("ms")) {
+    scale = 1e-3;
+    number = text.substr(0, text.size() - 2);
+  } else if (text.size() > 1 && text.ends_with("s")) {
+    number = text.substr(0, text.size() - 1);
+  }
+  char* end = nullptr;
+  const double v = number.empty() ? NAN : std::strtod(number.c_str(), &end);
+  if (!std::isfinite(v) || end != number.c_str() + number.size() || v < 0 || v * scale > 86400) {
+    r.error(key, "expected a duration such as 1s, 500ms or 2.5 (seconds), from 0 to 86400 s, got '" + text + "'");
+    return std::nullopt;
+  }
+  return std::chrono::nanoseconds(std::llround(v * scale * 1e9));
+}
+
+std::optional<std::string> read_line(config::MapReader& r, std::string_view key, config::Need need) {
+  auto v = r.string(key, need);
+  if (v && v->empty()) {
+    r.error(key, "expected a line offset (17) or a line name (GPIO17)");
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<MotorSettings> read_motor(config::MapReader& r, const std::string& name) {
+  const auto errors = r.diags().error_count();
+  MotorSettings m;
+  m.name = name;
+  if (auto v = read_line(r, "step", config::Need::required)) m.step = *v;
+  if (auto v = read_line(r, "dir", config::Need::required)) m.dir = *v;
+  m.enable = read_line(r, "enable", config::Need::optional);
+  if (auto v = r.choice("enable_active", kLevels)) m.enable_active_low = *v == "low";
+  const bool preset = r.has("preset");
+  if (auto v = r.choice("preset", kPresets)) apply_preset(m);
+  const auto need = preset ? config::Need::optional : config::Need::required;
+  if (auto v = r.number("steps_per_degree", need, 0.001, 1000.0)) m.steps_per_degree = *v;
+  if (auto v = r.number("range", need, 0.001, 36000.0)) m.range = *v;
+  if (auto v = r.number("max_speed", need, 0.001, 1e6)) m.max_speed = *v;
+  if (auto v = r.number("accel", need, 0.001, 1e8)) m.accel = *v;
+  if (auto v = r.number("home_speed", config::Need::optional, 0.001, 1e6)) m.home_speed = *v;
+  else m.home_speed = std::min(m.home_speed, m.max_speed);
+  if (auto v = r.number("backlash", config::Need::optional, 0.0, 36000.0)) m.backlash = *v;
+  if (auto v = r.choice("home", kHomeModes)) m.home = *v == "never" ? HomeMode::never : HomeMode::at_start;
+  m.idle_off = read_duration(r, "idle_off");
+  if (auto v = r.boolean("reverse")) m.reverse = *v;
+  if (r.diags().error_count() == errors) {
+    if (m.range_steps() < 1)
+      r.error("range", "range x steps_per_degree must be at least one step, got " +
+                           std::to_string(m.range * m.steps_per_degree));
+    if (m.backlash > m.range) r.error("backlash", "must not exceed range (" + std::to_string(m.range) + " degrees)");
+    if (m.idle_off && !m.enable)
+      r.error("idle_off", "turning the coils off needs an enable line: add enable: <line> to motor '" + name + "'");
+    if (auto why = StepperMotion::validate(m.motion())) r.error("max_speed", *why);
+  }
+  r.finish();
+  if (r.diags().error_count() != errors) return std::nullopt;
+  return m;
+}
+
+}  // namespace
+
+int MotorSettings::range_steps() const { return static_cast<int>(std::lround(range * steps_per_degree)); }
+
+int MotorSettings::to_steps(double degrees) const {
+  const double d = std::clamp(degrees, 0.0, range);
+  return std::clamp(static_cast<int>(std::lround(d * steps_per_degree)), 0, range_steps());
+}
+
+StepperParams MotorSettings::motion() const {
+  StepperParams p;
+  p.max_speed = max_speed * steps_per_degree;
+  p.accel = accel * steps_per_degree;
+  p.range = range_steps();
+  p.backlash = static_cast<int>(std::lround(backlash * steps_per_degree));
+  p.home_speed = home_speed * steps_per_degree;
+  p.home_margin = std::max(3, (p.range + 9) / 10);
+  p.idle_off = idle_off;
+  return p;
+}
+
+std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device) {
+  auto& diags = device.diags();
+  const auto errors = diags.error_count();
+  StepperSettings s;
+  if (auto v = device.string("chip", config::Need::required)) {
+    if (v->empty()) device.error("chip", "expected a chip: gpiochip0, /dev/gpiochip0, 0 or the chip's label");
+    s.chip = *v;
+  }
+  const bool have_motors = device.has("motors");
+  auto motors = device.node("motors", config::Need::required);
+  if (have_motors && !motors.IsMap()) {
+    device.error("motors", "expected a mapping of motor name -> { step, dir, enable, preset, ... }");
+  } else if (have_motors) {
+    if (motors.size() == 0) device.error("motors", "expected at least one motor, e.g. asi: { step: 17, dir: 27, preset: x27.168 }");
+    config::check_unique_keys(motors, device.file(), diags, device.key_path("motors"));
+    for (const auto& kv : motors) {
+      const std::string name = kv.first.Scalar();
+      if (name.empty() || name.find('/') != std::string::npos) {
+        device.error_at(kv.first, device.key_path("motors") + ": motor name '" + name +
+                                      "' is a channel name: non-empty, without '/'");
+        continue;
+      }
+      config::MapReader r(kv.second, device.file(), diags, device.key_path("motors") + "." + name);
+      if (!r.valid()) continue;
+      if (auto m = read_motor(r, name)) s.motors.push_back(std::move(*m));
+    }
+  }
+  device.finish();
+
+  // One line drives one thing: a line named twice would step two motors at once.
+  std::map<std::string, std::string> used;  // line -> "motor.key"
+  for (const auto& m : s.motors) {
+    std::vector<std::pair<std::string, std::string>> lines = {{"step", m.step}, {"dir", m.dir}};
+    if (m.enable) lines.emplace_back("enable", *m.enable);
+    for (const auto& [key, line] : lines) {
+      const std::string who = m.name + "." + key;
+      auto [it, fresh] = used.emplace(line, who);
+      if (!fresh) {
+        const YAML::Node& all = motors;
+        device.error_at(all[m.name][key], device.key_path("motors") + "." + who + ": line " + line +
+                                              " is already used by " + it->second + "; each line drives one signal");
+      }
+    }
+  }
+  if (diags.error_count() != errors) return std::nullopt;
+  return s;
+}
+
+}  // namespace pb::stepper

@@ -1,0 +1,235 @@
+// The Maestro driver on its serial link, against a pseudo-terminal: the test holds the pty's
+// master side (what the Maestro would be), reads exactly what the driver wrote and answers its
+// queries. A pty is a real tty (termios raw mode, non-blocking reads, EIO when the master closes),
+// so nothing here is faked.
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <boost/asio/io_context.hpp>
+#include <functional>
+#include <variant>
+
+#include "drivers/maestro/maestro_driver.hpp"
+
+namespace pb::maestro {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::ChannelId;
+using drivers::DeviceState;
+using Bytes = std::vector<std::uint8_t>;
+
+struct Recorder : drivers::DriverEvents {
+  std::vector<std::pair<ChannelId, double>> samples;
+  std::vector<std::pair<DeviceState, std::string>> states;
+  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
+  void on_state(DeviceState s, std::string_view r) override { states.emplace_back(s, std::string(r)); }
+  std::string last_reason() const { return states.empty() ? "" : states.back().second; }
+};
+
+// The Maestro's side of the port.
+struct Pty {
+  int master = -1;
+  std::string path;
+  Pty() {
+    int slave = -1;
+    char name[128];
+    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    ::close(slave);  // the driver opens it by name
+    path = name;
+    ::fcntl(master, F_SETFL, O_NONBLOCK);
+  }
+  ~Pty() {
+    if (master >= 0) ::close(master);
+  }
+  void hang_up() {
+    ::close(master);
+    master = -1;
+  }
+  void answer(const Bytes& b) const { ASSERT_EQ(::write(master, b.data(), b.size()), ssize_t(b.size())); }
+};
+
+struct MaestroSerialDriver : ::testing::Test {
+  boost::asio::io_context loop;
+  Pty pty;
+  Recorder rec;
+  Bytes got;  // bytes the driver wrote, read from the master
+
+  MaestroSettings settings(std::optional<std::uint8_t> device_number = {}, std::chrono::milliseconds poll = 50ms) {
+    MaestroSettings s;
+    s.port = pty.path;
+    s.device_number = device_number;
+    s.poll = poll;
+    s.reconnect_initial = 20ms;
+    s.reconnect_max = 100ms;
+    return s;
+  }
+
+  // Runs the loop and collects the driver's bytes until `n` have come (or the time is up).
+  bool read_bytes(std::size_t n, std::chrono::milliseconds limit = 2000ms) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (got.size() < n && std::chrono::steady_clock::now() < end) {
+      loop.restart();
+      loop.run_for(5ms);
+      std::uint8_t buf[256];
+      for (ssize_t r; pty.master >= 0 && (r = ::read(pty.master, buf, sizeof buf)) > 0;) got.insert(got.end(), buf, buf + r);
+    }
+    return got.size() >= n;
+  }
+  Bytes take(std::size_t n) {
+    EXPECT_TRUE(read_bytes(n)) << "got only " << got.size() << " of " << n << " bytes";
+    Bytes out(got.begin(), got.begin() + std::min(n, got.size()));
+    got.erase(got.begin(), got.begin() + out.size());
+    return out;
+  }
+  bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 2000ms) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      loop.restart();
+      loop.run_for(5ms);
+    }
+    return true;
+  }
+};
+
+ChannelId id(const drivers::BindResult& r) {
+  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << std::get<std::string>(r);
+  return std::get<ChannelId>(r);
+}
+
+TEST_F(MaestroSerialDriver, StartWritesSpeedAndAccelerationThenTargetsCoalescedPerLoopTurn) {
+  auto s = settings({}, 60000ms);  // one poll, at start
+  s.channels[0] = {20, 5};
+  s.channels[3] = {std::nullopt, 7};
+  MaestroDriver drv("maestro", s);
+  const auto servo0 = id(drv.bind_output("servo.0"));
+  const auto servo3 = id(drv.bind_output("servo.3"));
+  drv.write(servo3, 1000);  // before start: kept, sent after the channel settings
+  drv.start(loop, rec);
+  EXPECT_EQ(drv.state(), DeviceState::online);
+  EXPECT_EQ(take(16), (Bytes{0x87, 0, 20, 0, 0x89, 0, 5, 0, 0x89, 3, 7, 0, 0x84, 3, 0x20, 0x1F}));
+  EXPECT_EQ(take(1), (Bytes{0xA1}));  // the first poll: Get Errors
+  pty.answer({0, 0});
+  // Three writes in one turn: the latest per channel goes out, both channels in one write.
+  drv.write(servo0, 1000);
+  drv.write(servo0, 1500);
+  drv.write(servo3, 2000);
+  EXPECT_EQ(take(8), (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 3, 0x40, 0x3E}));
+  // The same value again sends nothing; release() sends target 0 (no pulses).
+  drv.write(servo0, 1500);
+  drv.release(servo0);
+  EXPECT_EQ(take(4), (Bytes{0x84, 0, 0, 0}));
+  drv.write(servo0, std::nan(""));
+  drv.write(servo0, 5000);  // beyond 4095.75 us
+  EXPECT_EQ(drv.counters().dropped, 2u);
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, PololuProtocolWithDeviceNumber) {
+  auto s = settings(12);
+  s.channels[1] = {20, std::nullopt};
+  MaestroDriver drv("maestro", s);
+  const auto servo1 = id(drv.bind_output("servo.1"));
+  drv.start(loop, rec);
+  drv.write(servo1, 1500);
+  EXPECT_EQ(take(13), (Bytes{0xAA, 12, 0x07, 1, 20, 0, 0xAA, 12, 0x04, 1, 0x70, 0x2E, 0xAA}));
+  EXPECT_EQ(take(2), (Bytes{12, 0x21}));  // the poll's Get Errors (nothing else bound)
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, PollReadsPositionsAndErrorsAndErrorsDegrade) {
+  MaestroDriver drv("maestro", settings());
+  const auto pos2 = id(drv.bind_input("position.2"));
+  const auto pos0 = id(drv.bind_input("position.0"));
+  const auto errors = id(drv.bind_input("errors"));
+  drv.start(loop, rec);
+  EXPECT_EQ(take(5), (Bytes{0x90, 2, 0x90, 0, 0xA1}));
+  pty.answer({0x70, 0x17, 0xA0, 0x0F, 0x00, 0x00});  // 6000, 4000, no errors
+  ASSERT_TRUE(run_until([&] { return rec.samples.size() == 3; }));
+  EXPECT_EQ(rec.samples[0], (std::pair<ChannelId, double>{pos2, 1500.0}));
+  EXPECT_EQ(rec.samples[1], (std::pair<ChannelId, double>{pos0, 1000.0}));
+  EXPECT_EQ(rec.samples[2], (std::pair<ChannelId, double>{errors, 0.0}));
+  EXPECT_EQ(drv.state(), DeviceState::online);
+
+  EXPECT_EQ(take(5), (Bytes{0x90, 2, 0x90, 0, 0xA1}));
+  pty.answer({0x70, 0x17, 0xA0, 0x0F, 0x21, 0x00});  // unchanged positions; serial_signal + serial_timeout
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::degraded; }));
+  EXPECT_EQ(rec.samples.size(), 4u);  // only errors changed
+  EXPECT_EQ(rec.samples.back(), (std::pair<ChannelId, double>{errors, 33.0}));
+  EXPECT_EQ(rec.last_reason(), "device 'maestro' (maestro): errors: serial_signal, serial_timeout");
+
+  EXPECT_EQ(take(5), (Bytes{0x90, 2, 0x90, 0, 0xA1}));
+  pty.answer({0x70, 0x17, 0xA0, 0x0F, 0x00, 0x00});  // Get Errors cleared them
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; }));
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, NoAnswerInTimeDegradesAndTheNextAnswerRecovers) {
+  MaestroDriver drv("maestro", settings());
+  id(drv.bind_input("errors"));
+  drv.start(loop, rec);
+  EXPECT_EQ(take(1), (Bytes{0xA1}));
+  pty.answer({0x00});  // half an answer
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::degraded; }, 1000ms));
+  EXPECT_NE(rec.last_reason().find("no complete answer to Get Position/Get Errors within 250 ms (got 1 of 2 bytes)"),
+            std::string::npos)
+      << rec.last_reason();
+  EXPECT_NE(rec.last_reason().find(pty.path), std::string::npos);
+  got.clear();
+  EXPECT_EQ(take(1), (Bytes{0xA1}));
+  pty.answer({0x00, 0x00});
+  pty.answer({0x00, 0x00, 0x00});  // more than was asked: dropped, not taken for the next answer
+  ASSERT_TRUE(run_until([&] { return drv.counters().dropped == 3; })) << drv.counters().dropped;
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; }));
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, VanishedPortGoesOfflineNamingItAndRetries) {
+  MaestroDriver drv("maestro", settings());
+  const auto servo0 = id(drv.bind_output("servo.0"));
+  drv.start(loop, rec);
+  drv.write(servo0, 1500);
+  EXPECT_EQ(take(5), (Bytes{0x84, 0, 0x70, 0x2E, 0xA1}));
+  const auto path = pty.path;
+  pty.hang_up();  // the pty's slave reads EIO, then its /dev/pts entry is gone
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::offline; }));
+  EXPECT_NE(rec.last_reason().find("port " + path), std::string::npos) << rec.last_reason();
+  // Reopening fails (the node is gone) and is retried: the reason names the port each time.
+  ASSERT_TRUE(run_until([&] { return rec.last_reason().find("No such file") != std::string::npos ||
+                                     rec.last_reason().find("Input/output") != std::string::npos; }));
+  EXPECT_GE(drv.counters().errors, 1u);
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, MissingPortIsOfflineWithTheReason) {
+  auto s = settings();
+  s.port = "/dev/ttyNOPE9";
+  MaestroDriver drv("maestro", s);
+  drv.start(loop, rec);
+  EXPECT_EQ(drv.state(), DeviceState::offline);
+  EXPECT_EQ(rec.last_reason(), "device 'maestro' (maestro): port /dev/ttyNOPE9: No such file or directory");
+  drv.stop();
+}
+
+TEST_F(MaestroSerialDriver, BindingNamesWhatIsValid) {
+  auto s = settings();
+  s.model = model_by_name("micro6");
+  MaestroDriver drv("m", s);
+  EXPECT_EQ(std::get<std::string>(drv.bind_output("servo.6")),
+            "device 'm' (maestro) has no output channel 'servo.6'; outputs: servo.0 .. servo.5 (Micro Maestro 6)");
+  EXPECT_EQ(std::get<std::string>(drv.bind_input("servo.0")),
+            "device 'm' (maestro) has no input channel 'servo.0'; inputs: position.0 .. position.5, errors (Micro Maestro 6)");
+  EXPECT_EQ(id(drv.bind_input("position.5")), id(drv.bind_input("position.5")));
+  EXPECT_EQ(drv.channels().size(), 13u);
+}
+
+}  // namespace
+}  // namespace pb::maestro

@@ -1,0 +1,310 @@
+// The stepper driver with fake pins: its real worker thread steps in real time; the fake counts
+// the pulses and keeps the dir/enable levels. Motors here have a 30 degree range (90 steps,
+// homing 99) so each test takes well under a second.
+#include "drivers/stepper/stepper_driver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <boost/asio/io_context.hpp>
+#include <cmath>
+#include <functional>
+#include <iostream>
+
+#include "config/yaml_reader.hpp"
+#include "fake_step_dir_pins.hpp"
+
+namespace pb::stepper {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::ChannelId;
+using drivers::DeviceState;
+
+struct Recorder : drivers::DriverEvents {
+  std::vector<std::pair<DeviceState, std::string>> states;
+  void on_sample(ChannelId, double, drivers::Clock::time_point) override {}
+  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
+};
+
+StepperSettings settings(const std::string& motor_extra = "", int range = 30) {
+  Diagnostics d;
+  config::MapReader r(YAML::Load("chip: gpiochip0\nmotors:\n"
+                                 "  asi: { step: 17, dir: 27, enable: 22, preset: x27.168, range: " +
+                                 std::to_string(range) + motor_extra + " }\n"),
+                      "panel.yaml", d, "devices.steppers");
+  auto s = parse_stepper_settings(r);
+  EXPECT_TRUE(s) << d.format();
+  return *s;
+}
+
+class StepperDriverTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<StepperDriver> make(const StepperSettings& s) {
+    return std::make_unique<StepperDriver>("steppers", s, memory, bench.opener());
+  }
+  // Runs the loop (state events) until `done` or 5 s.
+  bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      loop.restart();
+      loop.run_for(2ms);
+    }
+    return true;
+  }
+  bool settled(StepperDriver& d) {
+    return until([&] {
+      auto s = d.status("asi");
+      return s && s->homed && s->at_rest;
+    });
+  }
+
+  boost::asio::io_context loop;
+  Recorder events;
+  FakeBench bench;
+  std::shared_ptr<drivers::DriverMemory> memory = std::make_shared<drivers::DriverMemory>();
+};
+
+TEST_F(StepperDriverTest, HomesAtStartWhenNothingIsRememberedThenMovesInDegrees) {
+  auto d = make(settings());
+  auto ch = d->bind_output("asi");
+  ASSERT_TRUE(std::holds_alternative<ChannelId>(ch));
+  d->start(loop, events);
+  ASSERT_TRUE(settled(*d));
+  auto lines = bench.lines("asi");
+  EXPECT_EQ(lines->down, 99);  // range 90 + margin 9, toward the stop
+  EXPECT_EQ(lines->up, 0);
+  EXPECT_EQ(d->status("asi")->position, 0);
+
+  d->write(std::get<ChannelId>(ch), 10.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 30 && d->status("asi")->at_rest; }));
+  EXPECT_EQ(lines->up, 30);
+  EXPECT_TRUE(lines->dir_up);
+  EXPECT_TRUE(lines->enabled);
+  EXPECT_EQ(lines->steps_while_disabled, 0);
+  EXPECT_EQ(d->state(), DeviceState::online);
+  EXPECT_EQ(d->counters().writes_out, 1u);
+  d->stop();
+}
+
+TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
+  auto lines = bench.lines("asi");
+  {
+    auto a = make(settings());
+    a->bind_output("asi");
+    a->start(loop, events);
+    ASSERT_TRUE(settled(*a));
+    a->write(0, 20.0);
+    a->stop();  // the move finishes inside stop(), then the position is remembered
+    EXPECT_EQ(memory->get("steppers/asi"), 60.0);
+  }
+  EXPECT_EQ(lines->net, -99 + 60);
+  const long down_before = lines->down;
+
+  auto b = make(settings());
+  b->bind_output("asi");
+  b->start(loop, events);
+  auto s = b->status("asi");
+  EXPECT_TRUE(s->homed);
+  EXPECT_EQ(s->position, 60);
+  b->write(0, 10.0);
+  ASSERT_TRUE(until([&] { return b->status("asi")->position == 30 && b->status("asi")->at_rest; }));
+  EXPECT_EQ(lines->down - down_before, 30);  // exactly the move: no homing run
+  b->stop();
+  EXPECT_EQ(memory->get("steppers/asi"), 30.0);
+}
+
+TEST_F(StepperDriverTest, BacklashSlackIsRememberedToo) {
+  auto lines = bench.lines("asi");
+  {
+    auto a = make(settings(", backlash: 1"));  // 3 steps
+    a->start(loop, events);
+    ASSERT_TRUE(settled(*a));
+    a->write(0, 10.0);
+    a->stop();
+  }
+  EXPECT_EQ(lines->up, 30 + 3);  // the first move up after homing takes up the slack
+  auto b = make(settings(", backlash: 1"));
+  b->start(loop, events);
+  b->write(0, 15.0);
+  ASSERT_TRUE(until([&] { return b->status("asi")->position == 45 && b->status("asi")->at_rest; }));
+  EXPECT_EQ(lines->up, 33 + 15);  // same direction: no slack again
+  b->stop();
+}
+
+TEST_F(StepperDriverTest, ALineFailureForgetsThePositionAndHomesWhenBack) {
+  memory->put("steppers/asi", 45);
+  auto lines = bench.lines("asi");
+  auto d = make(settings());
+  d->start(loop, events);
+  d->write(0, 25.0);
+  ASSERT_TRUE(until([&] { return lines->up > 5; }));
+  lines->fail_next_step = true;
+  ASSERT_TRUE(until([&] { return d->state() == DeviceState::offline; }));
+  EXPECT_FALSE(d->status("asi")->homed);
+  // Reopened after the backoff, it homes (from wherever it is), then goes on to 25 degrees.
+  ASSERT_TRUE(until([&] { return d->state() == DeviceState::online; }));
+  ASSERT_TRUE(until([&] { return d->status("asi")->homed && d->status("asi")->position == 75 && d->status("asi")->at_rest; }));
+  EXPECT_GE(lines->down, 99);
+  EXPECT_GE(d->counters().errors, 1u);
+  EXPECT_EQ(d->counters().reconnects, 1u);
+  d->stop();
+  EXPECT_EQ(memory->get("steppers/asi"), 75.0);
+}
+
+TEST_F(StepperDriverTest, StoppedWhileLostRemembersNothing) {
+  memory->put("steppers/asi", 45);
+  auto lines = bench.lines("asi");
+  auto d = make(settings());
+  d->start(loop, events);
+  d->write(0, 25.0);
+  ASSERT_TRUE(until([&] { return lines->up > 5; }));
+  bench.fail_opens = 1000;  // the chip stays away
+  lines->fail_next_step = true;
+  ASSERT_TRUE(until([&] { return d->state() == DeviceState::offline; }));
+  d->stop();
+  EXPECT_FALSE(memory->get("steppers/asi"));
+}
+
+TEST_F(StepperDriverTest, DestroyedWithoutStopRemembersNothingNew) {
+  memory->put("steppers/asi", 45);
+  {
+    auto d = make(settings());
+    d->start(loop, events);
+    d->write(0, 5.0);
+  }
+  EXPECT_EQ(memory->get("steppers/asi"), 45.0);  // untouched: neither stored nor forgotten
+}
+
+TEST_F(StepperDriverTest, HomeNeverTrustsZero) {
+  auto d = make(settings(", home: never"));
+  d->start(loop, events);
+  EXPECT_TRUE(d->status("asi")->homed);
+  d->write(0, 5.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 15 && d->status("asi")->at_rest; }));
+  EXPECT_EQ(bench.lines("asi")->down, 0);
+  EXPECT_EQ(bench.lines("asi")->up, 15);
+  d->stop();
+}
+
+TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
+  auto d = make(settings(", home: never, idle_off: 150ms"));
+  d->start(loop, events);
+  auto lines = bench.lines("asi");
+  d->write(0, 3.0);
+  ASSERT_TRUE(until([&] { return lines->up == 9; }));
+  const auto last = std::chrono::steady_clock::now();
+  EXPECT_TRUE(lines->enabled);
+  ASSERT_TRUE(until([&] { return !lines->enabled; }, 2000ms));
+  const auto off_after = std::chrono::steady_clock::now() - last;
+  EXPECT_GE(off_after, 120ms);  // not before idle_off (less the loop's polling slack)
+  EXPECT_LT(off_after, 600ms);
+  EXPECT_EQ(d->status("asi")->position, 9);
+  d->write(0, 4.0);
+  ASSERT_TRUE(until([&] { return lines->up == 12; }));
+  EXPECT_EQ(lines->steps_while_disabled, 0);
+  d->stop();
+  EXPECT_FALSE(lines->enabled);  // stop() leaves the coils off
+}
+
+TEST_F(StepperDriverTest, ReleaseTurnsCoilsOffAtOnceAndKeepsThePosition) {
+  auto d = make(settings(", home: never"));  // no idle_off: coils would stay on
+  d->start(loop, events);
+  auto lines = bench.lines("asi");
+  d->write(0, 2.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 6 && d->status("asi")->at_rest; }));
+  ASSERT_TRUE(until([&] { return lines->enabled.load(); }));
+  d->release(0);
+  ASSERT_TRUE(until([&] { return !lines->enabled; }, 200ms));
+  EXPECT_EQ(d->status("asi")->position, 6);
+  d->write(0, 3.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 9; }));
+  EXPECT_EQ(lines->steps_while_disabled, 0);
+  d->stop();
+  EXPECT_EQ(memory->get("steppers/asi"), 9.0);
+}
+
+TEST_F(StepperDriverTest, WritesAreClampedToTheRangeAndNonNumbersCounted) {
+  auto d = make(settings(", home: never"));
+  d->start(loop, events);
+  d->write(0, 1000.0);
+  d->write(0, std::nan(""));
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 90 && d->status("asi")->at_rest; }));
+  EXPECT_EQ(d->counters().errors, 1u);
+  d->stop();
+}
+
+TEST_F(StepperDriverTest, OfflineWhileTheLinesCannotBeOpenedThenOnline) {
+  bench.fail_opens = 1;
+  auto d = make(settings(", home: never"));
+  d->start(loop, events);
+  ASSERT_TRUE(until([&] { return events.states.size() >= 2; }));  // delivered on the loop
+  EXPECT_EQ(d->state(), DeviceState::online);
+  EXPECT_EQ(events.states[0].first, DeviceState::offline);
+  EXPECT_NE(events.states[0].second.find("device 'steppers'"), std::string::npos) << events.states[0].second;
+  EXPECT_NE(events.states[0].second.find("gpiochip9"), std::string::npos) << events.states[0].second;
+  EXPECT_EQ(events.states[1].first, DeviceState::online);
+  d->stop();
+  EXPECT_EQ(events.states.back().first, DeviceState::offline);
+}
+
+TEST_F(StepperDriverTest, TwoMotorsOfOneDeviceStepTogether) {
+  Diagnostics diag;
+  config::MapReader r(YAML::Load("chip: gpiochip0\nmotors:\n"
+                                 "  asi: { step: 1, dir: 2, preset: x27.168, range: 30, home: never }\n"
+                                 "  rpm: { step: 3, dir: 4, preset: x27.168, range: 60, home: never }\n"),
+                      "panel.yaml", diag, "devices.steppers");
+  auto s = parse_stepper_settings(r);
+  ASSERT_TRUE(s) << diag.format();
+  auto d = make(*s);
+  const auto asi = std::get<ChannelId>(d->bind_output("asi"));
+  const auto rpm = std::get<ChannelId>(d->bind_output("rpm"));
+  d->start(loop, events);
+  d->write(asi, 30.0);
+  d->write(rpm, 60.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 90 && d->status("rpm")->position == 180; }));
+  EXPECT_EQ(bench.lines("asi")->up, 90);
+  EXPECT_EQ(bench.lines("rpm")->up, 180);
+  // Interleaved, not one after the other: rpm's first step comes before asi's last.
+  EXPECT_LT(bench.lines("rpm")->times.front(), bench.lines("asi")->times.back());
+  d->stop();
+}
+
+TEST_F(StepperDriverTest, RealStepSpacingNeverBeatsMaxSpeed) {
+  // A late wake-up delays the following steps; it never squeezes two together. 600 steps of a
+  // full-size X27.168: 250 accelerating to 1500 steps/s, 100 cruising, 250 braking; the
+  // planned duration is 2 * 1500 / 4500 + 100 / 1500 = 0.733 s.
+  auto d = make(settings(", home: never", 315));
+  d->start(loop, events);
+  d->write(0, 200.0);
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
+  auto lines = bench.lines("asi");
+  std::lock_guard g(lines->times_mutex);
+  ASSERT_EQ(lines->times.size(), 600u);
+  auto shortest = std::chrono::steady_clock::duration::max();
+  for (std::size_t i = 1; i < lines->times.size(); ++i) shortest = std::min(shortest, lines->times[i] - lines->times[i - 1]);
+  const auto floor = std::chrono::nanoseconds(1000000000 / 1500);
+  EXPECT_GE(shortest, floor * 9 / 10) << "shortest interval " << std::chrono::nanoseconds(shortest).count() << " ns";
+  const double ms = std::chrono::duration<double, std::milli>(lines->times.back() - lines->times.front()).count();
+  EXPECT_GE(ms, 725);  // not faster than the plan (first to last step: 599 intervals)
+  std::cout << "[ measured ] 600 steps in " << ms << " ms (planned 733); shortest interval "
+            << std::chrono::nanoseconds(shortest).count() << " ns (max speed: " << floor.count() << " ns)\n";
+  d->stop();
+}
+
+TEST_F(StepperDriverTest, BindErrorsNameTheDeviceAndTheMotors) {
+  auto d = make(settings());
+  auto in = d->bind_input("asi");
+  ASSERT_TRUE(std::holds_alternative<std::string>(in));
+  EXPECT_NE(std::get<std::string>(in).find("outputs"), std::string::npos) << std::get<std::string>(in);
+  auto out = d->bind_output("as");
+  ASSERT_TRUE(std::holds_alternative<std::string>(out));
+  EXPECT_NE(std::get<std::string>(out).find("device 'steppers'"), std::string::npos);
+  EXPECT_NE(std::get<std::string>(out).find("did you mean 'asi'"), std::string::npos) << std::get<std::string>(out);
+  ASSERT_EQ(d->channels().size(), 1u);
+  EXPECT_EQ(d->channels()[0].name, "asi");
+  EXPECT_NE(d->channels()[0].detail.find("90 steps"), std::string::npos) << d->channels()[0].detail;
+}
+
+}  // namespace
+}  // namespace pb::stepper

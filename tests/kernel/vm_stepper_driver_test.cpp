@@ -1,0 +1,198 @@
+// Runs INSIDE the test VM (tests/kernel/runvm.sh), against the real kernel GPIO stack: a
+// gpio-sim chip made through configfs stands in for the step/dir driver board; the stepper
+// driver requests its lines through libgpiod and steps them from its worker thread. gpio-sim
+// output lines cannot be watched for edges, so pulses are counted in the unit tests (fake
+// pins); here the dir and enable levels are read back from the sim's `value` files and the
+// driver's own position and step counters say it reached its target.
+#include <boost/asio/io_context.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <gtest/gtest.h>
+#include <variant>
+
+#include "config/yaml_reader.hpp"
+#include "drivers/stepper/stepper_driver.hpp"
+
+namespace pb::stepper {
+namespace {
+
+using namespace std::chrono_literals;
+using drivers::ChannelId;
+using drivers::DeviceState;
+namespace fs = std::filesystem;
+
+constexpr const char* kConfig = "/sys/kernel/config/gpio-sim";
+constexpr const char* kLabel = "pb-vm-stepper";
+constexpr unsigned kStep = 0, kDir = 1, kEnable = 2, kStep2 = 4, kDir2 = 5, kEnable2 = 6;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  std::string s;
+  std::getline(f, s);
+  return s;
+}
+void write_text(const fs::path& p, const std::string& v) {
+  std::ofstream f(p);
+  f << v;
+  f.flush();
+  ASSERT_TRUE(f.good()) << "writing '" << v << "' to " << p;
+}
+
+// An 8-line gpio-sim chip, made live through configfs and removed again.
+class SimChip {
+ public:
+  SimChip() : dir_(fs::path(kConfig) / "pbstepper") {
+    fs::create_directory(dir_);
+    fs::create_directory(dir_ / "bank0");
+    write_text(dir_ / "bank0" / "num_lines", "8");
+    write_text(dir_ / "bank0" / "label", kLabel);
+    write_text(dir_ / "live", "1");
+    chip_ = read_text(dir_ / "bank0" / "chip_name");
+    sys_ = fs::path("/sys/devices/platform") / read_text(dir_ / "dev_name") / chip_;
+  }
+  ~SimChip() {
+    write_text(dir_ / "live", "0");
+    fs::remove(dir_ / "bank0");
+    fs::remove(dir_);
+  }
+  const std::string& chip() const { return chip_; }
+  // What the driver drives on the line (physical level).
+  int value(unsigned line) const { return std::stoi(read_text(sys_ / ("sim_gpio" + std::to_string(line)) / "value")); }
+
+ private:
+  fs::path dir_, sys_;
+  std::string chip_;
+};
+
+struct Recorder : drivers::DriverEvents {
+  std::vector<std::pair<DeviceState, std::string>> states;
+  void on_sample(ChannelId, double, drivers::Clock::time_point) override {}
+  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
+};
+
+StepperSettings settings(const std::string& chip, const std::string& motors) {
+  Diagnostics d;
+  config::MapReader r(YAML::Load("chip: " + chip + "\nmotors:\n" + motors), "panel.yaml", d, "devices.steppers");
+  auto s = parse_stepper_settings(r);
+  EXPECT_TRUE(s) << d.format();
+  return s ? *s : StepperSettings{};
+}
+
+// 30 degrees of a X27.168: 90 steps, homing 99.
+const std::string kAsi = "  asi: { step: 0, dir: 1, enable: 2, preset: x27.168, range: 30, idle_off: 1500ms }\n";
+
+class StepperSimTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::system("mount -t configfs none /sys/kernel/config 2>/dev/null");
+    ASSERT_TRUE(fs::exists(kConfig)) << "gpio-sim not loaded (configfs has no gpio-sim)";
+  }
+  bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 20s) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      loop.restart();
+      loop.run_for(5ms);
+    }
+    return true;
+  }
+  bool arrived(StepperDriver& d, const std::string& motor, int position) {
+    return until([&] {
+      auto s = d.status(motor);
+      return s && s->homed && s->at_rest && s->position == position;
+    });
+  }
+
+  SimChip sim;
+  boost::asio::io_context loop;
+  Recorder events;
+  std::shared_ptr<drivers::DriverMemory> memory = std::make_shared<drivers::DriverMemory>();
+};
+
+TEST_F(StepperSimTest, HomesMovesAndTheLinesReadBackThenCoilsGoOff) {
+  StepperDriver d("steppers", settings(kLabel, kAsi), memory);  // the chip by its label
+  const auto asi = std::get<ChannelId>(d.bind_output("asi"));
+  d.start(loop, events);
+  ASSERT_TRUE(until([&] { return d.state() == DeviceState::online; }))
+      << (events.states.empty() ? "no state" : events.states.back().second);
+  ASSERT_TRUE(arrived(d, "asi", 0));
+  EXPECT_EQ(d.status("asi")->steps, 99u);
+  EXPECT_EQ(sim.value(kDir), 0);     // homing ran toward zero
+  EXPECT_EQ(sim.value(kEnable), 1);  // coils on for idle_off after the last step
+  EXPECT_EQ(sim.value(kStep), 0);    // every pulse ended low
+
+  d.write(asi, 10.0);
+  ASSERT_TRUE(arrived(d, "asi", 30));
+  EXPECT_EQ(d.status("asi")->steps, 99u + 30u);
+  EXPECT_EQ(sim.value(kDir), 1);
+  EXPECT_EQ(sim.value(kEnable), 1);
+  EXPECT_EQ(sim.value(kStep), 0);
+  const auto arrived_at = std::chrono::steady_clock::now();
+
+  ASSERT_TRUE(until([&] { return sim.value(kEnable) == 0; }, 10s)) << "coils never went off";
+  const auto off_after = std::chrono::steady_clock::now() - arrived_at;
+  EXPECT_GE(off_after, 1300ms);  // idle_off 1.5 s (less the polling slack)
+  EXPECT_FALSE(d.status("asi")->coils_on);
+  EXPECT_EQ(d.status("asi")->position, 30);
+  d.stop();
+  EXPECT_EQ(memory->get("steppers/asi"), 30.0);
+}
+
+TEST_F(StepperSimTest, ReverseAndActiveLowEnableDriveTheLinesInverted) {
+  StepperDriver d("steppers",
+                  settings(sim.chip(), "  rpm: { step: 4, dir: 5, enable: 6, enable_active: low, reverse: true,\n"
+                                       "         preset: x27.168, range: 30, home: never }\n"),
+                  memory);
+  const auto rpm = std::get<ChannelId>(d.bind_output("rpm"));
+  d.start(loop, events);
+  ASSERT_TRUE(until([&] { return d.state() == DeviceState::online; }));
+  EXPECT_EQ(sim.value(kEnable2), 1);  // coils off = high for an active-low enable
+  d.write(rpm, 5.0);
+  ASSERT_TRUE(arrived(d, "rpm", 15));
+  EXPECT_EQ(d.status("rpm")->steps, 15u);  // home: never: no homing run
+  EXPECT_EQ(sim.value(kDir2), 0);          // up, reversed
+  EXPECT_EQ(sim.value(kEnable2), 0);       // coils on
+  d.release(rpm);
+  ASSERT_TRUE(until([&] { return sim.value(kEnable2) == 1; }, 2s)) << "release did not turn the coils off";
+  EXPECT_EQ(d.status("rpm")->position, 15);
+  EXPECT_EQ(sim.value(kStep2), 0);
+  d.stop();
+}
+
+TEST_F(StepperSimTest, AReloadOnTheSameLinesDoesNotHomeAgain) {
+  {
+    StepperDriver a("steppers", settings(sim.chip(), kAsi), memory);
+    a.bind_output("asi");
+    a.start(loop, events);
+    ASSERT_TRUE(arrived(a, "asi", 0));
+    a.write(0, 20.0);
+    a.stop();  // finishes the move, frees the lines, remembers 60
+  }
+  ASSERT_EQ(memory->get("steppers/asi"), 60.0);
+  StepperDriver b("steppers", settings(sim.chip(), kAsi), memory);  // requests the same lines again
+  b.bind_output("asi");
+  b.start(loop, events);
+  ASSERT_TRUE(until([&] { return b.state() == DeviceState::online; }))
+      << (events.states.empty() ? "no state" : events.states.back().second);
+  b.write(0, 25.0);
+  ASSERT_TRUE(arrived(b, "asi", 75));
+  EXPECT_EQ(b.status("asi")->steps, 15u);  // only the move
+  EXPECT_EQ(sim.value(kDir), 1);
+  b.stop();
+  EXPECT_EQ(memory->get("steppers/asi"), 75.0);
+}
+
+TEST_F(StepperSimTest, AMissingChipIsOfflineWithItsName) {
+  StepperDriver d("steppers", settings("gpiochip77", kAsi), memory);
+  d.start(loop, events);
+  ASSERT_TRUE(until([&] { return !events.states.empty(); }));
+  EXPECT_EQ(events.states[0].first, DeviceState::offline);
+  EXPECT_NE(events.states[0].second.find("gpiochip77"), std::string::npos) << events.states[0].second;
+  d.stop();
+  EXPECT_FALSE(memory->get("steppers/asi"));  // never homed: nothing to remember
+}
+
+}  // namespace
+}  // namespace pb::stepper
