@@ -36,7 +36,7 @@ int cli_main(int argc, char** argv) {
   d->add_option("--record", demo.record, "Record output writes to FILE (JSON lines)");
 
   DevicesArgs devices;
-  auto* dv = app.add_subcommand("devices", "List the devices panelbridge can see (HID now; CAN, GPIO, serial later)");
+  auto* dv = app.add_subcommand("devices", "List the devices panelbridge can see: HID, serial ports, I2C buses, CAN interfaces, GPIO chips");
   dv->add_flag("--channels", devices.channels, "List every channel of every device");
 
   MonitorArgs monitor;

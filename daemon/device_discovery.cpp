@@ -1,0 +1,136 @@
+#include "daemon/device_discovery.hpp"
+
+#include <fcntl.h>
+#include <linux/gpio.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+namespace pb::daemon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_line(const fs::path& p) {
+  std::ifstream in(p);
+  std::string s;
+  std::getline(in, s);
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+std::vector<fs::path> entries(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) out.push_back(it->path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+// The USB device a tty belongs to: the first ancestor of its sysfs device with an idVendor.
+fs::path usb_device_of(const fs::path& tty_dir) {
+  std::error_code ec;
+  auto p = fs::canonical(tty_dir / "device", ec);
+  if (ec) return {};
+  for (int depth = 0; depth < 6 && p.has_parent_path() && p != p.root_path(); ++depth, p = p.parent_path())
+    if (fs::exists(p / "idVendor")) return p;
+  return {};
+}
+
+// /dev/serial/by-id/NAME -> ../../ttyACM0: the by-id name that points at `tty`, if any.
+std::string by_id_link(const DiscoveryRoots& roots, const std::string& tty) {
+  for (const auto& link : entries(fs::path(roots.dev) / "serial" / "by-id")) {
+    std::error_code ec;
+    auto target = fs::read_symlink(link, ec);
+    if (!ec && target.filename() == tty) return link.string();
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
+  std::vector<FoundDevice> out;
+  for (const auto& dir : entries(fs::path(roots.sys) / "class" / "tty")) {
+    const std::string name = dir.filename().string();
+    const bool usb = starts_with(name, "ttyACM") || starts_with(name, "ttyUSB");
+    const bool uart = starts_with(name, "ttyAMA") || starts_with(name, "ttyS");
+    if (!usb && !uart) continue;
+    if (!fs::exists(dir / "device" / "driver")) continue;
+    if (uart && read_line(dir / "type") == "0") continue;  // PORT_UNKNOWN: a placeholder, no UART
+    FoundDevice d;
+    d.path = (fs::path(roots.dev) / name).string();
+    std::string port = d.path;
+    if (auto link = by_id_link(roots, name); !link.empty()) port = link;
+    if (auto u = usb_device_of(dir); !u.empty()) {
+      const auto vid = read_line(u / "idVendor"), pid = read_line(u / "idProduct");
+      const auto product = read_line(u / "product"), maker = read_line(u / "manufacturer");
+      const auto serial = read_line(u / "serial");
+      d.description = "USB " + vid + ":" + pid + " " + (maker.empty() ? "" : maker + " ") + product +
+                      (serial.empty() ? "" : " (serial " + serial + ")");
+      // Pololu (0x1ffb): the Maestro's first ACM port is its command port.
+      d.suggestion = vid == "1ffb" ? "driver: maestro, port: " + port : "driver: modbus, port: " + port;
+    } else {
+      std::error_code ec;
+      const auto driver = fs::canonical(dir / "device" / "driver", ec).filename().string();
+      d.description = driver.empty() ? "serial port" : "serial port (" + driver + ")";
+      d.suggestion = "driver: modbus, port: " + port;
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots) {
+  std::vector<FoundDevice> out;
+  for (const auto& dir : entries(fs::path(roots.sys) / "class" / "i2c-dev")) {
+    const std::string name = dir.filename().string();
+    if (!starts_with(name, "i2c-")) continue;
+    auto adapter = read_line(dir / "name");
+    if (adapter.empty()) adapter = read_line(dir / "device" / "name");
+    out.push_back({(fs::path(roots.dev) / name).string(), adapter.empty() ? "I2C bus" : adapter,
+                   "driver: pca9685, bus: " + (fs::path(roots.dev) / name).string() + ", address: 0x40"});
+  }
+  return out;
+}
+
+std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots) {
+  std::vector<FoundDevice> out;
+  for (const auto& dir : entries(fs::path(roots.sys) / "class" / "net")) {
+    if (read_line(dir / "type") != "280") continue;  // ARPHRD_CAN
+    const std::string name = dir.filename().string();
+    const auto state = read_line(dir / "operstate");
+    out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"), "driver: can, interface: " + name});
+  }
+  return out;
+}
+
+std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
+  std::vector<FoundDevice> out;
+  for (const auto& p : entries(fs::path(roots.dev))) {
+    const std::string name = p.filename().string();
+    if (!starts_with(name, "gpiochip")) continue;
+    FoundDevice d{p.string(), "GPIO chip", "driver: gpio, chip: " + name};
+    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+    gpiochip_info info{};
+    if (fd >= 0 && ::ioctl(fd, GPIO_GET_CHIPINFO_IOCTL, &info) == 0) {
+      d.description = std::string(info.label) + ", " + std::to_string(info.lines) + " lines";
+      // A label names the chip across boots (numbers can change when another chip appears).
+      if (info.label[0] != '\0') d.suggestion = "driver: gpio, chip: " + std::string(info.label);
+    } else {
+      d.description = "GPIO chip (not readable by this user)";
+    }
+    if (fd >= 0) ::close(fd);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace pb::daemon

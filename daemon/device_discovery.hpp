@@ -1,0 +1,33 @@
+#pragma once
+// What `panelbridge devices` finds besides HID: serial ports (Modbus RTU adapters, Pololu
+// Maestros), I2C buses (PCA9685 boards), CAN interfaces and GPIO chips, each with the panel
+// file lines that would name it. Read from sysfs and /dev only (nothing is opened for
+// writing, no bus is scanned: probing an I2C address can upset a device). The roots are
+// parameters so tests point them at a tree they build.
+#include <string>
+#include <vector>
+
+namespace pb::daemon {
+
+struct FoundDevice {
+  std::string path;         // /dev/ttyACM0, /dev/i2c-1, can0, /dev/gpiochip0
+  std::string description;  // what the kernel says it is
+  std::string suggestion;   // panel file keys, e.g. "driver: maestro, port: /dev/serial/by-id/..."
+};
+
+struct DiscoveryRoots {
+  std::string sys = "/sys";
+  std::string dev = "/dev";
+};
+
+// USB and platform serial ports with a driver behind them (ttyACM*, ttyUSB*, ttyAMA*, ttyS*
+// with a real UART). Prefers the stable /dev/serial/by-id link when there is one.
+std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots = {});
+// /sys/class/i2c-dev: every bus the i2c-dev module exposes, with its adapter name.
+std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots = {});
+// /sys/class/net entries of ARPHRD_CAN type (280).
+std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots = {});
+// /dev/gpiochip*: name, label and line count from the GPIO character device.
+std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots = {});
+
+}  // namespace pb::daemon
