@@ -34,3 +34,7 @@ add_executable(vm_can_driver_test vm_can_driver_test.cpp)
 set_target_properties(vm_can_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_link_libraries(vm_can_driver_test PRIVATE pb_driver_can GTest::gtest_main)
 pb_kernel_test(NAME can_vcan_driver MODULES can can_raw vcan COMMAND $<TARGET_FILE:vm_can_driver_test>)
+
+# `panelbridge devices` against real kernel devices: a gpio-sim chip, the i2c-stub bus, vcan.
+pb_kernel_test(NAME devices_listing MODULES gpio-sim i2c-dev i2c-stub chip_addr=0x40 can vcan
+  COMMAND /bin/sh ${_vm}/guest/devices-listing.sh $<TARGET_FILE:panelbridge>)

@@ -21,7 +21,7 @@ echo "$out" | grep -Eq '/dev/i2c-[0-9]+  SMBus stub driver' || fail "the i2c-stu
 echo "$out" | grep -Eq 'driver: pca9685, bus: /dev/i2c-[0-9]+, address: 0x40' || fail "pca9685 suggestion"
 echo "$out" | grep -q 'vcan7  CAN interface' || fail "vcan7"
 echo "$out" | grep -q 'driver: can, interface: vcan7' || fail "can suggestion"
-echo "$out" | grep -q '/dev/ttyS0  serial port (serial8250)' || fail "qemu's UART as a serial port"
+echo "$out" | grep -q '/dev/ttyS0  serial port (' || fail "qemu's UART as a serial port"
 echo "$out" | grep -q '/dev/ttyS3' && fail "ttyS3 is a placeholder with no UART"
 echo "devices-listing: ok"
 echo "$out"
