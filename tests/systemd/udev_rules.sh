@@ -20,9 +20,9 @@ while IFS= read -r line; do
   echo "$line" | grep -q 'SUBSYSTEM=="' || fail "rule matching no SUBSYSTEM: $line"
 done <"${TMPDIR:-/tmp}/pb-rules.$$"
 rm -f "${TMPDIR:-/tmp}/pb-rules.$$"
-[ "$n" -eq 3 ] || fail "expected 3 rules (hidraw, gpio, i2c-dev), found $n"
+[ "$n" -eq 4 ] || fail "expected 4 rules (hidraw, gpio, i2c-dev, Pololu USB), found $n"
 for family in 'SUBSYSTEM=="hidraw", KERNEL=="hidraw' 'SUBSYSTEM=="gpio", KERNEL=="gpiochip' \
-              'SUBSYSTEM=="i2c-dev", KERNEL=="i2c-'; do
+              'SUBSYSTEM=="i2c-dev", KERNEL=="i2c-' 'SUBSYSTEM=="usb", ENV{DEVTYPE}=="usb_device", ATTR{idVendor}=="1ffb"'; do
   grep -q "^$family" "$rules" || fail "no rule for $family"
 done
 # udevadm verify (systemd >= 253) checks the syntax where it exists.
