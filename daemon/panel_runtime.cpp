@@ -112,12 +112,34 @@ void PanelRuntime::publish(Input& in, double value) {
   in.value = value;
   if (in.dataref == kNoDataref) return;
   if (bus_.set(in.dataref, value)) {
-    if (link_) link_->write_dataref(names_->name(in.dataref), value);
+    if (link_) {
+      link_->write_dataref(names_->name(in.dataref), value);
+      if (in.follows_sim) in.sent = value, in.sent_at = now();
+    }
     schedule_propagate();
   }
 }
 
+void PanelRuntime::follow_sim(Input& in, double value) {
+  // X-Plane sends floats: compare in float, or 0.1 would never equal its own echo.
+  auto same = [](double a, double b) { return static_cast<float>(a) == static_cast<float>(b); };
+  if (in.sent) {
+    if (same(value, *in.sent)) {  // the sim has what we sent
+      in.sent.reset();
+      return;
+    }
+    if (now() - in.sent_at < kFollowGrace) return;  // an older value still in flight
+    in.sent.reset();
+  }
+  if (same(value, in.value)) return;
+  if (in.toggle_or_switch) in.toggle_or_switch->set_value(value);
+  if (in.encoder) in.encoder->set_value(value);
+  in.value = in.encoder ? in.encoder->value() : value;  // an encoder clamps or wraps it
+  if (bus_.set(in.dataref, in.value)) schedule_propagate();  // not sent back: it came from there
+}
+
 void PanelRuntime::on_sim_value(DatarefId id, double value) {
+  if (id < follower_.size() && follower_[id] != kNone) return follow_sim(*inputs_[follower_[id]], value);
   if (id >= sim_sourced_.size() || !sim_sourced_[id]) return;  // only what the sim owns
   if (bus_.set(id, value)) schedule_propagate();
 }
@@ -292,6 +314,13 @@ std::vector<std::string> PanelRuntime::sim_datarefs() const {
   std::vector<std::string> out;
   for (DatarefId id = 0; id < sim_sourced_.size(); ++id)
     if (sim_sourced_[id]) out.push_back(names_->name(id));
+  return out;
+}
+
+std::vector<std::string> PanelRuntime::followed_datarefs() const {
+  std::vector<std::string> out;
+  for (const auto& in : inputs_)
+    if (in->follows_sim) out.push_back(names_->name(in->dataref));
   return out;
 }
 

@@ -90,6 +90,12 @@ class PanelRuntime {
   // Datarefs the panel reads that no local input writes: what the sim link subscribes.
   std::vector<std::string> sim_datarefs() const;
   std::vector<std::string> local_datarefs() const;  // written by local inputs (sent to the sim)
+  // Local datarefs the sim may change too (toggles, encoders: a click in the 3-D cockpit): the
+  // link subscribes them as well and on_sim_value() moves the input's state to the sim's value.
+  std::vector<std::string> followed_datarefs() const;
+  // How long a value sent to the sim may take to come back before a different value from the
+  // sim is believed (one RREF period at 20 Hz plus the sim's frame, generously).
+  static constexpr double kFollowGrace = 0.5;
   // A value from the sim (its dataref must be in sim_datarefs()).
   void on_sim_value(DatarefId id, double value);
   void on_sim_value(std::string_view name, double value);
@@ -114,6 +120,7 @@ class PanelRuntime {
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
   void publish(Input& in, double value);
+  void follow_sim(Input& in, double value);
   void schedule_propagate();
   void propagate();
   void update_output(Output& out, double t);
@@ -140,6 +147,7 @@ class PanelRuntime {
   std::unique_ptr<obj8::Evaluator> evaluator_;
   std::vector<std::unique_ptr<Output>> outputs_;
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
+  std::vector<std::uint32_t> follower_;       // per dataref id: the input that follows the sim, or kNone
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_
   std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
   std::vector<char> touched_flag_;

@@ -174,6 +174,9 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     if (!ok) continue;
     const auto index = static_cast<std::uint32_t>(rt->inputs_.size());
     if (in->dataref != kNoDataref) input_writing[in->dataref] = index;
+    // A toggle or an encoder holds a state the sim may change (a click in the 3-D cockpit);
+    // a momentary button, a selector or an axis is the hardware's position: the panel wins.
+    in->follows_sim = in->dataref != kNoDataref && (spec.kind == config::InputKind::toggle || in->encoder);
     in->pressed.assign(4, 0);
     for (std::uint32_t role = 0; role < spec.from.size(); ++role) {
       std::uint32_t r = role;
@@ -269,6 +272,9 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   rt->bus_.resize(rt->names_->size());
   rt->sim_sourced_.resize(rt->names_->size(), 0);
   rt->touched_flag_.assign(rt->outputs_.size(), 0);
+  rt->follower_.assign(rt->names_->size(), kNone);
+  for (std::uint32_t i = 0; i < rt->inputs_.size(); ++i)
+    if (rt->inputs_[i]->follows_sim) rt->follower_[rt->inputs_[i]->dataref] = i;
   rt->touched_.reserve(rt->outputs_.size());
   if (diags.error_count() > errors) return nullptr;
   return rt;

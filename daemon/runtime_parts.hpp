@@ -41,6 +41,12 @@ struct PanelRuntime::Input {
   double raw = 0;
   double value = 0;
   bool stale = false;  // its channel reported no fresh value; cleared by the next sample
+  // Toggles and encoders follow the sim (a click in the 3-D cockpit moves the same dataref).
+  bool follows_sim = false;
+  // The last value sent to the sim and when: until the sim echoes it (or the grace time
+  // passes) the sim's older value still in flight is not taken for a change.
+  std::optional<double> sent;
+  double sent_at = 0;
 };
 
 struct PanelRuntime::Animation {

@@ -37,6 +37,7 @@ void XPlaneBridge::attach(PanelRuntime& runtime) {
   std::vector<xplane::Subscription> wanted;
   slot_ids_.clear();
   slot_names_ = runtime.sim_datarefs();
+  for (auto& name : runtime.followed_datarefs()) slot_names_.push_back(std::move(name));
   slot_values_.assign(slot_names_.size(), std::nan(""));
   for (std::size_t s = 0; s < slot_names_.size(); ++s) {
     wanted.push_back({slot_names_[s], config_.rate_hz});

@@ -234,5 +234,56 @@ TEST_F(Fixture, WithoutOffWhenParkedNothingIsReleased) {
   for (const auto& r : recorder->records()) EXPECT_FALSE(r.released) << r.channel;
 }
 
+// Stands in for the X-Plane link (its real tests are in tests/integration/xplane): records
+// what the runtime sends.
+struct RecordingSimLink : SimLink {
+  std::vector<std::pair<std::string, double>> writes;
+  void write_dataref(const std::string& name, double value) override { writes.emplace_back(name, value); }
+  void send_command(const std::string&) override {}
+};
+
+TEST_F(Fixture, AToggleFollowsTheSimAndAnOlderValueStillInFlightDoesNotUndoAPress) {
+  build(R"(panel: t
+devices:
+  panel: { driver: sim, channels: { landing: { generate: none } } }
+inputs:
+  - { from: panel/landing, to: sim/landing, mode: toggle }
+)");
+  RecordingSimLink link;
+  rt->set_sim_link(&link);
+  EXPECT_EQ(rt->followed_datarefs(), std::vector<std::string>{"sim/landing"});
+  auto value = [&] { return rt->bus().get(*rt->names().find("sim/landing")); };
+  rt->on_sim_value("sim/landing", 1.0);  // clicked on in the 3-D cockpit
+  EXPECT_EQ(value(), 1.0);
+  EXPECT_TRUE(link.writes.empty()) << "what came from the sim is not sent back";
+  sim("panel").inject("landing", 1);  // a press flips from the sim's value
+  spin(20ms);
+  ASSERT_EQ(link.writes.size(), 1u);
+  EXPECT_EQ(link.writes[0].second, 0.0);
+  rt->on_sim_value("sim/landing", 1.0);  // a frame sent before our DREF arrived
+  EXPECT_EQ(value(), 0.0);
+  rt->on_sim_value("sim/landing", 0.0);  // the echo
+  rt->on_sim_value("sim/landing", 1.0);  // after the echo: a real change in the sim
+  EXPECT_EQ(value(), 1.0);
+  sim("panel").inject("landing", 0);
+  sim("panel").inject("landing", 1);  // the next press flips from there
+  spin(20ms);
+  EXPECT_EQ(link.writes.back().second, 0.0);
+  EXPECT_EQ(link.writes.size(), 2u);
+  rt->set_sim_link(nullptr);
+}
+
+TEST_F(Fixture, AMomentaryButtonDoesNotFollowTheSim) {
+  build(R"(panel: t
+devices:
+  panel: { driver: sim, channels: { horn: { generate: none } } }
+inputs:
+  - { from: panel/horn, to: sim/horn, mode: momentary }
+)");
+  EXPECT_TRUE(rt->followed_datarefs().empty());
+  rt->on_sim_value("sim/horn", 1.0);
+  EXPECT_EQ(rt->bus().get(*rt->names().find("sim/horn")), 0.0) << "the hardware's position wins";
+}
+
 }  // namespace
 }  // namespace pb::daemon

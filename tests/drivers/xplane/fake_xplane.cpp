@@ -152,6 +152,7 @@ class FakeXPlane::Impl {
       }
     } else if (auto dr = wire::decode_dref(d)) {
       drefs_.push_back(*dr);
+      values_[dr->dataref] = dr->value;  // X-Plane sets it: subscribers see it from the next frame
     } else if (auto c = wire::decode_cmnd(d)) {
       commands_.push_back(*c);
     }

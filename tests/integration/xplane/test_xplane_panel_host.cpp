@@ -1,6 +1,7 @@
 // A PanelHost in a thread against the fake X-Plane: what the process tests cannot see from
 // outside (the bus value, the runtime's sim state and parking), read on the loop thread.
 #include <boost/asio/post.hpp>
+#include <algorithm>
 #include <future>
 
 #include "daemon/panel_host.hpp"
@@ -87,6 +88,64 @@ TEST(XPlanePanelHost, StaleLinkParksSimOutputsAndHoldsTheHoldOnes) {
   sim.pause_data(false);
   ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(80); }); }));
   EXPECT_TRUE(host.on_loop([](auto& rt) { return rt.status().sim_live; }));
+  EXPECT_EQ(host.stop(), 0);
+}
+
+// A toggle and an encoder hold state the sim may change too (a click in the 3-D cockpit): their
+// datarefs are subscribed, the sim's value becomes the input's state (the next press flips
+// from there, the next detent counts from there), and nothing is sent back for it.
+std::string follow_yaml(std::uint16_t port) {
+  return "panel: follow\n"
+         "sim:\n"
+         "  xplane: { host: 127.0.0.1, port: " + std::to_string(port) + ", rate_hz: 30, stale_after: 1 }\n"
+         "devices:\n"
+         "  panel: { driver: sim, channels: { landing: { generate: none }, up: { generate: none }, "
+         "down: { generate: none } } }\n"
+         "inputs:\n"
+         "  - { from: panel/landing, to: " + kLanding + ", mode: toggle }\n"
+         "  - { encoder: { up: panel/up, down: panel/down, step: 1, min: 0, max: 359, wrap: true }, "
+         "to: sim/cockpit/autopilot/heading_mag }\n";
+}
+
+sim::SimDriver& panel_device(daemon::PanelRuntime& rt) { return *static_cast<sim::SimDriver*>(rt.device("panel")); }
+
+TEST(XPlanePanelHost, ToggleAndEncoderFollowTheSimsValueAndDoNotEchoIt) {
+  FakeXPlane sim;
+  sim.set_value(kLanding, 0.0f);
+  sim.set_value("sim/cockpit/autopilot/heading_mag", 0.0f);
+  Workdir w;
+  HostThread host(w.write("p.yaml", follow_yaml(sim.port())));
+  const std::set<std::string> followed = {kLanding, "sim/cockpit/autopilot/heading_mag"};
+  ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == followed; })) << "both followed datarefs subscribed";
+  const auto heading = "sim/cockpit/autopilot/heading_mag";
+  // The sim moves them: a click on the landing-light switch, the heading bug dragged to 270.
+  const auto drefs_before = sim.drefs().size();
+  sim.set_value(kLanding, 1.0f);
+  sim.set_value(heading, 270.0f);
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([&](auto& rt) { return bus_value(rt, heading) == 270.0; }); }));
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return bus_value(rt, kLanding) == 1.0; }); }));
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(sim.drefs().size(), drefs_before) << "a value that came from the sim is not sent back";
+  // One press of the toggle flips from the sim's 1 to 0; one detent up counts from 270.
+  host.on_loop([](auto& rt) {
+    panel_device(rt).inject("landing", 1);
+    panel_device(rt).inject("up", 1);
+    return 0;
+  });
+  ASSERT_TRUE(wait_until([&] {
+    for (const auto& d : sim.drefs())
+      if (d.dataref == heading && d.value == 271.0f) return true;
+    return false;
+  }));
+  ASSERT_TRUE(wait_until([&] {
+    auto d = sim.drefs();
+    return !d.empty() && std::any_of(d.begin() + static_cast<long>(drefs_before), d.end(),
+                                     [](const auto& x) { return x.dataref == kLanding && x.value == 0.0f; });
+  }));
+  // The sim's frames still carried the old values for a moment: they did not undo the press.
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kLanding); }), 0.0);
+  EXPECT_EQ(host.on_loop([&](auto& rt) { return bus_value(rt, heading); }), 271.0);
   EXPECT_EQ(host.stop(), 0);
 }
 
