@@ -136,6 +136,10 @@ std::optional<OutputSpec> read_output(const YAML::Node& node, std::size_t index,
   if (auto v = r.number("park")) out.park = *v;
   if (auto v = r.choice("on_stale", {"park", "hold"})) out.hold_when_stale = *v == "hold";
   if (auto v = r.boolean("off_when_parked")) out.off_when_parked = *v;
+  if (auto v = r.number("off_delay", Need::optional, 0.0, 10.0)) {
+    out.off_delay = *v;
+    if (!out.off_when_parked) r.error("off_delay", "off_delay needs off_when_parked: true (it is how long a parked output is still driven)");
+  }
   out.threshold = r.number("threshold");
   if (auto v = r.choice("lit_when", {"above", "below"})) out.lit_below = *v == "below";
   if (auto v = r.number("hysteresis", Need::optional, 0.0)) out.hysteresis = *v;

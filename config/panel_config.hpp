@@ -100,6 +100,7 @@ struct OutputSpec {
   double park = 0;                          // from units
   bool hold_when_stale = false;             // on_stale: hold instead of park
   bool off_when_parked = false;             // the device stops driving it once parked
+  double off_delay = 0.5;                   // seconds at park before that (the servo gets there)
   // A lamp from a level: `threshold: L` makes the value 1 at or above L, 0 below (the other
   // way round with `lit_when: below`); `hysteresis: H` keeps it lit until L - H (or L + H).
   std::optional<double> threshold;

@@ -121,12 +121,20 @@ void PanelHost::request_stop(const char* why) {
   stopping_ = true;
   log::notice(std::string("stopping: ") + why);
   notifier_.stopping();
-  if (runtime_) runtime_->stop();
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
-  recorder_->flush();
   signals_.cancel();
-  // Timers and drivers are cancelled; let handlers finish, then leave the loop.
-  loop_.stop();
+  const double wait = runtime_ ? runtime_->begin_stop() : 0.0;
+  auto finish = [this] {
+    if (runtime_) runtime_->finish_stop();
+    recorder_->flush();
+    // Timers and drivers are cancelled; let handlers finish, then leave the loop.
+    loop_.stop();
+  };
+  if (wait <= 0) return finish();
+  // Outputs with off_when_parked are driven at park a little longer (the servo travels
+  // there), then released. The loop keeps running meanwhile so drivers flush their writes.
+  release_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(wait)));
+  release_timer_.async_wait([finish](const boost::system::error_code&) { finish(); });
 }
 
 void PanelHost::wait_signals() {

@@ -2,7 +2,9 @@
 // the blocks that read what changed and the outputs bound to them; a timer runs only while an
 // input is smoothing or an output is slewing.
 #include <boost/asio/post.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "daemon/log.hpp"
 #include "daemon/runtime_parts.hpp"
@@ -27,6 +29,7 @@ std::string RuntimeStatus::line() const {
 
 void PanelRuntime::start() {
   tick_timer_ = std::make_unique<boost::asio::steady_timer>(*loop_);
+  release_timer_ = std::make_unique<boost::asio::steady_timer>(*loop_);
   // Samples that drivers deliver while starting land on the bus; the full evaluation below
   // then covers them (nothing is driven before it, so no output writes a stale first value).
   for (auto& d : devices_) d->driver->start(*loop_, *d);
@@ -92,7 +95,11 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
   const auto before = d.state;
   d.state = s;
   d.reason = std::string(why);
-  if (before == s) return;
+  // Devices begin offline: the first report is logged even when it says offline (a device
+  // missing at start must say why), later ones only when the state changes.
+  const bool first = !d.reported;
+  d.reported = true;
+  if (before == s && !first) return;
   if (s == drivers::DeviceState::offline) {
     last_error_ = "device " + d.name + " offline: " + d.reason;
     log::warning(last_error_);
@@ -222,13 +229,47 @@ void PanelRuntime::drive(Output& out, double t) {
     d.driver->write(out.channel, *v);
     out.released = false;
   }
-  // `off_when_parked`: once the park value is reached, the device stops driving it (a servo
-  // with no pulse does not jitter at rest, stepper coils go cold).
-  if (out.spec->off_when_parked && !out.released && out.chain.parked() && !out.chain.settling() &&
-      out.chain.position_known()) {
-    d.driver->release(out.channel);
-    out.released = true;
+  // `off_when_parked`: once the park value is reached, and `off_delay` later (the servo still
+  // has to travel there), the device stops driving it: a servo with no pulse does not jitter
+  // at rest, stepper coils go cold.
+  if (!out.spec->off_when_parked) return;
+  const bool resting = out.chain.parked() && !out.chain.settling() && out.chain.position_known();
+  if (!resting || out.released) {
+    out.release_at.reset();
+  } else if (!out.release_at) {
+    out.release_at = t + out.spec->off_delay;
+    arm_release(*out.release_at);
   }
+}
+
+void PanelRuntime::arm_release(double at) {
+  if (!release_timer_ || (release_armed_ && release_timer_at_ <= at)) return;
+  release_armed_ = true;
+  release_timer_at_ = at;
+  release_timer_->expires_at(options_.epoch + std::chrono::duration_cast<drivers::Clock::duration>(
+                                                  std::chrono::duration<double>(at)));
+  release_timer_->async_wait([this, alive = alive_](const boost::system::error_code& ec) {
+    if (ec || !*alive) return;
+    release_armed_ = false;
+    release_due(now());
+  });
+}
+
+void PanelRuntime::release_due(double t) {
+  std::optional<double> next;
+  for (auto& out : outputs_) {
+    if (!out->release_at) continue;
+    if (*out->release_at > t) {
+      next = next ? std::min(*next, *out->release_at) : *out->release_at;
+      continue;
+    }
+    out->release_at.reset();
+    Device& d = *devices_[out->device];
+    if (d.state == drivers::DeviceState::offline) continue;
+    d.driver->release(out->channel);
+    out->released = true;
+  }
+  if (next) arm_release(*next);
 }
 
 void PanelRuntime::repark_all(double t) {
@@ -280,17 +321,35 @@ void PanelRuntime::tick() {
 }
 
 void PanelRuntime::stop() {
-  if (!started_) return;
+  begin_stop();
+  finish_stop();
+}
+
+double PanelRuntime::begin_stop() {
+  if (!started_) return 0;
   // Park values are written last: the device rests where a stopped panel belongs. The park
   // is written at once (no slew): a stopping service cannot wait for needles.
   const double t = now();
+  started_ = false;  // nothing propagates or settles from here on
+  if (tick_timer_) tick_timer_->cancel();
+  if (release_timer_) release_timer_->cancel();
+  release_armed_ = false;
+  double wait = 0;
   for (auto& out : outputs_) {
     out->chain.park(t);
     drive(*out, t + 3600.0);
+    if (out->release_at) wait = std::max(wait, out->spec->off_delay);
   }
+  stopping_ = true;
+  return wait;
+}
+
+void PanelRuntime::finish_stop() {
+  if (!stopping_) return;
+  stopping_ = false;
+  release_due(std::numeric_limits<double>::infinity());  // every release still due, now
+  if (release_timer_) release_timer_->cancel();
   for (auto& d : devices_) d->driver->stop();
-  if (tick_timer_) tick_timer_->cancel();
-  started_ = false;
 }
 
 std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
@@ -300,6 +359,7 @@ std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
       positions[out->spec->to.text()] = {out->chain.position(), out->chain.device_value()};
   for (auto& d : devices_) d->driver->stop();
   if (tick_timer_) tick_timer_->cancel();
+  if (release_timer_) release_timer_->cancel();
   started_ = false;
   return positions;
 }

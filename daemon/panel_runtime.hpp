@@ -75,7 +75,12 @@ class PanelRuntime {
   ~PanelRuntime();
 
   void start();
+  // stop() = begin_stop() then finish_stop() at once. The host waits begin_stop()'s answer
+  // (seconds) in between, so outputs with `off_when_parked` are driven at park long enough for
+  // the servo to get there before their pulses stop.
   void stop();
+  double begin_stop();
+  void finish_stop();
   // Where each output's device is, by "device/channel": in `from` units and in device units.
   struct Position {
     double from = 0, device = 0;
@@ -127,6 +132,8 @@ class PanelRuntime {
   void drive(Output& out, double t);
   void refresh_parking(double t);
   void repark_all(double t);  // parking follows staleness, then every output is driven
+  void arm_release(double at);
+  void release_due(double t);
   void arm_tick();      // arms the settling timer if anything settles (scans)
   void request_tick();  // arms it unconditionally (cheap); tick() re-arms only if needed
   void tick();
@@ -152,9 +159,13 @@ class PanelRuntime {
   std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
   std::vector<char> touched_flag_;
   std::unique_ptr<boost::asio::steady_timer> tick_timer_;
+  std::unique_ptr<boost::asio::steady_timer> release_timer_;  // armed for the earliest release_at
+  double release_timer_at_ = 0;
+  bool release_armed_ = false;
   bool propagate_posted_ = false;
   bool tick_armed_ = false;
   bool started_ = false;
+  bool stopping_ = false;  // between begin_stop() and finish_stop()
   bool sim_live_ = true;
   std::string last_error_;
   SimLink* link_ = nullptr;

@@ -19,6 +19,7 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   std::unique_ptr<drivers::Driver> driver;
   drivers::DeviceState state = drivers::DeviceState::offline;
   std::string reason;
+  bool reported = false;  // the driver has reported a state at least once
   std::vector<std::vector<Route>> routes;  // per bound input channel
   std::vector<std::string> input_names;    // per bound input channel
   std::vector<double> raw;                 // last raw value per bound input channel
@@ -71,6 +72,7 @@ struct PanelRuntime::Output {
   double from_value = 0;
   std::optional<Threshold> threshold;         // a lamp lit above (or below) a level
   bool released = false;                      // release() sent since the last write
+  std::optional<double> release_at;           // parked and still: when release() is due
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 

@@ -82,8 +82,8 @@ TEST(OutputsReader, CalibrateNotIncreasing) {
 TEST(OutputsReader, UnknownKeySuggests) {
   EXPECT_EQ(outputs("  - from: rpm.rotation\n    to: gauges/servo.0\n    slw: 360\n"),
             Lines{"p.yaml:15:5: error: outputs[0]: unknown key 'slw' (did you mean 'slew'?); valid keys: calibrate, "
-                  "deadband, from, hysteresis, limits, lit_when, off_when_parked, on_stale, park, slew, "
-                  "threshold or to"});
+                  "deadband, from, hysteresis, limits, lit_when, off_delay, off_when_parked, on_stale, park, "
+                  "slew, threshold or to"});
 }
 
 TEST(OutputsReader, OnStaleChoice) {
@@ -106,6 +106,14 @@ TEST(OutputsReader, ThresholdLampAndOffWhenParked) {
   EXPECT_FALSE(cfg->outputs[0].off_when_parked);
   EXPECT_TRUE(cfg->outputs[1].off_when_parked);
   EXPECT_FALSE(cfg->outputs[1].threshold);
+}
+
+TEST(OutputsReader, OffDelayNeedsOffWhenParked) {
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, off_delay: 1 }\n"),
+            Lines{"p.yaml:13:58: error: outputs[0].off_delay: off_delay needs off_when_parked: true (it is how long a "
+                  "parked output is still driven)"});
+  EXPECT_EQ(outputs("  - { from: rpm.rotation, to: gauges/servo.0, off_when_parked: true, off_delay: 11 }\n"),
+            Lines{"p.yaml:13:81: error: outputs[0].off_delay: 11 is out of range; valid: from 0 to 10"});
 }
 
 TEST(OutputsReader, LitWhenWithoutThresholdAndBadChoice) {

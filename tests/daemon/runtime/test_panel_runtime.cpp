@@ -178,7 +178,8 @@ animations:
   rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
 outputs:
   - { from: sim/volts, to: gauges/lamp.low_volts, threshold: 24, lit_when: below, hysteresis: 0.5 }
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0, off_when_parked: true }
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0, off_when_parked: true,
+      off_delay: 0.1 }
 )";
 
 TEST_F(Fixture, ThresholdLightsALampBelowTheLevelWithHysteresis) {
@@ -198,7 +199,7 @@ TEST_F(Fixture, ThresholdLightsALampBelowTheLevelWithHysteresis) {
   EXPECT_EQ(lamp(), 0.0);
 }
 
-TEST_F(Fixture, OffWhenParkedReleasesTheChannelOnceParkIsReachedAndDrivesItAgainAfter) {
+TEST_F(Fixture, OffWhenParkedReleasesTheChannelOffDelayAfterParkAndDrivesItAgainAfter) {
   build(kLampPanel);
   sim("engine").inject("rpm", 1750);
   spin(20ms);
@@ -206,12 +207,15 @@ TEST_F(Fixture, OffWhenParkedReleasesTheChannelOnceParkIsReachedAndDrivesItAgain
   ASSERT_FALSE(w.empty());
   EXPECT_FALSE(w.back().released);
   EXPECT_NEAR(w.back().value, 1500.0, 1e-9);
-  sim("engine").report_stale("rpm");  // parks: park value written, then released
+  sim("engine").report_stale("rpm");  // parks: the park value is written at once...
   spin(20ms);
   w = writes("servo.0");
-  ASSERT_GE(w.size(), 2u);
-  EXPECT_TRUE(w.back().released);
-  EXPECT_NEAR(w[w.size() - 2].value, 1000.0, 1e-9);
+  EXPECT_FALSE(w.back().released) << "still driven: the servo is on its way to park";
+  EXPECT_NEAR(w.back().value, 1000.0, 1e-9);
+  spin(150ms);  // ...and released off_delay (0.1 s) later
+  w = writes("servo.0");
+  ASSERT_TRUE(w.back().released);
+  EXPECT_GE(w.back().t - w[w.size() - 2].t, 0.1 - 1e-3);
   const auto n = w.size();
   spin(50ms);
   EXPECT_EQ(writes("servo.0").size(), n);  // released once, not again and again
@@ -220,7 +224,30 @@ TEST_F(Fixture, OffWhenParkedReleasesTheChannelOnceParkIsReachedAndDrivesItAgain
   w = writes("servo.0");
   EXPECT_FALSE(w.back().released);
   EXPECT_NEAR(w.back().value, 2000.0, 1e-9);
-  rt->stop();  // a stop parks and releases last
+}
+
+TEST_F(Fixture, FreshDataBeforeTheOffDelayCancelsTheRelease) {
+  build(kLampPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  sim("engine").report_stale("rpm");
+  spin(30ms);
+  sim("engine").inject("rpm", 1750);  // back within the 0.1 s
+  spin(200ms);
+  for (const auto& r : writes("servo.0")) EXPECT_FALSE(r.released);
+  EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
+TEST_F(Fixture, StopParksThenReleasesAfterTheHostWaitedTheOffDelay) {
+  build(kLampPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  const double wait = rt->begin_stop();
+  EXPECT_DOUBLE_EQ(wait, 0.1);
+  auto w = writes("servo.0");
+  EXPECT_NEAR(w.back().value, 1000.0, 1e-9);
+  EXPECT_FALSE(w.back().released);
+  rt->finish_stop();
   w = writes("servo.0");
   EXPECT_TRUE(w.back().released);
   EXPECT_NEAR(w[w.size() - 2].value, 1000.0, 1e-9);
@@ -283,6 +310,20 @@ inputs:
   EXPECT_TRUE(rt->followed_datarefs().empty());
   rt->on_sim_value("sim/horn", 1.0);
   EXPECT_EQ(rt->bus().get(*rt->names().find("sim/horn")), 0.0) << "the hardware's position wins";
+}
+
+TEST_F(Fixture, ADeviceMissingAtStartSaysWhyAtOnce) {
+  // Drivers begin offline; the first report (still offline) is the reason and must not be
+  // swallowed as "no change".
+  build(R"(panel: t
+devices:
+  stick: { driver: hid, match: { vid: 0xdead, pid: 0xbeef } }
+inputs:
+  - { from: stick/axis.X, to: sim/x }
+)");
+  const auto s = rt->status();
+  EXPECT_EQ(s.devices_online, 0u);
+  EXPECT_NE(s.last_error.find("device stick offline: "), std::string::npos) << s.last_error;
 }
 
 }  // namespace
