@@ -79,3 +79,6 @@ add_executable(vm_stepper_driver_test vm_stepper_driver_test.cpp)
 set_target_properties(vm_stepper_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_link_libraries(vm_stepper_driver_test PRIVATE pb_driver_stepper GTest::gtest_main)
 pb_kernel_test(NAME stepper_gpio_sim MODULES gpio-sim COMMAND $<TARGET_FILE:vm_stepper_driver_test>)
+# `panelbridge devices` against real kernel devices: a gpio-sim chip, the i2c-stub bus, vcan.
+pb_kernel_test(NAME devices_listing MODULES gpio-sim i2c-dev i2c-stub chip_addr=0x40 can vcan
+  COMMAND /bin/sh ${_vm}/guest/devices-listing.sh $<TARGET_FILE:panelbridge>)
