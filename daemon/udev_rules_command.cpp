@@ -7,8 +7,12 @@
 #include "daemon/commands.hpp"
 #include "daemon/driver_registry.hpp"
 #include "daemon/udev_rules.hpp"
+#include "drivers/gpio/gpio_settings.hpp"
 #include "drivers/hid/hid_settings.hpp"
+#include "drivers/i2c/pca9685_settings.hpp"
+#include "drivers/maestro/maestro_settings.hpp"
 #include "drivers/modbus/settings.hpp"
+#include "drivers/stepper/stepper_settings.hpp"
 
 namespace pb::daemon {
 
@@ -22,6 +26,24 @@ std::string hex4(std::uint16_t v) {
 
 // A udev match value: quotes and backslashes are not allowed inside.
 bool udev_safe(const std::string& s) { return s.find_first_of("\"\\\n") == std::string::npos; }
+
+// A serial port: /dev/ttyUSB0 by its kernel name, a /dev/serial/by-id/... link by the link.
+std::string tty_rule(const std::string& port) {
+  const std::filesystem::path p(port);
+  if (p.parent_path() == "/dev") return "SUBSYSTEM==\"tty\", KERNEL==\"" + p.filename().string() + "\"";
+  return "SUBSYSTEM==\"tty\", SYMLINK==\"" + p.lexically_relative("/dev").string() + "\"";
+}
+
+// gpiochip0, /dev/gpiochip0 or 0 name one node; a label (pinctrl-bcm2835) is not a udev
+// attribute of the character device, so it gets every chip, said in a comment.
+std::string gpio_rule(const std::string& chip) {
+  std::string name = std::filesystem::path(chip).filename().string();
+  if (!name.empty() && name.find_first_not_of("0123456789") == std::string::npos) name = "gpiochip" + name;
+  if (name.rfind("gpiochip", 0) == 0 && name.size() > 8 && name.find_first_not_of("0123456789", 8) == std::string::npos)
+    return "SUBSYSTEM==\"gpio\", KERNEL==\"" + name + "\"";
+  return "# chip '" + chip + "' is a label: udev cannot match it, so every GPIO chip\n"
+         "SUBSYSTEM==\"gpio\", KERNEL==\"gpiochip[0-9]*\"";
+}
 
 }  // namespace
 
@@ -44,13 +66,23 @@ std::string udev_rules_for(const config::PanelConfig& panel, const std::vector<P
       out += head + rule + grant;
     } else if (d.family->name == "modbus") {
       const auto& s = std::any_cast<const modbus::ModbusSettings&>(d.settings);
-      if (const auto* rtu = std::get_if<modbus::RtuBus>(&s.bus)) {
-        const std::filesystem::path p(rtu->port);
-        // /dev/ttyUSB0 is matched by its kernel name; a /dev/serial/by-id/... link by the link.
-        if (p.parent_path() == "/dev") out += head + "SUBSYSTEM==\"tty\", KERNEL==\"" + p.filename().string() + "\"" + grant;
-        else out += head + "SUBSYSTEM==\"tty\", SYMLINK==\"" + p.lexically_relative("/dev").string() + "\"" + grant;
-      } else {
-        out += head + "# Modbus TCP: a network peer, no device node\n";
+      if (const auto* rtu = std::get_if<modbus::RtuBus>(&s.bus)) out += head + tty_rule(rtu->port) + grant;
+      else out += head + "# Modbus TCP: a network peer, no device node\n";
+    } else if (d.family->name == "gpio") {
+      out += head + gpio_rule(std::any_cast<const gpio::GpioSettings&>(d.settings).chip) + grant;
+    } else if (d.family->name == "stepper") {
+      out += head + gpio_rule(std::any_cast<const stepper::StepperSettings&>(d.settings).chip) + grant;
+    } else if (d.family->name == "pca9685") {
+      const auto& bus = std::any_cast<const i2c::Pca9685Settings&>(d.settings).bus;
+      out += head + "SUBSYSTEM==\"i2c-dev\", KERNEL==\"" + std::filesystem::path(bus).filename().string() + "\"" + grant;
+    } else if (d.family->name == "maestro") {
+      const auto& m = std::any_cast<const maestro::MaestroSettings&>(d.settings);
+      if (m.port) {
+        out += head + tty_rule(*m.port) + grant;
+      } else {  // native USB: libusb opens /dev/bus/usb/BBB/DDD
+        std::string rule = "SUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"1ffb\"";
+        if (m.serial && udev_safe(*m.serial)) rule += ", ATTR{serial}==\"" + *m.serial + "\"";
+        out += head + rule + grant;
       }
     } else {
       out += head + "# no device node (simulated)\n";

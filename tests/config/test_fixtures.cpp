@@ -119,6 +119,15 @@ TEST(InvalidFixture, ThreeErrors) {
                   "12:13: error: outputs[0].limits: expected [low, high] in device units with low < high"});
 }
 
+TEST(InvalidFixture, HardwareKeysOfTheGpioPca9685AndStepperFamilies) {
+  expect_invalid("hardware-keys",
+                 {"8:31: error: devices.pi.inputs.gear.bias: unknown value 'pullup' (did you mean 'pull-up'?); valid: "
+                  "as-is, disable, pull-up or pull-down",
+                  "12:16: error: devices.servos.frequency: frequency 2000 Hz at oscillator 25000000 Hz is out of range: "
+                  "PRE_SCALE must be 3..255, which allows 24..1743 Hz",
+                  "17:41: error: devices.needles.motors.vsi.preset: unknown value 'x27'; valid: x27.168 or x25.168"});
+}
+
 TEST(InvalidFixture, XplanePort) {
   expect_invalid("xplane-port", {"4:31: error: sim.xplane.port: 0 is out of range; valid: from 1 to 65535"});
 }

@@ -49,5 +49,29 @@ TEST(UdevRules, SerialPortsByKernelNameOrByLink) {
   EXPECT_EQ(rules, 2u);
 }
 
+TEST(UdevRules, GpioChipsI2cBusesAndMaestrosOverSerialOrUsb) {
+  auto r = rules_for(
+      "panel: p\ndevices:\n"
+      "  pi: { driver: gpio, chip: gpiochip0, inputs: { gear: 17 } }\n"
+      "  pi2: { driver: gpio, chip: pinctrl-bcm2835, inputs: { flaps: 18 } }\n"
+      "  steppers: { driver: stepper, chip: \"2\", motors: { vsi: { step: 20, dir: 21, preset: x27.168 } } }\n"
+      "  servos: { driver: pca9685, bus: /dev/i2c-1 }\n"
+      "  m1: { driver: maestro, port: /dev/ttyACM0 }\n"
+      "  m2: { driver: maestro, serial: \"00012345\" }\n");
+  const std::string grant = ", GROUP=\"panelbridge\", MODE=\"0660\"\n";
+  EXPECT_NE(r.find("# device pi (gpio)\nSUBSYSTEM==\"gpio\", KERNEL==\"gpiochip0\"" + grant), std::string::npos) << r;
+  EXPECT_NE(r.find("# device pi2 (gpio)\n# chip 'pinctrl-bcm2835' is a label: udev cannot match it, so every GPIO "
+                   "chip\nSUBSYSTEM==\"gpio\", KERNEL==\"gpiochip[0-9]*\"" + grant),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("# device steppers (stepper)\nSUBSYSTEM==\"gpio\", KERNEL==\"gpiochip2\"" + grant), std::string::npos) << r;
+  EXPECT_NE(r.find("# device servos (pca9685)\nSUBSYSTEM==\"i2c-dev\", KERNEL==\"i2c-1\"" + grant), std::string::npos) << r;
+  EXPECT_NE(r.find("# device m1 (maestro)\nSUBSYSTEM==\"tty\", KERNEL==\"ttyACM0\"" + grant), std::string::npos) << r;
+  EXPECT_NE(r.find("# device m2 (maestro)\nSUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"1ffb\", "
+                   "ATTR{serial}==\"00012345\"" + grant),
+            std::string::npos)
+      << r;
+}
+
 }  // namespace
 }  // namespace pb::daemon
