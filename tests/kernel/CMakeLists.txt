@@ -79,6 +79,14 @@ add_executable(vm_stepper_driver_test vm_stepper_driver_test.cpp)
 set_target_properties(vm_stepper_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_link_libraries(vm_stepper_driver_test PRIVATE pb_driver_stepper GTest::gtest_main)
 pb_kernel_test(NAME stepper_gpio_sim MODULES gpio-sim COMMAND $<TARGET_FILE:vm_stepper_driver_test>)
+
 # `panelbridge devices` against real kernel devices: a gpio-sim chip, the i2c-stub bus, vcan.
 pb_kernel_test(NAME devices_listing MODULES gpio-sim i2c-dev i2c-stub chip_addr=0x40 can vcan
   COMMAND /bin/sh ${_vm}/guest/devices-listing.sh $<TARGET_FILE:panelbridge>)
+
+# A whole panel on a gpio-sim chip: switch and encoder pulls become datarefs, lamps driven from
+# a block's visibility and from a dataref threshold read back from the sim.
+add_executable(vm_gpio_panel_test vm_gpio_panel_test.cpp)
+set_target_properties(vm_gpio_panel_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_gpio_panel_test PRIVATE pb_daemon GTest::gtest_main)
+pb_kernel_test(NAME gpio_sim_panel MODULES gpio-sim COMMAND $<TARGET_FILE:vm_gpio_panel_test>)

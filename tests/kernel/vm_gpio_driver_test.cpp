@@ -18,6 +18,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/gpio/gpio_chip.hpp"
+#include "gpio_sim_chip.hpp"
 #include "drivers/gpio/gpio_driver.hpp"
 #include "io/encoder_input.hpp"
 
@@ -29,61 +30,15 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 namespace fs = std::filesystem;
 
-constexpr const char* kConfig = "/sys/kernel/config/gpio-sim";
 constexpr const char* kLabel = "pb-vm-sim";
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::string s;
-  std::getline(f, s);
-  return s;
-}
-void write_text(const fs::path& p, const std::string& v) {
-  std::ofstream f(p);
-  f << v;
-  f.flush();
-  ASSERT_TRUE(f.good()) << "writing '" << v << "' to " << p;
-}
+using test::read_sys;
+using test::write_sys;
 
-// A gpio-sim chip of `lines` lines, some named, made and removed through configfs.
-class SimChip {
+// The driver test's chip: kLines lines, some named.
+class SimChip : public test::GpioSimChip {
  public:
-  SimChip(unsigned lines, const std::map<unsigned, std::string>& names) : dir_(fs::path(kConfig) / "pbchip") {
-    fs::create_directory(dir_);
-    fs::create_directory(dir_ / "bank0");
-    write_text(dir_ / "bank0" / "num_lines", std::to_string(lines));
-    write_text(dir_ / "bank0" / "label", kLabel);
-    for (const auto& [off, name] : names) {
-      const auto l = dir_ / "bank0" / ("line" + std::to_string(off));
-      fs::create_directory(l);
-      write_text(l / "name", name);
-      lines_.push_back(l);
-    }
-    write_text(dir_ / "live", "1");
-    chip_ = read_text(dir_ / "bank0" / "chip_name");
-    sys_ = fs::path("/sys/devices/platform") / read_text(dir_ / "dev_name") / chip_;
-  }
-  ~SimChip() { remove(); }
-
-  const std::string& chip() const { return chip_; }
-  void pull(unsigned line, bool up) { write_text(sys_ / ("sim_gpio" + std::to_string(line)) / "pull", up ? "pull-up" : "pull-down"); }
-  int value(unsigned line) const { return std::stoi(read_text(sys_ / ("sim_gpio" + std::to_string(line)) / "value")); }
-
-  // The chip goes away as if unplugged: not live any more, then its configfs entries removed.
-  void remove() {
-    if (removed_) return;
-    removed_ = true;
-    write_text(dir_ / "live", "0");
-    for (const auto& l : lines_) fs::remove(l);
-    fs::remove(dir_ / "bank0");
-    fs::remove(dir_);
-  }
-
- private:
-  fs::path dir_, sys_;
-  std::vector<fs::path> lines_;
-  std::string chip_;
-  bool removed_ = false;
+  SimChip(unsigned lines, const std::map<unsigned, std::string>& names) : GpioSimChip("pbchip", kLabel, lines, names) {}
 };
 
 struct Recorder : drivers::DriverEvents {
@@ -170,10 +125,7 @@ ChannelId out(GpioDriver& d, const std::string& ch) {
 
 class GpioSimTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    std::system("mount -t configfs none /sys/kernel/config 2>/dev/null");
-    ASSERT_TRUE(fs::exists(kConfig)) << "gpio-sim not loaded (configfs has no gpio-sim)";
-  }
+  static void SetUpTestSuite() { test::require_gpio_sim(); }
   void SetUp() override {
     sim_ = std::make_unique<SimChip>(kLines, std::map<unsigned, std::string>{{kEncA, "ENC_A"}, {kEncB, "ENC_B"}});
     sim_->pull(kFlaps, true);  // the flaps switch is on before the driver starts

@@ -14,6 +14,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/stepper/stepper_driver.hpp"
+#include "gpio_sim_chip.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -23,47 +24,13 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 namespace fs = std::filesystem;
 
-constexpr const char* kConfig = "/sys/kernel/config/gpio-sim";
 constexpr const char* kLabel = "pb-vm-stepper";
 constexpr unsigned kStep = 0, kDir = 1, kEnable = 2, kStep2 = 4, kDir2 = 5, kEnable2 = 6;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::string s;
-  std::getline(f, s);
-  return s;
-}
-void write_text(const fs::path& p, const std::string& v) {
-  std::ofstream f(p);
-  f << v;
-  f.flush();
-  ASSERT_TRUE(f.good()) << "writing '" << v << "' to " << p;
-}
-
-// An 8-line gpio-sim chip, made live through configfs and removed again.
-class SimChip {
+// An 8-line gpio-sim chip standing in for the step/dir driver boards.
+class SimChip : public test::GpioSimChip {
  public:
-  SimChip() : dir_(fs::path(kConfig) / "pbstepper") {
-    fs::create_directory(dir_);
-    fs::create_directory(dir_ / "bank0");
-    write_text(dir_ / "bank0" / "num_lines", "8");
-    write_text(dir_ / "bank0" / "label", kLabel);
-    write_text(dir_ / "live", "1");
-    chip_ = read_text(dir_ / "bank0" / "chip_name");
-    sys_ = fs::path("/sys/devices/platform") / read_text(dir_ / "dev_name") / chip_;
-  }
-  ~SimChip() {
-    write_text(dir_ / "live", "0");
-    fs::remove(dir_ / "bank0");
-    fs::remove(dir_);
-  }
-  const std::string& chip() const { return chip_; }
-  // What the driver drives on the line (physical level).
-  int value(unsigned line) const { return std::stoi(read_text(sys_ / ("sim_gpio" + std::to_string(line)) / "value")); }
-
- private:
-  fs::path dir_, sys_;
-  std::string chip_;
+  SimChip() : GpioSimChip("pbstepper", kLabel, 8) {}
 };
 
 struct Recorder : drivers::DriverEvents {
@@ -86,8 +53,7 @@ const std::string kAsi = "  asi: { step: 0, dir: 1, enable: 2, preset: x27.168, 
 class StepperSimTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    std::system("mount -t configfs none /sys/kernel/config 2>/dev/null");
-    ASSERT_TRUE(fs::exists(kConfig)) << "gpio-sim not loaded (configfs has no gpio-sim)";
+    test::require_gpio_sim();
   }
   bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 20s) {
     const auto end = std::chrono::steady_clock::now() + limit;
