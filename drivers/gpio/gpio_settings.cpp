@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 
 namespace pb::gpio {
@@ -204,20 +205,7 @@ std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
     if (v->empty() || v->size() > 31) device.error("consumer", "expected 1..31 characters (the kernel keeps 31)");
     s.consumer = *v;
   }
-  if (device.has("reconnect_ms")) {
-    auto p = device.node("reconnect_ms");
-    if (!p.IsSequence() || p.size() != 2) {
-      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
-    } else {
-      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
-      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
-      if (a && b) {
-        if (*a < 10 || *b < *a || *b > 600000) device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
-        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
-        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
-      }
-    }
-  }
+  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
   Uses uses;
   if (device.has("inputs")) read_inputs(device, s, uses);
   if (device.has("matrix")) read_matrices(device, s, uses);

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 
 namespace pb::hid {
@@ -50,22 +51,7 @@ std::optional<HidSettings> parse_hid_settings(config::MapReader& r) {
     m.finish();
     if (!m.valid()) return std::nullopt;
   }
-  if (r.has("reconnect_ms")) {
-    auto p = r.node("reconnect_ms");
-    if (!p.IsSequence() || p.size() != 2) {
-      r.error("reconnect_ms", "expected [first, longest] retry delays in milliseconds, e.g. [250, 5000]");
-    } else {
-      auto a = config::to_number(p[0], r.file(), r.diags(), r.key_path("reconnect_ms[0]"));
-      auto b = config::to_number(p[1], r.file(), r.diags(), r.key_path("reconnect_ms[1]"));
-      if (a && b) {
-        if (*a < 10 || *b < *a || *b > 600000)
-          r.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms, got [" + std::to_string(long(*a)) +
-                                      ", " + std::to_string(long(*b)) + "]");
-        s.reconnect_initial = std::chrono::milliseconds(long(*a));
-        s.reconnect_max = std::chrono::milliseconds(long(*b));
-      }
-    }
-  }
+  config::read_reconnect_ms(r, s.reconnect_initial, s.reconnect_max);
   r.finish();
   if (r.diags().error_count() != errors_before) return std::nullopt;
   return s;

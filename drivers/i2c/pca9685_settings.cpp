@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 #include "drivers/i2c/pca9685_registers.hpp"
 
@@ -114,20 +115,7 @@ std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device)
   else
     for (unsigned c = 0; c < pca9685::kChannels; ++c) s.outputs.push_back(c);
   if (auto v = device.choice("on_stop", kStops)) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
-  if (device.has("reconnect_ms")) {
-    auto p = device.node("reconnect_ms");
-    if (!p.IsSequence() || p.size() != 2) {
-      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
-    } else {
-      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
-      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
-      if (a && b) {
-        if (*a < 10 || *b < *a || *b > 600000) device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
-        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
-        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
-      }
-    }
-  }
+  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
   device.finish();
   if (diags.error_count() != errors) return std::nullopt;
   return s;

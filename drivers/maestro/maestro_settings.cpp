@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 #include "drivers/maestro/protocol.hpp"
 
@@ -102,20 +103,7 @@ std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device)
       device.error("poll", "expected a period from 10ms to 60s, e.g. 100ms or 0.5s");
     else s.poll = *d;
   }
-  if (device.has("reconnect_ms")) {
-    auto p = device.node("reconnect_ms");
-    if (!p.IsSequence() || p.size() != 2) {
-      device.error("reconnect_ms", "expected [first, longest] reopen delays in milliseconds, e.g. [250, 5000]");
-    } else {
-      auto a = config::to_number(p[0], device.file(), diags, device.key_path("reconnect_ms[0]"));
-      auto b = config::to_number(p[1], device.file(), diags, device.key_path("reconnect_ms[1]"));
-      if (a && b) {
-        if (*a < 10 || *b < *a || *b > 600000) device.error("reconnect_ms", "expected 10 <= first <= longest <= 600000 ms");
-        s.reconnect_initial = std::chrono::milliseconds(static_cast<long>(*a));
-        s.reconnect_max = std::chrono::milliseconds(static_cast<long>(*b));
-      }
-    }
-  }
+  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
   if (device.has("channels")) read_channels(device, s);
   device.finish();
   if (diags.error_count() != errors) return std::nullopt;

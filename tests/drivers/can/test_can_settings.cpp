@@ -3,26 +3,15 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::can {
 namespace {
 
-struct Parsed {
-  std::optional<CanSettings> settings;
-  std::string messages;
-};
+using Parsed = test::ParsedSettings<CanSettings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.ped", parse_can_settings); }
 
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.ped");
-  Parsed p;
-  p.settings = parse_can_settings(r);
-  p.messages = d.format();
-  return p;
-}
-
-bool has(const Parsed& p, const std::string& text) { return p.messages.find(text) != std::string::npos; }
+bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
 
 TEST(CanSettings, FullEntry) {
   auto p = parse(

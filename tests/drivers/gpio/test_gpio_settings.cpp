@@ -4,26 +4,15 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::gpio {
 namespace {
 
 using namespace std::chrono_literals;
 
-struct Parsed {
-  std::optional<GpioSettings> settings;
-  std::string messages;
-};
-
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.pi");
-  Parsed p;
-  p.settings = parse_gpio_settings(r);
-  p.messages = d.format();
-  return p;
-}
+using Parsed = test::ParsedSettings<GpioSettings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.pi", parse_gpio_settings); }
 
 TEST(GpioSettings, FullEntry) {
   auto p = parse(

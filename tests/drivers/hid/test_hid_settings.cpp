@@ -3,24 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::hid {
 namespace {
 
-struct Parsed {
-  std::optional<HidSettings> settings;
-  std::string messages;
-};
-
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.stick");
-  Parsed p;
-  p.settings = parse_hid_settings(r);
-  p.messages = d.format();
-  return p;
-}
+using Parsed = test::ParsedSettings<HidSettings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.stick", parse_hid_settings); }
 
 TEST(HidSettings, FullMatchWithHexIds) {
   auto p = parse("driver: hid\nmatch: { vid: 0x068e, pid: 0x00f2, serial: \"A1\", usage_page: 0x01, usage: 4, interface: 0 }\n"

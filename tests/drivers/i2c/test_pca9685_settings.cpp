@@ -3,26 +3,15 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::i2c {
 namespace {
 
-struct Parsed {
-  std::optional<Pca9685Settings> settings;
-  std::string messages;
-};
+using Parsed = test::ParsedSettings<Pca9685Settings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.servos", parse_pca9685_settings); }
 
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.servos");
-  Parsed p;
-  p.settings = parse_pca9685_settings(r);
-  p.messages = d.format();
-  return p;
-}
-
-bool has(const Parsed& p, const std::string& text) { return p.messages.find(text) != std::string::npos; }
+bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
 
 TEST(Pca9685Settings, FullEntry) {
   auto p = parse(

@@ -4,26 +4,15 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::maestro {
 namespace {
 
-struct Parsed {
-  std::optional<MaestroSettings> settings;
-  std::string messages;
-};
+using Parsed = test::ParsedSettings<MaestroSettings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.maestro", parse_maestro_settings); }
 
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.maestro");
-  Parsed p;
-  p.settings = parse_maestro_settings(r);
-  p.messages = d.format();
-  return p;
-}
-
-bool has(const Parsed& p, const std::string& text) { return p.messages.find(text) != std::string::npos; }
+bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
 
 TEST(MaestroSettings, SerialEntryWithEverything) {
   auto p = parse(

@@ -3,29 +3,17 @@
 
 #include <gtest/gtest.h>
 
-#include "config/yaml_reader.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::stepper {
 namespace {
 
 using namespace std::chrono_literals;
 
-struct Parsed {
-  std::optional<StepperSettings> settings;
-  std::string messages;
-};
+using Parsed = test::ParsedSettings<StepperSettings>;
+Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.steppers", parse_stepper_settings); }
 
-Parsed parse(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.steppers");
-  r.allow({"driver"});
-  Parsed p;
-  p.settings = parse_stepper_settings(r);
-  p.messages = d.format();
-  return p;
-}
-
-bool has(const Parsed& p, const std::string& text) { return p.messages.find(text) != std::string::npos; }
+bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
 
 TEST(StepperSettings, TheBriefsEntry) {
   auto p = parse(
