@@ -62,7 +62,12 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
     if (in.axis) {
       v = in.axis->on_sample(value, t);
     } else if (in.toggle_or_switch) {
+      const bool was_active = in.toggle_or_switch->active(route.role);
       v = in.toggle_or_switch->on_channel(route.role, value, t);
+      // A toggle that follows the sim has no position of its own: only a press changes it.
+      // Its first report (the idle value) would overwrite the sim's state at every start.
+      const bool pressed_now = !was_active && in.toggle_or_switch->active(route.role);
+      if (in.follows_sim && link_ && in.spec->kind == config::InputKind::toggle && !pressed_now) v.reset();
     } else if (in.encoder) {
       if (route.role < 2) v = in.encoder->on_line(static_cast<int>(route.role), press, t);
       else if (edge) v = route.role == 2 ? in.encoder->on_up(t) : in.encoder->on_down(t);

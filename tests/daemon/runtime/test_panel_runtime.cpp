@@ -326,5 +326,36 @@ inputs:
   EXPECT_NE(s.last_error.find("device stick offline: "), std::string::npos) << s.last_error;
 }
 
+TEST_F(Fixture, AFollowingToggleDoesNotOverwriteTheSimsStateWithItsIdleValueAtStart) {
+  const std::string panel = R"(panel: t
+devices:
+  panel: { driver: sim, channels: { landing: { generate: none } } }
+inputs:
+  - { from: panel/landing, to: sim/landing, mode: toggle, on: 2, off: 1 }
+)";
+  Diagnostics diags;
+  auto cfg = config::load_panel_text(panel, "t.yaml", diags);
+  ASSERT_TRUE(cfg) << diags.format();
+  PanelRuntime::Options o;
+  o.recorder = recorder;
+  o.sim_link = true;
+  rt = PanelRuntime::build(*cfg, loop, o, diags);
+  ASSERT_TRUE(rt) << diags.format();
+  RecordingSimLink link;
+  rt->set_sim_link(&link);  // the host connects the link before start()
+  rt->start();
+  // The driver's state report at start (released) comes before the sim's first packet.
+  sim("panel").inject("landing", 0);
+  spin(20ms);
+  EXPECT_TRUE(link.writes.empty()) << "the released button's first report (off: 1) is not a state to send";
+  rt->on_sim_value("sim/landing", 2.0);  // then the sim: the lights are on
+  EXPECT_EQ(rt->bus().get(*rt->names().find("sim/landing")), 2.0);
+  sim("panel").inject("landing", 1);  // a press flips from the sim's state
+  spin(20ms);
+  ASSERT_EQ(link.writes.size(), 1u);
+  EXPECT_EQ(link.writes[0].second, 1.0);
+  rt->set_sim_link(nullptr);
+}
+
 }  // namespace
 }  // namespace pb::daemon
