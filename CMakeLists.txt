@@ -26,6 +26,13 @@ endif()
 if(PB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # The sanitizers' instrumentation defeats g++ 12's flow analysis: copying a default
+    # std::optional<std::string> is reported "may be used uninitialized" (false positive, seen
+    # in libstdc++'s basic_string). Only in this build it stays a warning; the normal build,
+    # which CI also runs, keeps it an error.
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
 endif()
 
 find_package(PkgConfig REQUIRED)
