@@ -1,15 +1,12 @@
 #include "daemon/device_discovery.hpp"
 
-#include <fcntl.h>
-#include <linux/gpio.h>
-#include <sys/ioctl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+
+#include "drivers/gpio/gpio_chip.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -118,16 +115,14 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
     const std::string name = p.filename().string();
     if (!starts_with(name, "gpiochip")) continue;
     FoundDevice d{p.string(), "GPIO chip", "driver: gpio, chip: " + name};
-    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
-    gpiochip_info info{};
-    if (fd >= 0 && ::ioctl(fd, GPIO_GET_CHIPINFO_IOCTL, &info) == 0) {
-      d.description = std::string(info.label) + ", " + std::to_string(info.lines) + " lines";
+    try {
+      const auto chip = gpio::GpioChip::open(p.string());
+      d.description = chip.label() + ", " + std::to_string(chip.num_lines()) + " lines";
       // A label names the chip across boots (numbers can change when another chip appears).
-      if (info.label[0] != '\0') d.suggestion = "driver: gpio, chip: " + std::string(info.label);
-    } else {
+      if (!chip.label().empty()) d.suggestion = "driver: gpio, chip: " + chip.label();
+    } catch (const gpio::GpioError&) {
       d.description = "GPIO chip (not readable by this user)";
     }
-    if (fd >= 0) ::close(fd);
     out.push_back(std::move(d));
   }
   return out;

@@ -27,7 +27,7 @@ std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots = {})
 std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots = {});
 // /sys/class/net entries of ARPHRD_CAN type (280).
 std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots = {});
-// /dev/gpiochip*: name, label and line count from the GPIO character device.
+// /dev/gpiochip*: label and line count, read through the gpio family's GpioChip (libgpiod).
 std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots = {});
 
 }  // namespace pb::daemon
