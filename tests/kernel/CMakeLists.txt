@@ -5,6 +5,7 @@
 #   kernel.*          each boots one VM (runvm.sh) and runs one program in it
 set(PB_KERNEL_VM_DIR ${CMAKE_BINARY_DIR}/kernel-vm CACHE PATH "Where setup.sh keeps the test kernel")
 set(_vm ${CMAKE_CURRENT_SOURCE_DIR})
+include_directories(${CMAKE_SOURCE_DIR}/tests)  # support/...
 
 add_test(NAME kernel_vm_setup COMMAND sh ${_vm}/setup.sh ${PB_KERNEL_VM_DIR})
 set_tests_properties(kernel_vm_setup PROPERTIES FIXTURES_SETUP kernel_vm LABELS kernel TIMEOUT 1200)

@@ -22,6 +22,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/can/can_driver.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::can {
 namespace {
@@ -43,13 +44,7 @@ struct Recorder : drivers::DriverEvents {
 
 // Bounded so a broken kernel fails the test instead of hanging it.
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::seconds limit = 60s) {
-  auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(10ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 10ms);
 }
 
 void sh(const std::string& command) { ASSERT_EQ(std::system(command.c_str()), 0) << command; }

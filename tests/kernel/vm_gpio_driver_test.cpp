@@ -21,6 +21,7 @@
 #include "gpio_sim_chip.hpp"
 #include "drivers/gpio/gpio_driver.hpp"
 #include "io/encoder_input.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::gpio {
 namespace {
@@ -61,13 +62,7 @@ struct Recorder : drivers::DriverEvents {
 
 // Bounded so a broken kernel fails the test instead of hanging it.
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::milliseconds limit = 10s) {
-  auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(2ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 2ms);
 }
 void run_for(boost::asio::io_context& loop, std::chrono::milliseconds d) {
   loop.restart();

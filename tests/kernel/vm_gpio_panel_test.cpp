@@ -9,6 +9,7 @@
 #include "daemon/panel_runtime.hpp"
 #include "drivers/sim/sim_driver.hpp"
 #include "gpio_sim_chip.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -66,13 +67,7 @@ class GpioPanel : public ::testing::Test {
     loop_.restart();
     loop_.run_for(d);
   }
-  bool until(const std::function<bool()>& done) {
-    for (int i = 0; i < 500; ++i) {  // 5 s at most: a broken kernel fails, never hangs
-      if (done()) return true;
-      spin(10ms);
-    }
-    return done();
-  }
+  bool until(const std::function<bool()>& done) { return test::run_loop_until(loop_, done, 5s, 10ms); }
   double value(const char* dataref) const { return rt_->bus().get(*rt_->names().find(dataref)); }
   // One detent of the encoder: the Gray sequence b-leads (up) or a-leads (down).
   void detent(bool up) {

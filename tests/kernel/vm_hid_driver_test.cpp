@@ -12,6 +12,7 @@
 #include "drivers/hid/hid_driver.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
 #include "uhid_device.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::hid {
 namespace {
@@ -47,13 +48,7 @@ struct Recorder : drivers::DriverEvents {
 
 // Runs the loop until `done` holds; the limit only keeps a broken kernel from hanging the test.
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::seconds limit = 20s) {
-  auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(20ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 20ms);
 }
 
 ChannelId id(const drivers::BindResult& r) {

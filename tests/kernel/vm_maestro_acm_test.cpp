@@ -15,6 +15,7 @@
 
 #include "drivers/maestro/maestro_driver.hpp"
 #include "maestro_gadgets.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::maestro {
 namespace {
@@ -66,13 +67,7 @@ struct Peer {
   }
   void answer(const Bytes& b) { ASSERT_EQ(::write(gs, b.data(), b.size()), ssize_t(b.size())); }
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 10000ms) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      loop.restart();
-      loop.run_for(10ms);
-    }
-    return true;
+    return test::run_loop_until(loop, done, limit, 10ms);
   }
 };
 

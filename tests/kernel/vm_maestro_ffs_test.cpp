@@ -12,6 +12,7 @@
 
 #include "drivers/maestro/maestro_driver.hpp"
 #include "maestro_gadgets.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::maestro {
 namespace {
@@ -32,13 +33,7 @@ struct Recorder : drivers::DriverEvents {
 };
 
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::milliseconds limit = 15000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(10ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 10ms);
 }
 
 ChannelId id(const drivers::BindResult& r) {

@@ -10,6 +10,7 @@
 #include "drivers/i2c/i2c_dev.hpp"
 #include "drivers/i2c/pca9685_driver.hpp"
 #include "tests/kernel/i2c_stub.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::i2c {
 namespace {
@@ -25,13 +26,7 @@ struct Events : drivers::DriverEvents {
 };
 
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::seconds limit = 30s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(5ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 5ms);
 }
 
 Pca9685Settings settings(const std::string& yaml) {

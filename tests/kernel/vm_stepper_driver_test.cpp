@@ -15,6 +15,7 @@
 #include "config/yaml_reader.hpp"
 #include "drivers/stepper/stepper_driver.hpp"
 #include "gpio_sim_chip.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -56,13 +57,7 @@ class StepperSimTest : public ::testing::Test {
     test::require_gpio_sim();
   }
   bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 20s) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      loop.restart();
-      loop.run_for(5ms);
-    }
-    return true;
+    return test::run_loop_until(loop, done, limit, 5ms);
   }
   bool arrived(StepperDriver& d, const std::string& motor, int position) {
     return until([&] {

@@ -9,6 +9,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "tests/drivers/i2c/fake_pca9685.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::i2c {
 namespace {
@@ -33,13 +34,7 @@ struct Events : drivers::DriverEvents {
 };
 
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    loop.restart();
-    loop.run_for(1ms);
-  }
-  return true;
+  return test::run_loop_until(loop, done, limit, 1ms);
 }
 
 struct Rig {

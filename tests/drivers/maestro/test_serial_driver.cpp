@@ -17,6 +17,7 @@
 #include <variant>
 
 #include "drivers/maestro/maestro_driver.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::maestro {
 namespace {
@@ -90,13 +91,7 @@ struct MaestroSerialDriver : ::testing::Test {
     return out;
   }
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 2000ms) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      loop.restart();
-      loop.run_for(5ms);
-    }
-    return true;
+    return test::run_loop_until(loop, done, limit, 5ms);
   }
 };
 

@@ -12,6 +12,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "fake_step_dir_pins.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -44,13 +45,7 @@ class StepperDriverTest : public ::testing::Test {
   }
   // Runs the loop (state events) until `done` or 5 s.
   bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      loop.restart();
-      loop.run_for(2ms);
-    }
-    return true;
+    return test::run_loop_until(loop, done, limit, 2ms);
   }
   bool settled(StepperDriver& d) {
     return until([&] {

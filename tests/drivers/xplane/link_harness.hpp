@@ -13,6 +13,7 @@
 
 #include "drivers/xplane/xplane_link.hpp"
 #include "fake_xplane.hpp"
+#include "support/run_loop.hpp"
 
 namespace pb::xplane::testing {
 
@@ -53,13 +54,7 @@ inline constexpr std::chrono::seconds kPatience{15};
 // Runs the loop until `done` or the timeout; true if `done`.
 inline bool run_until(boost::asio::io_context& io, const std::function<bool()>& done,
                       std::chrono::steady_clock::duration timeout = kPatience) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    io.restart();
-    io.run_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  return test::run_loop_until(io, done, timeout, std::chrono::milliseconds(5));
 }
 
 // Waits for something the fake sees, without running a loop.
