@@ -111,6 +111,11 @@ double AxisInput::shape(double raw) const {
   return apply_curve(v);
 }
 
+void AxisInput::restart() {
+  started_ = false;
+  settling_ = false;
+}
+
 std::optional<double> AxisInput::on_sample(double raw, double t) {
   if (!std::isfinite(raw) || !std::isfinite(t)) {
     ++rejected_;

@@ -80,6 +80,9 @@ class AxisInput {
   // changes (see min_change), else nullopt.
   std::optional<double> on_sample(double raw, double t);
   bool settling() const { return settling_; }
+  // Back to "no sample yet" (after an outage): the next sample is reported as it is, with no
+  // smoothing history and whatever min_change says.
+  void restart();
   // Moves the smoothing on to time t (no new sample). Same return rule as on_sample().
   std::optional<double> advance(double t);
 

@@ -34,10 +34,10 @@ OutputChain::OutputChain(OutputParams p) : p_(std::move(p)) {
   }
 }
 
-double OutputChain::park_target() const { return p_.park ? *p_.park : hold_; }
+double OutputChain::park_target() const { return p_.park && rest_ == Rest::parked ? *p_.park : hold_; }
 
 double OutputChain::goal() const {
-  if (parked_) return park_target();
+  if (rest_ != Rest::tracking) return park_target();
   return has_target_ ? target_ : position_;
 }
 
@@ -77,33 +77,47 @@ void OutputChain::set_target(double v, double t) {
     return;
   }
   move_to(t);  // the slew so far ran toward the old target
-  if (has_target_ && std::fabs(v - target_) < p_.deadband) return;
+  // The deadband keeps a tracking needle still; a resting one only records where to go.
+  if (rest_ == Rest::tracking && has_target_ && std::fabs(v - target_) < p_.deadband) return;
   target_ = v;
   has_target_ = true;
-  if (!known_) {
+  if (!known_ && rest_ == Rest::tracking) {
     // Nothing to slew from: the first target is where the device goes.
     position_ = v;
     known_ = true;
   }
 }
 
-void OutputChain::park(double t) {
+void OutputChain::rest(Rest how, double t) {
   move_to(t);
-  if (parked_) return;
-  parked_ = true;
-  hold_ = position_;
+  if (rest_ == how) return;
+  if (rest_ == Rest::tracking || how == Rest::held) hold_ = position_;
+  rest_ = how;
 }
+
+void OutputChain::park(double t) { rest(Rest::parked, t); }
+
+void OutputChain::hold(double t) { rest(Rest::held, t); }
 
 void OutputChain::unpark(double t) {
   move_to(t);
-  parked_ = false;
+  rest_ = Rest::tracking;
+  if (!known_ && has_target_) {
+    position_ = target_;  // nothing to slew from
+    known_ = true;
+  }
+}
+
+void OutputChain::arrive(double t) {
+  move_to(t);
+  if (known_) position_ = goal();
 }
 
 void OutputChain::set_position(double from_units) {
   if (!std::isfinite(from_units)) return;
   position_ = from_units;
   known_ = true;
-  if (parked_ && !p_.park) hold_ = from_units;
+  if (rest_ != Rest::tracking) hold_ = from_units;
   // The device may have lost its command (reconnect): the next advance() writes the value of
   // where it is, and slews on from there.
   ever_written_ = false;
@@ -113,6 +127,22 @@ bool OutputChain::set_device_position(double device_units) {
   if (!inverse_ || !std::isfinite(device_units)) return false;
   set_position(inverse_->eval(device_units));
   return true;
+}
+
+std::optional<double> OutputChain::park_device_value() const {
+  if (!p_.park) return std::nullopt;
+  double d = p_.calibrate.eval(*p_.park);
+  if (p_.limits) d = std::clamp(d, (*p_.limits)[0], (*p_.limits)[1]);
+  return d;
+}
+
+std::optional<double> OutputChain::max_device_rate() const {
+  if (p_.slew <= 0) return std::nullopt;
+  double slope = p_.calibrate.is_identity() ? 1.0 : 0.0;
+  const auto pts = p_.calibrate.points();
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    slope = std::max(slope, std::fabs((pts[i].y - pts[i - 1].y) / (pts[i].x - pts[i - 1].x)));
+  return p_.slew * slope;
 }
 
 bool OutputChain::settling() const { return known_ && position_ != goal(); }

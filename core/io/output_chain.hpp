@@ -19,13 +19,18 @@
 //             written in the gauge's own terms: "airspeed needle rests at 0"), default none.
 //
 // States:
-//   unknown   no set_position() and no target yet (and no park value): the first target is
-//             written as is, since there is nothing to slew from.
+//   unknown   no set_position() and no target yet (and no park value): nothing is written.
 //   tracking  position slews toward the latest target.
 //   parked    park(t): position slews toward the park value (or holds where it is when there
-//             is no park value); set_target() keeps recording the latest target without
-//             moving; unpark() slews back to it. Used when the value goes stale, on stop, on
-//             fault.
+//             is no park value: an output with no park is never moved to a number nobody
+//             measured); set_target() keeps recording the latest target without moving (and
+//             without the deadband: the first target after a park is taken as it is, so no
+//             value from before the outage survives it); unpark() slews back to the target.
+//             Used while a value the output reads is unknown or stale, on stop, on fault.
+//   held      hold(t): like parked, but it stays where it is whatever the park value
+//             (`on_stale: hold`).
+// A chain that is parked or held before it ever had a position (no park value) writes
+// nothing; unpark() then puts it at its target at once (there is nothing to slew from).
 // Construction with a park value starts with position = park: the chain assumes the device
 // rests where the last stop left it. After reload/reconnect the runtime calls set_position()
 // (or set_device_position() when the driver reports device units) so the device never jumps;
@@ -60,8 +65,12 @@ class OutputChain {
 
   void set_target(double v, double t);
   void park(double t);
+  void hold(double t);
   void unpark(double t);
-  bool parked() const { return parked_; }
+  bool parked() const { return rest_ != Rest::tracking; }  // parked or held
+  bool held() const { return rest_ == Rest::held; }
+  // Puts the position at its goal at once (a stop budget ran out).
+  void arrive(double t);
 
   // Where the device is now, in `from` units: the chain slews from here; nothing is written.
   void set_position(double from_units);
@@ -79,10 +88,18 @@ class OutputChain {
   double device_value() const { return device_; }  // device units, after limits
   bool position_known() const { return known_; }
 
+  // For the recording and its checker: the park value in device units (none without one), and
+  // the fastest the device value may change, in device units per second (slew times the
+  // steepest segment of calibrate; none without a slew).
+  std::optional<double> park_device_value() const;
+  std::optional<double> max_device_rate() const;
+
   std::uint64_t clamp_count() const { return clamps_; }
   std::uint64_t rejected_targets() const { return rejected_; }
 
  private:
+  enum class Rest : std::uint8_t { tracking, parked, held };
+  void rest(Rest how, double t);
   double park_target() const;
   double goal() const;  // where the position is heading now
   double to_device(double from_units);
@@ -91,7 +108,7 @@ class OutputChain {
   OutputParams p_;
   std::optional<PiecewiseLinear> inverse_;
   double target_ = 0.0;       // latest accepted target (from units)
-  double hold_ = 0.0;         // park target when there is no park value
+  double hold_ = 0.0;         // where it rests when held, or parked with no park value
   double position_ = 0.0;     // from units
   double device_ = 0.0;       // device value of position_ (after limits)
   double written_ = 0.0;      // last device value returned by advance()
@@ -100,7 +117,7 @@ class OutputChain {
   bool known_ = false;        // position known
   bool has_target_ = false;
   bool ever_written_ = false;
-  bool parked_ = false;
+  Rest rest_ = Rest::tracking;
   bool last_clamped_ = false;  // to_device() had to clamp
   std::uint64_t clamps_ = 0;
   std::uint64_t rejected_ = 0;

@@ -40,6 +40,27 @@ TEST(AxisInput, FirstSampleIsReportedAndRawKept) {
   EXPECT_FALSE(a.settling());
 }
 
+TEST(AxisInput, RestartReportsTheNextSampleAsItIsWithNoHistory) {
+  // After an outage nothing from before it is blended in, and an unchanged value is reported
+  // again (it was measured again).
+  AxisParams p = throttle();
+  p.smooth = 0.1;
+  p.min_change = 0.05;
+  auto a = make(p);
+  a.on_sample(0, 0.0);
+  a.on_sample(1000, 0.01);  // smoothing toward 1
+  ASSERT_TRUE(a.settling());
+  a.restart();
+  EXPECT_FALSE(a.settling());
+  auto v = a.on_sample(500, 5.0);
+  ASSERT_TRUE(v);
+  EXPECT_DOUBLE_EQ(*v, 0.5);  // not a blend of the old output and 0.5
+  a.restart();
+  v = a.on_sample(500, 6.0);  // the same value again, within min_change: still reported
+  ASSERT_TRUE(v);
+  EXPECT_DOUBLE_EQ(*v, 0.5);
+}
+
 TEST(AxisInput, CalibrationClampsOutsideTheTable) {
   auto a = make(throttle());
   EXPECT_EQ(*a.on_sample(1200, 0), 1.0);

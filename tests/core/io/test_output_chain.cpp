@@ -265,6 +265,70 @@ TEST(OutputChain, NonFiniteTargetsAreRejected) {
   EXPECT_EQ(out.rejected_targets(), 2u);
 }
 
+TEST(OutputChain, AChainParkedBeforeItHadAPositionWritesNothingUntilUnparked) {
+  // No park value, no position: a value computed from nothing measured is recorded, not shown.
+  auto out = make({});
+  out.park(0);
+  out.set_target(33, 0);
+  EXPECT_FALSE(out.advance(0.5));
+  EXPECT_FALSE(out.position_known());
+  out.unpark(1);  // nothing to slew from: the target is where it goes
+  EXPECT_EQ(out.advance(1), 33);
+}
+
+TEST(OutputChain, HoldStaysWhereItIsWhateverTheParkValue) {
+  OutputParams p;
+  p.slew = 100;
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(50, 0);
+  out.advance(0);
+  out.advance(1);
+  ASSERT_DOUBLE_EQ(out.position(), 50);
+  out.hold(1);
+  EXPECT_TRUE(out.parked());
+  EXPECT_TRUE(out.held());
+  out.set_target(80, 1.2);
+  EXPECT_FALSE(out.advance(2));
+  EXPECT_DOUBLE_EQ(out.position(), 50);
+  out.park(2);  // from held to parked: now it goes to the park value
+  EXPECT_FALSE(out.held());
+  EXPECT_DOUBLE_EQ(*out.advance(2.25), 25);
+}
+
+TEST(OutputChain, TheFirstTargetAfterAParkIgnoresTheDeadband) {
+  // The target from before an outage must not survive it: 10.5 is within the deadband of the
+  // old 10 but is what was measured afterwards, so that is where the needle goes.
+  OutputParams p;
+  p.deadband = 1;
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(10, 0);
+  EXPECT_EQ(out.advance(0), 10);
+  out.park(1);
+  EXPECT_EQ(out.advance(1), 0);
+  out.set_target(10.5, 2);
+  out.unpark(2);
+  EXPECT_EQ(out.advance(2), 10.5);
+  out.set_target(10.8, 3);  // tracking again: the deadband applies
+  EXPECT_FALSE(out.advance(3));
+}
+
+TEST(OutputChain, ArriveEndsASlewAtOnce) {
+  OutputParams p;
+  p.slew = 10;
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(100, 0);
+  out.advance(0);
+  out.advance(20);
+  out.park(20);
+  EXPECT_DOUBLE_EQ(*out.advance(21), 90);
+  out.arrive(21.5);
+  EXPECT_EQ(out.advance(21.5), 0);
+  EXPECT_FALSE(out.settling());
+}
+
 TEST(OutputChain, ValidateRejectsBadParameters) {
   OutputParams p;
   p.slew = -1;
