@@ -6,14 +6,53 @@
 #include <sstream>
 
 #include "config/panel_sections.hpp"
+#include "io/number_text.hpp"
+#include "obj8/motion.hpp"
 
 namespace pb::config {
 
 namespace {
 
 constexpr const char* kFromForms =
-    "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation.x|y|z, NAME.translation about [x, y, z], "
-    "NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on";
+    "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation, NAME.translation.x|y|z, "
+    "NAME.translation about [x, y, z], NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on";
+
+std::string range_text(double lo, double hi, const char* unit) {
+  return rounded_text(lo) + " to " + rounded_text(hi) + " " + unit;
+}
+
+std::string lines_text(const std::vector<int>& lines) {
+  std::string s = lines.size() == 1 ? "line " : "lines ";
+  for (std::size_t i = 0; i < lines.size(); ++i) s += (i ? ", " : "") + std::to_string(lines[i]);
+  return s;
+}
+
+// NAME.rotation and NAME.translation mean the block's one moving axis (obj8/motion.hpp): a
+// constant key table (a gauge face's tilt) belongs to the frame. With none, or several, the
+// output would never move or would move by a guess: say what moves and what to write.
+std::string moving_axis_problem(const AnimationSpec& anim, const std::string& name, bool rotation) {
+  const auto& m = *anim.model;
+  const auto groups = rotation ? obj8::moving_rotations(m, anim.block) : obj8::moving_translations(m, anim.block);
+  const char* unit = rotation ? "degrees" : "metres";
+  const std::string what = rotation ? "rotation" : "translation";
+  const std::string block = "block at line " + std::to_string(m.blocks[anim.block].line) + " of animation " + name;
+  if (groups.size() == 1 && groups.front().straight) return "";
+  if (groups.empty())
+    return block + " has no moving " + what + " (every " + what + " on its chain is constant: part of the frame, " +
+           "not of a needle); use " + (rotation ? ".translation, .visible" : ".rotation, .visible") +
+           ", or name a constant axis with '" + name + "." + what + " about [x, y, z]'";
+  std::string msg = block;
+  if (groups.size() == 1)
+    msg += " moves along no single line (its keys bend); write '" + name + ".translation about [x, y, z]'" +
+           " (or .translation.x|y|z) for the component to drive:";
+  else
+    msg += " moves about " + std::to_string(groups.size()) + " axes; write '" + name + "." + what +
+           " about [x, y, z]' with the one this output follows:";
+  for (const auto& g : groups)
+    msg += "\n  " + what + " about " + obj8::axis_text(g.axis) + ": " + range_text(g.lo, g.hi, unit) + " (" +
+           lines_text(g.lines) + ")";
+  return msg;
+}
 
 std::optional<obj8::Vec3> parse_axis(std::string_view s) {
   // "[x, y, z]"
@@ -65,6 +104,8 @@ std::optional<std::string> parse_from(const std::string& text, OutputSpec& out, 
     out.source = OutputSource::rotation;
   } else if (rest == "visible") {
     out.source = OutputSource::visible;
+  } else if (rest == "translation") {
+    out.source = OutputSource::translation;
   } else if (rest == "translation.x" || rest == "translation.y" || rest == "translation.z") {
     out.source = OutputSource::translation;
     const char c = rest.back();
@@ -86,12 +127,8 @@ std::optional<std::string> parse_from(const std::string& text, OutputSpec& out, 
     return "no animation named '" + out.animation + "'" + did_you_mean(out.animation, names) +
            (names.empty() ? "; the animations: section defines none" : "");
   }
-  if (out.source == OutputSource::rotation && !out.axis) {
-    obj8::Evaluator ev(*anim->model);
-    if (!ev.default_axis(anim->block))
-      return "block at line " + std::to_string(anim->model->blocks[anim->block].line) + " of animation " +
-             out.animation + " has no rotation; use .translation.x|y|z or .visible";
-  }
+  if ((out.source == OutputSource::rotation || out.source == OutputSource::translation) && !out.axis)
+    return moving_axis_problem(*anim, out.animation, out.source == OutputSource::rotation);
   return "";
 }
 

@@ -6,5 +6,8 @@
 namespace pb {
 
 std::string number_text(double v);
+// A computed number (a range, an axis) to at most `decimals` decimals, trailing zeros dropped
+// ("1.4142", "90", "0"; -0 is 0).
+std::string rounded_text(double v, int decimals = 4);
 
 }  // namespace pb

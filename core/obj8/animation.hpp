@@ -114,8 +114,8 @@ class Evaluator {
   bool visible(BlockIndex b) const;
   // R10: sum of rotations on the block's chain about axis (parallel +, antiparallel -).
   double rotation_about(BlockIndex b, Vec3 axis) const;
-  // Axis of the block's own first rotation, else of its nearest ancestor's first rotation among
-  // the commands on the block's chain (before the block began, R10); nullopt if none.
+  // The axis of the rotation that moves on the block's chain (obj8/motion.hpp: constant
+  // rotations belong to the frame); nullopt when none moves or several axes move.
   std::optional<Vec3> default_axis(BlockIndex b) const;
   // R10: component along axis (normalised here) of the block's frame origin in the root frame.
   // frame() and translation_along() build the frame on request (sin/cos per rotation on the chain).

@@ -1,7 +1,9 @@
 // What outputs read from an evaluated model (R9, R10). Frames cost sin/cos per rotation, so
 // they are built here on request, never during evaluate_*().
 #include "obj8/animation.hpp"
+#include "obj8/chain.hpp"
 #include "obj8/mat4.hpp"
+#include "obj8/motion.hpp"
 
 namespace pb::obj8 {
 
@@ -10,17 +12,7 @@ namespace {
 // with 8 digits, so real "same" axes differ by ~1e-8 in direction: dot ~ 1 - 1e-16.
 constexpr double kParallel = 1 - 1e-9;
 
-// Calls f(command index, count) for each link of b's chain: b's own commands, then for each
-// ancestor the commands that stood before the point where the child began.
-template <class F>
-void for_chain(const AnimModel& m, BlockIndex b, F&& f) {
-  auto count = static_cast<std::uint32_t>(m.blocks[b].commands.size());
-  while (b != kNoBlock) {
-    if (!f(b, count)) return;
-    count = m.blocks[b].parent_commands_before;
-    b = m.blocks[b].parent;
-  }
-}
+using detail::for_chain;
 }  // namespace
 
 bool Evaluator::visible(BlockIndex b) const { return vis_.at(b) != 0; }
@@ -44,20 +36,9 @@ double Evaluator::rotation_about(BlockIndex b, Vec3 axis) const {
 }
 
 std::optional<Vec3> Evaluator::default_axis(BlockIndex b) const {
-  // Only rotations on the chain turn the block, so an ancestor's rotation after the block's
-  // ANIM_begin is not a candidate.
-  std::optional<Vec3> out;
-  if (b >= vis_.size()) return out;
-  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
-    const auto& own = model_->blocks[blk].commands;
-    for (std::uint32_t i = 0; i < count; ++i)
-      if (cmds_[own[i]].kind == CommandKind::rotate) {
-        out = model_->commands[own[i]].axis;
-        return false;
-      }
-    return true;
-  });
-  return out;
+  // The rotation that moves: a constant one (a gauge face's tilt) belongs to the frame.
+  if (b >= vis_.size()) return std::nullopt;
+  return moving_rotation_axis(*model_, b);
 }
 
 void Evaluator::premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const {

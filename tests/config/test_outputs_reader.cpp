@@ -2,6 +2,8 @@
 // dataref), the device channel, and the chain's calibrate/limits/slew/deadband/park/on_stale.
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "panel_text.hpp"
 
 namespace pb::config {
@@ -41,15 +43,77 @@ TEST(OutputsReader, OutputOfAFailedAnimationIsNotReportedAgain) {
 
 TEST(OutputsReader, RotationOfABlockWithoutRotation) {
   EXPECT_EQ(outputs("  - { from: lamp.rotation, to: gauges/lamp.0 }\n"),
-            Lines{"p.yaml:13:13: error: outputs[0].from: block at line 1 of animation lamp has no rotation; use "
-                  ".translation.x|y|z or .visible"});
+            Lines{"p.yaml:13:13: error: outputs[0].from: block at line 1 of animation lamp has no moving rotation "
+                  "(every rotation on its chain is constant: part of the frame, not of a needle); use .translation, "
+                  ".visible, or name a constant axis with 'lamp.rotation about [x, y, z]'"});
+}
+
+// A file written in XPlane2Blender's style (tests/config/fixtures/obj/xp2b_gauges.obj): a
+// constant key table (the face's 74.3 degree tilt about X) before the needle's moving one.
+const std::string kObjDir = std::string(PB_SOURCE_DIR) + "/tests/config/fixtures/obj";
+Lines exporter_outputs(const std::string& anims, const std::string& lines, std::optional<PanelConfig>* cfg = nullptr) {
+  Diagnostics d;
+  auto c = load_panel_text(std::string(test::kDevices) + "animations:\n" + anims + "outputs:\n" + lines,
+                           kObjDir + "/p.yaml", d);
+  if (cfg) *cfg = std::move(c);
+  return test::lines_of(d);
+}
+
+TEST(OutputsReader, RotationIsTheMovingAxisOfAnExportersBlock) {
+  std::optional<PanelConfig> cfg;
+  EXPECT_EQ(exporter_outputs("  asi: { obj: xp2b_gauges.obj, block: { line: 25 } }\n",
+                             "  - { from: asi.rotation, to: gauges/servo.0 }\n", &cfg),
+            Lines{});
+  ASSERT_TRUE(cfg);
+  const auto& anim = *cfg->animation("asi");
+  obj8::Evaluator ev(*anim.model);
+  const auto axis = ev.default_axis(anim.block);
+  ASSERT_TRUE(axis);  // about Y, the needle; not the tilt about X
+  EXPECT_DOUBLE_EQ(axis->y, 1.0);
+  EXPECT_DOUBLE_EQ(axis->x, 0.0);
+}
+
+TEST(OutputsReader, TwoMovingAxesListEachWithItsRangeAndWhatToWrite) {
+  EXPECT_EQ(exporter_outputs("  adi: { obj: xp2b_gauges.obj, block: { line: 41 } }\n",
+                             "  - { from: adi.rotation, to: gauges/servo.0 }\n"),
+            Lines{kObjDir + "/p.yaml:12:13: error: outputs[0].from: block at line 41 of animation adi moves about 2 "
+                            "axes; write 'adi.rotation about [x, y, z]' with the one this output follows:\n"
+                            "  rotation about [0, 0, 1]: -90 to 90 degrees (line 42)\n"
+                            "  rotation about [1, 0, 0]: -30 to 30 degrees (line 46)"});
+  EXPECT_EQ(exporter_outputs("  adi: { obj: xp2b_gauges.obj, block: { line: 41 } }\n",
+                             "  - { from: 'adi.rotation about [1, 0, 0]', to: gauges/servo.0 }\n"),
+            Lines{});
+}
+
+TEST(OutputsReader, AConstantRotationOnlyIsNoNeedle) {
+  EXPECT_EQ(exporter_outputs("  clock: { obj: xp2b_gauges.obj, block: { line: 54 } }\n",
+                             "  - { from: clock.rotation, to: gauges/servo.0 }\n"),
+            Lines{kObjDir + "/p.yaml:12:13: error: outputs[0].from: block at line 54 of animation clock has no "
+                            "moving rotation (every rotation on its chain is constant: part of the frame, not of a "
+                            "needle); use .translation, .visible, or name a constant axis with 'clock.rotation about "
+                            "[x, y, z]'"});
+}
+
+TEST(OutputsReader, BareTranslationIsTheMovingDirection) {
+  EXPECT_EQ(outputs("  - { from: lever.translation, to: gauges/servo.0 }\n").size(), 1u);  // no such animation
+  const std::string anims =
+      "animations:\n"
+      "  lever: { anim: \"ANIM_begin\\nANIM_trans 0 0 0 0 0 0\\nANIM_trans 0 0.01 0 0 0.05 0 0 1 sim/lever\\nANIM_end\" }\n"
+      "  bent: { anim: \"ANIM_begin\\nANIM_trans_begin sim/b\\nANIM_trans_key 0 0 0 0\\nANIM_trans_key 1 1 0 0\\n"
+      "ANIM_trans_key 2 1 1 0\\nANIM_trans_end\\nANIM_end\" }\n";
+  EXPECT_EQ(test::load_lines(std::string(test::kDevices) + anims + "outputs:\n  - { from: lever.translation, to: gauges/servo.0 }\n"),
+            Lines{});
+  EXPECT_EQ(test::load_lines(std::string(test::kDevices) + anims + "outputs:\n  - { from: bent.translation, to: gauges/servo.0 }\n"),
+            Lines{"p.yaml:13:13: error: outputs[0].from: block at line 1 of animation bent moves along no single "
+                  "line (its keys bend); write 'bent.translation about [x, y, z]' (or .translation.x|y|z) for the "
+                  "component to drive:\n  translation about [0.7071, 0.7071, 0]: 0 to 1.4142 metres (line 2)"});
 }
 
 TEST(OutputsReader, UnknownFromForm) {
   EXPECT_EQ(outputs("  - { from: rpm.angle, to: gauges/servo.0 }\n"),
             Lines{"p.yaml:13:13: error: outputs[0].from: unknown value 'angle' of animation rpm; expected "
-                  "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation.x|y|z, NAME.translation about [x, y, "
-                  "z], NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on"});
+                  "NAME.rotation, NAME.rotation about [x, y, z], NAME.translation, NAME.translation.x|y|z, "
+                  "NAME.translation about [x, y, z], NAME.visible, or a dataref such as sim/cockpit2/switches/landing_lights_on"});
 }
 
 TEST(OutputsReader, BadAxis) {

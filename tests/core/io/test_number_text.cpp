@@ -13,5 +13,13 @@ TEST(NumberText, ShortestFormThatReadsBack) {
   EXPECT_EQ(std::stod(number_text(1.0 / 3)), 1.0 / 3);
 }
 
+TEST(NumberText, RoundedToFourDecimalsWithoutTrailingZeros) {
+  EXPECT_EQ(rounded_text(1.4142135623), "1.4142");
+  EXPECT_EQ(rounded_text(90.0), "90");
+  EXPECT_EQ(rounded_text(-0.00000001), "0");
+  EXPECT_EQ(rounded_text(74.3), "74.3");
+  EXPECT_EQ(rounded_text(2.5, 0), "2");  // printf rounds half to even
+}
+
 }  // namespace
 }  // namespace pb

@@ -15,6 +15,7 @@ pb_test(NAME test_obj8
     test_properties.cpp
     test_corpus.cpp
     test_model_append.cpp
+    test_motion.cpp
   LIBS pb_core)
 
 # Replaces the global operator new, so it is a program of its own.

@@ -105,14 +105,18 @@ TEST(Obj8Transforms, R10_TranslationAlongIsInTheRootFrame) {
   EXPECT_TRUE(Near(ev.translation_along(1, {0, 0, -4}), 2));  // axis normalised
 }
 
-TEST(Obj8Transforms, DefaultAxisOwnFirstElseAncestorOnChain) {
-  Scene s("ANIM_begin\nANIM_trans 0 0 0 0 0 0\nANIM_rotate 1 0 0 0 0\nANIM_begin\nANIM_trans 1 0 0 1 0 0\nANIM_end\n"
-          "ANIM_begin\nANIM_rotate 0 -1 0 1 1\nANIM_rotate 0 0 1 1 1\nANIM_end\nANIM_end\nANIM_begin\nANIM_end\n");
+TEST(Obj8Transforms, DefaultAxisIsTheMovingRotationOnTheChain) {
+  // Block 1 moves only by its parent's rotation about X; block 2 has its own moving rotation
+  // about -Y (the parent's X rotation is on its chain too: two axes, no default); block 3
+  // moves nothing.
+  Scene s("ANIM_begin\nANIM_trans 0 0 0 0 0 0\nANIM_rotate 1 0 0 0 90 0 1 a\nANIM_begin\nANIM_trans 1 0 0 1 0 0\n"
+          "ANIM_end\nANIM_begin\nANIM_rotate 0 -1 0 0 45 0 1 b\nANIM_rotate 0 0 1 1 1\nANIM_end\nANIM_end\n"
+          "ANIM_begin\nANIM_rotate 0 0 1 30 30\nANIM_end\n");
   auto ev = s.evaluate();
   ASSERT_TRUE(ev.default_axis(1).has_value());
   EXPECT_TRUE(NearV(*ev.default_axis(1), {1, 0, 0}));
-  EXPECT_TRUE(NearV(*ev.default_axis(2), {0, -1, 0}));
-  EXPECT_FALSE(ev.default_axis(3).has_value());
+  EXPECT_FALSE(ev.default_axis(2).has_value());  // X and -Y both move on its chain
+  EXPECT_FALSE(ev.default_axis(3).has_value());  // a constant rotation belongs to the frame
 }
 
 TEST(Obj8Transforms, R6_DoublePrecision) {
