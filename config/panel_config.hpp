@@ -97,7 +97,7 @@ struct OutputSpec {
   std::optional<std::pair<double, double>> limits;  // device units, never crossed
   double slew = 0;                          // from units per second; 0 = no limit
   double deadband = 0;                      // from units
-  double park = 0;                          // from units
+  std::optional<double> park;               // from units; none: the output holds (never moved to a guess)
   bool hold_when_stale = false;             // on_stale: hold instead of park
   bool off_when_parked = false;             // the device stops driving it once parked
   double off_delay = 0.5;                   // seconds at park before that (the servo gets there)
@@ -108,9 +108,16 @@ struct OutputSpec {
   double hysteresis = 0;
 };
 
+// The longest stop budget a panel may ask for: systemd/panelbridge@.service's TimeoutStopSec
+// covers it plus the longest off_delay (10 s) with room to spare.
+inline constexpr double kMaxStopWithin = 30.0;
+
 struct PanelConfig {
   std::string file;
   std::string panel;
+  // Seconds the outputs have at stop to slew to park (each at its own slew), then the daemon
+  // exits; what is still on its way then is written at park at once.
+  double stop_within = 2.0;
   std::vector<DeviceSpec> devices;
   std::optional<YAML::Node> xplane;         // `sim: { xplane: {...} }`, read by the link
   std::vector<InputSpec> inputs;

@@ -142,6 +142,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
     if (valid_panel_name(*name)) cfg.panel = *name;
     else top.error("panel", "'" + *name + "' is not a valid panel name: use letters, digits, '-' and '_' (it names the systemd instance)");
   }
+  if (auto v = top.number("stop_within", Need::optional, 0.0, kMaxStopWithin)) cfg.stop_within = *v;
   read_devices(top, cfg, diags);
   read_sim(top, cfg);
   read_animations(top, cfg, text, diags);

@@ -1,6 +1,7 @@
 #include "daemon/panel_host.hpp"
 
 #include <cstdlib>
+#include <boost/asio/post.hpp>
 #include <thread>
 
 #include "daemon/log.hpp"
@@ -123,18 +124,16 @@ void PanelHost::request_stop(const char* why) {
   notifier_.stopping();
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
   signals_.cancel();
-  const double wait = runtime_ ? runtime_->begin_stop() : 0.0;
   auto finish = [this] {
     if (runtime_) runtime_->finish_stop();
     recorder_->flush();
     // Timers and drivers are cancelled; let handlers finish, then leave the loop.
     loop_.stop();
   };
-  if (wait <= 0) return finish();
-  // Outputs with off_when_parked are driven at park a little longer (the servo travels
-  // there), then released. The loop keeps running meanwhile so drivers flush their writes.
-  release_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(wait)));
-  release_timer_.async_wait([finish](const boost::system::error_code&) { finish(); });
+  if (!runtime_) return finish();
+  // Every output slews to park at its own slew (within the panel's stop_within), the
+  // off_when_parked ones are released; the loop keeps running meanwhile so drivers flush.
+  runtime_->begin_stop(runtime_->panel().stop_within, [this, finish] { boost::asio::post(loop_, finish); });
 }
 
 void PanelHost::wait_signals() {

@@ -64,7 +64,7 @@ class PanelHost {
   Notifier notifier_;
   boost::asio::signal_set signals_{loop_, SIGHUP, SIGTERM, SIGINT};
   boost::asio::steady_timer status_timer_{loop_}, watchdog_timer_{loop_}, view_timer_{loop_},
-      stop_timer_{loop_}, stall_timer_{loop_}, release_timer_{loop_};
+      stop_timer_{loop_}, stall_timer_{loop_};
   std::string last_status_;
   bool stopping_ = false;
 };

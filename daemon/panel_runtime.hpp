@@ -1,26 +1,39 @@
 #pragma once
 // One running panel: devices -> inputs -> dataref bus -> animation engine -> outputs -> devices.
 //
+// The guarantee: an output shows its park value until every value it depends on has been
+// measured since the last outage, and then moves only by its own slew. Every dataref is
+// unknown, fresh or stale (core/bus/freshness.hpp); its source is the input that writes it
+// (an outage: the input's device goes offline, or its channel reports stale) or the sim link
+// (an outage: X-Plane goes silent). An output waits (parks, or holds with `on_stale: hold`, or
+// writes nothing when it has no park value) while any dependency is not fresh.
+//
 // Lifecycle:
 //   build()   creates the drivers (nothing opened) and binds every channel the panel names;
 //             unknown channels are errors naming the device and channel (FILE:LINE:COL of the
 //             reference). `check` stops here.
-//   start()   opens the devices (drivers start), runs the first full evaluation.
+//   start()   opens the devices (drivers start), runs the first full evaluation: outputs
+//             whose dependencies are unknown write their park value (or nothing).
 //   ...       event-driven: a sample wakes its input, the bus records what changed, one
 //             propagation per loop turn wakes exactly the blocks and outputs that read it. A
 //             timer runs only while something is settling (smoothing, slew).
-//   stop()    outputs go to park, the park values are written, drivers stop.
+//   begin_stop() every output slews to park at its own slew (outputs with none move at once),
+//             within the stop budget; then `off_when_parked` outputs are released; then the
+//             callback runs and the host calls finish_stop(), which stops the drivers.
 //   handover() instead of stop() on reload: the drivers stop without parking and the output
-//             positions are given to the next runtime, which slews from there (no jumps).
+//             positions are given to the next runtime, which holds them (reload_grace) until
+//             its own inputs are measured, then slews from there (no jumps).
 // All calls on the loop thread.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bus/dataref_bus.hpp"
+#include "bus/freshness.hpp"
 #include "config/panel_config.hpp"
 #include "daemon/driver_registry.hpp"
 #include "io/axis_input.hpp"
@@ -38,6 +51,10 @@ class SimLink {
   virtual void write_dataref(const std::string& name, double value) = 0;
   virtual void send_command(const std::string& command) = 0;
 };
+
+// How long, after a reload, an adopted output holds where it is while the new drivers' first
+// samples arrive, before it parks like any output whose inputs are unknown.
+inline constexpr double kReloadGrace = 1.0;
 
 struct RuntimeStatus {
   std::size_t devices_online = 0, devices_total = 0, datarefs = 0;
@@ -75,12 +92,15 @@ class PanelRuntime {
   ~PanelRuntime();
 
   void start();
-  // stop() = begin_stop() then finish_stop() at once. The host waits begin_stop()'s answer
-  // (seconds) in between, so outputs with `off_when_parked` are driven at park long enough for
-  // the servo to get there before their pulses stop.
+  // stop(): park at once (no slew), release, stop the drivers (tests, and a panel that never
+  // started). The host uses begin_stop(): outputs slew to park within `budget` seconds (then
+  // whatever is still on its way is written at park and named in the log), `off_when_parked`
+  // outputs are released off_delay later, then `done` runs (on the loop) and the host calls
+  // finish_stop().
   void stop();
-  double begin_stop();
+  void begin_stop(double budget, std::function<void()> done);
   void finish_stop();
+  bool stopping() const { return stopping_; }
   // Where each output's device is, by "device/channel": in `from` units and in device units.
   struct Position {
     double from = 0, device = 0;
@@ -105,6 +125,10 @@ class PanelRuntime {
   void on_sim_value(DatarefId id, double value);
   void on_sim_value(std::string_view name, double value);
   void on_sim_state(bool live, std::string_view why);
+  // Sends the value of every fresh local dataref to the sim (when the link becomes live, after
+  // a resubscribe, an X-Plane restart, a reload). Unknown and stale ones are not sent.
+  void send_local_state();
+  Freshness freshness(DatarefId id) const { return fresh_.state(id); }
 
   RuntimeStatus status() const;
   RuntimeView view() const;
@@ -125,25 +149,38 @@ class PanelRuntime {
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
   void publish(Input& in, double value);
+  void measured(Input& in);       // its dataref is measured now (sent to the sim when it freshens)
+  void input_outage(Input& in);   // its device or channel lost it
+  void freshened(DatarefId id);   // unknown/stale -> fresh: its outputs may leave park
+  void outage_of(DatarefId id);   // fresh -> stale: its outputs park
   void follow_sim(Input& in, double value);
+  void send_to_sim(Input& in);
+  void wire_freshness();          // build(): sources, and which outputs read which dataref
+  void touch(std::uint32_t output);
   void schedule_propagate();
   void propagate();
   void update_output(Output& out, double t);
+  void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
   void drive(Output& out, double t);
-  void refresh_parking(double t);
-  void repark_all(double t);  // parking follows staleness, then every output is driven
   void arm_release(double at);
   void release_due(double t);
+  void arm_grace(double at);
   void arm_tick();      // arms the settling timer if anything settles (scans)
   void request_tick();  // arms it unconditionally (cheap); tick() re-arms only if needed
   void tick();
+  void stop_progress(double t);   // while stopping: all parked? then release, then done
   double source_value(const Output& out) const;
+  void record_outputs(double t) const;  // the recording's header: each output's park, rate, deps
+  void record_freshness(DatarefId id) const;
 
   boost::asio::io_context* loop_ = nullptr;
   Options options_;
   std::shared_ptr<const config::PanelConfig> panel_;
   std::shared_ptr<DatarefTable> names_;
   DatarefBus bus_;
+  FreshnessTable fresh_;
+  FreshnessTable::SourceId sim_source_ = FreshnessTable::kNoSource;
+  std::vector<std::vector<std::uint32_t>> outputs_of_dataref_;  // per dataref id: outputs whose deps hold it
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<std::unique_ptr<Input>> inputs_;
   std::vector<std::unique_ptr<Animation>> animations_;
@@ -160,12 +197,18 @@ class PanelRuntime {
   std::vector<char> touched_flag_;
   std::unique_ptr<boost::asio::steady_timer> tick_timer_;
   std::unique_ptr<boost::asio::steady_timer> release_timer_;  // armed for the earliest release_at
+  std::unique_ptr<boost::asio::steady_timer> grace_timer_;    // the end of kReloadGrace
+  std::unique_ptr<boost::asio::steady_timer> stop_timer_;     // the stop budget
   double release_timer_at_ = 0;
   bool release_armed_ = false;
   bool propagate_posted_ = false;
   bool tick_armed_ = false;
   bool started_ = false;
+  bool adopted_ = false;   // adopt_positions() ran: a reload
   bool stopping_ = false;  // between begin_stop() and finish_stop()
+  enum class StopPhase : std::uint8_t { slewing, releasing, done } stop_phase_ = StopPhase::slewing;
+  double stop_budget_ = 0, stop_deadline_ = 0;
+  std::function<void()> stop_done_;
   bool sim_live_ = true;
   std::string last_error_;
   SimLink* link_ = nullptr;

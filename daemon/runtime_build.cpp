@@ -2,6 +2,8 @@
 // with every channel bound. Errors name FILE:LINE:COL of the reference that failed.
 #include <set>
 
+#include "obj8/motion.hpp"
+
 #include "daemon/runtime_parts.hpp"
 
 namespace pb::daemon {
@@ -91,11 +93,16 @@ std::optional<EncoderParams> encoder_params(const config::InputSpec& in, Diagnos
   return p;
 }
 
-// Every dataref the commands of block b and of its ancestors read.
-void chain_datarefs(const obj8::AnimModel& m, obj8::BlockIndex b, std::set<DatarefId>& out) {
-  for (; b != obj8::kNoBlock; b = m.blocks[b].parent)
-    for (auto c : m.blocks[b].commands)
-      if (m.commands[c].dataref != kNoDataref) out.insert(m.commands[c].dataref);
+// The datarefs an output's value is computed from: what moves the value it reads.
+std::vector<DatarefId> output_deps(const obj8::AnimModel& m, const config::OutputSpec& spec, obj8::BlockIndex b,
+                                   obj8::Vec3 axis) {
+  switch (spec.source) {
+    case config::OutputSource::rotation: return obj8::rotation_datarefs(m, b, axis);
+    case config::OutputSource::translation: return obj8::frame_datarefs(m, b);
+    case config::OutputSource::visible: return obj8::visibility_datarefs(m, b);
+    case config::OutputSource::dataref: break;
+  }
+  return {};
 }
 
 }  // namespace
@@ -148,8 +155,6 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   };
 
   // Inputs.
-  std::map<DatarefId, std::set<std::uint32_t>> devices_writing;  // dataref -> devices feeding it
-  std::map<DatarefId, std::uint32_t> input_writing;               // dataref -> its one input
   for (const auto& spec : cfg.inputs) {
     auto in = std::make_unique<Input>();
     in->spec = &spec;
@@ -173,11 +178,13 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     }
     if (!ok) continue;
     const auto index = static_cast<std::uint32_t>(rt->inputs_.size());
-    if (in->dataref != kNoDataref) input_writing[in->dataref] = index;
     // A toggle or an encoder holds a state the sim may change (a click in the 3-D cockpit);
     // a momentary button, a selector or an axis is the hardware's position: the panel wins.
     in->follows_sim = in->dataref != kNoDataref && (spec.kind == config::InputKind::toggle || in->encoder);
+    in->held = spec.kind == config::InputKind::toggle || spec.kind == config::InputKind::encoder;
     in->pressed.assign(4, 0);
+    in->seen.assign(std::max<std::size_t>(spec.from.size(), 1), 0);
+    in->unseen = static_cast<std::uint32_t>(spec.from.size());
     for (std::uint32_t role = 0; role < spec.from.size(); ++role) {
       std::uint32_t r = role;
       if (spec.kind == config::InputKind::encoder) {
@@ -187,7 +194,10 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
             : (e.up && ch.text() == e.up->text()) ? 2 : 3;
       }
       auto dev = bind_in(spec.from[role], index, r);
-      if (dev != kNone && in->dataref != kNoDataref) devices_writing[in->dataref].insert(dev);
+      if (dev != kNone) {
+        auto& fed = rt->devices_[dev]->inputs;
+        if (std::find(fed.begin(), fed.end(), index) == fed.end()) fed.push_back(index);
+      }
     }
     rt->inputs_.push_back(std::move(in));
   }
@@ -228,18 +238,20 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     out->spec = &spec;
     out->label = spec.from_text + " -> " + spec.to.text();
     if (spec.threshold) out->threshold.emplace(*spec.threshold, spec.lit_below, spec.hysteresis);
-    std::set<DatarefId> reads;
     if (spec.source == config::OutputSource::dataref) {
       out->dataref = rt->names_->intern(spec.dataref);
-      reads.insert(out->dataref);
+      out->deps = {out->dataref};
     } else {
       for (std::uint32_t i = 0; i < rt->animations_.size(); ++i)
         if (rt->animations_[i]->spec->name == spec.animation) out->animation = i;
       const auto& anim = *rt->animations_[out->animation];
       out->block = anim.block();
-      chain_datarefs(*rt->model_, out->block, reads);
       if (spec.axis) out->axis = *spec.axis;
-      else if (auto ax = rt->evaluator_->default_axis(out->block)) out->axis = *ax;
+      else if (auto ax = spec.source == config::OutputSource::translation
+                             ? obj8::moving_translation_axis(*rt->model_, out->block)
+                             : rt->evaluator_->default_axis(out->block))
+        out->axis = *ax;
+      out->deps = output_deps(*rt->model_, spec, out->block, out->axis);
     }
     // Bind the device channel.
     auto it = device_index.find(spec.to.device);
@@ -251,17 +263,13 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     }
     out->device = it->second;
     out->channel = std::get<drivers::ChannelId>(r);
-    std::set<std::uint32_t> sources;
-    for (auto id : reads) {
-      if (auto w = devices_writing.find(id); w != devices_writing.end()) sources.insert(w->second.begin(), w->second.end());
-      if (auto w = input_writing.find(id); w != input_writing.end()) out->source_inputs.push_back(w->second);
+    for (auto id : out->deps) {
       if (!local.count(id)) {
         out->sim_dependent = true;
         if (id >= rt->sim_sourced_.size()) rt->sim_sourced_.resize(id + 1, 0);
         rt->sim_sourced_[id] = 1;
       }
     }
-    out->source_devices.assign(sources.begin(), sources.end());
     const auto index = static_cast<std::uint32_t>(rt->outputs_.size());
     if (out->animation != kNone)
       rt->outputs_of_block_[out->block].push_back(index);
@@ -276,6 +284,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   for (std::uint32_t i = 0; i < rt->inputs_.size(); ++i)
     if (rt->inputs_[i]->follows_sim) rt->follower_[rt->inputs_[i]->dataref] = i;
   rt->touched_.reserve(rt->outputs_.size());
+  rt->wire_freshness();
   if (diags.error_count() > errors) return nullptr;
   return rt;
 }

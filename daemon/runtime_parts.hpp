@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "daemon/panel_runtime.hpp"
+#include "bus/freshness.hpp"
 #include "io/threshold.hpp"
 
 namespace pb::daemon {
@@ -23,6 +24,7 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   std::vector<std::vector<Route>> routes;  // per bound input channel
   std::vector<std::string> input_names;    // per bound input channel
   std::vector<double> raw;                 // last raw value per bound input channel
+  std::vector<std::uint32_t> inputs;       // every input fed by this device, once each
 
   void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point t) override {
     runtime->on_sample(*this, ch, value, t);
@@ -41,13 +43,22 @@ struct PanelRuntime::Input {
   std::vector<char> pressed;  // per role, for edge detection (encoder buttons, commands)
   double raw = 0;
   double value = 0;
-  bool stale = false;  // its channel reported no fresh value; cleared by the next sample
+  // Freshness: the input's own source (its device going offline or its channel timing out is
+  // an outage of it). Its dataref is measured again once every channel it reads has sampled
+  // since the last outage (a selector needs all its positions).
+  FreshnessTable::SourceId source = FreshnessTable::kNoSource;
+  std::vector<char> seen;   // per role: sampled since the last outage
+  std::uint32_t unseen = 0;  // roles not sampled since the last outage
+  // A toggle or an encoder holds its state in the panel (a press flips it, a detent counts):
+  // it is not measured from the device, so a device outage does not make it stale.
+  bool held = false;
   // Toggles and encoders follow the sim (a click in the 3-D cockpit moves the same dataref).
   bool follows_sim = false;
   // The last value sent to the sim and when: until the sim echoes it (or the grace time
   // passes) the sim's older value still in flight is not taken for a change.
   std::optional<double> sent;
   double sent_at = 0;
+  bool from_sim = false;  // its value came from the sim (never sent back: the sim has it)
 };
 
 struct PanelRuntime::Animation {
@@ -66,10 +77,15 @@ struct PanelRuntime::Output {
   DatarefId dataref = kNoDataref;
   std::uint32_t device = kNone;
   drivers::ChannelId channel = 0;
-  std::vector<std::uint32_t> source_devices;  // devices whose inputs feed it
-  std::vector<std::uint32_t> source_inputs;   // inputs that write what it reads
+  // The datarefs its value is computed from (for a block: the commands that move what it
+  // reads, on the block's chain). It shows park until every one of them is fresh.
+  std::vector<DatarefId> deps;
   bool sim_dependent = false;                 // reads a dataref that comes from the sim
   double from_value = 0;
+  bool waiting = true;                        // some dependency is unknown or stale
+  // After a reload an adopted output holds where it is (instead of parking) until this time,
+  // while its dependencies are still unknown: the new drivers' first samples are on their way.
+  double grace_until = 0;
   std::optional<Threshold> threshold;         // a lamp lit above (or below) a level
   bool released = false;                      // release() sent since the last write
   std::optional<double> release_at;           // parked and still: when release() is due

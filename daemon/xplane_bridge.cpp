@@ -39,16 +39,20 @@ void XPlaneBridge::attach(PanelRuntime& runtime) {
   slot_names_ = runtime.sim_datarefs();
   for (auto& name : runtime.followed_datarefs()) slot_names_.push_back(std::move(name));
   slot_values_.assign(slot_names_.size(), std::nan(""));
+  // What the sim sent is handed over only while the link is live: those values were measured
+  // since the last outage. A silent link's last values are stale; the new runtime waits.
+  const bool live = link_->live();
   for (std::size_t s = 0; s < slot_names_.size(); ++s) {
     wanted.push_back({slot_names_[s], config_.rate_hz});
     slot_ids_.push_back(*runtime.names().find(slot_names_[s]));
-    if (auto it = known.find(slot_names_[s]); it != known.end()) {
+    if (auto it = known.find(slot_names_[s]); live && it != known.end()) {
       slot_values_[s] = it->second;
       runtime.on_sim_value(slot_ids_[s], it->second);
     }
   }
   for (const auto& problem : link_->set_subscriptions(wanted)) log::warning("X-Plane link: " + problem);
-  runtime.on_sim_state(link_->live(), link_->live() ? "X-Plane data flowing" : "waiting for X-Plane data");
+  runtime.on_sim_state(live, live ? "X-Plane data flowing" : "waiting for X-Plane data");
+  if (live) runtime.send_local_state();
 }
 
 void XPlaneBridge::detach() {
@@ -74,7 +78,14 @@ void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {
   if (live) log::notice("X-Plane link live: " + std::string(why));
   else log::warning("X-Plane link stale: " + std::string(why));
-  if (runtime_) runtime_->on_sim_state(live, why);
+  if (!runtime_) return;
+  runtime_->on_sim_state(live, why);
+  // X-Plane (perhaps a restarted one) learns where every lever and switch of the panel is.
+  if (live) runtime_->send_local_state();
+}
+
+void XPlaneBridge::on_resubscribed() {
+  if (runtime_) runtime_->send_local_state();
 }
 
 }  // namespace pb::daemon

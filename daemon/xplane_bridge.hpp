@@ -35,6 +35,7 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   // LinkListener
   void on_value(std::size_t slot, std::string_view dataref, double value) override;
   void on_link_state(bool live, std::string_view why) override;
+  void on_resubscribed() override;
 
  private:
   xplane::XPlaneConfig config_;

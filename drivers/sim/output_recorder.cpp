@@ -19,47 +19,78 @@ OutputRecorder::~OutputRecorder() {
 }
 
 namespace {
-void write_json_string(std::FILE* f, const std::string& s) {
-  std::fputc('"', f);
+void append_json_string(std::string& out, const std::string& s) {
+  out += '"';
   for (char c : s) {
-    if (c == '"' || c == '\\') std::fputc('\\', f);
     if (static_cast<unsigned char>(c) < 0x20) {
-      std::fprintf(f, "\\u%04x", c);
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
       continue;
     }
-    std::fputc(c, f);
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
   }
-  std::fputc('"', f);
+  out += '"';
+}
+
+std::string head(double t, const std::string& device, const std::string& channel) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "{\"t\":%.6f,\"device\":", t);
+  std::string line = buf;
+  append_json_string(line, device);
+  line += ",\"channel\":";
+  append_json_string(line, channel);
+  return line;
 }
 }  // namespace
+
+void OutputRecorder::write_line(const std::string& line) {
+  if (keep_) lines_.push_back(line);
+  if (file_) {
+    std::fputs(line.c_str(), file_);
+    std::fputc('\n', file_);
+  }
+}
 
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
   std::lock_guard lock(mutex_);
   if (observer_) observer_(t, device, channel, value);
   if (keep_) records_.push_back({t, device, channel, value, false});
-  if (!file_) return;
-  write_head(t, device, channel);
-  std::fprintf(file_, ",\"value\":%.15g}\n", value);
+  if (!file_ && !keep_) return;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, ",\"value\":%.15g}", value);
+  write_line(head(t, device, channel) + buf);
 }
 
 void OutputRecorder::record_release(double t, const std::string& device, const std::string& channel) {
   std::lock_guard lock(mutex_);
   if (keep_) records_.push_back({t, device, channel, std::nan(""), true});
-  if (!file_) return;
-  write_head(t, device, channel);
-  std::fputs(",\"released\":true}\n", file_);
+  if (!file_ && !keep_) return;
+  write_line(head(t, device, channel) + ",\"released\":true}");
 }
 
-void OutputRecorder::write_head(double t, const std::string& device, const std::string& channel) {
-  std::fprintf(file_, "{\"t\":%.6f,\"device\":", t);
-  write_json_string(file_, device);
-  std::fputs(",\"channel\":", file_);
-  write_json_string(file_, channel);
+void OutputRecorder::record_note(double t, const std::string& fields) {
+  std::lock_guard lock(mutex_);
+  if ((!file_ && !keep_) || fields.size() < 3 || fields.front() != '{') return;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "{\"t\":%.6f,", t);
+  write_line(buf + fields.substr(1));
+}
+
+bool OutputRecorder::active() const {
+  std::lock_guard lock(mutex_);
+  return keep_ || file_ != nullptr;
 }
 
 void OutputRecorder::flush() {
   std::lock_guard lock(mutex_);
   if (file_) std::fflush(file_);
+}
+
+std::vector<std::string> OutputRecorder::lines() const {
+  std::lock_guard lock(mutex_);
+  return lines_;
 }
 
 std::vector<Record> OutputRecorder::records() const {

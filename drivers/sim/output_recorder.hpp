@@ -2,6 +2,10 @@
 // Records output writes of sim devices: in memory (tests read it) and, when a path is given,
 // to a file of JSON lines {"t":SECONDS,"device":"gauges","channel":"servo.0","value":1500.0};
 // a release (Driver::release) is {"t":...,"device":...,"channel":...,"released":true}.
+// The runtime adds lines of its own (record_note): each output's header at start and reload
+// {"t","output":"DEVICE/CHANNEL","park":DEVICE_UNITS|null,"rate":DEVICE_UNITS_PER_S|null,
+// "deps":[...]}, every freshness change {"t","dataref":NAME,"freshness":"fresh"|"stale"|"unknown"},
+// and {"t","stop":BUDGET_S}, so tests/support/recording_check can check a whole run.
 // One recorder serves every sim device of a run and outlives reloads, so a run's file is one
 // continuous record.
 #include <cstdio>
@@ -31,20 +35,28 @@ class OutputRecorder {
 
   void record(double t, const std::string& device, const std::string& channel, double value);
   void record_release(double t, const std::string& device, const std::string& channel);
+  // `fields` is a JSON object ("{...}", not empty); it is written with "t" first.
+  void record_note(double t, const std::string& fields);
   void flush();
   std::vector<Record> records() const;
+  // Every line so far (writes, releases, notes) in order, as written to the file (kept in
+  // memory like records()).
+  std::vector<std::string> lines() const;
   void keep_in_memory(bool keep) { keep_ = keep; }
+  // Something is kept: in memory or in a file (callers skip building notes otherwise).
+  bool active() const;
   // Called on every record (benchmarks measure write times with it); not thread-safe to set
   // while recording.
   using Observer = std::function<void(double t, const std::string& device, const std::string& channel, double value)>;
   void set_observer(Observer o) { observer_ = std::move(o); }
 
  private:
-  void write_head(double t, const std::string& device, const std::string& channel);
+  void write_line(const std::string& line);  // to the file and the in-memory lines
   mutable std::mutex mutex_;
   std::FILE* file_ = nullptr;
   bool keep_ = true;
   std::vector<Record> records_;
+  std::vector<std::string> lines_;
   Observer observer_;
 };
 

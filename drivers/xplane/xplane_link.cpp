@@ -216,6 +216,8 @@ class XPlaneLink::Impl : public std::enable_shared_from_this<Impl> {
     ++c_.resubscribes;
     pacer_.replace_subscribes(table_.resubscribe_all(same_instance));
     pump_pacer();
+    listener_.on_resubscribed();
+    if (!running_) return;  // the listener stopped us
     if (table_.size() > 0) {
       const auto state = liveness_.state();
       if (state == Liveness::State::idle || (fresh_wait && state != Liveness::State::live))

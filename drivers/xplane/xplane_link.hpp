@@ -45,6 +45,9 @@ class LinkListener {
   virtual void on_values_done() {}
   // The link became live (data flowing) or not; `why` is a sentence for the log.
   virtual void on_link_state(bool live, std::string_view why) = 0;
+  // Every dataref was (re)subscribed at the sim: a new or restarted X-Plane, or a retry while
+  // silent. The moment to send it the panel's own values (DREF goes out only on change).
+  virtual void on_resubscribed() {}
 };
 
 class XPlaneLink {

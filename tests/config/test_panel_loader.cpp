@@ -43,7 +43,7 @@ TEST(PanelLoader, InvalidPanelName) {
 TEST(PanelLoader, UnknownTopLevelKeySuggests) {
   EXPECT_EQ(load_lines(std::string(kDevices) + "outptus: []\n"),
             Lines{"p.yaml:9:1: error: panel file: unknown key 'outptus' (did you mean 'outputs'?); valid keys: "
-                  "animations, devices, inputs, outputs, panel or sim"});
+                  "animations, devices, inputs, outputs, panel, sim or stop_within"});
 }
 
 TEST(PanelLoader, DuplicateTopLevelKey) {
@@ -121,7 +121,7 @@ TEST(PanelLoader, EveryErrorOfTheFileInOneRun) {
                    "quadrant, gauges",
                    "p.yaml:15:13: error: outputs[0].limits: expected [low, high] in device units with low < high",
                    "p.yaml:16:1: error: panel file: unknown key 'extra'; valid keys: animations, devices, inputs, "
-                   "outputs, panel or sim"}));
+                   "outputs, panel, sim or stop_within"}));
   EXPECT_FALSE(ok);
 }
 
@@ -168,7 +168,7 @@ TEST(PanelLoader, SamplePanelTypedValues) {
   EXPECT_EQ(*servo.limits, std::make_pair(900.0, 2100.0));
   EXPECT_DOUBLE_EQ(servo.slew, 360);
   EXPECT_DOUBLE_EQ(servo.deadband, 0.1);
-  EXPECT_DOUBLE_EQ(servo.park, 0);
+  EXPECT_EQ(servo.park, std::optional<double>(0));
   EXPECT_TRUE(cfg->datarefs->find("sim/cockpit/radios/com1_freq_hz"));
 }
 

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "support/child_process.hpp"
+#include "support/recording_check.hpp"
 
 namespace pb::test {
 namespace {
@@ -28,10 +29,26 @@ std::vector<Rec> read_records(const fs::path& p, const std::string& channel) {
   std::string line;
   while (std::getline(in, line)) {
     auto j = nlohmann::json::parse(line);
+    if (!j.contains("device")) continue;  // the runtime's own lines (outputs, freshness, stop)
     EXPECT_EQ(j["device"], "gauges");
     if (j["channel"] == channel) out.push_back({j["t"].get<double>(), j["channel"], j["value"].get<double>()});
   }
   return out;
+}
+
+// When the stop began ({"stop":...}, the runtime's line), or a very late time if none.
+double stop_time(const fs::path& p) {
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("stop")) return j["t"].get<double>();
+  }
+  return 1e9;
+}
+
+// Every recording of these tests must keep the output guarantee (tests/support/recording_check).
+void expect_guarantee(const fs::path& p) {
+  EXPECT_EQ(recording::describe(recording::check_recording_file(p.string())), "") << p;
 }
 
 struct Workdir {
@@ -89,6 +106,7 @@ TEST(RunE2E, ReplayedInputsGiveTheGoldenOutputSequenceThenPark) {
   std::vector<double> expected = {g(0), g(1000), g(4000), g(3000), g(2000), g(0) /* park */};
   ASSERT_EQ(recs.size(), expected.size()) << p.err();
   for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(recs[i].value, expected[i], 1e-6) << i;
+  expect_guarantee(w.dir / "out.jsonl");
   EXPECT_NEAR(recs[0].value, 1100.0, 1e-9);  // the hard limits held at both ends
   EXPECT_NEAR(recs[2].value, 1900.0, 1e-9);
   for (std::size_t i = 1; i + 1 < recs.size(); ++i)  // written when its replay line came
@@ -107,6 +125,7 @@ TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
   EXPECT_NEAR(recs.front().value, golden_us(1750), 1e-6);
   EXPECT_NEAR(recs.back().value, golden_us(0), 1e-6);  // park recorded last
   EXPECT_NE(p.err().find("stopping: SIGTERM"), std::string::npos) << p.err();
+  expect_guarantee(w.dir / "out.jsonl");
 }
 
 TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
@@ -122,7 +141,9 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   ASSERT_EQ(p.wait(), 0) << p.err();
   auto recs = read_records(w.dir / "out.jsonl", "servo.0");
   ASSERT_GE(recs.size(), 4u);
-  recs.pop_back();  // the park at stop is written at once by design
+  // What the panel settled on before the stop (the stop then slews to park, checked below).
+  const double stopped = stop_time(w.dir / "out.jsonl");
+  while (!recs.empty() && recs.back().t >= stopped) recs.pop_back();
   bool saw_1500 = false;
   for (std::size_t i = 1; i < recs.size(); ++i) {
     const double dt = recs[i].t - recs[i - 1].t;
@@ -134,6 +155,7 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   EXPECT_TRUE(saw_1500);
   EXPECT_NEAR(recs.back().value, 1250.0, 1e-6) << "settled on the new calibration";
   EXPECT_NE(p.err().find("reloaded"), std::string::npos) << p.err();
+  expect_guarantee(w.dir / "out.jsonl");
 }
 
 TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
@@ -153,6 +175,7 @@ TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
   auto recs = read_records(w.dir / "out.jsonl", "servo.0");
   ASSERT_EQ(recs.size(), 2u);  // 1500 while running, park at the stop: the old panel ran on
   EXPECT_NEAR(recs[0].value, golden_us(1750), 1e-6);
+  expect_guarantee(w.dir / "out.jsonl");
 }
 
 TEST(RunE2E, InvalidPanelAtStartExitsTwoWithFileLineColumn) {

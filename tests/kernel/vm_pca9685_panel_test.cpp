@@ -63,7 +63,7 @@ Expected expected_for(const config::PanelConfig& panel, const config::OutputSpec
     if (out.limits) us = std::clamp(us, out.limits->first, out.limits->second);
     return static_cast<int>(i2c::pca9685::off_count(us, 121, 25e6).value());
   };
-  return {counts(lerp(keys, v)), counts(out.park)};
+  return {counts(lerp(keys, v)), counts(out.park.value_or(0))};
 }
 
 TEST(Pca9685PanelRun, GaugesShowTheLastReplayedSampleThenPark) {

@@ -238,19 +238,22 @@ TEST_F(Fixture, FreshDataBeforeTheOffDelayCancelsTheRelease) {
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
 }
 
-TEST_F(Fixture, StopParksThenReleasesAfterTheHostWaitedTheOffDelay) {
+TEST_F(Fixture, StopParksThenReleasesAfterTheOffDelay) {
   build(kLampPanel);
   sim("engine").inject("rpm", 1750);
   spin(20ms);
-  const double wait = rt->begin_stop();
-  EXPECT_DOUBLE_EQ(wait, 0.1);
+  bool done = false;
+  rt->begin_stop(2.0, [&] { done = true; });
   auto w = writes("servo.0");
-  EXPECT_NEAR(w.back().value, 1000.0, 1e-9);
+  EXPECT_NEAR(w.back().value, 1000.0, 1e-9);  // no slew: at park at once
   EXPECT_FALSE(w.back().released);
-  rt->finish_stop();
+  EXPECT_FALSE(done);  // still driven at park for off_delay (0.1 s)
+  for (int i = 0; i < 100 && !done; ++i) spin(10ms);
+  ASSERT_TRUE(done);
   w = writes("servo.0");
   EXPECT_TRUE(w.back().released);
   EXPECT_NEAR(w[w.size() - 2].value, 1000.0, 1e-9);
+  rt->finish_stop();
 }
 
 TEST_F(Fixture, WithoutOffWhenParkedNothingIsReleased) {

@@ -1,0 +1,91 @@
+// The checker itself: it must catch every kind of violation it names, and pass what holds.
+#include "support/recording_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace pb::recording {
+namespace {
+
+const char* kHeader = R"({"t":0.000000,"output":"g/servo.0","park":1000,"rate":100,"deps":["sim/rpm"]})";
+const char* kHeaderNoPark = R"({"t":0.000000,"output":"g/servo.0","park":null,"rate":null,"deps":["sim/rpm"]})";
+std::string fresh(double t, const char* state = "fresh") {
+  return R"({"t":)" + std::to_string(t) + R"(,"dataref":"sim/rpm","freshness":")" + state + "\"}";
+}
+std::string write(double t, double v) {
+  return R"({"t":)" + std::to_string(t) + R"(,"device":"g","channel":"servo.0","value":)" + std::to_string(v) + "}";
+}
+
+TEST(RecordingCheck, ParkUntilMeasuredThenSlewPasses) {
+  std::vector<std::string> lines = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1010), write(0.3, 1020),
+                                    fresh(0.4, "stale"), write(0.5, 1010), write(0.6, 1000)};
+  EXPECT_EQ(describe(check_recording(lines)), "");
+}
+
+TEST(RecordingCheck, AValueBeforeTheFirstMeasurementIsCaught) {
+  std::vector<std::string> lines = {kHeader, write(0, 1500)};
+  auto p = check_recording(lines);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("before what it reads was measured"), std::string::npos) << p[0];
+}
+
+TEST(RecordingCheck, AStepBeyondTheSlewIsCaught) {
+  std::vector<std::string> lines = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1100)};  // 100 in 0.2 s at 100/s
+  auto p = check_recording(lines);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("more than the slew allows"), std::string::npos) << p[0];
+}
+
+TEST(RecordingCheck, MovingAwayFromParkWhileStaleIsCaught) {
+  std::vector<std::string> lines = {kHeader, write(0, 1000), fresh(0.1), write(1, 1050), fresh(1.1, "stale"),
+                                    write(1.2, 1060)};
+  auto p = check_recording(lines);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("away from park"), std::string::npos) << p[0];
+}
+
+TEST(RecordingCheck, AnOutputWithNoParkMustNotWriteWhileUnknown) {
+  std::vector<std::string> lines = {kHeaderNoPark, write(0, 0)};
+  auto p = check_recording(lines);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("should hold"), std::string::npos) << p[0];
+  EXPECT_EQ(describe(check_recording({kHeaderNoPark, fresh(0.1), write(0.2, 42)})), "");
+}
+
+TEST(RecordingCheck, AfterAStopEveryWriteMovesTowardPark) {
+  std::vector<std::string> ok = {kHeader, fresh(0), write(0, 1000), write(1, 1050), R"({"t":1.5,"stop":2})",
+                                 write(1.6, 1040), write(2.1, 1000)};
+  EXPECT_EQ(describe(check_recording(ok)), "");
+  std::vector<std::string> bad = {kHeader, fresh(0), write(0, 1000), write(1, 1050), R"({"t":1.5,"stop":2})",
+                                  write(1.6, 1055)};
+  EXPECT_EQ(check_recording(bad).size(), 1u);
+}
+
+TEST(RecordingCheck, AReloadStartsWithEverythingUnknownAgain) {
+  std::vector<std::string> lines = {kHeader, fresh(0), write(0.1, 1000), write(0.5, 1040),
+                                    R"({"t":1.000000,"output":"g/servo.0","park":1000,"rate":100,"deps":["sim/rpm"]})",
+                                    write(1.1, 1045)};  // the new runtime wrote before it measured anything
+  EXPECT_EQ(check_recording(lines).size(), 1u);
+}
+
+TEST(RecordingCheck, ExternalSpansWithAGraceForTheDaemonToNotice) {
+  OutputRule rule;
+  rule.park = 0;
+  rule.grace = 0.2;
+  std::vector<Write> writes = {{0, 0}, {1, 5}, {2.1, 5}, {2.5, 0}, {3.5, 6}};
+  std::vector<Span> spans = {{0, 0.5}, {2.0, 3.0}};
+  EXPECT_EQ(describe(check_writes("modbus/hr.10", writes, spans, rule)), "");
+  writes.push_back({2.9, 7});  // well inside the outage: a value nobody measured
+  std::sort(writes.begin(), writes.end(), [](const Write& a, const Write& b) { return a.t < b.t; });
+  EXPECT_EQ(check_writes("modbus/hr.10", writes, spans, rule).size(), 1u);
+}
+
+TEST(RecordingCheck, ABrokenLineIsReported) {
+  auto p = check_recording({"{not json"});
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("line 1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pb::recording
