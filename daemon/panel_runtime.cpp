@@ -71,6 +71,7 @@ void PanelRuntime::start() {
     update_output(*out, t);
     drive(*out, t);
   }
+  flush_writes();
   for (auto o : touched_) touched_flag_[o] = 0;  // what start-up freshened: covered above
   touched_.clear();
   arm_tick();
@@ -154,6 +155,7 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
       out.chain.set_position(out.chain.position());
       drive(out, t);
     }
+    flush_writes();
     arm_tick();
   }
 }
@@ -284,6 +286,7 @@ void PanelRuntime::propagate() {
     settling = settling || outputs_[o]->chain.settling();
   }
   touched_.clear();
+  flush_writes();
   if (settling) request_tick();
 }
 

@@ -162,6 +162,7 @@ class PanelRuntime {
   void update_output(Output& out, double t);
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
   void drive(Output& out, double t);
+  void flush_writes();  // flush() every device written since the last call
   void arm_release(double at);
   void release_due(double t);
   void arm_grace(double at);
@@ -194,6 +195,7 @@ class PanelRuntime {
   std::vector<std::uint32_t> follower_;       // per dataref id: the input that follows the sim, or kNone
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_
   std::vector<std::uint32_t> touched_;        // outputs to update in this propagation
+  std::vector<std::uint32_t> written_devices_;  // devices written since the last flush_writes()
   std::vector<char> touched_flag_;
   std::unique_ptr<boost::asio::steady_timer> tick_timer_;
   std::unique_ptr<boost::asio::steady_timer> release_timer_;  // armed for the earliest release_at

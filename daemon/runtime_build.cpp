@@ -284,6 +284,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   for (std::uint32_t i = 0; i < rt->inputs_.size(); ++i)
     if (rt->inputs_[i]->follows_sim) rt->follower_[rt->inputs_[i]->dataref] = i;
   rt->touched_.reserve(rt->outputs_.size());
+  rt->written_devices_.reserve(rt->devices_.size());
   rt->wire_freshness();
   if (diags.error_count() > errors) return nullptr;
   return rt;

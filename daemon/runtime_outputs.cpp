@@ -61,6 +61,10 @@ void PanelRuntime::drive(Output& out, double t) {
   if (v) {
     d.driver->write(out.channel, *v);
     out.released = false;
+    if (!d.written) {
+      d.written = true;
+      written_devices_.push_back(out.device);
+    }
   }
   if (d.state == drivers::DeviceState::offline) out.released = false;  // driven again on its return
   // `off_when_parked`: once the park value is reached, and `off_delay` later (the servo still
@@ -74,6 +78,15 @@ void PanelRuntime::drive(Output& out, double t) {
     out.release_at = t + out.spec->off_delay;
     if (!stopping_) arm_release(*out.release_at);
   }
+}
+
+void PanelRuntime::flush_writes() {
+  // One change set per device per turn: the driver sends it whole (a frame with every signal).
+  for (auto i : written_devices_) {
+    devices_[i]->written = false;
+    devices_[i]->driver->flush();
+  }
+  written_devices_.clear();
 }
 
 void PanelRuntime::arm_release(double at) {
@@ -144,6 +157,7 @@ void PanelRuntime::tick() {
       if (auto v = in->axis->advance(t)) publish(*in, *v);
   for (auto& out : outputs_)
     if (out->chain.settling()) drive(*out, t);
+  flush_writes();
   if (stopping_) return stop_progress(t);
   arm_tick();
 }
@@ -173,6 +187,7 @@ void PanelRuntime::begin_stop(double budget, std::function<void()> done) {
     update_output(*out, t);
     drive(*out, t);
   }
+  flush_writes();
   stop_progress(t);
 }
 
@@ -192,6 +207,7 @@ void PanelRuntime::stop_progress(double t) {
     out->chain.arrive(t);
     drive(*out, t);
   }
+  flush_writes();
   // Every output is at park. Those with off_when_parked are still driven off_delay (the servo
   // travels there), then released; then the host may stop the drivers.
   stop_phase_ = StopPhase::releasing;
@@ -220,6 +236,7 @@ void PanelRuntime::finish_stop() {
       if (out->chain.settling()) out->chain.arrive(t);
       drive(*out, t);
     }
+    flush_writes();
     release_due(std::numeric_limits<double>::infinity());
   }
   stopping_ = false;

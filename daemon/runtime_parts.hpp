@@ -21,6 +21,7 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   drivers::DeviceState state = drivers::DeviceState::offline;
   std::string reason;
   bool reported = false;  // the driver has reported a state at least once
+  bool written = false;   // written in this loop turn: flush() is due
   std::vector<std::vector<Route>> routes;  // per bound input channel
   std::vector<std::string> input_names;    // per bound input channel
   std::vector<double> raw;                 // last raw value per bound input channel

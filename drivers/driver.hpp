@@ -9,7 +9,12 @@
 //      failures become state() == offline plus a reason, and the driver reconnects by itself
 //      with backoff;
 //   4. write() any number of times: writes are coalesced per device (the latest value per
-//      channel wins) and flushed by the driver (at once, or at its bus's pace);
+//      channel wins). flush() ends a change set: the daemon calls it once per loop turn in
+//      which it wrote to the device, after the last write(); the driver then sends what changed
+//      with as few transfers as the device allows (one CAN frame per frame id, one HID output
+//      report, one register block), never part of a change set on its own. A driver whose
+//      device is offline keeps the latest value per channel and sends it when the device is
+//      back (never an older one);
 //   5. stop(): the daemon has already written park values; the driver flushes them and closes.
 // release(channel) asks an output to stop driving (servo pulse off, stepper coils off) where it
 // is; the next write() drives it again. The daemon calls it after a park value was written to
@@ -92,6 +97,7 @@ class Driver {
   virtual BindResult bind_output(std::string_view channel) = 0;
   virtual void start(boost::asio::io_context& loop, DriverEvents& events) = 0;
   virtual void write(ChannelId channel, double value) = 0;
+  virtual void flush() {}
   virtual void release(ChannelId /*channel*/) {}
   virtual void stop() = 0;
 
