@@ -50,7 +50,7 @@ SimDriver::~SimDriver() { *alive_ = false; }
 BindResult SimDriver::bind_input(std::string_view channel) {
   for (ChannelId i = 0; i < inputs_.size(); ++i)
     if (inputs_[i].name == channel) return i;
-  Input in{std::string(channel), std::nullopt, 0, false};
+  Input in{std::string(channel), std::nullopt, 0, false, std::nullopt};
   if (auto it = settings_.inputs.find(in.name); it != settings_.inputs.end()) {
     in.generator = it->second;
   } else {
@@ -75,9 +75,8 @@ BindResult SimDriver::bind_output(std::string_view channel) {
     return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
   }
   for (ChannelId i = 0; i < outputs_.size(); ++i)
-    if (outputs_[i] == channel) return i;
-  outputs_.emplace_back(channel);
-  output_values_.push_back(std::nan(""));
+    if (outputs_[i].name == channel) return i;
+  outputs_.push_back({std::string(channel)});
   return static_cast<ChannelId>(outputs_.size() - 1);
 }
 
@@ -121,10 +120,25 @@ void SimDriver::update_dropout(double t) {
     events_->on_state(state_, "fault injection: dropout");
     for (ChannelId i = 0; i < inputs_.size(); ++i) events_->on_stale(i);
   } else if (!down && state_ == DeviceState::offline) {
-    state_ = DeviceState::online;
-    events_->on_state(state_, "back after dropout");
-    for (auto& in : inputs_) in.sent = false;  // a device that comes back reports its state
+    come_back(t);
   }
+}
+
+void SimDriver::come_back(double t) {
+  state_ = DeviceState::online;
+  for (auto& in : inputs_) in.sent = false;  // a device that comes back reports its state
+  events_->on_state(state_, "back after dropout");
+  // The runtime has rewritten what it drives (recorded above, clearing `pending`); what it
+  // did not rewrite is the latest value written while away.
+  for (auto& out : outputs_)
+    if (out.pending) {
+      out.pending = false;
+      if (context_.recorder) context_.recorder->record(t, name_, out.name, out.value);
+    }
+  // Every input reports its state once, changed or not: the value it holds now (a replayed
+  // or injected channel: the latest given while away; a generator: computed by tick()).
+  for (auto& in : inputs_)
+    if (!(in.generator && in.generator->kind != GeneratorKind::none) && in.state) emit(in, *in.state, t);
 }
 
 void SimDriver::deliver(ChannelId id, double value, drivers::Clock::time_point when) {
@@ -137,6 +151,7 @@ drivers::Clock::time_point SimDriver::at(double t) const {
 }
 
 void SimDriver::emit(Input& in, double value, double t) {
+  in.state = value;
   if (state_ != DeviceState::online) return;
   const auto id = static_cast<ChannelId>(&in - inputs_.data());
   if (settings_.faults.empty()) {  // the common case, without the fault bookkeeping
@@ -175,7 +190,7 @@ void SimDriver::tick() {
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
     if (in.generator && in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
-    else if (in.generator && !in.sent) emit(in, in.last, t);  // start, or back after a dropout
+    else if (in.generator && !in.sent) emit(in, in.state.value_or(in.last), t);  // start: its state
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
     for (auto& in : inputs_)
@@ -210,18 +225,18 @@ void SimDriver::arm() {
 
 void SimDriver::write(ChannelId channel, double value) {
   if (channel >= outputs_.size()) return;
-  if (state_ != DeviceState::online) {
-    ++counters_.errors;  // a device that is not there loses the write, like real hardware
-    return;
-  }
+  auto& out = outputs_[channel];
+  out.value = value;
+  // A device that is not there keeps the latest value and shows it when it is back.
+  out.pending = state_ != DeviceState::online;
+  if (out.pending) return;
   ++counters_.writes_out;
-  output_values_[channel] = value;
-  if (context_.recorder) context_.recorder->record(now(), name_, outputs_[channel], value);
+  if (context_.recorder) context_.recorder->record(now(), name_, out.name, value);
 }
 
 void SimDriver::release(ChannelId channel) {
   if (channel >= outputs_.size() || state_ != DeviceState::online) return;
-  if (context_.recorder) context_.recorder->record_release(now(), name_, outputs_[channel]);
+  if (context_.recorder) context_.recorder->record_release(now(), name_, outputs_[channel].name);
 }
 
 void SimDriver::stop() {
@@ -250,8 +265,8 @@ void SimDriver::report_stale(std::string_view channel) {
 }
 
 double SimDriver::last_output(std::string_view channel) const {
-  for (std::size_t i = 0; i < outputs_.size(); ++i)
-    if (outputs_[i] == channel) return output_values_[i];
+  for (const auto& out : outputs_)
+    if (out.name == channel) return out.value;
   return std::nan("");
 }
 

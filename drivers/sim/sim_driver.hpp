@@ -4,6 +4,7 @@
 // Event-driven: one timer, armed for the next moment anything can change (a generator sample,
 // a replay line, a fault boundary); with only static channels it never fires.
 #include <boost/asio/steady_timer.hpp>
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -35,6 +36,8 @@ class SimDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  // Recorded at once while online. Offline, the latest value per channel is kept and recorded
+  // when the device is back (after the runtime's own rewrite, so an older one never lands).
   void release(drivers::ChannelId channel) override;  // recorded as {"released":true}
   void stop() override;
   drivers::DeviceState state() const override { return state_; }
@@ -53,6 +56,14 @@ class SimDriver final : public drivers::Driver {
     std::optional<GeneratorSpec> generator;
     double last = 0;
     bool sent = false;
+    // The device's own state while offline: what a replay line or inject() set meanwhile, so
+    // that on its return the channel reports what it reads now (not what it read before).
+    std::optional<double> state;
+  };
+  struct Output {
+    std::string name;
+    double value = std::nan("");
+    bool pending = false;  // written while offline: recorded when the device is back
   };
   double now() const;
   void tick();
@@ -62,14 +73,14 @@ class SimDriver final : public drivers::Driver {
   drivers::Clock::time_point at(double t) const;  // run time -> clock time
   bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
   void update_dropout(double t);
+  void come_back(double t);
 
   std::string name_;
   SimSettings settings_;
   SimContext context_;
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
   std::map<std::string, std::size_t, std::less<>> input_index_;
-  std::vector<std::string> outputs_;        // bound outputs, by ChannelId
-  std::vector<double> output_values_;
+  std::vector<Output> outputs_;             // bound outputs, by ChannelId
   std::vector<ReplayLine> replay_;
   std::size_t replay_next_ = 0;
   std::map<std::string, double> stuck_at_;  // channel -> value held by a stuck fault

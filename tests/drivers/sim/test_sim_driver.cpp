@@ -1,5 +1,6 @@
 // The sim driver behind the driver contract, on a real Asio loop.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
 #include <filesystem>
@@ -149,7 +150,7 @@ TEST_F(SimFixture, LatencyFaultDelaysDelivery) {
   EXPECT_GE(events.times[0] - sent, 100ms);
 }
 
-TEST_F(SimFixture, DropoutGoesOfflineLosesWritesAndComesBack) {
+TEST_F(SimFixture, DropoutKeepsOnlyTheLatestWriteAndRecordsItOnReturn) {
   auto s = with_input("x");
   s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
   SimDriver d("panel", s, ctx);
@@ -159,15 +160,72 @@ TEST_F(SimFixture, DropoutGoesOfflineLosesWritesAndComesBack) {
   spin(80ms);
   ASSERT_EQ(d.state(), DeviceState::offline);
   EXPECT_EQ(events.stale, 1);  // its inputs went stale
+  d.write(out, 1400);          // while away: kept, not recorded
   d.write(out, 1500);
-  EXPECT_EQ(d.counters().errors, 1u);
   EXPECT_TRUE(ctx.recorder->records().empty());
   spin(150ms);
   ASSERT_EQ(d.state(), DeviceState::online);
-  d.write(out, 1500);
-  ASSERT_EQ(ctx.recorder->records().size(), 1u);
+  ASSERT_EQ(ctx.recorder->records().size(), 1u);  // the latest only, once back
   EXPECT_EQ(ctx.recorder->records()[0].channel, "servo.0");
+  EXPECT_EQ(ctx.recorder->records()[0].value, 1500);
+  EXPECT_GE(ctx.recorder->records()[0].t, 0.15);
   EXPECT_EQ(events.states, (std::vector<DeviceState>{DeviceState::online, DeviceState::offline, DeviceState::online}));
+}
+
+// What the runtime writes when the device comes back (from inside on_state) is what lands; the
+// value kept from the outage is not recorded after it.
+TEST_F(SimFixture, ARewriteOnReturnSupersedesTheKeptValue) {
+  struct Rewriter : Events {
+    SimDriver* d = nullptr;
+    ChannelId out = 0;
+    void on_state(DeviceState s, std::string_view why) override {
+      Events::on_state(s, why);
+      if (s == DeviceState::online && states.size() > 1) d->write(out, 1600);
+    }
+  } rewriter;
+  auto s = with_input("x");
+  s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
+  SimDriver d("panel", s, ctx);
+  d.bind_input("x");
+  rewriter.d = &d;
+  rewriter.out = std::get<ChannelId>(d.bind_output("servo.0"));
+  d.start(loop, rewriter);
+  spin(80ms);
+  d.write(rewriter.out, 1500);
+  spin(150ms);
+  ASSERT_EQ(ctx.recorder->records().size(), 1u);
+  EXPECT_EQ(ctx.recorder->records()[0].value, 1600);
+}
+
+// After a dropout every input reports once, changed or not (the runtime marks it fresh by that
+// sample), and a replayed channel reports what the replay reached while the device was away.
+TEST_F(SimFixture, EveryInputReportsItsStateAgainAfterADropout) {
+  const auto dir = std::filesystem::temp_directory_path() / ("pb-sim-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "r.jsonl") << "{\"t\":0.0,\"channel\":\"r\",\"value\":1}\n"
+                                 << "{\"t\":0.1,\"channel\":\"r\",\"value\":2}\n";
+  auto s = with_input("x");
+  s.inputs["x"].kind = GeneratorKind::constant;
+  s.inputs["x"].value = 7;
+  s.replay = (dir / "r.jsonl").string();
+  s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
+  SimDriver d("panel", s, ctx);
+  const auto x = std::get<ChannelId>(d.bind_input("x"));
+  const auto r = std::get<ChannelId>(d.bind_input("r"));
+  d.start(loop, events);
+  spin(300ms);
+  std::filesystem::remove_all(dir);
+  const auto got = events.samples;
+  // x and r report in either order at start and on return; compare per channel.
+  auto of = [](const std::vector<std::pair<ChannelId, double>>& v, ChannelId c) {
+    std::vector<double> out;
+    for (const auto& [ch, value] : v)
+      if (ch == c) out.push_back(value);
+    return out;
+  };
+  EXPECT_EQ(of(got, x), (std::vector<double>{7, 7}));
+  EXPECT_EQ(of(got, r), (std::vector<double>{1, 2}));  // 2 was replayed while away: reported on return
+  EXPECT_EQ(events.stale, 2);
 }
 
 }  // namespace
