@@ -160,6 +160,13 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
   }
 }
 
+void PanelRuntime::on_device_fault(Device& d, std::string_view what) {
+  // The driver rate-limits each kind of fault; every one it reports is news (the state alone
+  // would not say it: a device already degraded stays degraded).
+  last_error_ = "device " + d.name + ": " + std::string(what);
+  log::warning(last_error_);
+}
+
 void PanelRuntime::input_outage(Input& in) {
   if (in.held || in.dataref == kNoDataref) return;
   std::fill(in.seen.begin(), in.seen.end(), 0);

@@ -148,6 +148,7 @@ class PanelRuntime {
   void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
+  void on_device_fault(Device& d, std::string_view what);  // logged, and the status's last error
   void publish(Input& in, double value);
   void measured(Input& in);       // its dataref is measured now (sent to the sim when it freshens)
   void input_outage(Input& in);   // its device or channel lost it

@@ -32,6 +32,7 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   }
   void on_stale(drivers::ChannelId ch) override { runtime->on_stale(*this, ch); }
   void on_state(drivers::DeviceState s, std::string_view why) override { runtime->on_device_state(*this, s, why); }
+  void on_fault(std::string_view what) override { runtime->on_device_fault(*this, what); }
 };
 
 struct PanelRuntime::Input {

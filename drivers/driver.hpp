@@ -67,6 +67,11 @@ class DriverEvents {
   // A bound input channel has no fresh value (device timeout, signal timeout).
   virtual void on_stale(ChannelId /*channel*/) {}
   virtual void on_state(DeviceState state, std::string_view reason) = 0;
+  // A new fault that leaves the state as it is (an address refused while the device is
+  // degraded already, a short report): the daemon logs it as "device NAME: TEXT" and shows it
+  // as the last error. The text says what went wrong and where (unit, address, channel); the
+  // driver limits how often each kind of fault is reported (drivers/fault_limiter.hpp).
+  virtual void on_fault(std::string_view /*text*/) {}
 };
 
 // What a driver must remember across a reload of its panel (a reload recreates every driver):

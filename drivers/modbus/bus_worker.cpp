@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "drivers/modbus/value_codec.hpp"
 #include "drivers/modbus/write_batcher.hpp"
@@ -37,7 +38,7 @@ BusWorker::BusWorker(const ModbusSettings& settings, std::vector<std::size_t> in
   const auto now = Clock::now();
   for (auto& r : plan_reads(settings.channels, inputs, limits_of(settings))) {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / r.poll_hz));
-    reads_.push_back({std::move(r), period, now});
+    reads_.push_back({std::move(r), period, now, Backoff(settings.backoff_initial, settings.backoff_max)});
   }
   for (const auto& u : settings.units) {
     Unit unit{UnitHealth(policy_of(settings)), {}};
@@ -58,6 +59,29 @@ void BusWorker::write(std::size_t output_slot, const RawValue& value) {
     queue_.set(output_slot, value);
   }
   wake_.notify_one();
+}
+
+void BusWorker::write_set(const std::vector<std::pair<std::size_t, RawValue>>& values) {
+  if (values.empty()) return;
+  {
+    std::lock_guard lk(mutex_);
+    for (const auto& [slot, value] : values) queue_.set(slot, value);
+  }
+  wake_.notify_one();
+}
+
+std::size_t BusWorker::planned_reads() const {
+  std::lock_guard lk(mutex_);
+  return reads_.size();
+}
+
+std::vector<std::size_t> BusWorker::refused_channels() const {
+  std::lock_guard lk(mutex_);
+  std::vector<std::size_t> out;
+  for (const auto& r : reads_)
+    if (r.refused) out.insert(out.end(), r.read.channels.begin(), r.read.channels.end());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 void BusWorker::stop() {
@@ -135,15 +159,22 @@ bool BusWorker::ensure_connected(std::unique_lock<std::mutex>& lk) {
 }
 
 bool BusWorker::do_writes(std::unique_lock<std::mutex>& lk, Clock::time_point now, bool final_flush) {
-  std::vector<WriteItem> items;
+  std::vector<WriteItem> items, fillers;
   const auto real_now = Clock::now();
-  for (auto slot : queue_.due(now)) {
+  const auto due = queue_.due(now);
+  for (auto slot : due) {
     const auto& ch = settings_.channels[outputs_[slot]];
     if (!final_flush && !unit(ch.unit).health.may_exchange(real_now)) continue;
     items.push_back({slot, &ch, queue_.desired(slot)});
   }
   if (items.empty()) return false;
-  for (const auto& batch : batch_writes(std::move(items))) {
+  // Outputs already on the device may close a gap between due ones (written again with the
+  // value they have); not those with a min_period, which may guard a register the device
+  // stores on every write.
+  for (std::size_t slot = 0; slot < queue_.size(); ++slot)
+    if (auto v = queue_.settled(slot); v && queue_.min_period(slot) == Clock::duration::zero())
+      fillers.push_back({slot, &settings_.channels[outputs_[slot]], *v});
+  for (const auto& batch : batch_writes(std::move(items), std::move(fillers))) {
     lk.unlock();
     const auto r = link_.write(batch);
     lk.lock();
@@ -175,8 +206,9 @@ bool BusWorker::do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now)
     }
   }
   if (!best) return false;
-  // reads_ never changes shape after construction, and only this thread touches `read`.
-  const PlannedRead& read = best->read;
+  // Only this thread changes reads_ (splitting refused ones, below, with the lock held): the
+  // copy is what is asked while the lock is released.
+  const PlannedRead read = best->read;
   const bool retry = unit(read.unit).health.state() == drivers::DeviceState::online;
   auto& words = words_;
   LinkResult r;
@@ -199,7 +231,13 @@ bool BusWorker::do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now)
   // of firing a catch-up burst that would crowd out the others.
   req.next_due += req.period;
   if (req.next_due + std::max<Clock::duration>(req.period, kMaxLag) < t) req.next_due = t;
-  record(read.unit, std::uint32_t(best_index), r, t);
+  record(read.unit, std::uint32_t(best_index), r, t, r.outcome == Outcome::exception);
+  if (r.outcome == Outcome::ok && req.refused) {
+    // A refused channel answers again (the unit was reconfigured): back to its poll rate. The
+    // unit's health clears the refusal; the device's state change says so.
+    req.refused = false;
+    req.backoff.reset();
+  }
   if (r.outcome == Outcome::ok) {
     ++counters_.reads;
     std::vector<Sample> samples;
@@ -218,14 +256,42 @@ bool BusWorker::do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now)
     }
   } else {
     mark_stale(read);
+    if (r.outcome == Outcome::exception) refused(best_index, r, t);
     if (r.outcome == Outcome::disconnected) lost_connection(r.message);
   }
   return true;
 }
 
-void BusWorker::record(int unit_id, std::uint32_t request, const LinkResult& r, Clock::time_point now) {
+void BusWorker::refused(std::size_t i, const LinkResult& r, Clock::time_point now) {
+  if (reads_[i].read.channels.size() > 1) {
+    // Which addresses are refused is not known yet: ask each half at once.
+    auto [lower, upper] = split_read(reads_[i].read, settings_.channels);
+    const auto period = reads_[i].period;
+    reads_[i].read = std::move(lower);
+    reads_[i].next_due = now;
+    reads_.push_back({std::move(upper), period, now, Backoff(settings_.backoff_initial, settings_.backoff_max)});
+    return;
+  }
+  auto& req = reads_[i];
+  req.next_due = std::max(req.next_due, now + req.backoff.next());
+  if (req.refused) return;  // reported when it was first refused
+  req.refused = true;
+  const auto& ch = settings_.channels[req.read.channels.front()];
+  const auto max_s = std::chrono::duration<double>(settings_.backoff_max).count();
+  char backoff[32];
+  std::snprintf(backoff, sizeof backoff, "%g", max_s);
+  fault("refused " + ch.name,
+        unit_name(settings_, req.read.unit) + " refuses to read " + to_string(req.read.table) + " " +
+            std::to_string(ch.address) + (span_of(ch) > 1 ? ".." + std::to_string(ch.address + span_of(ch) - 1) : "") +
+            " (channel '" + ch.name + "'): " + r.message + "; its value stays unknown (what reads it rests at park), " +
+            "asked again with backoff up to " + backoff + " s; the other channels keep their poll rate. Check the " +
+            "address against the unit's register map",
+        now);
+}
+
+void BusWorker::record(int unit_id, std::uint32_t request, const LinkResult& r, Clock::time_point now, bool quiet) {
   auto& u = unit(unit_id);
-  std::string reason;
+  std::string reason, kind;
   switch (r.outcome) {
     case Outcome::ok:
       u.health.on_success(request, now);
@@ -236,17 +302,26 @@ void BusWorker::record(int unit_id, std::uint32_t request, const LinkResult& r, 
       ++u.status.failures;
       u.health.on_failure(now);
       reason = unit_name(settings_, unit_id) + ": " + r.message;
+      kind = "no answer " + std::to_string(unit_id) + " " + r.message;
       break;
     case Outcome::exception:
       ++counters_.errors;
       ++u.status.exceptions;
       u.health.on_exception(request, now);
       reason = unit_name(settings_, unit_id) + " refused a request: " + r.message;
+      kind = "exception " + std::to_string(unit_id) + " " + std::to_string(request) + " " + r.message;
       break;
     case Outcome::disconnected:
       return;  // lost_connection() reports it
   }
-  publish_state(reason);
+  // A fault the device's state does not show (it was degraded already, or stays so) is still
+  // news: logged, rate-limited per kind.
+  if (!publish_state(reason) && !kind.empty() && !quiet) fault(kind, reason, now);
+}
+
+void BusWorker::fault(const std::string& kind, const std::string& text, Clock::time_point now) {
+  if (!callbacks_.fault) return;
+  if (auto t = faults_.admit(kind, text, now)) callbacks_.fault(link_.description() + ": " + *t);
 }
 
 void BusWorker::lost_connection(const std::string& reason) {
@@ -289,20 +364,21 @@ std::string BusWorker::summary() const {
   return link_.description() + (out.empty() ? ": every unit answers" : ": " + out);
 }
 
-void BusWorker::publish_state(std::string reason) {
+bool BusWorker::publish_state(std::string reason) {
   std::vector<drivers::DeviceState> states;
   for (const auto& [id, u] : units_) states.push_back(u.health.state());
   const auto s = combine_states(link_.connected(), states);
-  if (reason.empty() && published_ == s) return;  // nothing new to say
+  if (reason.empty() && published_ == s) return false;  // nothing new to say
   if (reason.empty()) reason = summary();
   if (published_ == s) {
     // Same state, newer cause (e.g. "connection refused" after "connecting"): keep the
     // reason current for `monitor` without repeating the state event.
     if (s != drivers::DeviceState::online && callbacks_.reason) callbacks_.reason(reason);
-    return;
+    return false;
   }
   published_ = s;
   callbacks_.state(s, reason);
+  return true;
 }
 
 }  // namespace pb::modbus

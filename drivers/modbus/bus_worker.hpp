@@ -13,6 +13,16 @@
 // behind is rescheduled from now instead of catching up in a burst, so a slow or dead unit
 // costs the others at most one response timeout (times 1 + retries while it was online) per
 // turn.
+//
+// Refused reads: a read the unit answers with an exception (an address it does not have, in
+// the span or in a merged gap) is split in two halves by channel (split_read), both due at
+// once, until the refused addresses stand alone: each refused channel is reported once (unit,
+// table, address, channel name) and asked again with backoff (backoff_initial .. backoff_max),
+// while every other channel keeps its poll rate. A channel never read stays unknown (no sample,
+// no stale): the daemon parks what reads it.
+// Faults that leave the device's state as it is (a unit timing out while another is offline,
+// a refused write) are reported through `fault`, the first of each kind at once, then at most
+// one per minute per kind (drivers/fault_limiter.hpp).
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -26,6 +36,7 @@
 #include <vector>
 
 #include "drivers/driver.hpp"
+#include "drivers/fault_limiter.hpp"
 #include "drivers/modbus/backoff.hpp"
 #include "drivers/modbus/modbus_link.hpp"
 #include "drivers/modbus/read_planner.hpp"
@@ -48,6 +59,7 @@ struct WorkerCallbacks {
   std::function<void(std::vector<std::size_t>)> stale;
   std::function<void(drivers::DeviceState, std::string)> state;  // on a change of state
   std::function<void(std::string)> reason;                        // a new cause, same state
+  std::function<void(std::string)> fault;                         // news that changes no state
   // Called between exchanges: deliver what is held back (`force`: the worker is about to
   // sleep, deliver everything now).
   std::function<void(bool force)> flush;
@@ -83,16 +95,24 @@ class BusWorker {
 
   void start();
   void write(std::size_t output_slot, const RawValue& value);
+  // One change set: every value is queued under one lock, so the worker sees them together
+  // and merges them into as few requests as it can.
+  void write_set(const std::vector<std::pair<std::size_t, RawValue>>& values);
   void stop();
 
   std::vector<UnitStatus> units() const;
-  std::size_t planned_reads() const { return reads_.size(); }
+  std::size_t planned_reads() const;
+  // Channels (indices into the settings' list) whose read the unit refuses, alone in their
+  // request and asked again with backoff.
+  std::vector<std::size_t> refused_channels() const;
 
  private:
   struct Request {
     PlannedRead read;
     Clock::duration period;
     Clock::time_point next_due;
+    Backoff backoff;       // while refused: the delay before asking again
+    bool refused = false;  // a single channel the unit refuses (reported once)
   };
   struct Unit {
     UnitHealth health;
@@ -105,10 +125,15 @@ class BusWorker {
   bool do_read(std::unique_lock<std::mutex>& lk, Clock::time_point now);
   Clock::time_point next_wake() const;
   void lost_connection(const std::string& reason);
-  void record(int unit, std::uint32_t request, const LinkResult& r, Clock::time_point now);
+  // `quiet`: the caller reports the fault itself (a refused read, see refused()).
+  void record(int unit, std::uint32_t request, const LinkResult& r, Clock::time_point now, bool quiet = false);
+  // Request i was refused: split it, or (a single channel) report it once and back off.
+  void refused(std::size_t i, const LinkResult& r, Clock::time_point now);
   void mark_stale(const PlannedRead& read);
-  // Reports the device state if it changed; `reason` empty: no new cause, describe the units.
-  void publish_state(std::string reason);
+  // Reports the device state if it changed (true); `reason` empty: no new cause, describe the
+  // units.
+  bool publish_state(std::string reason);
+  void fault(const std::string& kind, const std::string& text, Clock::time_point now);
   std::string summary() const;
   Unit& unit(int id) { return units_.at(id); }
 
@@ -131,6 +156,7 @@ class BusWorker {
   bool ever_connected_ = false;
   Clock::duration last_exchange_{};  // how long the last read took: predicts the next one
   std::optional<drivers::DeviceState> published_;
+  drivers::FaultLimiter faults_;
 
   std::thread thread_;              // last: started after everything it uses exists
 };

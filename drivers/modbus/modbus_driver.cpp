@@ -19,7 +19,7 @@ namespace pb::modbus {
 // is bounded by the window, and at panel poll rates every sample goes out at once.
 struct ModbusDriver::Relay {
   struct Event {
-    enum Kind : std::uint8_t { sample, stale, state } kind;
+    enum Kind : std::uint8_t { sample, stale, state, fault } kind;
     std::size_t channel = 0;
     double value = 0;
     std::chrono::steady_clock::time_point t{};
@@ -64,6 +64,7 @@ struct ModbusDriver::Relay {
         case Event::sample: events->on_sample(drivers::ChannelId(e.channel), e.value, e.t); break;
         case Event::stale: events->on_stale(drivers::ChannelId(e.channel)); break;
         case Event::state: events->on_state(e.device_state, e.reason); break;
+        case Event::fault: events->on_fault(e.reason); break;
       }
     }
   }
@@ -137,10 +138,13 @@ void ModbusDriver::start(boost::asio::io_context& loop, drivers::DriverEvents& e
     std::lock_guard lk(relay->mutex);
     relay->reason = prefix + reason;
   };
+  cb.fault = [relay](std::string text) {
+    std::unique_lock lk(relay->mutex);
+    relay->queue.push_back({Event::fault, 0, 0, {}, {}, std::move(text)});
+    relay->post_if_due(relay, true, lk);
+  };
   worker_ = std::make_unique<BusWorker>(settings_, inputs_, outputs_, std::move(cb), counters_);
-  for (std::size_t slot = 0; slot < early_.size(); ++slot)
-    if (early_[slot]) worker_->write(slot, *early_[slot]);
-  early_.clear();
+  flush();  // what was written before start()
   worker_->start();
 }
 
@@ -154,17 +158,31 @@ void ModbusDriver::write(drivers::ChannelId channel, double value) {
     ++counters_.dropped;
     return;
   }
-  const auto slot = std::size_t(output_slot_[channel]);
-  if (worker_) {
-    worker_->write(slot, *raw);
-  } else {
-    early_.resize(outputs_.size());
-    early_[slot] = raw;
-  }
+  // Staged until flush(): a change set reaches the worker whole, so it is never written in
+  // parts (the worker could otherwise take the first value before the second arrived).
+  staged_.resize(outputs_.size());
+  staged_[std::size_t(output_slot_[channel])] = raw;
+}
+
+void ModbusDriver::flush() {
+  if (!worker_ || staged_.empty()) return;  // before start(): handed over by start()
+  std::vector<std::pair<std::size_t, RawValue>> set;
+  for (std::size_t slot = 0; slot < staged_.size(); ++slot)
+    if (staged_[slot]) set.emplace_back(slot, *staged_[slot]);
+  staged_.clear();
+  worker_->write_set(set);
+}
+
+std::vector<std::string> ModbusDriver::refused_channels() const {
+  std::vector<std::string> out;
+  if (worker_)
+    for (auto i : worker_->refused_channels()) out.push_back(settings_.channels[i].name);
+  return out;
 }
 
 void ModbusDriver::stop() {
   if (!worker_) return;
+  flush();
   worker_->stop();
   worker_.reset();
   relay_->alive = false;

@@ -3,8 +3,13 @@
 //
 // Channels are the names in the settings' `channels:` list. Inputs are polled at their
 // poll_hz, merged into as few requests as the planner allows, and delivered when their value
-// changes (and again after a stale period). Outputs are written on change, at most once per
-// min_period, latest value winning; after a reconnect every output is written again.
+// changes (and again after a stale period or a reconnect: the first answer after one is always
+// delivered). A merged read the unit refuses is split until the refused channels stand alone
+// (bus_worker.hpp); those stay unknown and are asked again with backoff.
+// Outputs: write() stages the value, flush() hands the change set to the bus worker at once,
+// which merges it into as few requests as it can (write_batcher.hpp); written on change, at
+// most once per min_period, latest value winning. While the bus is down the latest value per
+// output is kept; after a reconnect every output is written again, with its latest value only.
 //
 // State (see combine_states): offline while the bus is down or no unit answers, online when
 // every unit answers, degraded otherwise (some unit offline, failing or refusing a request).
@@ -29,7 +34,8 @@ class ModbusDriver : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
-  void stop() override;
+  void flush() override;
+  void stop() override;  // flushes what is staged (the park values) first
 
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
@@ -38,8 +44,11 @@ class ModbusDriver : public drivers::Driver {
   // Per-unit detail for `monitor` and tests; empty before start().
   std::vector<UnitStatus> units() const;
   std::string reason() const;
-  // Read requests per poll round (after start()): how well the planner merged.
+  // Read requests per poll round (after start()): how well the planner merged (and how far
+  // refused reads were split).
   std::size_t planned_reads() const;
+  // Channel names whose reads the unit refuses (alone in their request, asked with backoff).
+  std::vector<std::string> refused_channels() const;
 
  private:
   struct Relay;  // what posted handlers share with the driver; outlives it if they are queued
@@ -50,7 +59,7 @@ class ModbusDriver : public drivers::Driver {
   std::vector<std::size_t> inputs_;
   std::vector<std::size_t> outputs_;
   std::vector<int> output_slot_;  // per channel: slot in outputs_, -1 if not bound as output
-  std::vector<std::optional<RawValue>> early_;  // per output slot: written before start()
+  std::vector<std::optional<RawValue>> staged_;  // per output slot: written since the last flush()
   WorkerCounters counters_;
   std::shared_ptr<Relay> relay_;
   std::unique_ptr<BusWorker> worker_;  // last: its thread uses the members above

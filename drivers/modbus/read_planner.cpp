@@ -43,4 +43,22 @@ std::vector<PlannedRead> plan_reads(const std::vector<ChannelSettings>& channels
   return plan;
 }
 
+std::pair<PlannedRead, PlannedRead> split_read(const PlannedRead& read, const std::vector<ChannelSettings>& channels) {
+  auto part = [&](std::size_t from, std::size_t to) {
+    PlannedRead r{read.unit, read.table, 0, 0, read.poll_hz, {}};
+    int start = 0, end = 0;
+    for (std::size_t i = from; i < to; ++i) {
+      const auto& c = channels[read.channels[i]];
+      start = i == from ? c.address : std::min(start, c.address);
+      end = i == from ? c.address + span_of(c) : std::max(end, c.address + span_of(c));
+      r.channels.push_back(read.channels[i]);
+    }
+    r.start = start;
+    r.count = end - start;
+    return r;
+  };
+  const std::size_t half = read.channels.size() / 2;
+  return {part(0, half), part(half, read.channels.size())};
+}
+
 }  // namespace pb::modbus

@@ -8,6 +8,7 @@
 // costs a whole turnaround (and on RTU two 3.5-character silences).
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "drivers/modbus/settings.hpp"
@@ -35,5 +36,11 @@ struct PlannedRead {
 // by unit, table, poll rate, address.
 std::vector<PlannedRead> plan_reads(const std::vector<ChannelSettings>& channels,
                                     const std::vector<std::size_t>& which, const PlanLimits& limits);
+
+// A merged read the unit refused (an address it does not have, inside the span or in a gap)
+// cut in two: the lower half of its channels and the upper half, each spanning only its own
+// channels, so the halves that hold no refused address are read again at their rate and the
+// refused ones are cut further until a refused channel stands alone. Needs 2 channels or more.
+std::pair<PlannedRead, PlannedRead> split_read(const PlannedRead& read, const std::vector<ChannelSettings>& channels);
 
 }  // namespace pb::modbus

@@ -1,11 +1,15 @@
 #pragma once
 // Groups due output writes into as few requests as the protocol allows. Pure.
 //
-// Only outputs that are exactly adjacent merge (same unit and table, next address): writing
-// a register nobody asked for would overwrite the device's own value there. Holding outputs
-// become one "write multiple registers" (<= 123 words), coils one "write multiple coils"
-// (<= 1968 bits); a single bit of a holding register is its own masked write, since its
-// neighbours in the word belong to the device.
+// Outputs that are exactly adjacent merge (same unit and table, next address): writing a
+// register nobody asked for would overwrite the device's own value there. A gap between two
+// due outputs is written through only when every register in it belongs to another output
+// whose value is already on the device (a "filler": the same value written again), so one
+// change set of outputs at 10 and 12 with an unchanged output at 11 is one request, not two.
+// Holding outputs become one "write multiple registers" (<= 123 words), coils one "write
+// multiple coils" (<= 1968 bits); a single bit of a holding register is its own masked write,
+// since its neighbours in the word belong to the device. A batch never starts or ends with a
+// filler, and one made of fillers only is not sent.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -20,6 +24,7 @@ struct WriteItem {
   std::size_t output = 0;            // the caller's index (into its output list)
   const ChannelSettings* channel = nullptr;
   RawValue value;
+  bool filler = false;               // not due: rewritten with its confirmed value to close a gap
 };
 
 struct WriteBatch {
@@ -31,6 +36,9 @@ struct WriteBatch {
   std::vector<WriteItem> items;      // what the batch carries, to confirm after it succeeds
 };
 
-std::vector<WriteBatch> batch_writes(std::vector<WriteItem> items, int max_registers = 123, int max_coils = 1968);
+// `fillers`: outputs that are not due, with the value the device has; bit outputs among them
+// are ignored.
+std::vector<WriteBatch> batch_writes(std::vector<WriteItem> items, std::vector<WriteItem> fillers = {},
+                                     int max_registers = 123, int max_coils = 1968);
 
 }  // namespace pb::modbus

@@ -16,6 +16,12 @@ bool WriteQueue::pending(std::size_t output) const {
   return s.desired && s.desired != s.on_device;
 }
 
+std::optional<RawValue> WriteQueue::settled(std::size_t output) const {
+  const auto& s = slots_.at(output);
+  if (!s.on_device || s.desired != s.on_device) return std::nullopt;
+  return s.on_device;
+}
+
 bool WriteQueue::any_pending() const {
   for (std::size_t i = 0; i < slots_.size(); ++i)
     if (pending(i)) return true;

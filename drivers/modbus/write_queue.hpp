@@ -39,6 +39,10 @@ class WriteQueue {
   void forget_device();
 
   bool pending(std::size_t output) const;
+  // The value the device confirmed, when it is still the latest one (not pending): what a
+  // batch may write again to close a gap between due outputs.
+  std::optional<RawValue> settled(std::size_t output) const;
+  Clock::duration min_period(std::size_t output) const { return slots_.at(output).min_period; }
   bool any_pending() const;
   std::size_t size() const { return slots_.size(); }
 

@@ -71,6 +71,7 @@ TEST_F(RtuDriver, ReadsAndWritesBothDirections) {
   EXPECT_TRUE(rec.wait_value(coil, 1));
   d.write(out, -3);
   d.write(lamp, 1);
+  d.flush();
   EXPECT_TRUE(eventually([&] { return server->holding(40) == 0xfffd && server->coil(8); }));
   EXPECT_TRUE(rec.wait_state(DeviceState::online));
 }
@@ -117,6 +118,7 @@ TEST_F(RtuDriver, UnpluggedAdapterIsOfflineUntilItComesBackThenOutputsAreRewritt
   server->set_holding(0, {1});
   start();
   d.write(out, 123);
+  d.flush();
   ASSERT_TRUE(rec.wait_value(v, 1));
   ASSERT_TRUE(eventually([&] { return server->holding(50) == 123; }));
 

@@ -127,9 +127,14 @@ TEST_F(TcpDriver, OutputsAreWrittenOnChangeOnly) {
   const auto a = bound(d.bind_output("a")), lamp = bound(d.bind_output("lamp"));
   start();
   d.write(a, 5);
+  d.flush();
   ASSERT_TRUE(eventually([&] { return server->holding(10) == 5; }));
-  for (int i = 0; i < 20; ++i) d.write(a, 5);
+  for (int i = 0; i < 20; ++i) {
+    d.write(a, 5);
+    d.flush();
+  }
   d.write(lamp, 1);  // queued after the repeats: once it lands, they were looked at
+  d.flush();
   ASSERT_TRUE(eventually([&] { return server->coil(2); }));
   EXPECT_EQ(server->requests(6), 1u);
   EXPECT_EQ(server->requests(5), 1u);
@@ -141,7 +146,10 @@ TEST_F(TcpDriver, LatestValueEndsOnTheDeviceAfterABurst) {
   auto& d = make();
   const auto a = bound(d.bind_output("a"));
   start();
-  for (int i = 1; i <= 1000; ++i) d.write(a, i);
+  for (int i = 1; i <= 1000; ++i) {  // a change set each
+    d.write(a, i);
+    d.flush();
+  }
   ASSERT_TRUE(eventually([&] { return server->holding(10) == 1000; }));
   EXPECT_LT(server->requests(6), 1000u);  // coalesced, not replayed
 }
@@ -157,11 +165,13 @@ TEST_F(TcpDriver, WritesMultiRegisterValuesAndSingleBits) {
   start();
   d.write(f, 1.5);
   d.write(b, 1);
+  d.flush();
   ASSERT_TRUE(eventually([&] { return server->holding(11) == 0x3fc0 && server->holding(20) == 0x00f8; }));
   EXPECT_EQ(server->holding(10), 0x0000);
   EXPECT_EQ(server->requests(16), 1u);  // one write of both words
   EXPECT_EQ(server->requests(22), 1u);  // masked: the other bits stay the device's
   d.write(b, 0);
+  d.flush();
   EXPECT_TRUE(eventually([&] { return server->holding(20) == 0x00f0; }));
 }
 
@@ -188,12 +198,14 @@ TEST_F(TcpDriver, ServerRestartLosesNoWritesAndOutputsAreWrittenAgain) {
   start();
   d.write(a, 7);
   d.write(lamp, 1);
+  d.flush();
   ASSERT_TRUE(eventually([&] { return server->holding(30) == 7 && server->coil(5); }));
   ASSERT_TRUE(rec.wait_state(DeviceState::online));
 
   server->stop();
   ASSERT_TRUE(rec.wait_state(DeviceState::offline));
   d.write(a, 8);  // while the device is away
+  d.flush();
   server->clear();  // it comes back having forgotten everything
   server->set_holding(0, {99});
   ASSERT_TRUE(server->start());
@@ -204,6 +216,144 @@ TEST_F(TcpDriver, ServerRestartLosesNoWritesAndOutputsAreWrittenAgain) {
   EXPECT_TRUE(rec.wait_state(DeviceState::online));
   EXPECT_GE(d.counters().reconnects, 1u);
   EXPECT_GE(rec.locked([&] { return rec.stale[in]; }), 1);
+}
+
+// flush() ends a change set: nothing is written before it, and the set goes out in as few
+// requests as it can: outputs at 10 and 12 with 11 unchanged in between are one write of
+// 10..12 (11 written again with the value it has).
+TEST_F(TcpDriver, AChangeSetWaitsForFlushAndGoesOutInOneRequest) {
+  settings.channels = {output("a", 1, Table::holding, 10), output("b", 1, Table::holding, 11),
+                       output("c", 1, Table::holding, 12)};
+  auto& d = make();
+  const auto a = bound(d.bind_output("a")), b = bound(d.bind_output("b")), c = bound(d.bind_output("c"));
+  start();
+  d.write(a, 1);
+  d.write(b, 2);
+  d.write(c, 3);
+  d.flush();
+  ASSERT_TRUE(eventually([&] { return server->holding(12) == 3; }));
+  d.write(a, 4);
+  d.write(c, 6);
+  std::this_thread::sleep_for(50ms);  // staged, not sent: the set is not complete yet
+  EXPECT_EQ(server->holding(10), 1);
+  d.flush();
+  ASSERT_TRUE(eventually([&] { return server->holding(12) == 6; }));
+  EXPECT_EQ(server->holding(10), 4);
+  const auto writes = server->writes();
+  ASSERT_EQ(writes.size(), 2u);
+  EXPECT_EQ(writes[1].function, 16);
+  EXPECT_EQ(writes[1].address, 10);
+  EXPECT_EQ(writes[1].values, (std::vector<std::uint16_t>{4, 2, 6}));
+}
+
+// Issue 13: a restarted server first received the old value, then the latest 7 ms later. Writes
+// made while it is away keep only the latest; after the restart that is the one it receives.
+TEST_F(TcpDriver, ARestartedServerReceivesOnlyTheLatestValue) {
+  settings.channels = {output("a", 1, Table::holding, 30), input("in", 1, Table::holding, 0)};
+  auto& d = make();
+  const auto a = bound(d.bind_output("a"));
+  bound(d.bind_input("in"));
+  start();
+  d.write(a, 7);
+  d.flush();
+  ASSERT_TRUE(eventually([&] { return server->holding(30) == 7; }));
+  server->stop();
+  ASSERT_TRUE(rec.wait_state(DeviceState::offline));
+  const auto killed = std::chrono::steady_clock::now();
+  for (std::uint16_t v : {8, 9, 10}) {  // three turns while it is away
+    d.write(a, v);
+    d.flush();
+  }
+  server->clear();
+  ASSERT_TRUE(server->start());
+  ASSERT_TRUE(eventually([&] { return server->holding(30) == 10; }));
+  ASSERT_TRUE(rec.wait_state(DeviceState::online));
+  std::vector<std::uint16_t> after;
+  for (const auto& [t, v] : server->holding_writes(30))
+    if (t > killed) after.push_back(v);
+  EXPECT_EQ(after, (std::vector<std::uint16_t>{10}));
+}
+
+// After a reconnect the first answer delivers every input, unchanged ones too: the daemon marks
+// a value fresh only by a sample newer than the outage.
+TEST_F(TcpDriver, TheFirstAnswerAfterAReconnectDeliversEveryInputEvenUnchanged) {
+  server->set_holding(0, {5});
+  settings.channels = {input("in", 1, Table::holding, 0)};
+  auto& d = make();
+  const auto in = bound(d.bind_input("in"));
+  start();
+  ASSERT_TRUE(rec.wait_value(in, 5));
+  server->stop();
+  ASSERT_TRUE(rec.wait_state(DeviceState::offline));
+  ASSERT_TRUE(server->start());
+  EXPECT_TRUE(rec.wait([&] { return rec.samples[in] == 2; }));
+  EXPECT_EQ(rec.locked([&] { return rec.history[in]; }), (std::vector<double>{5, 5}));
+  EXPECT_EQ(rec.locked([&] { return rec.stale[in]; }), 1);
+}
+
+// Issue 13, point 6: a merged read spanning addresses the unit refuses (exception 02) is split
+// until they are found; each refused channel is reported once by unit, table, address and name,
+// stays unknown (no sample, no stale) and is asked again with backoff; the rest keeps its rate.
+TEST_F(TcpDriver, ARefusedMergedReadIsSplitUntilTheRefusedChannelsStandAlone) {
+  settings.backoff_max = 2000ms;  // the refused ones are asked at most every 2 s in the end
+  for (int a = 100; a < 108; ++a) {
+    server->set_holding(a, {std::uint16_t(a)});
+    settings.channels.push_back(input("r" + std::to_string(a), 1, Table::holding, a));
+  }
+  server->refuse(Table::holding, 103, 103);
+  server->refuse(Table::holding, 106, 106);
+  auto& d = make();
+  std::map<int, drivers::ChannelId> id;
+  for (int a = 100; a < 108; ++a) id[a] = bound(d.bind_input("r" + std::to_string(a)));
+  start();
+  for (int a : {100, 101, 102, 104, 105, 107}) EXPECT_TRUE(rec.wait_value(id[a], a)) << a;
+  ASSERT_TRUE(eventually([&] { return d.refused_channels().size() == 2; }));
+  EXPECT_EQ(d.refused_channels(), (std::vector<std::string>{"r103", "r106"}));
+  EXPECT_TRUE(rec.wait([&] { return rec.faults.size() >= 2; }));
+  EXPECT_EQ(rec.faults_with("holding 103 (channel 'r103')"), 1u);
+  EXPECT_EQ(rec.faults_with("holding 106 (channel 'r106')"), 1u);
+  EXPECT_EQ(rec.faults_with("unit 1 refuses to read"), 2u);
+  EXPECT_EQ(rec.faults_with("Illegal data address"), 2u) << rec.locked([&] { return rec.faults.front(); });
+  EXPECT_EQ(d.state(), DeviceState::degraded);
+  // The good channels keep their poll rate while the refused ones back off: by the time the
+  // good ones have been read 100 more times, a refused one was asked a handful of times.
+  const auto good_before = server->reads_of(3, 104, 2);
+  ASSERT_TRUE(eventually([&] { return server->reads_of(3, 104, 2) >= good_before + 100; }, std::chrono::seconds(30)));
+  EXPECT_LE(server->reads_of(3, 103, 1) * 4, server->reads_of(3, 104, 2)) << "refused 103 asked too often";
+  // Never read: no value, no stale. Reported once, however often it was asked since.
+  EXPECT_EQ(rec.locked([&] { return rec.samples.count(id[103]) + rec.stale.count(id[103]); }), 0u);
+  EXPECT_EQ(rec.faults_with("channel 'r103'"), 1u);
+  // The unit gets the address (reconfigured): it is read at its next backoff probe.
+  server->accept(Table::holding, 103);
+  EXPECT_TRUE(rec.wait_value(id[103], 103));
+  EXPECT_TRUE(eventually([&] { return d.refused_channels() == std::vector<std::string>{"r106"}; }));
+}
+
+// Every new fault is logged even when the device is already degraded: unit 2 stops answering
+// while unit 1 refuses a channel (degraded already: the state alone would say nothing).
+TEST_F(TcpDriver, ANewFaultIsReportedWhileTheDeviceIsAlreadyDegraded) {
+  settings.response_timeout = 100ms;
+  settings.channels = {input("one", 1, Table::holding, 0), input("gone", 1, Table::holding, 50),
+                       input("two", 2, Table::holding, 1)};
+  server->refuse(Table::holding, 50, 50);
+  auto& d = make();
+  bound(d.bind_input("one"));
+  bound(d.bind_input("gone"));
+  const auto two = bound(d.bind_input("two"));
+  start();
+  ASSERT_TRUE(rec.wait_value(two, 0));
+  ASSERT_TRUE(eventually([&] { return d.refused_channels().size() == 1; }));
+  ASSERT_TRUE(rec.wait_state(DeviceState::degraded));
+  const auto states_before = rec.locked([&] { return rec.states.size(); });
+  server->silence_unit(2);
+  EXPECT_TRUE(rec.wait([&] {
+    for (const auto& f : rec.faults)
+      if (f.find("unit 2") != std::string::npos) return true;
+    return false;
+  })) << d.reason();
+  EXPECT_EQ(d.state(), DeviceState::degraded);
+  EXPECT_EQ(rec.locked([&] { return rec.states.size(); }), states_before);  // no state event said it
+  EXPECT_EQ(rec.faults_with("channel 'gone'"), 1u);
 }
 
 TEST_F(TcpDriver, ExceptionResponseDegradesButOtherChannelsKeepFlowing) {
@@ -284,8 +434,9 @@ TEST_F(TcpDriver, StopFlushesTheLatestValueDespiteMinPeriod) {
   const auto a = bound(d.bind_output("a"));
   start();
   d.write(a, 1);
+  d.flush();
   ASSERT_TRUE(eventually([&] { return server->holding(10) == 1; }));
-  d.write(a, 2);  // throttled for 10 s
+  d.write(a, 2);  // throttled for 10 s (staged: stop() flushes it)
   d.stop();
   EXPECT_EQ(server->holding(10), 2);
   EXPECT_EQ(d.state(), DeviceState::offline);

@@ -107,5 +107,43 @@ TEST(ReadPlanner, OnlySelectedChannelsArePolled) {
   EXPECT_EQ(plan[0].start, 50);
 }
 
+// A refused merged read is cut in halves by channel; each half spans only its own channels, so
+// the gap between them (where a refused address may sit) is read by neither.
+TEST(ReadPlanner, SplitCutsARefusedReadIntoHalvesSpanningOnlyTheirChannels) {
+  std::vector<ChannelSettings> c{ch(1, Table::holding, 100), ch(1, Table::holding, 103, ValueType::u32),
+                                 ch(1, Table::holding, 107), ch(1, Table::holding, 110, ValueType::f64)};
+  const auto plan = plan_reads(c, all(c), {});
+  ASSERT_EQ(plan.size(), 1u);
+  EXPECT_EQ(plan[0].start, 100);
+  EXPECT_EQ(plan[0].count, 14);
+  const auto [lo, hi] = split_read(plan[0], c);
+  EXPECT_EQ(lo.start, 100);
+  EXPECT_EQ(lo.count, 5);  // 100 and the u32 at 103..104
+  EXPECT_EQ(lo.channels, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(hi.start, 107);
+  EXPECT_EQ(hi.count, 7);  // 107 and the f64 at 110..113
+  EXPECT_EQ(hi.channels, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(hi.unit, 1);
+  EXPECT_EQ(hi.table, Table::holding);
+  EXPECT_EQ(hi.poll_hz, plan[0].poll_hz);
+  // Down to one channel each (what the bisection ends with).
+  const auto [a, b] = split_read(hi, c);
+  EXPECT_EQ(a.channels, (std::vector<std::size_t>{2}));
+  EXPECT_EQ(a.count, 1);
+  EXPECT_EQ(b.start, 110);
+  EXPECT_EQ(b.count, 4);
+}
+
+TEST(ReadPlanner, SplitOfAnOddCountPutsTheExtraChannelInTheUpperHalf) {
+  std::vector<ChannelSettings> c{ch(1, Table::coil, 0), ch(1, Table::coil, 1), ch(1, Table::coil, 5)};
+  const auto plan = plan_reads(c, all(c), {});
+  ASSERT_EQ(plan.size(), 1u);
+  const auto [lo, hi] = split_read(plan[0], c);
+  EXPECT_EQ(lo.channels.size(), 1u);
+  EXPECT_EQ(hi.channels.size(), 2u);
+  EXPECT_EQ(hi.start, 1);
+  EXPECT_EQ(hi.count, 5);
+}
+
 }  // namespace
 }  // namespace pb::modbus

@@ -91,5 +91,19 @@ TEST(WriteQueue, AfterReconnectEveryOutputWithAValueIsWrittenAgain) {
   EXPECT_EQ(q.due(t0 + 1ms), (std::vector<std::size_t>{0, 2}));
 }
 
+TEST(WriteQueue, SettledIsTheConfirmedValueOnlyWhileNothingNewerWaits) {
+  WriteQueue q({0ms});
+  EXPECT_FALSE(q.settled(0));
+  q.set(0, v(4));
+  EXPECT_FALSE(q.settled(0));  // not on the device yet
+  q.written(0, v(4), t0);
+  EXPECT_EQ(q.settled(0), v(4));
+  q.set(0, v(5));
+  EXPECT_FALSE(q.settled(0));  // a newer value is pending: it is due, not a filler
+  q.written(0, v(5), t0);
+  q.forget_device();
+  EXPECT_FALSE(q.settled(0));  // after a reconnect nothing is known to be on the device
+}
+
 }  // namespace
 }  // namespace pb::modbus

@@ -37,6 +37,18 @@ class EventRecorder : public drivers::DriverEvents {
     reasons.emplace_back(reason);
     cv_.notify_all();
   }
+  void on_fault(std::string_view text) override {
+    std::lock_guard lk(m_);
+    faults.emplace_back(text);
+    cv_.notify_all();
+  }
+  // Faults whose text contains `part`.
+  std::size_t faults_with(const std::string& part) {
+    std::lock_guard lk(m_);
+    std::size_t n = 0;
+    for (const auto& f : faults) n += f.find(part) != std::string::npos;
+    return n;
+  }
 
   // Waits until `pred` (run under the lock) holds; false after `timeout`.
   bool wait(const std::function<bool()>& pred, std::chrono::seconds timeout = std::chrono::seconds(10)) {
@@ -61,6 +73,7 @@ class EventRecorder : public drivers::DriverEvents {
   std::map<drivers::ChannelId, int> stale;
   std::vector<drivers::DeviceState> states;
   std::vector<std::string> reasons;
+  std::vector<std::string> faults;
 
  private:
   std::mutex m_;

@@ -121,15 +121,39 @@ void TestServer::serve_rtu() {
   }
 }
 
+namespace {
+Table table_of(int function) {
+  switch (function) {
+    case 1: case 5: case 15: return Table::coil;
+    case 2: return Table::discrete;
+    case 4: return Table::input;
+    default: return Table::holding;
+  }
+}
+}  // namespace
+
 void TestServer::handle(const std::uint8_t* query, int length, int fd) {
   const int unit = query[header_ - 1];
   const int function = query[header_];
+  const int address = (query[header_ + 1] << 8) | query[header_ + 2];
+  const int word = (query[header_ + 3] << 8) | query[header_ + 4];
+  const int count = function == 5 || function == 6 || function == 22 ? 1 : word;
+  bool refuse = false;
   {
     std::lock_guard lk(mutex_);
     ++counts_[function];
-    if (function >= 1 && function <= 4)
-      shapes_.emplace(function, (query[header_ + 1] << 8) | query[header_ + 2], (query[header_ + 3] << 8) | query[header_ + 4]);
+    if (function >= 1 && function <= 4) {
+      shapes_.emplace(function, address, word);
+      ++shape_counts_[{function, address, word}];
+    }
     if (silent_.count(unit)) return;
+    for (const auto& [t, first, last] : refused_)
+      refuse = refuse || (t == table_of(function) && address <= last && address + count - 1 >= first);
+  }
+  if (refuse) {
+    std::lock_guard lk(mutex_);
+    modbus_reply_exception(ctx_, query, MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS);
+    return;
   }
   if (const auto us = delay_us_.load(); us > 0) {
     // Sleep to just short of the deadline, then spin: the benchmark's paced RTU pass
@@ -149,7 +173,55 @@ void TestServer::handle(const std::uint8_t* query, int length, int fd) {
   }
   std::lock_guard lk(mutex_);
   if (hook_) hook_(*this);
-  modbus_reply(ctx_, query, length, map_);
+  if (modbus_reply(ctx_, query, length, map_) > 0) {
+    Write w{std::chrono::steady_clock::now(), function, address, {}};
+    const std::uint8_t* data = query + header_ + 6;  // after the byte count of 15 and 16
+    switch (function) {
+      case 5: w.values = {std::uint16_t(word == 0xFF00 ? 1 : 0)}; break;
+      case 6: w.values = {std::uint16_t(word)}; break;
+      case 15:
+        for (int i = 0; i < word; ++i) w.values.push_back((data[i / 8] >> (i % 8)) & 1);
+        break;
+      case 16:
+        for (int i = 0; i < word; ++i) w.values.push_back(std::uint16_t((data[2 * i] << 8) | data[2 * i + 1]));
+        break;
+      case 22: w.values = {std::uint16_t((query[header_ + 5] << 8) | query[header_ + 6])}; break;
+      default: break;
+    }
+    if (function == 5 || function == 6 || function == 15 || function == 16 || function == 22) writes_.push_back(std::move(w));
+  }
+}
+
+void TestServer::refuse(Table table, int first, int last) {
+  std::lock_guard lk(mutex_);
+  refused_.emplace_back(table, first, last);
+}
+
+void TestServer::accept(Table table, int address) {
+  std::lock_guard lk(mutex_);
+  std::erase_if(refused_, [&](const auto& r) {
+    return std::get<0>(r) == table && std::get<1>(r) <= address && address <= std::get<2>(r);
+  });
+}
+
+std::uint64_t TestServer::reads_of(int function_code, int address, int count) const {
+  std::lock_guard lk(mutex_);
+  auto it = shape_counts_.find({function_code, address, count});
+  return it == shape_counts_.end() ? 0 : it->second;
+}
+
+std::vector<TestServer::Write> TestServer::writes() const {
+  std::lock_guard lk(mutex_);
+  return writes_;
+}
+
+std::vector<std::pair<std::chrono::steady_clock::time_point, std::uint16_t>> TestServer::holding_writes(int address) const {
+  std::vector<std::pair<std::chrono::steady_clock::time_point, std::uint16_t>> out;
+  for (const auto& w : writes())
+    if (w.function == 6 || w.function == 16)
+      for (std::size_t i = 0; i < w.values.size(); ++i)
+        if (w.address + int(i) == address) out.emplace_back(w.t, w.values[i]);
+  return out;
 }
 
 void TestServer::set_holding(int address, std::vector<std::uint16_t> words) {
@@ -212,6 +284,7 @@ void TestServer::reset_counts() {
   std::lock_guard lk(mutex_);
   counts_.clear();
   shapes_.clear();
+  shape_counts_.clear();
 }
 
 void TestServer::silence_unit(int unit) {

@@ -2,7 +2,9 @@
 // A real Modbus peer for tests and the benchmark: libmodbus' own server (modbus_receive +
 // modbus_reply over a modbus_mapping_t) on a thread, over TCP on 127.0.0.1 or RTU on a pty.
 // It counts requests by function code, and can be told to stay silent for a unit, to answer
-// slowly, or to send a reply with a broken CRC (RTU), so tests can fault a real exchange.
+// slowly, to refuse addresses (exception 02, as a unit without them does), or to send a reply
+// with a broken CRC (RTU), so tests can fault a real exchange. It keeps every write request it
+// answered (time, function, address, values): what a peer received, for the output checker.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -15,6 +17,8 @@
 #include <thread>
 #include <tuple>
 #include <vector>
+
+#include "drivers/modbus/settings.hpp"
 
 struct _modbus;
 struct _modbus_mapping_t;
@@ -45,6 +49,23 @@ class TestServer {
   std::uint16_t holding(int address) const;
   bool coil(int address) const;
   void clear();  // every table back to 0 (a device that lost its state)
+
+  // Requests that touch any address in [first, last] of `table` get exception 02 (illegal
+  // data address), as from a unit that does not have them.
+  void refuse(Table table, int first, int last);
+  void accept(Table table, int address);  // ends the refusals that cover `address`
+  // (function code, first address, count) of every read request seen, in order.
+  std::uint64_t reads_of(int function_code, int address, int count) const;
+
+  struct Write {
+    std::chrono::steady_clock::time_point t;
+    int function = 0;  // 5, 6, 15, 16 or 22
+    int address = 0;
+    std::vector<std::uint16_t> values;  // registers, or 0/1 per coil (22: the OR mask)
+  };
+  std::vector<Write> writes() const;
+  // The value each write request put into holding register `address`, in order, with its time.
+  std::vector<std::pair<std::chrono::steady_clock::time_point, std::uint16_t>> holding_writes(int address) const;
 
   std::uint64_t requests(int function_code) const;
   std::uint64_t total_requests() const;
@@ -81,6 +102,9 @@ class TestServer {
   mutable std::mutex mutex_;  // guards map_, counts_, silent_
   std::map<int, std::uint64_t> counts_;
   std::set<std::tuple<int, int, int>> shapes_;
+  std::map<std::tuple<int, int, int>, std::uint64_t> shape_counts_;
+  std::vector<std::tuple<Table, int, int>> refused_;
+  std::vector<Write> writes_;
   std::set<int> silent_;
   std::atomic<long long> delay_us_{0};
   std::atomic<int> garble_{0};
