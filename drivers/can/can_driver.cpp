@@ -13,7 +13,9 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <optional>
+#include <set>
 #include <unordered_map>
 
 #include "config/yaml_reader.hpp"
@@ -43,7 +45,8 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     std::size_t frame = 0, signal = 0;      // a signal
     const cas::NamedId* named = nullptr;    // a CANaerospace id
     std::optional<double> timeout, period;
-    std::optional<double> last;             // input: last delivered; output: last written
+    std::optional<double> last;             // input: last delivered; output: latest written
+    bool dirty = false;                     // CANaerospace output: written since the last flush
     Clock::time_point last_rx{};
     bool stale = false;
     bool deliver_next = true;               // deliver the next value even if unchanged
@@ -55,7 +58,15 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   SocketOpener opener;
   std::vector<FrameCodec> codecs;
   std::vector<std::vector<std::optional<ChannelId>>> frame_inputs;  // [frame][signal]
-  std::vector<bool> frame_written;                                   // an output was set
+  // The output side of each frame: its bound output signals, the pages written since the last
+  // flush, and the bytes last sent per page (a page: the multiplexer value, kNoPage without).
+  static constexpr std::int64_t kNoPage = -1;
+  struct OutFrame {
+    std::vector<ChannelId> signals;
+    std::set<std::int64_t> dirty;
+    std::map<std::int64_t, std::vector<std::uint8_t>> sent;
+  };
+  std::vector<OutFrame> out_frames;
   std::vector<Binding> bindings;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> exact_frames;  // full-mask frames
   std::vector<std::size_t> masked_frames;
@@ -77,7 +88,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     for (const auto& f : settings.frames) {
       codecs.emplace_back(f.spec);
       frame_inputs.emplace_back(f.spec.signals.size());
-      frame_written.push_back(false);
+      out_frames.emplace_back();
     }
     if (!opener) {
       const std::string iface = settings.interface;
@@ -137,6 +148,8 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     if (input) {
       if (b.is_cas) cas_inputs[b.named->can_id] = id;
       else frame_inputs[b.frame][b.signal] = id;
+    } else if (!b.is_cas) {
+      out_frames[b.frame].signals.push_back(id);
     }
     bindings.push_back(std::move(b));
     return id;
@@ -366,12 +379,48 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     else ++counters.errors;  // ENOBUFS: the tx queue is full; the next change or period re-sends
   }
 
-  void send_frame(std::size_t fi) {
-    const auto& spec = codecs[fi].spec();
-    send_raw(spec.id.id | (spec.id.extended ? CAN_EFF_FLAG : 0), codecs[fi].bytes());
+  // The multiplexer page a signal is sent on (kNoPage: every page, or a frame without one).
+  std::int64_t page_of(const Binding& b) const {
+    const auto& mux = codecs[b.frame].spec().signals[b.signal].mux_value;
+    return mux ? static_cast<std::int64_t>(*mux) : kNoPage;
   }
 
-  void send_cas(const Binding& b) {
+  // The frame's pages that carry some bound output: each multiplexed page, or kNoPage.
+  std::set<std::int64_t> pages_of(std::size_t fi) const {
+    std::set<std::int64_t> pages;
+    for (auto ch : out_frames[fi].signals)
+      if (page_of(bindings[ch]) != kNoPage) pages.insert(page_of(bindings[ch]));
+    if (pages.empty() && !out_frames[fi].signals.empty()) pages.insert(kNoPage);
+    return pages;
+  }
+
+  bool on_page(const Binding& b, std::int64_t page) const { return page_of(b) == kNoPage || page_of(b) == page; }
+
+  // Every bound output signal of the page has a value: the frame may go out.
+  bool complete(std::size_t fi, std::int64_t page) const {
+    for (auto ch : out_frames[fi].signals)
+      if (on_page(bindings[ch], page) && !bindings[ch].last) return false;
+    return true;
+  }
+
+  // Composes the page from its signals' latest values (unbound signals: raw 0) and sends it
+  // when its bytes differ from what was sent last (`force`: send anyway, a reopen or period).
+  void send_page(std::size_t fi, std::int64_t page, bool force) {
+    if (!complete(fi, page)) return;  // sent once the last of its signals has a value
+    auto& codec = codecs[fi];
+    codec.clear();
+    for (auto ch : out_frames[fi].signals)
+      if (on_page(bindings[ch], page)) codec.set(bindings[ch].signal, *bindings[ch].last);
+    const auto bytes = codec.bytes();
+    auto& sent = out_frames[fi].sent[page];
+    if (!force && std::equal(bytes.begin(), bytes.end(), sent.begin(), sent.end())) return;
+    if (!stream) return;  // offline: sent by resend_all() on reopen
+    sent.assign(bytes.begin(), bytes.end());
+    const auto& spec = codec.spec();
+    send_raw(spec.id.id | (spec.id.extended ? CAN_EFF_FLAG : 0), bytes);
+  }
+
+  void send_cas(Binding& b) {
     const auto& c = *settings.canaerospace;
     cas::Message m{b.named->can_id, c.node_id, static_cast<std::uint8_t>(b.named->type), c.service_code,
                    cas_counter.next(b.named->can_id), cas::data_for(b.named->type, *b.last)};
@@ -380,33 +429,62 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     send_raw(b.named->can_id, std::span<const std::uint8_t>(bytes.data(), n));
   }
 
-  void send_binding(const Binding& b) {
-    if (b.is_cas) send_cas(b);
-    else send_frame(b.frame);
+  void send_binding(Binding& b, bool force) {
+    if (b.is_cas) {
+      if (b.last && stream) send_cas(b);
+    } else {
+      send_page(b.frame, page_of(b), force);
+    }
   }
 
+  // After a (re)open: every complete frame once, with its latest values.
   void resend_all() {
-    for (std::size_t f = 0; f < codecs.size(); ++f)
-      if (frame_written[f]) send_frame(f);
-    for (const auto& b : bindings)
-      if (!b.input && b.is_cas && b.last) send_cas(b);
+    for (std::size_t f = 0; f < codecs.size(); ++f) {
+      out_frames[f].dirty.clear();
+      for (auto page : pages_of(f)) send_page(f, page, true);
+    }
+    for (auto& b : bindings)
+      if (!b.input && b.is_cas && b.last) {
+        b.dirty = false;
+        send_cas(b);
+      }
   }
 
   void write(ChannelId ch, double v) {
     if (ch >= bindings.size() || bindings[ch].input) return;
     auto& b = bindings[ch];
     const bool first = !b.last;
-    bool changed;
     if (b.is_cas) {
-      changed = b.last != v;
-      b.last = v;
+      b.dirty = b.dirty || b.last != v;
+    } else if (page_of(b) == kNoPage) {
+      for (auto page : pages_of(b.frame)) out_frames[b.frame].dirty.insert(page);  // on every page
     } else {
-      changed = codecs[b.frame].set(b.signal, v) || !frame_written[b.frame];
-      frame_written[b.frame] = true;
-      b.last = v;
+      out_frames[b.frame].dirty.insert(page_of(b));
     }
-    if (changed) send_binding(b);
+    b.last = v;
     if (first && b.period) arm_period(ch);
+  }
+
+  // One change set: one frame per frame id (per page) whose bytes changed, complete ones only.
+  void flush() {
+    for (std::size_t f = 0; f < out_frames.size(); ++f) {
+      auto& of = out_frames[f];
+      if (of.dirty.empty()) continue;
+      for (auto it = of.dirty.begin(); it != of.dirty.end();) {
+        // An incomplete page stays dirty: it goes out in the flush that completes it.
+        if (!complete(f, *it)) {
+          ++it;
+          continue;
+        }
+        send_page(f, *it, false);
+        it = of.dirty.erase(it);
+      }
+    }
+    for (auto& b : bindings)
+      if (b.dirty && stream) {
+        b.dirty = false;
+        send_cas(b);
+      }
   }
 
   void arm_period(ChannelId ch) {
@@ -416,7 +494,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     b.period_timer->async_wait([w = weak_from_this(), ch](const boost::system::error_code& ec) {
       auto self = w.lock();
       if (!self || ec || self->stopped) return;
-      self->send_binding(self->bindings[ch]);
+      self->send_binding(self->bindings[ch], true);
       self->arm_period(ch);
     });
   }
@@ -455,6 +533,7 @@ void CanDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
 }
 
 void CanDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void CanDriver::flush() { impl_->flush(); }
 void CanDriver::stop() { impl_->stop(); }
 DeviceState CanDriver::state() const { return impl_->state; }
 drivers::Counters CanDriver::counters() const { return impl_->counters; }

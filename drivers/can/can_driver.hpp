@@ -3,9 +3,17 @@
 //
 // Channels: each signal's `name` (its direction as declared), and `canaerospace.<name>` for the
 // profile's named normal-operation ids (cas::named_ids()) when `canaerospace:` is set.
+// Outputs: write() keeps the latest value per signal; flush() (once per loop turn, by the
+// daemon) sends one frame per frame id (per multiplexer page) whose bytes changed, and only
+// once every bound output signal of that frame (of that page) has a value: a frame never goes
+// out with a signal nobody has written yet (a park value counts as written). Signals of the
+// frame that no output binds travel as raw 0 (every bit clear: physical value = `offset`).
+// CANaerospace outputs are one message per id, sent the same way. `period` re-sends complete
+// frames only.
 // States:
 //   offline   the interface is missing or down, or the socket failed: reopened with backoff;
-//             output values are kept (latest per signal) and sent when it is back;
+//             output values are kept (latest per signal) and sent when it is back (every
+//             complete frame, once, with its latest values);
 //   online    the socket is open and the controller is error-active;
 //   degraded  an error frame said bus-off, error-passive or warning; back to online when the
 //             controller reports restart or error-active again.
@@ -36,6 +44,7 @@ class CanDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void stop() override;
 
   drivers::DeviceState state() const override;

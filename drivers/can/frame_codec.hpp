@@ -70,6 +70,8 @@ class FrameCodec {
   // it was last set to (zero bits before any). Returns true if the bytes changed.
   bool set(std::size_t index, double value);
   std::span<const std::uint8_t> bytes() const { return {bytes_.data(), spec_.length}; }
+  // Every bit back to zero (before composing one multiplexer page from its signals).
+  void clear() { bytes_.fill(0); }
 
  private:
   FrameSpec spec_;

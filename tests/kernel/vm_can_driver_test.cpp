@@ -143,6 +143,7 @@ TEST_F(VcanTest, OutputsAreReceivedByteExact) {
   const auto hdg = id(d.bind_output("canaerospace.heading"));
   d.start(loop_, events_);
   d.write(qnh, 1013.2);
+  d.flush();
   auto f = receive();
   ASSERT_TRUE(f);
   EXPECT_EQ(f->can_id, 0x18FF0010u | CAN_EFF_FLAG);
@@ -150,6 +151,7 @@ TEST_F(VcanTest, OutputsAreReceivedByteExact) {
   EXPECT_EQ(f->data[0], 0x27);
   EXPECT_EQ(f->data[1], 0x94);
   d.write(hdg, 270.0);
+  d.flush();
   f = receive();
   ASSERT_TRUE(f);
   EXPECT_EQ(f->can_id, 321u);
@@ -185,10 +187,12 @@ TEST_F(VcanTest, InterfaceDownAndUpIsSurvived) {
   const auto qnh = id(d.bind_output("qnh"));
   d.start(loop_, events_);
   d.write(qnh, 1000.0);
+  d.flush();
   ASSERT_TRUE(receive());
   sh("ip link set vcan0 down");
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::offline; }));
   d.write(qnh, 1001.0);  // kept while offline
+  d.flush();
   sh("ip link set vcan0 up");
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; }));
   EXPECT_GE(d.counters().reconnects, 1u);

@@ -99,17 +99,20 @@ TEST(CanDriver, OutputsAreSentByteExactOnChange) {
   const auto qnh = rig.out("qnh"), hdg = rig.out("canaerospace.heading");
   rig.driver.start(rig.loop, rig.events);
   rig.driver.write(qnh, 1013.2);  // raw 10132 = 0x2794, big-endian
+  rig.driver.flush();
   auto f = receive_frame(rig.peer());
   ASSERT_TRUE(f);
   EXPECT_EQ(f->can_id, 0x18FF0010u | CAN_EFF_FLAG);
   EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{0x27, 0x94}));
   rig.driver.write(qnh, 1013.2);  // unchanged: not sent
   rig.driver.write(hdg, 270.0);
+  rig.driver.flush();
   f = receive_frame(rig.peer());
   ASSERT_TRUE(f);
   EXPECT_EQ(f->can_id, 321u);
   EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{33, 0x02, 0x00, 0x00, 0x43, 0x87, 0x00, 0x00}));
   rig.driver.write(hdg, 90.0);  // 0x42B40000, message code 1
+  rig.driver.flush();
   f = receive_frame(rig.peer());
   ASSERT_TRUE(f);
   EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{33, 0x02, 0x00, 0x01, 0x42, 0xB4, 0x00, 0x00}));
@@ -156,12 +159,16 @@ TEST(CanDriver, ReopensWithBackoffAndResendsOutputs) {
   const auto qnh = rig.out("qnh");
   rig.driver.start(rig.loop, rig.events);
   rig.driver.write(qnh, 1000.0);
+  rig.driver.flush();
   ASSERT_TRUE(receive_frame(rig.peer()));
   *rig.pairs.fail = true;  // the interface stays down for the first reopen attempts
   ::close(*rig.pairs.peer);
   *rig.pairs.peer = -1;
   ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::offline; }));
-  rig.driver.write(qnh, 1001.0);  // while offline: kept
+  rig.driver.write(qnh, 1000.5);  // while offline: kept, the latest only
+  rig.driver.flush();
+  rig.driver.write(qnh, 1001.0);
+  rig.driver.flush();
   *rig.pairs.fail = false;
   ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::online; }));
   EXPECT_EQ(*rig.pairs.opens, 2);
@@ -169,6 +176,7 @@ TEST(CanDriver, ReopensWithBackoffAndResendsOutputs) {
   auto f = receive_frame(rig.peer());
   ASSERT_TRUE(f);
   EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{0x27, 0x1A}));  // 10010
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));  // once: not the older value after it
 }
 
 TEST(CanDriver, UnknownChannelsSayWhatIsValid) {
@@ -182,6 +190,132 @@ TEST(CanDriver, UnknownChannelsSayWhatIsValid) {
   EXPECT_NE(std::get<std::string>(r).find("declared as an output"), std::string::npos);
   r = rig.driver.bind_input("canaerospace.indicated_airsped");
   EXPECT_NE(std::get<std::string>(r).find("did you mean 'indicated_airspeed'"), std::string::npos) << std::get<std::string>(r);
+}
+
+const char* kFrames =
+    "interface: vcan0\nreconnect_ms: [10, 20]\n"
+    "signals:\n"
+    "  - { name: fuel, id: 0x200, start_bit: 0, length: 8, direction: output }\n"
+    "  - { name: oil, id: 0x200, start_bit: 8, length: 8, direction: output }\n"
+    "  - { name: spare, id: 0x200, start_bit: 16, length: 8, offset: 5, direction: output }\n"
+    "  - { name: rpm, id: 0x201, start_bit: 0, length: 16, direction: output, dlc: 2 }\n"
+    "  - { name: lamps, id: 0x202, start_bit: 0, length: 8, multiplexer: true, direction: output, dlc: 3 }\n"
+    "  - { name: left, id: 0x202, start_bit: 8, length: 8, mux: 1, direction: output, dlc: 3 }\n"
+    "  - { name: right, id: 0x202, start_bit: 8, length: 8, mux: 2, direction: output, dlc: 3 }\n"
+    "  - { name: dim, id: 0x202, start_bit: 16, length: 8, direction: output, dlc: 3 }\n"
+    "  - { name: flaps, id: 0x120, start_bit: 0, length: 12, scale: 0.1 }\n";
+
+// Issue 13, point 1: a frame with several output signals went out with the unwritten ones at
+// raw 0, and a complete frame 10-25 ms later. Now it waits for the last of its bound signals,
+// and a change set is one frame per id.
+TEST(CanDriver, AFrameGoesOutOnlyOnceEveryBoundOutputSignalHasAValue) {
+  Rig rig(kFrames);
+  const auto fuel = rig.out("fuel"), oil = rig.out("oil"), rpm = rig.out("rpm");
+  rig.driver.start(rig.loop, rig.events);
+  rig.driver.write(fuel, 7);
+  rig.driver.write(rpm, 2400);
+  rig.driver.flush();
+  auto f = receive_frame(rig.peer());  // rpm's frame is complete; fuel's waits for oil
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->can_id, 0x201u);
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+  rig.driver.write(oil, 9);
+  rig.driver.flush();
+  f = receive_frame(rig.peer());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->can_id, 0x200u);
+  // `spare` is bound by no output: raw 0 (its offset is the physical value a receiver sees).
+  EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{7, 9, 0, 0, 0, 0, 0, 0}));
+  // Both signals of one change set: one frame, never one per signal.
+  rig.driver.write(fuel, 8);
+  rig.driver.write(oil, 10);
+  rig.driver.flush();
+  f = receive_frame(rig.peer());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{8, 10, 0, 0, 0, 0, 0, 0}));
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+  EXPECT_EQ(rig.driver.counters().writes_out, 3u);
+}
+
+TEST(CanDriver, NothingIsSentBeforeFlush) {
+  Rig rig(kFrames);
+  const auto rpm = rig.out("rpm");
+  rig.driver.start(rig.loop, rig.events);
+  rig.driver.write(rpm, 1);
+  rig.driver.write(rpm, 2);
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+  rig.driver.flush();
+  auto f = receive_frame(rig.peer());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{2, 0}));  // the latest of the set
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+}
+
+// A multiplexed frame: one frame per page of the change set, each with the frame's other
+// signals, the multiplexer set to the page.
+TEST(CanDriver, AMultiplexedFrameGoesOutOncePerPageOfTheChangeSet) {
+  Rig rig(kFrames);
+  const auto left = rig.out("left"), right = rig.out("right"), dim = rig.out("dim");
+  rig.driver.start(rig.loop, rig.events);
+  rig.driver.write(left, 11);
+  rig.driver.write(dim, 3);
+  rig.driver.flush();
+  auto f = receive_frame(rig.peer());  // page 1 is complete (left, dim); page 2 waits for right
+  ASSERT_TRUE(f);
+  EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{1, 11, 3}));
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+  rig.driver.write(right, 22);
+  rig.driver.write(dim, 4);  // on both pages
+  rig.driver.flush();
+  std::vector<std::vector<std::uint8_t>> got;
+  for (int i = 0; i < 2; ++i)
+    if (auto g = receive_frame(rig.peer())) got.push_back(payload(*g));
+  EXPECT_EQ(got, (std::vector<std::vector<std::uint8_t>>{{1, 11, 4}, {2, 22, 4}}));
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));
+}
+
+// After a reopen every complete frame goes out once with its latest values; an incomplete one
+// still waits.
+TEST(CanDriver, AReopenSendsEachCompleteFrameOnceWithItsLatestValues) {
+  Rig rig(kFrames);
+  const auto fuel = rig.out("fuel"), rpm = rig.out("rpm");
+  rig.out("oil");
+  rig.driver.start(rig.loop, rig.events);
+  rig.driver.write(rpm, 100);
+  rig.driver.write(fuel, 1);
+  rig.driver.flush();
+  ASSERT_TRUE(receive_frame(rig.peer()));
+  ::close(*rig.pairs.peer);
+  *rig.pairs.peer = -1;
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::offline; }));
+  for (double v : {200.0, 300.0}) {
+    rig.driver.write(rpm, v);
+    rig.driver.flush();
+  }
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::online; }));
+  auto f = receive_frame(rig.peer());
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->can_id, 0x201u);
+  EXPECT_EQ(payload(*f), (std::vector<std::uint8_t>{0x2C, 0x01}));  // 300
+  EXPECT_FALSE(receive_frame(rig.peer(), 50));                      // fuel's frame lacks oil
+}
+
+// After a reopen the first frame delivers every input it carries, unchanged ones too: the
+// daemon marks the value fresh only by a sample newer than the outage.
+TEST(CanDriver, TheFirstFrameAfterAReopenIsDeliveredEvenUnchanged) {
+  Rig rig;
+  const auto flaps = rig.in("flaps");
+  rig.driver.start(rig.loop, rig.events);
+  send_frame(rig.peer(), 0x120, {0x96, 0, 0, 0, 0, 0, 0, 0});
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.events.samples.size() == 1; }));
+  ::close(*rig.pairs.peer);
+  *rig.pairs.peer = -1;
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::offline; }));
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.driver.state() == DeviceState::online; }));
+  send_frame(rig.peer(), 0x120, {0x96, 0, 0, 0, 0, 0, 0, 0});
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.events.samples.size() == 2; }));
+  EXPECT_EQ(rig.events.samples[1].channel, flaps);
+  EXPECT_DOUBLE_EQ(rig.events.samples[1].value, 15.0);
 }
 
 }  // namespace
