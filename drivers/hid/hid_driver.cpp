@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
+#include <set>
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/post.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <optional>
@@ -162,8 +163,42 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
                                            describe_channels(chans, false));
     }
     flush();
+    read_current_reports();
     read();
     return true;
+  }
+
+  // Every input report once, asked for (GET_REPORT): a device with idle rate 0 (most USB
+  // joysticks) sends a report only when something moves, so without this a throttle at rest
+  // would never be measured, and never sent to the sim. A device that refuses is read from
+  // its first report instead (said once in the log).
+  void read_current_reports() {
+    const auto t = drivers::Clock::now();
+    for (auto id : decoder->report_ids()) {
+      std::vector<std::uint8_t> report;
+      int err = 0;
+      std::string why;
+      if (!get_input_report(stream->native_handle(), id, decoder->uses_report_ids(), decoder->report_bytes(id), report,
+                            err))
+        why = std::string("HIDIOCGINPUT: ") + std::strerror(err);
+      else if (decoder->uses_report_ids() && (report.empty() || report[0] != id))
+        // A gadget that answers every GET_REPORT with zeros, say: not the report asked for.
+        why = "it answered with report " + std::to_string(report.empty() ? 0 : report[0]);
+      if (!why.empty()) {
+        if (!said_no_get_report) {
+          said_no_get_report = true;
+          fault(current_path + " does not answer GET_REPORT for input report " + std::to_string(id) + " (" + why +
+                "): its inputs are known from the first report it sends (a lever at rest on a device that "
+                "sends reports only on change stays unknown until it moves)");
+        }
+        return;  // one refusal is the device's answer for all: do not wait on each
+      }
+      take_report(report, t);
+    }
+  }
+
+  void fault(const std::string& text) {
+    if (events) events->on_fault(text);
   }
 
   void read() {
@@ -181,15 +216,27 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
       go_offline("read from " + current_path + " failed: " + ec.message());
       return;
     }
-    auto t = drivers::Clock::now();
-    auto r = decoder->decode(std::span<const std::uint8_t>(buffer.data(), n));
+    take_report(std::span<const std::uint8_t>(buffer.data(), n), drivers::Clock::now());
+    read();
+  }
+
+  void take_report(std::span<const std::uint8_t> bytes, drivers::Clock::time_point t) {
+    auto r = decoder->decode(bytes);
     if (!r.ok) {
       ++counters.dropped;
-    } else {
-      ++counters.samples_in;
-      deliver(r.channels, t);
+      return;
     }
-    read();
+    if (r.padded > 0) {
+      // Decoded zero-filled, as the kernel does; counted, and said once per report id.
+      ++short_reports;
+      ++counters.errors;
+      if (report_short.insert(r.report_id).second)
+        fault(current_path + ": " + r.error + ": read with the missing bytes as zero, as the kernel does " +
+              "(the device's firmware sends less than its descriptor declares; later short reports are " +
+              "counted, not logged)");
+    }
+    ++counters.samples_in;
+    deliver(r.channels, t);
   }
 
   void deliver(std::span<const std::uint32_t> decoded, drivers::Clock::time_point t) {
@@ -251,19 +298,11 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     Binding& b = bindings[id];
     b.value = v;
     b.has_value = true;
-    if (state == DeviceState::offline || b.device_channel < 0 || !encoder) return;  // parked until replug
-    encoder->set(std::uint32_t(b.device_channel), v);
-    if (!flush_posted && loop) {
-      flush_posted = true;
-      boost::asio::post(*loop, [weak = weak_from_this()] {
-        if (auto self = weak.lock()) {
-          self->flush_posted = false;
-          self->flush();
-        }
-      });
-    }
+    if (state == DeviceState::offline || b.device_channel < 0 || !encoder) return;  // kept until replug
+    encoder->set(std::uint32_t(b.device_channel), v);  // sent by flush(): one report per change set
   }
 
+  // Each output report that changed, once, whatever the number of its channels written.
   void flush() {
     if (!encoder || !stream || !stream->is_open()) return;
     for (const auto& rep : encoder->take_dirty()) {
@@ -318,7 +357,9 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   bool announced = false;
   bool running = false;
   bool ever_online = false;
-  bool flush_posted = false;
+  bool said_no_get_report = false;          // GET_REPORT refused: logged once per driver
+  std::set<std::uint8_t> report_short;      // report ids already said to be short
+  std::uint64_t short_reports = 0;
   std::chrono::milliseconds backoff;
   drivers::Counters counters;
 };
@@ -332,6 +373,8 @@ BindResult HidDriver::bind_input(std::string_view channel) { return impl_->bind(
 BindResult HidDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
 void HidDriver::start(boost::asio::io_context& loop, drivers::DriverEvents& events) { impl_->start(loop, events); }
 void HidDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void HidDriver::flush() { impl_->flush(); }
+std::uint64_t HidDriver::short_reports() const { return impl_->short_reports; }
 void HidDriver::stop() { impl_->stop(); }
 DeviceState HidDriver::state() const { return impl_->state; }
 drivers::Counters HidDriver::counters() const { return impl_->counters; }

@@ -9,9 +9,18 @@
 //   degraded online, but some bound channels are not on this device (the reason names them
 //            and lists what is valid); the others work.
 // Hot-plug: a udev monitor (kernel source: works without udevd) re-runs the match on every
-// hidraw add; a retry timer with backoff covers a missing monitor. After (re)connecting the
-// first report delivers every bound input, changed or not, so consumers re-read the state;
-// after that only changes are delivered. Output reports are re-sent on reconnect.
+// hidraw add; a retry timer with backoff covers a missing monitor. After (re)connecting every
+// input report is asked for once (GET_REPORT, hidraw's HIDIOCGINPUT): a joystick with idle
+// rate 0 sends nothing until moved, and a lever at rest must still be measured. That first
+// report delivers every bound input, changed or not, so consumers re-read the state; a device
+// that refuses GET_REPORT (EPIPE, EIO, ENOSYS: said once in the log) is read from the first
+// report it sends. After that only changes are delivered.
+// Reports shorter than the descriptor says are decoded zero-filled, as the kernel's HID core
+// does, counted (short_reports(), and in `errors`) and logged once per report id (on_fault:
+// the status line's last error says so).
+// Outputs: write() updates the report image, flush() (once per loop turn, by the daemon)
+// sends each changed output report once: one report per change set, never one per LED.
+// Output reports are re-sent on reconnect, with the latest values written while away.
 // Bindings made while no device is present are accepted when the name has the form of a HID
 // channel name (see channel_table.hpp) and checked when the device appears.
 #include <memory>
@@ -31,6 +40,7 @@ class HidDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void stop() override;
 
   drivers::DeviceState state() const override;
@@ -39,6 +49,8 @@ class HidDriver final : public drivers::Driver {
 
   // The hidraw node in use ("" while offline); for `monitor` and tests.
   std::string path() const;
+  // Input reports shorter than the descriptor says (decoded zero-filled).
+  std::uint64_t short_reports() const;
 
  private:
   struct Impl;

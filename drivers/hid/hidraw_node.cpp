@@ -61,4 +61,23 @@ bool send_hidraw_report(int fd, bool feature, const std::vector<std::uint8_t>& b
   return true;
 }
 
+bool get_input_report(int fd, std::uint8_t id, bool numbered, std::size_t bytes, std::vector<std::uint8_t>& report,
+                      int& err) {
+  // The first byte is the report number going in, and (for every transport) coming back too,
+  // 0 for a device without numbered reports; the data follows.
+  std::vector<std::uint8_t> buf(1 + bytes, 0);
+  buf[0] = id;
+  const int n = ::ioctl(fd, HIDIOCGINPUT(buf.size()), buf.data());
+  if (n < 0) {
+    err = errno;
+    return false;
+  }
+  if (n < 1) {
+    err = EIO;
+    return false;
+  }
+  report.assign(buf.begin() + (numbered ? 0 : 1), buf.begin() + n);
+  return true;
+}
+
 }  // namespace pb::hid

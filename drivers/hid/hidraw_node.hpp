@@ -22,5 +22,12 @@ bool read_hidraw_info(int fd, HidrawInfo& info, std::string& error);
 // Sends one output report (write) or feature report (HIDIOCSFEATURE); bytes[0] is the report id
 // or 0. False with `error`.
 bool send_hidraw_report(int fd, bool feature, const std::vector<std::uint8_t>& bytes, std::string& error);
+// Asks the device for its input report `id` now (GET_REPORT over the control pipe: hidraw's
+// HIDIOCGINPUT, kernel 5.11+), `bytes` data bytes long. `report` gets it as read() delivers
+// input reports: the id first only when the device numbers its reports (`numbered`). False
+// with `err` (errno: EPIPE a stall, EIO, ETIMEDOUT, ENOSYS or EINVAL/ENOTTY on older kernels)
+// when the device or the kernel refuses. Blocks until the device answers (the kernel waits up
+// to 5 s for one that never does).
+bool get_input_report(int fd, std::uint8_t id, bool numbered, std::size_t bytes, std::vector<std::uint8_t>& report, int& err);
 
 }  // namespace pb::hid

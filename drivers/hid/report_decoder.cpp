@@ -41,7 +41,23 @@ ReportDecoder::ReportDecoder(const ReportDescriptor& d, const std::vector<Channe
     int r = by_id_[ch.report_id];
     if (r >= 0) reports_[std::size_t(r)].channels.push_back(c);
   }
-  for (const auto& r : reports_) all_.push_back(r.channels);
+  std::size_t largest = 0;
+  for (const auto& r : reports_) {
+    all_.push_back(r.channels);
+    largest = std::max(largest, r.bytes);
+  }
+  padded_.assign(largest, 0);
+}
+
+std::size_t ReportDecoder::report_bytes(std::uint8_t id) const {
+  const int idx = by_id_[id];
+  return idx < 0 ? 0 : reports_[std::size_t(idx)].bytes;
+}
+
+std::vector<std::uint8_t> ReportDecoder::report_ids() const {
+  std::vector<std::uint8_t> out;
+  for (const auto& r : reports_) out.push_back(r.id);
+  return out;
 }
 
 void ReportDecoder::set_wanted(std::span<const std::uint32_t> channels) {
@@ -127,13 +143,20 @@ DecodeResult ReportDecoder::decode(std::span<const std::uint8_t> report) {
     return r;
   }
   const Report& rep = reports_[std::size_t(idx)];
-  if (report.size() - skip < rep.bytes) {
-    r.error = "input report " + std::to_string(id) + " has " + std::to_string(report.size() - skip) +
-              " data bytes, the descriptor says " + std::to_string(rep.bytes);
-    return r;
-  }
   const std::uint8_t* data = report.data() + skip;
-  for (std::uint32_t c : rep.channels) decode_channel(c, data, report.size() - skip);
+  std::size_t size = report.size() - skip;
+  if (size < rep.bytes) {
+    // What the kernel's HID core does with a short report (hid_report_raw_event): the missing
+    // bytes read as zero. Dropping it instead would lose every value it does carry.
+    r.padded = rep.bytes - size;
+    r.error = "input report " + std::to_string(id) + " has " + std::to_string(size) + " data bytes, the descriptor says " +
+              std::to_string(rep.bytes);
+    std::copy(data, data + size, padded_.begin());
+    std::fill(padded_.begin() + std::ptrdiff_t(size), padded_.begin() + std::ptrdiff_t(rep.bytes), 0);
+    data = padded_.data();
+    size = rep.bytes;
+  }
+  for (std::uint32_t c : rep.channels) decode_channel(c, data, size);
   r.ok = true;
   r.channels = rep.channels;
   return r;

@@ -15,7 +15,10 @@ struct DecodeResult {
   bool ok = false;
   std::uint8_t report_id = 0;
   std::span<const std::uint32_t> channels;  // indexes of the channels this report carries
-  std::string error;                        // when !ok: what was wrong with the report
+  // A report shorter than the descriptor says is decoded zero-filled, as the kernel's HID core
+  // does for its own events: `padded` is how many bytes were missing (0 for a whole report).
+  std::size_t padded = 0;
+  std::string error;  // when !ok: what was wrong with the report; when padded: what was short
 };
 
 class ReportDecoder {
@@ -23,7 +26,14 @@ class ReportDecoder {
   ReportDecoder(const ReportDescriptor& d, const std::vector<ChannelDef>& channels);
 
   // `report` as hidraw delivers it: the report id first when the descriptor uses ids.
+  // Allocation-free for a whole report (a short one is zero-filled in a buffer made at
+  // construction, and only its message allocates).
   DecodeResult decode(std::span<const std::uint8_t> report);
+  // Data bytes of input report `id` (without the id byte); 0 when the descriptor has none.
+  std::size_t report_bytes(std::uint8_t id) const;
+  bool uses_report_ids() const { return ids_; }
+  // The ids of the descriptor's input reports (0 when it uses none).
+  std::vector<std::uint8_t> report_ids() const;
 
   // Decode only these channels from now on (the bound ones; the default is all). Keeps a
   // device with hundreds of channels cheap when a panel uses a few.
@@ -56,6 +66,7 @@ class ReportDecoder {
   int by_id_[256];
   std::vector<double> values_;
   std::vector<std::uint8_t> present_;
+  std::vector<std::uint8_t> padded_;  // the largest report's size: short reports zero-filled here
 };
 
 }  // namespace pb::hid

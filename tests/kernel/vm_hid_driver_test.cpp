@@ -32,8 +32,10 @@ struct Recorder : drivers::DriverEvents {
   };
   std::vector<Sample> samples;
   std::vector<std::pair<DeviceState, std::string>> states;
+  std::vector<std::string> faults;
   void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.push_back({c, v}); }
   void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
+  void on_fault(std::string_view text) override { faults.emplace_back(text); }
   std::optional<double> last(ChannelId c) const {
     for (auto it = samples.rbegin(); it != samples.rend(); ++it)
       if (it->channel == c) return it->value;
@@ -150,6 +152,7 @@ TEST(HidDriverInKernel, OutputReportReachesTheDevice) {
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
   drv.write(led2, 1.0);
   drv.write(led4, 1.0);  // coalesced with led.2 into one report
+  drv.flush();
   loop.restart();
   loop.run_for(50ms);
   auto out = dev.wait_output(5s);
@@ -181,7 +184,10 @@ TEST(HidDriverInKernel, UnplugGoesOfflineReplugComesBackAndReReadsState) {
   dev.destroy();
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::offline; })) << "no offline after unplug";
   EXPECT_EQ(rec.states.back().first, DeviceState::offline);
-  drv.write(led1, 1.0);  // parked while unplugged, sent on replug
+  drv.write(led1, 0.0);  // kept while unplugged: only the latest is sent on replug
+  drv.flush();
+  drv.write(led1, 1.0);
+  drv.flush();
 
   dev.create();
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "no online after replug";
@@ -189,9 +195,90 @@ TEST(HidDriverInKernel, UnplugGoesOfflineReplugComesBackAndReReadsState) {
   auto out = dev.wait_output(5s);
   ASSERT_TRUE(out);
   EXPECT_EQ(*out, (std::vector<std::uint8_t>{0x02, 0x01}));
+  EXPECT_FALSE(dev.wait_output(200ms)) << "an older LED state followed the latest";
   dev.input(rep);  // same value as before the unplug: delivered again after a reconnect
   ASSERT_TRUE(run_until(loop, [&] { return rec.count(x) == 2; }));
   EXPECT_EQ(rec.last(x), 42.0);
+  drv.stop();
+}
+
+// A USB joystick with idle rate 0 sends nothing until moved: the driver asks each input
+// report once at open (GET_REPORT, HIDIOCGINPUT), so a lever at rest is measured at start.
+TEST(HidDriverInKernel, GetReportAtOpenDeliversALeverAtRest) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-REST");
+  dev.set_state(joystick_report(0x02, 0x88, 700, 0));  // never sent: the device is at rest
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-REST"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  auto b2 = id(drv.bind_input("button.2"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x).has_value(); })) << "the lever at rest was never measured";
+  EXPECT_EQ(rec.last(x), 700.0);
+  EXPECT_EQ(rec.last(b2), 1.0);
+  EXPECT_GE(dev.get_reports(), 1);
+  EXPECT_TRUE(rec.faults.empty()) << rec.faults.front();
+  // Unplugged and back: asked again, and delivered again though nothing changed.
+  dev.destroy();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::offline; }));
+  dev.create();
+  dev.set_state(joystick_report(0x02, 0x88, 700, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(x) == 2; }));
+  EXPECT_EQ(rec.last(x), 700.0);
+  drv.stop();
+}
+
+// A device that refuses GET_REPORT is read from its first report, and the log says so once.
+TEST(HidDriverInKernel, ADeviceRefusingGetReportIsReadFromItsFirstReportAndSaysSoOnce) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-NOGET");
+  dev.refuse_get_report(true);
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-NOGET"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  ASSERT_EQ(rec.faults.size(), 1u);
+  EXPECT_NE(rec.faults[0].find("does not answer GET_REPORT for input report 3"), std::string::npos) << rec.faults[0];
+  EXPECT_FALSE(rec.last(x).has_value());  // unknown until the device says
+  dev.input(joystick_report(0, 0x88, 321, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x).has_value(); }));
+  EXPECT_EQ(rec.last(x), 321.0);
+  dev.destroy();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::offline; }));
+  dev.create();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  EXPECT_EQ(rec.faults.size(), 1u);  // once, not at every reconnect
+  drv.stop();
+}
+
+// Issue 13, point 7: a short input report was dropped silently. It is read zero-filled, as the
+// kernel's HID core does, counted, and said once (the status line's last error shows it).
+TEST(HidDriverInKernel, AShortReportIsReadZeroFilledCountedAndSaidOnce) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-SHORT");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-SHORT"));
+  auto b1 = id(drv.bind_input("button.1"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; }));
+  dev.input(joystick_report(0, 0x88, 900, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 900.0; }));
+  const auto faults = rec.faults.size();  // GET_REPORT had nothing to answer at open
+  dev.input({0x03, 0x01, 0x00, 0x00});  // 3 data bytes of 27: button 1, the axes missing
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(b1) == 1.0; }));
+  EXPECT_EQ(rec.last(x), 0.0);  // the missing bytes read as zero
+  EXPECT_EQ(drv.short_reports(), 1u);
+  ASSERT_EQ(rec.faults.size(), faults + 1);
+  EXPECT_NE(rec.faults.back().find("input report 3 has 3 data bytes, the descriptor says 27"), std::string::npos)
+      << rec.faults.back();
+  EXPECT_NE(rec.faults.back().find("zero"), std::string::npos);
+  dev.input({0x03, 0x00, 0x00});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(b1) == 0.0; }));
+  EXPECT_EQ(drv.short_reports(), 2u);
+  EXPECT_EQ(rec.faults.size(), faults + 1);  // counted, said once
+  EXPECT_GE(drv.counters().errors, 2u);
   drv.stop();
 }
 

@@ -167,12 +167,32 @@ TEST(ReportDecoder, SetWantedDecodesOnlyThoseChannels) {
   EXPECT_EQ(dec.value(dev.ch("axis.X")), 0.0);  // not wanted: never decoded
 }
 
-TEST(ReportDecoderErrors, ShortReportUnknownIdEmptyReport) {
+// Issue 13, point 7: a short report was dropped; the kernel's HID core zero-fills it, and so
+// does the decoder (saying how many bytes were missing).
+TEST(ReportDecoderErrors, AShortReportIsDecodedZeroFilled) {
   Device dev(testdata::arduino_joystick_library);
   ReportDecoder dec(dev.d, dev.channels);
-  auto short_r = dec.decode(std::vector<std::uint8_t>{0x03, 0x01, 0x02});
-  EXPECT_FALSE(short_r.ok);
-  EXPECT_NE(short_r.error.find("has 2 data bytes, the descriptor says 27"), std::string::npos) << short_r.error;
+  std::vector<std::uint8_t> full(28, 0xff);
+  full[0] = 0x03;
+  ASSERT_TRUE(dec.decode(full).ok);
+  EXPECT_EQ(dec.value(dev.ch("axis.X")), 1.0);
+  auto short_r = dec.decode(std::vector<std::uint8_t>{0x03, 0x01, 0x02});  // buttons 1 and 10
+  ASSERT_TRUE(short_r.ok);
+  EXPECT_EQ(short_r.padded, 25u);
+  EXPECT_NE(short_r.error.find("input report 3 has 2 data bytes, the descriptor says 27"), std::string::npos)
+      << short_r.error;
+  EXPECT_EQ(dec.value(dev.ch("button.1")), 1.0);
+  EXPECT_EQ(dec.value(dev.ch("button.10")), 1.0);
+  EXPECT_EQ(dec.value(dev.ch("button.2")), 0.0);
+  EXPECT_EQ(dec.value(dev.ch("axis.X")), 0.0);  // the missing bytes read as zero, not as before
+  EXPECT_EQ(dec.decode(full).padded, 0u);
+  EXPECT_EQ(dec.report_bytes(3), 27u);
+  EXPECT_EQ(dec.report_ids(), (std::vector<std::uint8_t>{3}));
+}
+
+TEST(ReportDecoderErrors, UnknownIdAndEmptyReportAreErrors) {
+  Device dev(testdata::arduino_joystick_library);
+  ReportDecoder dec(dev.d, dev.channels);
   auto unknown = dec.decode(std::vector<std::uint8_t>{0x07, 0, 0, 0});
   EXPECT_FALSE(unknown.ok);
   EXPECT_NE(unknown.error.find("input report id 7 is not in the report descriptor"), std::string::npos);
