@@ -62,6 +62,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   GpioChip chip;
   OutputLines outputs;
   std::vector<std::optional<bool>> output_values;  // latest written, re-driven on reopen
+  bool outputs_dirty = false;                      // written since the last flush()
   std::vector<Input> inputs;
   std::vector<Matrix> matrices;
   std::optional<asio::steady_timer> retry_timer, debounce_timer, presence_timer;
@@ -191,6 +192,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
       return;
     }
     open_now = true;
+    outputs_dirty = false;  // requested with the latest values
     if (opened_once) ++counters.reconnects;
     opened_once = true;
     backoff = settings.reconnect_initial;
@@ -374,14 +376,24 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   void write(ChannelId ch, double v) {
     if (ch >= table.all().size() || table.all()[ch].kind != GpioChannel::Kind::output) return;
     const auto o = table.all()[ch].index;
-    const bool on = v >= 0.5;
-    output_values[o] = on;
-    if (!open_now || !outputs) return;  // offline: driven on reopen
+    output_values[o] = v >= 0.5;
+    outputs_dirty = true;  // driven by flush(); offline: on reopen (requested with these values)
+  }
+
+  // One change set: every output line set at once, in one ioctl, so lamps that change together
+  // change together.
+  void flush() {
+    if (!outputs_dirty || !open_now || !outputs) return;
+    outputs_dirty = false;
+    std::vector<bool> on = outputs.values();
+    for (std::size_t o = 0; o < output_values.size(); ++o)
+      if (output_values[o]) on[o] = *output_values[o];
+    if (on == outputs.values()) return;
     try {
-      outputs.set(o, on);
+      outputs.set_values(on);
       ++counters.writes_out;
     } catch (const std::exception& e) {
-      lost("output '" + settings.outputs[o].channel + "': " + e.what());
+      lost(std::string("outputs: ") + e.what());
     }
   }
 
@@ -414,6 +426,7 @@ void GpioDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
 }
 
 void GpioDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void GpioDriver::flush() { impl_->flush(); }
 // A lamp or LED has nothing to stop: it keeps the level last written (write 0 to turn it off).
 void GpioDriver::release(ChannelId) {}
 void GpioDriver::stop() { impl_->stop(); }

@@ -18,8 +18,11 @@
 //   one column cannot short a driven row to an idle one and no current flows through idle
 //   rows. `idle_rows: driven` drives idle rows inactive (push-pull; for matrices with a diode
 //   per key, and for gpio-sim, which cannot show a released line).
-// Outputs: write() sets the line at once; release() does nothing (a lamp stays as written;
-//   write 0 to turn it off). The latest values are driven again after a reopen.
+// Outputs: write() keeps the latest value per line, flush() (once per loop turn, by the daemon)
+//   sets every output line at once in one ioctl (lamps of one change set change together);
+//   release() does nothing (a lamp stays as written; write 0 to turn it off). While the chip
+//   is away the latest values are kept; on reopen the lines are requested with them. A line is
+//   driven inactive (lamp off) from the moment it is requested until its first value.
 // States:
 //   offline  the chip is missing or vanished, or a line is unknown or busy (the reason names
 //            the chip and the line, with the chip's line names); reopened with backoff
@@ -43,6 +46,7 @@ class GpioDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   void stop() override;
 

@@ -219,7 +219,7 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     }
     image.drive(bindings[ch], *counts);
     release_pending.reset(bindings[ch]);
-    request_flush();
+    // Sent by flush(): one auto-increment transfer per change set.
   }
 
   // The daemon releases right after writing the park value, often in the same loop turn:
@@ -274,6 +274,7 @@ void Pca9685Driver::start(asio::io_context& loop, drivers::DriverEvents& events)
 }
 
 void Pca9685Driver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void Pca9685Driver::flush() { impl_->flush(); }
 void Pca9685Driver::release(ChannelId channel) { impl_->release(channel); }
 void Pca9685Driver::stop() { impl_->stop(); }
 DeviceState Pca9685Driver::state() const { return impl_->state; }

@@ -8,8 +8,10 @@
 // off (LEDn_OFF_H bit 4): no pulse, so a parked servo stops hunting; the next write drives it.
 // A release right after a write whose pulse is unsent goes out in a second transfer after it,
 // so the park pulse is not lost.
-// Writes are coalesced: they update the register image, and one flush per loop turn (posted
-// to the loop) sends every changed channel in ONE auto-increment transfer (update planner).
+// Writes are coalesced: they update the register image, and flush() (the daemon calls it once
+// per loop turn) sends every changed channel in ONE auto-increment transfer (update planner),
+// so the needles of one change set move in the same PWM period. A release (which the daemon
+// does not follow with a flush) is sent from a flush the driver posts to the loop.
 //
 // States:
 //   offline   the bus cannot be opened, the chip does not ACK, or a transfer failed: the
@@ -44,6 +46,7 @@ class Pca9685Driver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   void stop() override;
 

@@ -292,13 +292,16 @@ TEST_F(GpioSimTest, OutputsReadBackFromTheSim) {
   EXPECT_EQ(sim_->value(kWarn), 1);  // active low, off
   d.write(lamp, 1.0);
   d.write(warn, 0.7);
+  EXPECT_EQ(sim_->value(kLamp), 0);  // a change set is driven by flush(), all lines at once
+  d.flush();
   EXPECT_EQ(sim_->value(kLamp), 1);
   EXPECT_EQ(sim_->value(kWarn), 0);
   d.write(lamp, 0.49);
+  d.flush();
   EXPECT_EQ(sim_->value(kLamp), 0);
   d.release(lamp);  // a lamp has nothing to release: it stays as written
   EXPECT_EQ(sim_->value(kLamp), 0);
-  EXPECT_EQ(d.counters().writes_out, 3u);
+  EXPECT_EQ(d.counters().writes_out, 2u);  // one set_values per change set
   d.stop();
 }
 
@@ -331,10 +334,15 @@ TEST_F(GpioSimTest, UnknownLineNameListsTheChipsNames) {
 TEST_F(GpioSimTest, RemovedChipIsOfflineAndComesBack) {
   GpioDriver d("pi", settings(kLabel));
   const auto gear = in(d, "gear");
+  const auto lamp = out(d, "lamp");
   d.start(loop_, rec_);
   ASSERT_EQ(d.state(), DeviceState::online);
   sim_->remove();
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::offline; }, 5s));
+  for (double v : {0.0, 1.0}) {  // written while the chip is away: the latest is driven on return
+    d.write(lamp, v);
+    d.flush();
+  }
   const auto& why = rec_.states.back().second;
   EXPECT_NE(why.find(kLabel), std::string::npos) << why;
   std::printf("offline after removal: %s\n", why.c_str());
@@ -346,7 +354,8 @@ TEST_F(GpioSimTest, RemovedChipIsOfflineAndComesBack) {
   sim_ = std::make_unique<SimChip>(kLines, std::map<unsigned, std::string>{{kEncA, "ENC_A"}});
   const auto n = rec_.of(gear).size();
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; }, 5s));
-  EXPECT_EQ(rec_.of(gear).size(), n + 1);
+  EXPECT_EQ(rec_.of(gear).size(), n + 1);  // the start state, delivered though unchanged
+  EXPECT_EQ(sim_->value(kLamp), 1);
   EXPECT_GE(d.counters().reconnects, 1u);
   d.stop();
 }

@@ -90,6 +90,7 @@ TEST_F(Pca9685OnStub, PrescaleAt27MHzOscillator) {
   EXPECT_EQ(reg(0xFE), 131);
   d.write(a, 1000);
   d.write(b, 2000);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return peek_->pca9685_off(1) == 409; })) << peek_->pca9685_off(1);
   EXPECT_EQ(peek_->pca9685_off(0), 205);  // 204.55
   d.stop();
@@ -102,6 +103,7 @@ TEST_F(Pca9685OnStub, PulsesLandAsExactLedBytes) {
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; })) << events_.last_reason;
   d.write(a, 1000);
   d.write(b, 2000);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return reg(0x0C) == 0x9A; }));
   EXPECT_EQ(reg(0x06), 0x00);  // LED0_ON_L
   EXPECT_EQ(reg(0x07), 0x00);  // LED0_ON_H
@@ -122,8 +124,9 @@ TEST_F(Pca9685OnStub, AllSixteenChannelsInTwoBlocks) {
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; })) << events_.last_reason;
   const auto writes = d.counters().writes_out;
   for (int c = 0; c < 16; ++c) d.write(ch[c], 1000 + 50.0 * c);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return d.counters().writes_out > writes; }));
-  EXPECT_EQ(d.counters().writes_out, writes + 1) << "one flush for sixteen writes";
+  EXPECT_EQ(d.counters().writes_out, writes + 1) << "one transfer for a change set of sixteen";
   for (int c = 0; c < 16; ++c) {
     const int expected = static_cast<int>(std::lround((1000 + 50.0 * c) / 19988.48 * 4096));
     EXPECT_EQ(peek_->pca9685_off(c), expected) << "servo." << c;
@@ -137,11 +140,13 @@ TEST_F(Pca9685OnStub, ReleaseSetsTheFullOffBit) {
   d.start(loop_, events_);
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; })) << events_.last_reason;
   d.write(a, 1500);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return peek_->pca9685_off(2) == 307; }));
   d.release(a);
   ASSERT_TRUE(run_until(loop_, [&] { return reg(0x06 + 8 + 3) == 0x10; })) << int(reg(0x11));
   EXPECT_EQ(reg(0x06 + 8 + 2), 0x00);
   d.write(a, 1500);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return peek_->pca9685_off(2) == 307; }));
   d.stop();
 }
@@ -152,6 +157,7 @@ TEST_F(Pca9685OnStub, StopWithReleaseLeavesEveryBoundChannelFullOff) {
   d.start(loop_, events_);
   ASSERT_TRUE(run_until(loop_, [&] { return d.state() == DeviceState::online; })) << events_.last_reason;
   d.write(a, 1500);
+  d.flush();
   ASSERT_TRUE(run_until(loop_, [&] { return peek_->pca9685_off(3) == 307; }));
   d.write(a, 1000);
   d.stop();

@@ -52,7 +52,8 @@ struct Rig {
     driver.start(loop, events);
     ASSERT_TRUE(run_until(loop, [&] { return driver.state() == DeviceState::online; }));
   }
-  void turn() {  // let posted flushes run
+  void turn() {  // a loop turn of the daemon: its flush() after the writes, then what is posted
+    driver.flush();
     loop.restart();
     loop.poll();
   }
@@ -77,7 +78,7 @@ TEST(Pca9685Driver, StartRunsTheInitSequenceThenGoesOnline) {
             "pca9685 0x40 on /dev/i2c-7: online at 50.0288 Hz (prescale 121, period 19988.5 us)");
 }
 
-TEST(Pca9685Driver, WritesAreCoalescedIntoOneTransferPerLoopTurn) {
+TEST(Pca9685Driver, AChangeSetIsOneTransferSentByFlush) {
   Rig rig;
   const auto a = rig.out("servo.0"), b = rig.out("servo.3");
   rig.start_online();
@@ -87,6 +88,9 @@ TEST(Pca9685Driver, WritesAreCoalescedIntoOneTransferPerLoopTurn) {
   rig.driver.write(a, 1000);  // the latest value per channel wins
   rig.driver.write(b, 2000);
   EXPECT_EQ(rig.chip.log.size(), before) << "nothing is sent from write() itself";
+  rig.loop.restart();
+  rig.loop.poll();
+  EXPECT_EQ(rig.chip.log.size(), before) << "nor before the change set ends (flush)";
   rig.turn();
   ASSERT_EQ(rig.chip.log.size(), before + 1);
   const auto& t = rig.chip.log.back();
