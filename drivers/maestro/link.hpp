@@ -14,10 +14,12 @@
 namespace pb::maestro {
 
 struct Command {
-  enum class Kind : std::uint8_t { target, speed, acceleration };
+  // targets: Set Multiple Targets, `targets` for channel, channel + 1, ... (serial, Mini only).
+  enum class Kind : std::uint8_t { target, speed, acceleration, targets };
   Kind kind = Kind::target;
   std::uint8_t channel = 0;
   std::uint16_t value = 0;
+  std::vector<std::uint16_t> targets;
   bool operator==(const Command&) const = default;
 };
 

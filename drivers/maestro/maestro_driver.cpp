@@ -141,11 +141,13 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     querying = false;
     std::vector<Command> start;
     for (const auto& [ch, c] : settings.channels) {
-      if (c.speed) start.push_back({Command::Kind::speed, static_cast<std::uint8_t>(ch), *c.speed});
-      if (c.acceleration) start.push_back({Command::Kind::acceleration, static_cast<std::uint8_t>(ch), *c.acceleration});
+      if (c.speed) start.push_back({Command::Kind::speed, static_cast<std::uint8_t>(ch), *c.speed, {}});
+      if (c.acceleration)
+        start.push_back({Command::Kind::acceleration, static_cast<std::uint8_t>(ch), *c.acceleration, {}});
     }
-    for (unsigned ch = 0; ch < kMaxChannels; ++ch)
-      if (targets[ch]) start.push_back({Command::Kind::target, static_cast<std::uint8_t>(ch), *targets[ch]});
+    // Every target known so far, the latest only (as one change set).
+    for (unsigned ch = 0; ch < kMaxChannels; ++ch) dirty[ch] = targets[ch].has_value();
+    for (auto& c : change_set()) start.push_back(std::move(c));
     dirty.fill(false);
     for (auto& b : bindings) b.last.reset();  // deliver every input afresh after a (re)open
     set_state(DeviceState::online, "open: " + what);
@@ -226,6 +228,10 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     if (targets[c] == q && !dirty[c]) return;
     targets[c] = q;
     dirty[c] = true;
+  }
+
+  // A release is not followed by the daemon's flush(): the driver posts one.
+  void post_flush() {
     if (!loop || flush_posted) return;  // before start: sent on open
     flush_posted = true;
     asio::post(*loop, [w = weak_from_this()] {
@@ -233,15 +239,45 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     });
   }
 
+  // Set Multiple Targets exists on the Mini Maestros' serial command port only.
+  bool multi_target() const { return settings.port && settings.model && settings.model->channels > 6; }
+
+  // The change set as commands: with Set Multiple Targets, each run of consecutive channels
+  // whose targets are known becomes one command (a channel in the run that did not change is
+  // sent its target again, which leaves it as it is), trimmed to start and end on a changed one;
+  // otherwise one Set Target per changed channel, all in one write().
+  std::vector<Command> change_set() {
+    std::vector<Command> cmds;
+    for (unsigned c = 0; c < kMaxChannels; ++c) {
+      if (!dirty[c] || !targets[c]) continue;
+      if (!multi_target()) {
+        cmds.push_back({Command::Kind::target, static_cast<std::uint8_t>(c), *targets[c], {}});
+        continue;
+      }
+      unsigned last = c;  // the last changed channel of the run starting at c
+      for (unsigned k = c + 1; k < kMaxChannels && targets[k]; ++k)
+        if (dirty[k]) last = k;
+      if (last == c) {
+        cmds.push_back({Command::Kind::target, static_cast<std::uint8_t>(c), *targets[c], {}});
+        continue;
+      }
+      Command m{Command::Kind::targets, static_cast<std::uint8_t>(c), 0, {}};
+      for (unsigned k = c; k <= last; ++k) {
+        m.targets.push_back(*targets[k]);
+        dirty[k] = false;
+      }
+      cmds.push_back(std::move(m));
+      c = last;
+    }
+    return cmds;
+  }
+
   void flush() {
     flush_posted = false;
-    std::vector<Command> cmds;
-    for (unsigned c = 0; c < kMaxChannels; ++c)
-      if (dirty[c] && targets[c]) {
-        cmds.push_back({Command::Kind::target, static_cast<std::uint8_t>(c), *targets[c]});
-        dirty[c] = false;
-      }
-    send(cmds);  // offline: dropped here, every target is resent on open
+    if (!link || !link->is_open()) return;  // offline: every target is sent on open
+    auto cmds = change_set();
+    dirty.fill(false);
+    send(cmds);
   }
 
   void write(ChannelId ch, double us) {
@@ -256,7 +292,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
 
   void stop() {
     if (stopped) return;
-    if (flush_posted && link && link->is_open()) flush();  // the park values the daemon just wrote
+    if (link && link->is_open()) flush();  // the park values the daemon just wrote
     stopped = true;
     if (retry_timer) retry_timer->cancel();
     if (poll_timer) poll_timer->cancel();
@@ -286,10 +322,13 @@ void MaestroDriver::start(asio::io_context& loop, drivers::DriverEvents& events)
 
 void MaestroDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
 
+void MaestroDriver::flush() { impl_->flush(); }
+
 // Target 0 is the Maestro's "off": no more pulses on that channel (a servo goes limp where it is).
 void MaestroDriver::release(ChannelId channel) {
   if (channel >= impl_->bindings.size() || impl_->bindings[channel].kind != Impl::Kind::servo) return;
   impl_->set_target(channel, 0);
+  impl_->post_flush();
 }
 
 void MaestroDriver::stop() { impl_->stop(); }

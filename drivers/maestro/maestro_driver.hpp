@@ -12,8 +12,15 @@
 //   online    open, and the last poll read no errors;
 //   degraded  the last poll read errors (the reason names them), or got no answer in time.
 // On every (re)open the configured speeds and accelerations are written first, then every target
-// written so far. Writes are coalesced per loop turn: the latest target per channel wins and all
-// changed channels go out together (one write() on the port).
+// written so far (the latest only: writes made while the device was away are kept, not queued).
+// Writes are coalesced: the latest target per channel wins, and flush() (the daemon calls it
+// once per loop turn) sends the change set together. On a Mini Maestro (`model: mini12`,
+// `mini18`, `mini24`) over the serial port that is one Set Multiple Targets (0x9F) per run of
+// consecutive channels with known targets (unchanged ones in the run are sent their own target
+// again); on a Micro Maestro, or with no `model:` (it may be a Micro, which has no 0x9F), one
+// Set Target per changed channel, all in one write() on the port; on native USB one SET_TARGET
+// control transfer each (the USB interface has no multi-target request). release() is sent
+// from a flush the driver posts (the daemon does not flush after a release).
 #include <functional>
 #include <memory>
 #include <string>
@@ -40,6 +47,7 @@ class MaestroDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   void stop() override;
 

@@ -45,6 +45,21 @@ bool append_set_acceleration(std::vector<std::uint8_t>& out, Framing f, std::uin
   return channel_value(out, f, kSetAcceleration, channel, accel, kMaxAcceleration);
 }
 
+bool append_set_multiple_targets(std::vector<std::uint8_t>& out, Framing f, std::uint8_t first,
+                                 std::span<const std::uint16_t> targets) {
+  if (targets.empty() || first + targets.size() > kMaxChannels) return false;
+  for (auto t : targets)
+    if (t > kMaxTarget) return false;
+  start(out, f, kSetMultipleTargets);
+  out.push_back(static_cast<std::uint8_t>(targets.size()));
+  out.push_back(first);
+  for (auto t : targets) {
+    out.push_back(t & 0x7F);
+    out.push_back((t >> 7) & 0x7F);
+  }
+  return true;
+}
+
 bool append_get_position(std::vector<std::uint8_t>& out, Framing f, std::uint8_t channel) {
   if (channel >= kMaxChannels) return false;
   start(out, f, kGetPosition);

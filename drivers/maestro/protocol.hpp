@@ -19,6 +19,9 @@ namespace pb::maestro {
 inline constexpr std::uint8_t kSetTarget = 0x84;        // 3 data bytes
 inline constexpr std::uint8_t kSetSpeed = 0x87;         // 3 data bytes
 inline constexpr std::uint8_t kSetAcceleration = 0x89;  // 3 data bytes
+// Set Multiple Targets: count, first channel, then 2 bytes per target. Mini Maestro 12, 18 and
+// 24 only (the user's guide, "Command Protocols"); a Micro Maestro takes one Set Target each.
+inline constexpr std::uint8_t kSetMultipleTargets = 0x9F;
 inline constexpr std::uint8_t kGetPosition = 0x90;      // 1 data byte (channel), replies 2 bytes
 inline constexpr std::uint8_t kGetErrors = 0xA1;        // no data, replies 2 bytes (and clears them)
 inline constexpr std::uint8_t kGoHome = 0xA2;           // no data
@@ -47,6 +50,10 @@ std::optional<std::uint16_t> target_from_us(double us);
 bool append_set_target(std::vector<std::uint8_t>& out, Framing f, std::uint8_t channel, std::uint16_t target);
 bool append_set_speed(std::vector<std::uint8_t>& out, Framing f, std::uint8_t channel, std::uint16_t speed);
 bool append_set_acceleration(std::vector<std::uint8_t>& out, Framing f, std::uint8_t channel, std::uint16_t accel);
+// Targets for channels first, first + 1, ...: one command. False (nothing appended) when empty,
+// past the last channel, or a target is out of range.
+bool append_set_multiple_targets(std::vector<std::uint8_t>& out, Framing f, std::uint8_t first,
+                                 std::span<const std::uint16_t> targets);
 bool append_get_position(std::vector<std::uint8_t>& out, Framing f, std::uint8_t channel);
 void append_get_errors(std::vector<std::uint8_t>& out, Framing f);
 void append_go_home(std::vector<std::uint8_t>& out, Framing f);

@@ -90,6 +90,7 @@ struct SerialLink::State : std::enable_shared_from_this<State> {
       case Command::Kind::target: append_set_target(outbox, framing, c.channel, c.value); break;
       case Command::Kind::speed: append_set_speed(outbox, framing, c.channel, c.value); break;
       case Command::Kind::acceleration: append_set_acceleration(outbox, framing, c.channel, c.value); break;
+      case Command::Kind::targets: append_set_multiple_targets(outbox, framing, c.channel, c.targets); break;
     }
   }
 

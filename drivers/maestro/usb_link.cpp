@@ -110,13 +110,25 @@ bool UsbLink::is_open() const { return state_->handle != nullptr; }
 unsigned UsbLink::channel_count() const { return state_->model ? state_->model->channels : 0; }
 
 void UsbLink::send(std::span<const Command> commands) {
+  // The native USB interface has one SET_TARGET request per channel: several targets are
+  // several control transfers.
+  std::vector<Command> single;
   for (const auto& c : commands) {
+    if (c.kind != Command::Kind::targets) {
+      single.push_back(c);
+      continue;
+    }
+    for (std::size_t i = 0; i < c.targets.size(); ++i)
+      single.push_back({Command::Kind::target, static_cast<std::uint8_t>(c.channel + i), c.targets[i], {}});
+  }
+  for (const auto& c : single) {
     if (!state_->handle) return;
     ControlRequest r;
     switch (c.kind) {
       case Command::Kind::target: r = set_target_request(c.channel, c.value); break;
       case Command::Kind::speed: r = set_speed_request(c.channel, c.value); break;
       case Command::Kind::acceleration: r = set_acceleration_request(c.channel, c.value); break;
+      case Command::Kind::targets: continue;  // expanded above
     }
     const int rc = state_->transfer(r, nullptr);
     if (rc < 0 && is_loss(rc)) {

@@ -109,6 +109,7 @@ TEST(MaestroOnAcmGadget, WritesExactBytesReadsAnswersAndFollowsUnplug) {
   EXPECT_EQ(drv.state(), DeviceState::online);
 
   drv.write(servo0, 1000);
+  drv.flush();
   EXPECT_EQ(peer.take(4), (Bytes{0x84, 0x00, 0x20, 0x1F}));
   EXPECT_EQ(peer.take(3), (Bytes{0x90, 0x00, 0xA1}));
   peer.answer({0xA0, 0x0F, 0x10, 0x00});  // position 4000 (low byte first), serial_protocol error

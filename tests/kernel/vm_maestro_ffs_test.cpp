@@ -109,6 +109,7 @@ TEST(MaestroOnFunctionFsGadget, ControlRequestsAndDecodedVariables) {
     position0 = 5000;
   }
   drv.write(servo0, 1250);
+  drv.flush();
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::degraded; })) << rec.reason;
   EXPECT_EQ(rec.reason, "device 'maestro' (maestro): errors: serial_timeout, script_stack");
   {

@@ -75,5 +75,20 @@ TEST(MaestroProtocol, ErrorBitsHaveTheNamesOfProtocolH) {
   EXPECT_EQ(error_names(0x1004), (std::vector<std::string>{"serial_buffer_full", "bit 12"}));
 }
 
+TEST(MaestroProtocol, SetMultipleTargetsIsCountFirstChannelThenTwoBytesEach) {
+  std::vector<std::uint8_t> out;
+  const std::vector<std::uint16_t> t = {6000, 4000};
+  ASSERT_TRUE(append_set_multiple_targets(out, {}, 3, t));
+  EXPECT_EQ(out, (std::vector<std::uint8_t>{0x9F, 2, 3, 0x70, 0x2E, 0x20, 0x1F}));
+  out.clear();
+  ASSERT_TRUE(append_set_multiple_targets(out, {12}, 0, std::vector<std::uint16_t>{1}));
+  EXPECT_EQ(out, (std::vector<std::uint8_t>{0xAA, 12, 0x1F, 1, 0, 1, 0}));
+  out.clear();
+  EXPECT_FALSE(append_set_multiple_targets(out, {}, 23, t));  // channel 24 does not exist
+  EXPECT_FALSE(append_set_multiple_targets(out, {}, 0, std::vector<std::uint16_t>{}));
+  EXPECT_FALSE(append_set_multiple_targets(out, {}, 0, std::vector<std::uint16_t>{16384}));
+  EXPECT_TRUE(out.empty());
+}
+
 }  // namespace
 }  // namespace pb::maestro

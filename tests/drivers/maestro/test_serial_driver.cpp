@@ -117,9 +117,12 @@ TEST_F(MaestroSerialDriver, StartWritesSpeedAndAccelerationThenTargetsCoalescedP
   drv.write(servo0, 1000);
   drv.write(servo0, 1500);
   drv.write(servo3, 2000);
+  EXPECT_FALSE(read_bytes(1, 50ms)) << "nothing before the change set ends";
+  drv.flush();
   EXPECT_EQ(take(8), (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 3, 0x40, 0x3E}));
   // The same value again sends nothing; release() sends target 0 (no pulses).
   drv.write(servo0, 1500);
+  drv.flush();
   drv.release(servo0);
   EXPECT_EQ(take(4), (Bytes{0x84, 0, 0, 0}));
   drv.write(servo0, std::nan(""));
@@ -135,6 +138,7 @@ TEST_F(MaestroSerialDriver, PololuProtocolWithDeviceNumber) {
   const auto servo1 = id(drv.bind_output("servo.1"));
   drv.start(loop, rec);
   drv.write(servo1, 1500);
+  drv.flush();
   EXPECT_EQ(take(13), (Bytes{0xAA, 12, 0x07, 1, 20, 0, 0xAA, 12, 0x04, 1, 0x70, 0x2E, 0xAA}));
   EXPECT_EQ(take(2), (Bytes{12, 0x21}));  // the poll's Get Errors (nothing else bound)
   drv.stop();
@@ -192,6 +196,7 @@ TEST_F(MaestroSerialDriver, VanishedPortGoesOfflineNamingItAndRetries) {
   const auto servo0 = id(drv.bind_output("servo.0"));
   drv.start(loop, rec);
   drv.write(servo0, 1500);
+  drv.flush();
   EXPECT_EQ(take(5), (Bytes{0x84, 0, 0x70, 0x2E, 0xA1}));
   const auto path = pty.path;
   pty.hang_up();  // the pty's slave reads EIO, then its /dev/pts entry is gone
@@ -202,6 +207,90 @@ TEST_F(MaestroSerialDriver, VanishedPortGoesOfflineNamingItAndRetries) {
                                      rec.last_reason().find("Input/output") != std::string::npos; }));
   EXPECT_GE(drv.counters().errors, 1u);
   drv.stop();
+}
+
+// A Mini Maestro takes a change set as one Set Multiple Targets (0x9F count first targets...)
+// per run of consecutive channels; a channel in the run that did not change gets its own
+// target again. A lone changed channel is a plain Set Target.
+TEST_F(MaestroSerialDriver, AMiniMaestroGetsAChangeSetAsOneSetMultipleTargets) {
+  auto s = settings({}, 60000ms);
+  s.model = model_by_name("mini12");
+  ASSERT_TRUE(s.model);
+  MaestroDriver drv("maestro", s);
+  const auto a = id(drv.bind_output("servo.2")), b = id(drv.bind_output("servo.3")), c = id(drv.bind_output("servo.4"));
+  const auto far = id(drv.bind_output("servo.9"));
+  drv.start(loop, rec);
+  EXPECT_EQ(take(1), (Bytes{0xA1}));
+  pty.answer({0, 0});
+  drv.write(a, 1000);
+  drv.write(b, 1500);
+  drv.write(c, 2000);
+  drv.write(far, 1000);
+  drv.flush();
+  EXPECT_EQ(take(13), (Bytes{0x9F, 3, 2, 0x20, 0x1F, 0x70, 0x2E, 0x40, 0x3E, 0x84, 9, 0x20, 0x1F}));
+  // 2 and 4 change, 3 does not: still one command (3 sent its own target again).
+  drv.write(a, 1100);
+  drv.write(c, 1900);
+  drv.flush();
+  EXPECT_EQ(take(9), (Bytes{0x9F, 3, 2, 0x30, 0x22, 0x70, 0x2E, 0x30, 0x3B}));
+  EXPECT_FALSE(read_bytes(1, 50ms));
+  drv.stop();
+}
+
+// A Micro Maestro (or one whose model is not given: it may be a Micro) has no Set Multiple
+// Targets: one Set Target per changed channel, all in one write().
+TEST_F(MaestroSerialDriver, AMicroMaestroGetsOneSetTargetPerChannel) {
+  auto s = settings({}, 60000ms);
+  s.model = model_by_name("micro6");
+  MaestroDriver drv("maestro", s);
+  const auto a = id(drv.bind_output("servo.0")), b = id(drv.bind_output("servo.1"));
+  drv.start(loop, rec);
+  EXPECT_EQ(take(1), (Bytes{0xA1}));
+  drv.write(a, 1000);
+  drv.write(b, 1500);
+  drv.flush();
+  EXPECT_EQ(take(8), (Bytes{0x84, 0, 0x20, 0x1F, 0x84, 1, 0x70, 0x2E}));
+  drv.stop();
+}
+
+// Targets written while the port is gone are kept, the latest only, and sent on reopen: the
+// Maestro never receives an older one after it.
+TEST_F(MaestroSerialDriver, WhileAwayOnlyTheLatestTargetIsKeptAndSentOnReopen) {
+  // The port by a link, as udev's /dev/serial/by-id names it: replugged, it points elsewhere.
+  const std::string link = "/tmp/pb-maestro-" + std::to_string(::getpid());
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(pty.path.c_str(), link.c_str()), 0);
+  auto s = settings({}, 60000ms);
+  s.port = link;
+  MaestroDriver drv("maestro", s);
+  const auto servo0 = id(drv.bind_output("servo.0"));
+  drv.start(loop, rec);
+  EXPECT_EQ(take(1), (Bytes{0xA1}));
+  pty.answer({0, 0});
+  drv.write(servo0, 1500);
+  drv.flush();
+  EXPECT_EQ(take(4), (Bytes{0x84, 0, 0x70, 0x2E}));
+  pty.hang_up();
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::offline; }));
+  for (double us : {1200.0, 1100.0, 1000.0}) {  // three turns while it is away
+    drv.write(servo0, us);
+    drv.flush();
+  }
+  Pty again;
+  ::unlink(link.c_str());
+  ASSERT_EQ(::symlink(again.path.c_str(), link.c_str()), 0);
+  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; }));
+  Bytes replug;
+  const auto end = std::chrono::steady_clock::now() + 2s;
+  while (replug.size() < 5 && std::chrono::steady_clock::now() < end) {
+    loop.restart();
+    loop.run_for(5ms);
+    std::uint8_t buf[64];
+    for (ssize_t r; (r = ::read(again.master, buf, sizeof buf)) > 0;) replug.insert(replug.end(), buf, buf + r);
+  }
+  EXPECT_EQ(replug, (Bytes{0x84, 0, 0x20, 0x1F, 0xA1}));  // 1000 us, then the poll: never 1200 or 1100
+  drv.stop();
+  ::unlink(link.c_str());
 }
 
 TEST_F(MaestroSerialDriver, MissingPortIsOfflineWithTheReason) {
