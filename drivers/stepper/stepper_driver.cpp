@@ -60,6 +60,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   PinsOpener opener;
 
   // Loop thread only.
+  std::vector<std::optional<double>> staged;  // per motor: degrees written since the last flush()
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
   bool started = false, stopped = false;
@@ -322,15 +323,30 @@ void StepperDriver::start(asio::io_context& loop, drivers::DriverEvents& events)
 
 void StepperDriver::write(ChannelId channel, double degrees) {
   auto& i = *impl_;
-  std::lock_guard g(i.mutex);
   if (channel >= i.motors.size() || !std::isfinite(degrees)) {
+    std::lock_guard g(i.mutex);
     ++i.counters.errors;
     return;
   }
-  auto& m = i.motors[channel];
-  m.motion.set_target(m.settings.to_steps(degrees));
-  ++i.counters.writes_out;
-  i.changed = true;
+  // Staged on the loop thread; flush() hands the change set to the worker at once.
+  i.staged.resize(i.motors.size());
+  i.staged[channel] = degrees;
+}
+
+void StepperDriver::flush() {
+  auto& i = *impl_;
+  if (i.staged.empty()) return;
+  {
+    std::lock_guard g(i.mutex);
+    for (std::size_t c = 0; c < i.staged.size(); ++c) {
+      if (!i.staged[c]) continue;
+      auto& m = i.motors[c];
+      m.motion.set_target(m.settings.to_steps(*i.staged[c]));
+      ++i.counters.writes_out;
+    }
+    i.changed = true;
+  }
+  i.staged.clear();
   i.wake.notify_all();
 }
 
@@ -346,6 +362,7 @@ void StepperDriver::release(ChannelId channel) {
 void StepperDriver::stop() {
   auto& i = *impl_;
   if (!i.started || i.stopped) return;
+  flush();  // the park values the daemon wrote last
   i.stopped = true;
   i.shutdown(kStopSettle);
   i.remember();

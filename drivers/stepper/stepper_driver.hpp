@@ -8,8 +8,11 @@
 //              with one is not homed; without one, `home: at-start` drives it against the
 //              zero stop first and `home: never` trusts it is at 0. Then starts the worker,
 //              which opens the lines (on failure: offline, retried with backoff 0.25..5 s).
-//   write()    the latest target per motor wins (under the device's mutex); the worker re-plans
-//              at its next step (within one step interval) or at once when at rest.
+//   write()    stages the latest target per motor; flush() (the daemon calls it once per loop
+//              turn) hands the change set to the worker under one lock, so motors written
+//              together start together; the worker re-plans at its next step (within one step
+//              interval) or at once when at rest. Targets written while the lines are gone are
+//              kept (the latest) and driven once they are back (after homing if steps were lost).
 //   release()  coils off (enable inactive) as soon as the motor is at rest; position kept.
 //   stop()     lets the motors finish their moves (up to 5 s, the park values were written just
 //              before), stops and joins the worker, turns the coils off, then remembers the
@@ -48,6 +51,7 @@ class StepperDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double degrees) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   void stop() override;
 

@@ -85,6 +85,7 @@ TEST_F(StepperSimTest, HomesMovesAndTheLinesReadBackThenCoilsGoOff) {
   EXPECT_EQ(sim.value(kStep), 0);    // every pulse ended low
 
   d.write(asi, 10.0);
+  d.flush();
   ASSERT_TRUE(arrived(d, "asi", 30));
   EXPECT_EQ(d.status("asi")->steps, 99u + 30u);
   EXPECT_EQ(sim.value(kDir), 1);
@@ -111,6 +112,7 @@ TEST_F(StepperSimTest, ReverseAndActiveLowEnableDriveTheLinesInverted) {
   ASSERT_TRUE(until([&] { return d.state() == DeviceState::online; }));
   EXPECT_EQ(sim.value(kEnable2), 1);  // coils off = high for an active-low enable
   d.write(rpm, 5.0);
+  d.flush();
   ASSERT_TRUE(arrived(d, "rpm", 15));
   EXPECT_EQ(d.status("rpm")->steps, 15u);  // home: never: no homing run
   EXPECT_EQ(sim.value(kDir2), 0);          // up, reversed
@@ -129,6 +131,7 @@ TEST_F(StepperSimTest, AReloadOnTheSameLinesDoesNotHomeAgain) {
     a.start(loop, events);
     ASSERT_TRUE(arrived(a, "asi", 0));
     a.write(0, 20.0);
+    a.flush();
     a.stop();  // finishes the move, frees the lines, remembers 60
   }
   ASSERT_EQ(memory->get("steppers/asi"), 60.0);
@@ -138,6 +141,7 @@ TEST_F(StepperSimTest, AReloadOnTheSameLinesDoesNotHomeAgain) {
   ASSERT_TRUE(until([&] { return b.state() == DeviceState::online; }))
       << (events.states.empty() ? "no state" : events.states.back().second);
   b.write(0, 25.0);
+  b.flush();
   ASSERT_TRUE(arrived(b, "asi", 75));
   EXPECT_EQ(b.status("asi")->steps, 15u);  // only the move
   EXPECT_EQ(sim.value(kDir), 1);

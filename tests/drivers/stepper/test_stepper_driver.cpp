@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <boost/asio/io_context.hpp>
 #include <cmath>
 #include <functional>
@@ -72,6 +74,7 @@ TEST_F(StepperDriverTest, HomesAtStartWhenNothingIsRememberedThenMovesInDegrees)
   EXPECT_EQ(d->status("asi")->position, 0);
 
   d->write(std::get<ChannelId>(ch), 10.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 30 && d->status("asi")->at_rest; }));
   EXPECT_EQ(lines->up, 30);
   EXPECT_TRUE(lines->dir_up);
@@ -79,6 +82,20 @@ TEST_F(StepperDriverTest, HomesAtStartWhenNothingIsRememberedThenMovesInDegrees)
   EXPECT_EQ(lines->steps_while_disabled, 0);
   EXPECT_EQ(d->state(), DeviceState::online);
   EXPECT_EQ(d->counters().writes_out, 1u);
+  d->stop();
+}
+
+// A change set is handed to the stepping thread by flush(), not by write().
+TEST_F(StepperDriverTest, NothingMovesBeforeFlush) {
+  auto d = make(settings());
+  d->start(loop, events);
+  ASSERT_TRUE(settled(*d));
+  d->write(0, 10.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(d->status("asi")->target, 0);
+  EXPECT_EQ(d->counters().writes_out, 0u);
+  d->flush();
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 30 && d->status("asi")->at_rest; }));
   d->stop();
 }
 
@@ -90,6 +107,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
     a->write(0, 20.0);
+    a->flush();
     a->stop();  // the move finishes inside stop(), then the position is remembered
     EXPECT_EQ(memory->get("steppers/asi"), 60.0);
   }
@@ -103,6 +121,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
   EXPECT_TRUE(s->homed);
   EXPECT_EQ(s->position, 60);
   b->write(0, 10.0);
+  b->flush();
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 30 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->down - down_before, 30);  // exactly the move: no homing run
   b->stop();
@@ -116,12 +135,14 @@ TEST_F(StepperDriverTest, BacklashSlackIsRememberedToo) {
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
     a->write(0, 10.0);
+    a->flush();
     a->stop();
   }
   EXPECT_EQ(lines->up, 30 + 3);  // the first move up after homing takes up the slack
   auto b = make(settings(", backlash: 1"));
   b->start(loop, events);
   b->write(0, 15.0);
+  b->flush();
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 45 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->up, 33 + 15);  // same direction: no slack again
   b->stop();
@@ -133,10 +154,16 @@ TEST_F(StepperDriverTest, ALineFailureForgetsThePositionAndHomesWhenBack) {
   auto d = make(settings());
   d->start(loop, events);
   d->write(0, 25.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   lines->fail_next_step = true;
   ASSERT_TRUE(until([&] { return d->state() == DeviceState::offline; }));
   EXPECT_FALSE(d->status("asi")->homed);
+  // Written while the lines are gone: the latest target is the one it goes to once back.
+  d->write(0, 30.0);
+  d->flush();
+  d->write(0, 25.0);
+  d->flush();
   // Reopened after the backoff, it homes (from wherever it is), then goes on to 25 degrees.
   ASSERT_TRUE(until([&] { return d->state() == DeviceState::online; }));
   ASSERT_TRUE(until([&] { return d->status("asi")->homed && d->status("asi")->position == 75 && d->status("asi")->at_rest; }));
@@ -153,6 +180,7 @@ TEST_F(StepperDriverTest, StoppedWhileLostRemembersNothing) {
   auto d = make(settings());
   d->start(loop, events);
   d->write(0, 25.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   bench.fail_opens = 1000;  // the chip stays away
   lines->fail_next_step = true;
@@ -167,6 +195,7 @@ TEST_F(StepperDriverTest, DestroyedWithoutStopRemembersNothingNew) {
     auto d = make(settings());
     d->start(loop, events);
     d->write(0, 5.0);
+    d->flush();
   }
   EXPECT_EQ(memory->get("steppers/asi"), 45.0);  // untouched: neither stored nor forgotten
 }
@@ -176,6 +205,7 @@ TEST_F(StepperDriverTest, HomeNeverTrustsZero) {
   d->start(loop, events);
   EXPECT_TRUE(d->status("asi")->homed);
   d->write(0, 5.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 15 && d->status("asi")->at_rest; }));
   EXPECT_EQ(bench.lines("asi")->down, 0);
   EXPECT_EQ(bench.lines("asi")->up, 15);
@@ -187,6 +217,7 @@ TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
   d->start(loop, events);
   auto lines = bench.lines("asi");
   d->write(0, 3.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return lines->up == 9; }));
   const auto last = std::chrono::steady_clock::now();
   EXPECT_TRUE(lines->enabled);
@@ -196,6 +227,7 @@ TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
   EXPECT_LT(off_after, 600ms);
   EXPECT_EQ(d->status("asi")->position, 9);
   d->write(0, 4.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return lines->up == 12; }));
   EXPECT_EQ(lines->steps_while_disabled, 0);
   d->stop();
@@ -207,12 +239,14 @@ TEST_F(StepperDriverTest, ReleaseTurnsCoilsOffAtOnceAndKeepsThePosition) {
   d->start(loop, events);
   auto lines = bench.lines("asi");
   d->write(0, 2.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 6 && d->status("asi")->at_rest; }));
   ASSERT_TRUE(until([&] { return lines->enabled.load(); }));
   d->release(0);
   ASSERT_TRUE(until([&] { return !lines->enabled; }, 200ms));
   EXPECT_EQ(d->status("asi")->position, 6);
   d->write(0, 3.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 9; }));
   EXPECT_EQ(lines->steps_while_disabled, 0);
   d->stop();
@@ -223,7 +257,9 @@ TEST_F(StepperDriverTest, WritesAreClampedToTheRangeAndNonNumbersCounted) {
   auto d = make(settings(", home: never"));
   d->start(loop, events);
   d->write(0, 1000.0);
+  d->flush();
   d->write(0, std::nan(""));
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 90 && d->status("asi")->at_rest; }));
   EXPECT_EQ(d->counters().errors, 1u);
   d->stop();
@@ -255,8 +291,9 @@ TEST_F(StepperDriverTest, TwoMotorsOfOneDeviceStepTogether) {
   const auto asi = std::get<ChannelId>(d->bind_output("asi"));
   const auto rpm = std::get<ChannelId>(d->bind_output("rpm"));
   d->start(loop, events);
-  d->write(asi, 30.0);
+  d->write(asi, 30.0);  // one change set: both motors start together
   d->write(rpm, 60.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 90 && d->status("rpm")->position == 180; }));
   EXPECT_EQ(bench.lines("asi")->up, 90);
   EXPECT_EQ(bench.lines("rpm")->up, 180);
@@ -272,6 +309,7 @@ TEST_F(StepperDriverTest, RealStepSpacingNeverBeatsMaxSpeed) {
   auto d = make(settings(", home: never", 315));
   d->start(loop, events);
   d->write(0, 200.0);
+  d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
   auto lines = bench.lines("asi");
   std::lock_guard g(lines->times_mutex);
