@@ -10,10 +10,16 @@
 namespace pb::daemon {
 
 namespace {
-std::string row(const std::string& label, double a, double b, bool two) {
+// A value never measured (`state` unknown) is `-`, not 0: a channel the device refuses to
+// read, a lever that has not reported yet. A stale one shows its last value, marked.
+std::string row(const std::string& label, double a, double b, bool two, const std::string& state = "") {
   char buf[256];
-  if (two) std::snprintf(buf, sizeof buf, "  %-48s %12.4f %12.4f\n", label.c_str(), a, b);
-  else std::snprintf(buf, sizeof buf, "  %-60s %12.4f\n", label.c_str(), a);
+  const bool unknown = state == "unknown";
+  const char* mark = state == "stale" ? "  stale" : "";
+  if (unknown && two) std::snprintf(buf, sizeof buf, "  %-48s %12s %12s\n", label.c_str(), "-", "-");
+  else if (unknown) std::snprintf(buf, sizeof buf, "  %-60s %12s\n", label.c_str(), "-");
+  else if (two) std::snprintf(buf, sizeof buf, "  %-48s %12.4f %12.4f%s\n", label.c_str(), a, b, mark);
+  else std::snprintf(buf, sizeof buf, "  %-60s %12.4f%s\n", label.c_str(), a, mark);
   return buf;
 }
 }  // namespace
@@ -22,12 +28,12 @@ std::string render_monitor(const RuntimeView& v, const MonitorArgs& args) {
   std::string s;
   if (args.sim) {
     s += "SIM DATAREFS                                                         value\n";
-    for (const auto& r : v.datarefs) s += row(r.label, r.a, 0, false);
+    for (const auto& r : v.datarefs) s += row(r.label, r.a, 0, false, r.state);
   }
   if (args.device) {
     s += "DEVICE " + *args.device + "                                        raw   calibrated\n";
     for (const auto& r : v.inputs)
-      if (r.label.rfind(*args.device + "/", 0) == 0) s += row(r.label, r.a, r.b, true);
+      if (r.label.rfind(*args.device + "/", 0) == 0) s += row(r.label, r.a, r.b, true, r.state);
     for (const auto& r : v.outputs)
       if (r.label.find("-> " + *args.device + "/") != std::string::npos) s += row(r.label, r.a, r.b, true);
   }

@@ -46,7 +46,9 @@ drivers::Driver* PanelRuntime::device(std::string_view name) const {
 
 RuntimeView PanelRuntime::view() const {
   RuntimeView v;
-  for (const auto& in : inputs_) v.inputs.push_back({in->label, in->raw, in->value, ""});
+  // An input's state is its dataref's freshness: `monitor` shows `-` for one never measured.
+  for (const auto& in : inputs_)
+    v.inputs.push_back({in->label, in->raw, in->value, in->dataref == kNoDataref ? "" : to_string(fresh_.state(in->dataref))});
   for (DatarefId id = 0; id < names_->size(); ++id)
     v.datarefs.push_back({names_->name(id), bus_.get(id), 0, to_string(fresh_.state(id))});
   for (const auto& a : animations_) {

@@ -49,6 +49,11 @@ class SimDriver final : public drivers::Driver {
   double last_output(std::string_view channel) const;
   // Test hook: the channel has no fresh value (as a CAN signal past its timeout reports).
   void report_stale(std::string_view channel);
+  // Test hook: a fault that changes no state (as a refused Modbus address or a short HID
+  // report is reported).
+  void report_fault(std::string_view text) {
+    if (events_) events_->on_fault(text);
+  }
 
  private:
   struct Input {

@@ -1,6 +1,11 @@
 // demo, monitor, devices and --help as a user runs them (the real binary, stdout not a tty).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "support/child_process.hpp"
 
 namespace pb::test {
@@ -31,6 +36,33 @@ TEST(Commands, MonitorShowsADevicesRawAndCalibratedValues) {
   EXPECT_NE(out.find("DEVICE quadrant"), std::string::npos) << out;
   EXPECT_NE(out.find("  quadrant/axis.Z"), std::string::npos) << out;
   EXPECT_EQ(out.find("engine/rpm"), std::string::npos) << "only the named device";
+}
+
+// Issue 13, point 6: a channel never read showed 0 in `monitor`. It shows `-` until its first
+// value (here a replayed channel whose first line is far in the future), the rest its value.
+TEST(Commands, MonitorShowsADashForAChannelNeverRead) {
+  const auto dir = std::filesystem::temp_directory_path() / ("pb-monitor-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "late.jsonl") << "{\"t\":1000,\"channel\":\"late\",\"value\":5}\n";
+  std::ofstream(dir / "p.yaml") << "panel: mon\n"
+                                   "devices:\n"
+                                   "  box: { driver: sim, channels: { now: { generate: constant, value: 7 } }, replay: late.jsonl }\n"
+                                   "inputs:\n"
+                                   "  - { from: box/now, to: sim/now }\n"
+                                   "  - { from: box/late, to: sim/late }\n";
+  ChildProcess p({panelbridge_binary(), "monitor", "--config", (dir / "p.yaml").string(), "box", "--duration", "1.2"});
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  const auto out = p.out();
+  std::filesystem::remove_all(dir);
+  auto line_of = [&](const std::string& label) {
+    const auto at = out.rfind("  " + label);
+    return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+  };
+  const auto late = line_of("box/late");
+  ASSERT_FALSE(late.empty()) << out;
+  EXPECT_TRUE(late.ends_with(" -            -")) << late;  // raw and calibrated: not 0.0000
+  EXPECT_EQ(late.find("0.0000"), std::string::npos) << late;
+  EXPECT_NE(line_of("box/now").find("7.0000"), std::string::npos) << out;
 }
 
 TEST(Commands, MonitorSimListsDatarefs) {

@@ -3,6 +3,7 @@
 
 #include <boost/asio/io_context.hpp>
 #include <cmath>
+#include <map>
 
 #include "daemon/panel_runtime.hpp"
 #include "drivers/sim/sim_driver.hpp"
@@ -358,6 +359,39 @@ inputs:
   ASSERT_EQ(link.writes.size(), 1u);
   EXPECT_EQ(link.writes[0].second, 1.0);
   rt->set_sim_link(nullptr);
+}
+
+// A fault that leaves the device's state as it is (a short HID report, a refused Modbus
+// address) is the status line's last error: it does not say "none" meanwhile.
+TEST_F(Fixture, AFaultReportedByADriverIsTheStatusLinesLastError) {
+  build(kPanel);
+  EXPECT_NE(rt->status().line().find("last error: none"), std::string::npos) << rt->status().line();
+  sim("engine").report_fault("input report 3 has 3 data bytes, the descriptor says 27: read zero-filled");
+  EXPECT_EQ(rt->status().last_error,
+            "device engine: input report 3 has 3 data bytes, the descriptor says 27: read zero-filled");
+  EXPECT_NE(rt->status().line().find("last error: device engine: input report 3"), std::string::npos);
+}
+
+// What `monitor` reads: an input whose dataref was never measured is `unknown` in the view (a
+// device away from the start), one measured is `fresh`, and `stale` after its outage.
+TEST_F(Fixture, TheViewSaysWhichInputsWereNeverMeasured) {
+  std::string text = kPanel;
+  text.replace(text.find("oil: { generate: none } } }"), 27,
+               "oil: { generate: none } }, faults: [{ kind: dropout, at: 0, duration: 1000 }] }");
+  text.replace(text.find("  gauges: { driver: sim }"), 25,
+               "  gauges: { driver: sim }\n  box: { driver: sim, channels: { flaps: { generate: constant, value: 2 } } }");
+  text.replace(text.find("inputs:\n"), 8, "inputs:\n  - { from: box/flaps, to: sim/flaps }\n");
+  build(text);
+  spin(20ms);
+  std::map<std::string, std::string> state;
+  for (const auto& r : rt->view().inputs) state[r.label] = r.state;
+  EXPECT_EQ(state["engine/rpm"], "unknown");  // its device was away from the start
+  EXPECT_EQ(state["engine/oil"], "unknown");
+  EXPECT_EQ(state["box/flaps"], "fresh");
+  sim("box").report_stale("flaps");
+  spin(20ms);
+  for (const auto& r : rt->view().inputs) state[r.label] = r.state;
+  EXPECT_EQ(state["box/flaps"], "stale");
 }
 
 }  // namespace
