@@ -212,7 +212,14 @@ void PanelRuntime::freshened(DatarefId id) {
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
-  for (auto o : outputs_of_dataref_[id]) touch(o);
+  // Each output that reads it turns toward park now, at the outage, not at the propagation or
+  // settling tick that writes it next: a slew step taken meanwhile toward the target from
+  // before the outage would show a value that is no longer measured.
+  const double t = now();
+  for (auto o : outputs_of_dataref_[id]) {
+    if (started_) rest_or_track(*outputs_[o], t);
+    touch(o);
+  }
   schedule_propagate();
 }
 

@@ -89,7 +89,16 @@ void OutputChain::set_target(double v, double t) {
 }
 
 void OutputChain::rest(Rest how, double t) {
-  move_to(t);
+  if (rest_ == Rest::tracking && how != Rest::tracking && shown_known_) {
+    // Resting starts where the device was last told to be: the slew toward the target from
+    // before the outage ends at the last value written; it takes no further step after it
+    // (time since then counts from now, toward park).
+    position_ = shown_;
+    last_t_ = time_known_ && std::isfinite(t) ? std::max(last_t_, t) : (std::isfinite(t) ? t : last_t_);
+    time_known_ = time_known_ || std::isfinite(t);
+  } else {
+    move_to(t);
+  }
   if (rest_ == how) return;
   if (rest_ == Rest::tracking || how == Rest::held) hold_ = position_;
   rest_ = how;
@@ -117,6 +126,8 @@ void OutputChain::set_position(double from_units) {
   if (!std::isfinite(from_units)) return;
   position_ = from_units;
   known_ = true;
+  shown_ = from_units;  // the device is there
+  shown_known_ = true;
   if (rest_ != Rest::tracking) hold_ = from_units;
   // The device may have lost its command (reconnect): the next advance() writes the value of
   // where it is, and slews on from there.
@@ -150,6 +161,8 @@ bool OutputChain::settling() const { return known_ && position_ != goal(); }
 std::optional<double> OutputChain::advance(double t) {
   move_to(t);
   if (!known_) return std::nullopt;
+  shown_ = position_;
+  shown_known_ = true;
   device_ = to_device(position_);
   if (ever_written_ && device_ == written_) return std::nullopt;
   if (last_clamped_) ++clamps_;

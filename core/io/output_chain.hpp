@@ -112,6 +112,8 @@ class OutputChain {
   double position_ = 0.0;     // from units
   double device_ = 0.0;       // device value of position_ (after limits)
   double written_ = 0.0;      // last device value returned by advance()
+  double shown_ = 0.0;        // position (from units) at the last advance(): what the device shows
+  bool shown_known_ = false;
   double last_t_ = 0.0;
   bool time_known_ = false;
   bool known_ = false;        // position known

@@ -157,6 +157,29 @@ TEST(OutputChain, ParkSlewsToTheParkValueAndUnparkSlewsBack) {
   EXPECT_FALSE(out.settling());
 }
 
+// Parked some time after the last advance: the slew toward the old target stops at the value
+// last written, it takes no step toward it after the outage (issue 13's checker saw one).
+TEST(OutputChain, ParkTurnsAtTheLastValueWrittenNotWhereTheOldSlewWouldBeNow) {
+  OutputParams p;
+  p.slew = 100;
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(100, 0);
+  out.advance(0);
+  EXPECT_DOUBLE_EQ(*out.advance(0.5), 50);
+  out.park(0.6);  // no advance since 0.5: the device shows 50
+  EXPECT_FALSE(out.advance(0.6));  // still 50: not 60
+  EXPECT_DOUBLE_EQ(*out.advance(0.7), 40);
+  // The same for hold (on_stale: hold, a reload's grace): it stays at what the device shows.
+  auto held = make(p);
+  held.set_target(100, 0);
+  held.advance(0);
+  held.advance(0.5);
+  held.hold(0.6);
+  EXPECT_FALSE(held.advance(0.9));
+  EXPECT_DOUBLE_EQ(held.position(), 50);
+}
+
 TEST(OutputChain, ParkWithoutParkValueHolds) {
   auto out = make({});
   out.set_target(7, 0);

@@ -4,6 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "daemon/panel_runtime.hpp"
 #include "drivers/sim/sim_driver.hpp"
@@ -145,6 +146,28 @@ TEST_F(Fixture, StaleInputParksTheOutputsItFeedsUntilAFreshSample) {
   sim("engine").inject("rpm", 1750);  // the same value, fresh again
   spin(20ms);
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
+// An outage that comes while an output is slewing turns it toward park at once: the settling
+// timer, due before the propagation that parks it, must not take another step toward the
+// value from before the outage (the checker caught one at the end of a sim dropout).
+TEST_F(Fixture, AnOutageDuringASlewNeverStepsTowardTheOldTargetAgain) {
+  build(kPanel, ", slew: 90");
+  sim("engine").inject("rpm", 3500);
+  spin(200ms);  // slewing up, the settling timer armed
+  std::this_thread::sleep_for(20ms);  // the timer is due before the outage's propagation runs
+  sim("engine").report_stale("rpm");
+  const auto at_outage = writes("servo.0").back().value;
+  const auto n = writes("servo.0").size();
+  spin(100ms);
+  auto w = writes("servo.0");
+  ASSERT_GT(w.size(), n);
+  double last = at_outage;
+  for (std::size_t i = n; i < w.size(); ++i) {
+    EXPECT_LE(w[i].value, last + 1e-9) << "a step away from park after the outage, write " << i << " t=" << w[i].t
+                                       << " " << w[i - 1].value << " -> " << w[i].value << " (n " << n << ")";
+    last = w[i].value;
+  }
 }
 
 TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {

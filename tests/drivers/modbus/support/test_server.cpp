@@ -173,8 +173,12 @@ void TestServer::handle(const std::uint8_t* query, int length, int fd) {
   }
   std::lock_guard lk(mutex_);
   if (hook_) hook_(*this);
-  if (modbus_reply(ctx_, query, length, map_) > 0) {
-    Write w{std::chrono::steady_clock::now(), function, address, {}};
+  const auto replied_at = std::chrono::steady_clock::now();
+  if (modbus_reply(ctx_, query, length, map_) <= 0) return;
+  if (function >= 1 && function <= 4) {
+    reads_.push_back({replied_at, function, address, word});
+  } else {
+    Write w{replied_at, function, address, {}};
     const std::uint8_t* data = query + header_ + 6;  // after the byte count of 15 and 16
     switch (function) {
       case 5: w.values = {std::uint16_t(word == 0xFF00 ? 1 : 0)}; break;
@@ -190,6 +194,18 @@ void TestServer::handle(const std::uint8_t* query, int length, int fd) {
     }
     if (function == 5 || function == 6 || function == 15 || function == 16 || function == 22) writes_.push_back(std::move(w));
   }
+}
+
+std::vector<TestServer::Read> TestServer::reads() const {
+  std::lock_guard lk(mutex_);
+  return reads_;
+}
+
+std::optional<std::chrono::steady_clock::time_point> TestServer::first_read_of(
+    int function, int address, std::chrono::steady_clock::time_point since) const {
+  for (const auto& r : reads())
+    if (r.function == function && r.address <= address && address < r.address + r.count && r.t >= since) return r.t;
+  return std::nullopt;
 }
 
 void TestServer::refuse(Table table, int first, int last) {

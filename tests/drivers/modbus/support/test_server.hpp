@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -64,6 +65,15 @@ class TestServer {
     std::vector<std::uint16_t> values;  // registers, or 0/1 per coil (22: the OR mask)
   };
   std::vector<Write> writes() const;
+  struct Read {
+    std::chrono::steady_clock::time_point t;  // just before the reply went out
+    int function = 0, address = 0, count = 0;
+  };
+  // Every read request it answered (not refused, not silenced), in order.
+  std::vector<Read> reads() const;
+  // When it first answered a read covering `address` of function `function` after `since`.
+  std::optional<std::chrono::steady_clock::time_point> first_read_of(int function, int address,
+                                                                     std::chrono::steady_clock::time_point since = {}) const;
   // The value each write request put into holding register `address`, in order, with its time.
   std::vector<std::pair<std::chrono::steady_clock::time_point, std::uint16_t>> holding_writes(int address) const;
 
@@ -105,6 +115,7 @@ class TestServer {
   std::map<std::tuple<int, int, int>, std::uint64_t> shape_counts_;
   std::vector<std::tuple<Table, int, int>> refused_;
   std::vector<Write> writes_;
+  std::vector<Read> reads_;
   std::set<int> silent_;
   std::atomic<long long> delay_us_{0};
   std::atomic<int> garble_{0};
