@@ -58,8 +58,8 @@ const std::vector<DriverFamily>& driver_families() {
          if (auto s = gpio::parse_gpio_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
        },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings));
+       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
+         return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings), ctx.memory);
        }},
       {"maestro", "Pololu Maestro servo controller: serial command port (compact/Pololu protocol) or native USB (libusb)",
        [](config::MapReader& r) -> std::optional<std::any> {

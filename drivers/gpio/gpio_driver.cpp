@@ -53,7 +53,10 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   std::string name;
   GpioSettings settings;
   GpioChannels table;
+  std::shared_ptr<drivers::DriverMemory> memory;
   std::vector<bool> bound;
+
+  std::string memory_key(std::size_t output) const { return name + "/" + settings.outputs[output].channel; }
 
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
@@ -75,9 +78,14 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   std::string last_reason;
   drivers::Counters counters;
 
-  Impl(std::string n, GpioSettings s) : name(std::move(n)), settings(std::move(s)), table(name, settings) {
+  Impl(std::string n, GpioSettings s, std::shared_ptr<drivers::DriverMemory> m)
+      : name(std::move(n)), settings(std::move(s)), table(name, settings), memory(std::move(m)) {
     bound.assign(table.all().size(), false);
     output_values.assign(settings.outputs.size(), std::nullopt);
+    // What the previous panel left on the lines (a reload): kept until this one writes.
+    if (memory)
+      for (std::size_t o = 0; o < settings.outputs.size(); ++o)
+        if (auto v = memory->get(memory_key(o))) output_values[o] = *v >= 0.5;
     for (const auto& in : settings.inputs) inputs.push_back({{}, std::nullopt, Debouncer(in.debounce)});
     for (const auto& m : settings.matrices) {
       Matrix mx{{}, {}, MatrixScan(m.rows.size(), m.columns.size(), m.debounce), std::nullopt, {}, {}};
@@ -400,13 +408,17 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   void stop() {
     stopped = true;
     if (retry_timer) retry_timer->cancel();
+    flush();  // the last change set the daemon wrote
+    if (memory)
+      for (std::size_t o = 0; o < output_values.size(); ++o)
+        if (output_values[o]) memory->put(memory_key(o), *output_values[o] ? 1.0 : 0.0);
     close();
     set_state(DeviceState::offline, "stopped");
   }
 };
 
-GpioDriver::GpioDriver(std::string name, GpioSettings settings)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings))) {}
+GpioDriver::GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory))) {}
 
 GpioDriver::~GpioDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
@@ -439,8 +451,9 @@ std::vector<drivers::ChannelInfo> GpioDriver::channels() const {
   return out;
 }
 
-std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings) {
-  return std::make_unique<GpioDriver>(std::move(name), settings);
+std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,
+                                                  std::shared_ptr<drivers::DriverMemory> memory) {
+  return std::make_unique<GpioDriver>(std::move(name), settings, std::move(memory));
 }
 
 }  // namespace pb::gpio

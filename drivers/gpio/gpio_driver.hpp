@@ -22,7 +22,9 @@
 //   sets every output line at once in one ioctl (lamps of one change set change together);
 //   release() does nothing (a lamp stays as written; write 0 to turn it off). While the chip
 //   is away the latest values are kept; on reopen the lines are requested with them. A line is
-//   driven inactive (lamp off) from the moment it is requested until its first value.
+//   driven inactive (lamp off) from the moment it is requested until its first value, except
+//   after a reload: stop() leaves each output's level in the DriverMemory ("<device>/<output>")
+//   and the next driver requests the line with it, so a lit lamp does not blink.
 // States:
 //   offline  the chip is missing or vanished, or a line is unknown or busy (the reason names
 //            the chip and the line, with the chip's line names); reopened with backoff
@@ -39,7 +41,9 @@ namespace pb::gpio {
 
 class GpioDriver final : public drivers::Driver {
  public:
-  GpioDriver(std::string name, GpioSettings settings);
+  // `memory`: output levels kept across a reload (a lamp lit before it stays lit while the new
+  // panel starts, instead of being requested off until its first write).
+  GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory = {});
   ~GpioDriver() override;
 
   drivers::BindResult bind_input(std::string_view channel) override;
@@ -59,6 +63,7 @@ class GpioDriver final : public drivers::Driver {
   std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
-std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings);
+std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,
+                                                  std::shared_ptr<drivers::DriverMemory> memory = {});
 
 }  // namespace pb::gpio

@@ -44,13 +44,18 @@ target_link_libraries(vm_pca9685_driver_test PRIVATE pb_driver_i2c GTest::gtest_
 pb_kernel_test(NAME pca9685_stub_driver MODULES i2c-dev i2c-stub chip_addr=0x40
   COMMAND $<TARGET_FILE:vm_pca9685_driver_test>)
 
-add_executable(vm_pca9685_panel_test vm_pca9685_panel_test.cpp)
-set_target_properties(vm_pca9685_panel_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_pca9685_panel_test PRIVATE pb_config pb_i2c_pure GTest::gtest)
-target_compile_definitions(vm_pca9685_panel_test PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(vm_pca9685_panel_test panelbridge)
-pb_kernel_test(NAME pca9685_panel_run MODULES i2c-dev i2c-stub chip_addr=0x40
-  COMMAND $<TARGET_FILE:vm_pca9685_panel_test> $<TARGET_FILE:panelbridge>)
+# `panelbridge run` in the VM, in one boot: the PCA9685 gauges panel (vm_pca9685_panel_test.cpp),
+# and one panel on every kernel family through the boundaries of issue 13 (start, unplug and
+# back, CAN link down and up, reload, stop; vm_panel_boundaries_test.cpp: uhid, vcan, i2c-stub,
+# a CDC-ACM Maestro, gpio-sim lamps and stepper lines), each checked by recording_check.
+add_executable(vm_panel_run_test vm_pca9685_panel_test.cpp vm_panel_boundaries_test.cpp)
+set_target_properties(vm_panel_run_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(vm_panel_run_test PRIVATE pb_config pb_i2c_pure pb_recording_check GTest::gtest)
+target_compile_definitions(vm_panel_run_test PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(vm_panel_run_test panelbridge)
+pb_kernel_test(NAME panel_run MODULES i2c-dev i2c-stub chip_addr=0x40 uhid hid-generic can can_raw vcan gpio-sim
+  dummy_hcd libcomposite usb_f_acm cdc_acm
+  COMMAND $<TARGET_FILE:vm_panel_run_test> $<TARGET_FILE:panelbridge>)
 
 # Maestro: the serial command port over a real CDC-ACM gadget (/dev/ttyACM0 <-> /dev/ttyGS0),
 # and native USB (libusb) against a FunctionFS gadget that answers as a Micro Maestro 6.

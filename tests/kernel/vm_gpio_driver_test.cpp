@@ -305,6 +305,27 @@ TEST_F(GpioSimTest, OutputsReadBackFromTheSim) {
   d.stop();
 }
 
+// A reload recreates the driver: the new one requests the lines with the levels the old one
+// left (DriverMemory), so a lit lamp is not switched off until the new panel writes it.
+TEST_F(GpioSimTest, AReloadKeepsTheOutputLevelsOfThePreviousDriver) {
+  auto memory = std::make_shared<drivers::DriverMemory>();
+  {
+    GpioDriver d("pi", settings(kLabel), memory);
+    const auto lamp = out(d, "lamp");
+    d.start(loop_, rec_);
+    d.write(lamp, 1.0);
+    d.flush();
+    ASSERT_EQ(sim_->value(kLamp), 1);
+    d.stop();
+  }
+  GpioDriver next("pi", settings(kLabel), memory);
+  out(next, "lamp");
+  next.start(loop_, rec_);
+  ASSERT_EQ(next.state(), DeviceState::online);
+  EXPECT_EQ(sim_->value(kLamp), 1) << "requested with the level the previous panel left";
+  next.stop();
+}
+
 TEST_F(GpioSimTest, BusyLineNamesTheLineTheChipAndTheHolder) {
   auto chip = GpioChip::open(kLabel);
   auto holder = OutputLines::request(chip, {{"11"}}, "someone-else");

@@ -4,7 +4,7 @@
 // tables (rotate keys -> degrees -> calibrate -> us -> limits -> counts) for the replay's last
 // sample, and after exit the park value (servo.0) and the release of an `off_when_parked`
 // output (servo.1: full off).
-// usage: vm_pca9685_panel_test PANELBRIDGE_BINARY
+// usage: vm_panel_run_test PANELBRIDGE_BINARY (this file and vm_panel_boundaries_test.cpp)
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,7 +67,7 @@ Expected expected_for(const config::PanelConfig& panel, const config::OutputSpec
 }
 
 TEST(Pca9685PanelRun, GaugesShowTheLastReplayedSampleThenPark) {
-  ASSERT_FALSE(g_panelbridge.empty()) << "usage: vm_pca9685_panel_test PANELBRIDGE_BINARY";
+  ASSERT_FALSE(g_panelbridge.empty()) << "usage: vm_panel_run_test PANELBRIDGE_BINARY";
   const std::string bus = vmtest::find_i2c_stub_bus();
   ASSERT_FALSE(bus.empty()) << "no i2c-stub adapter";
   vmtest::I2cPeek peek(bus, 0x40);

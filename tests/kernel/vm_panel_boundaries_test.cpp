@@ -1,0 +1,467 @@
+// Runs INSIDE the test VM, in the same boot as the PCA9685 panel test (kernel.panel_run): the
+// real `panelbridge run` binary with one panel on every kernel family, through each boundary of
+// issue 13, judged by the output checker (tests/support/recording_check) on the --record file and
+// on what the kernel devices received:
+//   a uhid joystick (HID: two axes at rest, known only through GET_REPORT) feeds
+//   a CAN frame on vcan0 with two signals (thr with park 0, rud without park),
+//   a PCA9685 servo on i2c-stub, a Maestro Mini 12 target over a CDC-ACM gadget (ttyACM0),
+//   a stepper on gpio-sim lines, and a GPIO lamp (a threshold without park).
+// Boundaries: start (the joystick absent: park, or nothing, until it is measured), the joystick
+// unplugged and back with new positions (park at the slew, then only values measured after),
+// vcan0 down and up (CAN "peer restarted": the latest frame once), reload (SIGHUP: nothing moves,
+// no park flicker), stop (SIGTERM: slew to park, exit 0).
+#include <fcntl.h>
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <gtest/gtest.h>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "../drivers/hid/real_descriptors.hpp"
+#include "gpio_sim_chip.hpp"
+#include "maestro_gadgets.hpp"
+#include "support/recording_check.hpp"
+#include "tests/kernel/i2c_stub.hpp"
+#include "uhid_device.hpp"
+
+namespace pb {
+namespace {
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using Steady = std::chrono::steady_clock;
+
+// panelbridge sits next to this program's directory: build/tests/x -> build/bin/panelbridge.
+std::string panelbridge_binary() { return (fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "bin/panelbridge").string(); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool eventually(const std::function<bool()>& pred, std::chrono::seconds limit = 30s) {
+  const auto end = Steady::now() + limit;
+  while (Steady::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return pred();
+}
+
+std::size_t count_of(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
+// What a peer received, per value, with the time it came: one track per observed quantity.
+struct Track {
+  std::mutex m;
+  std::vector<std::pair<Steady::time_point, double>> values;
+  void add(Steady::time_point t, double v) {
+    std::lock_guard lk(m);
+    values.emplace_back(t, v);
+  }
+  std::vector<std::pair<Steady::time_point, double>> get() {
+    std::lock_guard lk(m);
+    return values;
+  }
+  std::vector<double> since(Steady::time_point from) {
+    std::vector<double> out;
+    for (const auto& [t, v] : get())
+      if (t >= from) out.push_back(v);
+    return out;
+  }
+  std::optional<double> last() {
+    std::lock_guard lk(m);
+    return values.empty() ? std::nullopt : std::optional<double>(values.back().second);
+  }
+  // As the checker takes them: seconds since `t0`, only the values that changed something.
+  std::vector<recording::Write> writes(Steady::time_point t0) {
+    std::vector<recording::Write> out;
+    for (const auto& [t, v] : get()) {
+      if (!out.empty() && out.back().value == v) continue;
+      out.push_back({std::chrono::duration<double>(t - t0).count(), v});
+    }
+    return out;
+  }
+};
+
+// The CAN side: a raw socket on vcan0 that keeps every frame 0x300 (thr, rud: 16 bits each).
+class CanPeer {
+ public:
+  CanPeer() {
+    fd_ = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    ifreq ifr{};
+    std::strcpy(ifr.ifr_name, "vcan0");
+    ::ioctl(fd_, SIOCGIFINDEX, &ifr);
+    sockaddr_can a{};
+    a.can_family = AF_CAN;
+    a.can_ifindex = ifr.ifr_ifindex;
+    ok_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~CanPeer() {
+    stop_ = true;
+    thread_.join();
+    ::close(fd_);
+  }
+  bool ok() const { return ok_; }
+  Track thr, rud;
+  std::atomic<int> frames{0};
+
+ private:
+  void run() {
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) != 1) continue;
+      can_frame f{};
+      if (::read(fd_, &f, sizeof f) != sizeof f) {
+        std::this_thread::sleep_for(20ms);  // the link is down: wait for it
+        continue;
+      }
+      if ((f.can_id & CAN_SFF_MASK) != 0x300 || f.len != 8) continue;
+      const auto t = Steady::now();
+      thr.add(t, f.data[0] | (f.data[1] << 8));
+      rud.add(t, f.data[2] | (f.data[3] << 8));
+      ++frames;
+    }
+  }
+  int fd_ = -1;
+  bool ok_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+// The Maestro side of the ACM port: parses what the driver writes (Set Target 0x84, Set
+// Multiple Targets 0x9F, speed and acceleration) into channel 1's targets, and answers Get
+// Errors (0xA1) with none.
+class MaestroPeer {
+ public:
+  explicit MaestroPeer(int fd) : fd_(fd), thread_([this] { run(); }) {}
+  ~MaestroPeer() {
+    stop_ = true;
+    thread_.join();
+  }
+  Track target1;  // quarter-us
+  std::atomic<int> multi{0};  // Set Multiple Targets seen
+
+ private:
+  void run() {
+    std::vector<std::uint8_t> buf;
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) != 1) continue;
+      std::uint8_t b[256];
+      const ssize_t n = ::read(fd_, b, sizeof b);
+      if (n <= 0) {
+        std::this_thread::sleep_for(20ms);
+        continue;
+      }
+      buf.insert(buf.end(), b, b + n);
+      parse(buf);
+    }
+  }
+  void parse(std::vector<std::uint8_t>& buf) {
+    const auto t = Steady::now();
+    for (;;) {
+      if (buf.empty()) return;
+      const std::uint8_t c = buf[0];
+      std::size_t need = 1;
+      if (c == 0x84 || c == 0x87 || c == 0x89) need = 4;
+      else if (c == 0x90) need = 2;
+      else if (c == 0x9F) need = buf.size() >= 2 ? 3 + 2 * std::size_t(buf[1]) : 2;
+      if (buf.size() < need) return;
+      if (c == 0x84 && buf[1] == 1) target1.add(t, buf[2] | (buf[3] << 7));
+      if (c == 0x9F) {
+        ++multi;
+        for (std::size_t i = 0; i < buf[1]; ++i)
+          if (buf[2] + i == 1) target1.add(t, buf[3 + 2 * i] | (buf[4 + 2 * i] << 7));
+      }
+      if (c == 0xA1) {
+        const std::uint8_t none[2] = {0, 0};
+        [[maybe_unused]] auto w = ::write(fd_, none, 2);
+      }
+      if (c == 0x90) {
+        const std::uint8_t pos[2] = {0, 0};
+        [[maybe_unused]] auto w = ::write(fd_, pos, 2);
+      }
+      buf.erase(buf.begin(), buf.begin() + std::ptrdiff_t(need));
+    }
+  }
+  int fd_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+int open_raw(const char* path) {
+  const int fd = ::open(path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return -1;
+  termios t{};
+  ::tcgetattr(fd, &t);
+  ::cfmakeraw(&t);
+  ::tcsetattr(fd, TCSANOW, &t);
+  return fd;
+}
+
+// The joystick's report: X and Y (bytes 6..9, 16 bits, 0..65535) at rest, nothing else.
+std::vector<std::uint8_t> stick(std::uint16_t x, std::uint16_t y) {
+  std::vector<std::uint8_t> r(28, 0);
+  r[0] = 0x03;
+  r[5] = 0x88;  // both hats released
+  r[6] = std::uint8_t(x), r[7] = std::uint8_t(x >> 8);
+  r[8] = std::uint8_t(y), r[9] = std::uint8_t(y >> 8);
+  return r;
+}
+
+// thr = X x 100, rud = Y x 100. On the devices: CAN raw thr x 10 (park 0) and rud x 10 (no
+// park); servo.0 and the Maestro's servo.1 1000 + 10 x thr us at 200 thr/s (2000 us/s), park
+// 0; the stepper 0.3 degree per thr; the lamp lit at thr >= 50 (no park: it holds).
+std::string panel(const std::string& bus) {
+  return "panel: vm-boundaries\n"
+         "devices:\n"
+         "  stick: { driver: hid, match: { vid: 0x2341, pid: 0x8036, serial: PB-VMB }, reconnect_ms: [50, 200] }\n"
+         "  bus:\n"
+         "    driver: can\n"
+         "    interface: vcan0\n"
+         "    reconnect_ms: [20, 100]\n"
+         "    signals:\n"
+         "      - { name: thr, id: 0x300, start_bit: 0, length: 16, direction: output }\n"
+         "      - { name: rud, id: 0x300, start_bit: 16, length: 16, direction: output }\n"
+         "  servos: { driver: pca9685, bus: " + bus + ", address: 0x40, outputs: [servo.0] }\n"
+         "  trim: { driver: maestro, port: /dev/ttyACM0, model: mini12, poll: 60s, reconnect_ms: [100, 400] }\n"
+         "  needles: { driver: stepper, chip: pb-vm-steps, motors: { vsi: { step: 0, dir: 1, preset: x27.168, range: 30, home: never } } }\n"
+         "  lamps: { driver: gpio, chip: pb-vm-lamps, outputs: { lamp: { line: 2 } } }\n"
+         "  rec: { driver: sim, outputs: [servo, rud, lamp] }\n"
+         "inputs:\n"
+         "  - { from: stick/axis.X, to: sim/thr, calibrate: [[0, 0], [1, 100]] }\n"
+         "  - { from: stick/axis.Y, to: sim/rud, calibrate: [[0, 0], [1, 100]] }\n"
+         "outputs:\n"
+         "  - { from: sim/thr, to: bus/thr, calibrate: [[0, 0], [100, 1000]], park: 0 }\n"
+         "  - { from: sim/rud, to: bus/rud, calibrate: [[0, 0], [100, 1000]] }\n"
+         "  - { from: sim/thr, to: servos/servo.0, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
+         "  - { from: sim/thr, to: trim/servo.1, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
+         "  - { from: sim/thr, to: needles/vsi, calibrate: [[0, 0], [100, 30]], slew: 200, park: 0 }\n"
+         "  - { from: sim/thr, to: lamps/lamp, threshold: 50 }\n"
+         // The same shapes on a sim device: the --record file has their writes for the checker.
+         "  - { from: sim/thr, to: rec/servo, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
+         "  - { from: sim/rud, to: rec/rud, calibrate: [[0, 0], [100, 1000]] }\n"
+         "  - { from: sim/thr, to: rec/lamp, threshold: 50 }\n";
+}
+
+int counts(double us) { return static_cast<int>(std::lround(us / 19988.48 * 4096)); }
+
+class Daemon {
+ public:
+  Daemon(const std::string& config, const std::string& record, const std::string& log) : log_(log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::freopen(log.c_str(), "w", stdout);
+      ::dup2(::fileno(stdout), 2);
+      const std::string bin = panelbridge_binary();
+      ::execl(bin.c_str(), bin.c_str(), "run", "--config", config.c_str(), "--record", record.c_str(),
+              static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+  }
+  ~Daemon() {
+    if (pid_ > 0 && !exited_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  void signal(int s) { ::kill(pid_, s); }
+  std::string log() const { return read_file(log_); }
+  bool wait_log(const std::string& text, std::size_t n = 1) {
+    return eventually([&] { return count_of(log(), text) >= n; });
+  }
+  int wait() {
+    int st = 0;
+    const auto end = Steady::now() + 30s;
+    while (Steady::now() < end) {
+      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  std::string log_;
+};
+
+// The PCA9685's servo.0 OFF count, sampled while the test runs (i2c-stub keeps the registers).
+class PcaSampler {
+ public:
+  explicit PcaSampler(const std::string& bus) : peek_(bus, 0x40), thread_([this] { run(); }) {}
+  ~PcaSampler() {
+    stop_ = true;
+    thread_.join();
+  }
+  Track off0;
+  int now() const { return peek_.pca9685_off(0); }
+
+ private:
+  void run() {
+    int last = -2;
+    while (!stop_) {
+      const int v = peek_.pca9685_off(0);
+      if (v != last && v >= 0) off0.add(Steady::now(), v);
+      last = v;
+      std::this_thread::sleep_for(2ms);
+    }
+  }
+  vmtest::I2cPeek peek_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) {
+  // The kernel's devices: gpio-sim chips, vcan0, the i2c-stub bus, the ACM gadget.
+  test::require_gpio_sim();
+  test::GpioSimChip lamps("pbvmlamps", "pb-vm-lamps", 4), steps("pbvmsteps", "pb-vm-steps", 4);
+  std::system("ip link add dev vcan0 type vcan 2>/dev/null");
+  ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
+  const std::string bus = vmtest::find_i2c_stub_bus();
+  ASSERT_FALSE(bus.empty()) << "no i2c-stub adapter";
+  pb::testing::AcmGadget gadget(0x1ffb, 0x008a, "00099999");
+  ASSERT_TRUE(pb::testing::wait_for_path("/dev/ttyACM0", 100));
+  ASSERT_TRUE(pb::testing::wait_for_path("/dev/ttyGS0", 100));
+  const int gs = open_raw("/dev/ttyGS0");
+  ASSERT_GE(gs, 0);
+  CanPeer can;
+  ASSERT_TRUE(can.ok());
+  MaestroPeer maestro(gs);
+  PcaSampler pca(bus);
+
+  const auto dir = fs::current_path();
+  const std::string cfg = (dir / "vm-boundaries.yaml").string(), rec = (dir / "vm-boundaries.jsonl").string();
+  std::ofstream(cfg) << panel(bus);
+  const auto t0 = Steady::now();
+  Daemon d(cfg, rec, (dir / "vm-boundaries.log").string());
+
+  // Start, joystick absent: everything that has a park value rests there; the CAN frame waits
+  // for rud (no park), the lamp (no park) is not driven.
+  ASSERT_TRUE(d.wait_log("device servos online")) << d.log();
+  ASSERT_TRUE(d.wait_log("device trim online")) << d.log();
+  ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 4000.0; })) << d.log();  // 1000 us
+  ASSERT_TRUE(eventually([&] { return pca.now() == counts(1000); })) << d.log();
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(can.frames.load(), 0) << "a frame went out with rud never measured";
+  EXPECT_EQ(lamps.value(2), 0);
+
+  // The joystick appears with its levers at rest (thr 60, rud 25), sending no report: only
+  // GET_REPORT at open tells the daemon where they are.
+  const auto plugged = Steady::now();
+  auto joy = std::make_unique<pb::testing::UhidDevice>(hid::testdata::arduino_joystick_library, 0x2341, 0x8036,
+                                                       "Arduino Leonardo", "PB-VMB");
+  joy->set_state(stick(39321, 16384));
+  ASSERT_TRUE(eventually([&] { return can.thr.last() == 600.0; })) << d.log();
+  EXPECT_EQ(can.rud.get().front().second, 250.0) << "the first frame is complete";
+  EXPECT_EQ(can.thr.get().front().second, 600.0);
+  ASSERT_TRUE(eventually([&] { return pca.now() == counts(1600); })) << d.log();
+  ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 6400.0; })) << d.log();
+  ASSERT_TRUE(eventually([&] { return lamps.value(2) == 1; }));
+  EXPECT_GE(joy->get_reports(), 1);
+  EXPECT_GT(maestro.multi.load(), 0) << "a Mini Maestro gets Set Multiple Targets";
+
+  // Unplugged: the outputs park (CAN thr at once, the servos at their slew); the lamp and rud
+  // hold. Back with the levers elsewhere (thr 80, rud 50): only those values are shown.
+  const auto unplugged = Steady::now();
+  joy.reset();
+  ASSERT_TRUE(d.wait_log("device stick offline", 2)) << d.log();  // the first: absent at start
+  ASSERT_TRUE(eventually([&] { return pca.now() == counts(1000); })) << d.log();
+  ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 4000.0; }));
+  ASSERT_TRUE(eventually([&] { return can.thr.last() == 0.0; }));
+  EXPECT_EQ(lamps.value(2), 1);
+  const auto replugged = Steady::now();
+  joy = std::make_unique<pb::testing::UhidDevice>(hid::testdata::arduino_joystick_library, 0x2341, 0x8036,
+                                                  "Arduino Leonardo", "PB-VMB");
+  joy->set_state(stick(52428, 32768));
+  ASSERT_TRUE(eventually([&] { return can.thr.last() == 800.0 && can.rud.last() == 500.0; })) << d.log();
+  ASSERT_TRUE(eventually([&] { return pca.now() == counts(1800); })) << d.log();
+  ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 7200.0; }));
+  for (double v : can.thr.since(unplugged)) EXPECT_TRUE(v == 0.0 || v == 800.0) << "thr " << v << " after the unplug";
+  for (double v : pca.off0.since(replugged)) EXPECT_LE(v, counts(1800)) << "servo.0 past the new value";
+
+  // vcan0 down and up (the CAN peer restarted): the latest frame, once.
+  const int before_down = can.frames.load();
+  ASSERT_EQ(std::system("ip link set vcan0 down"), 0);
+  ASSERT_TRUE(d.wait_log("device bus offline", 1)) << d.log();
+  ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
+  ASSERT_TRUE(d.wait_log("device bus online", 2)) << d.log();
+  ASSERT_TRUE(eventually([&] { return can.frames.load() > before_down; }));
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(can.frames.load(), before_down + 1) << "one frame after the link came back";
+  EXPECT_EQ(can.thr.last(), 800.0);
+  EXPECT_EQ(can.rud.last(), 500.0);
+
+  // Reload: the same panel read again; nothing moves, nothing flickers to park.
+  std::ofstream(cfg) << panel(bus);
+  const auto hup = Steady::now();
+  d.signal(SIGHUP);
+  ASSERT_TRUE(d.wait_log("reloaded")) << d.log();
+  ASSERT_TRUE(d.wait_log("device trim online", 2)) << d.log();
+  std::this_thread::sleep_for(1500ms);  // past the reload's grace
+  const auto term = Steady::now();
+  for (double v : pca.off0.since(hup)) EXPECT_EQ(v, counts(1800)) << "servo.0 moved during the reload";
+  for (double v : maestro.target1.since(hup)) EXPECT_EQ(v, 7200.0) << "the Maestro moved during the reload";
+  for (double v : can.thr.since(hup)) EXPECT_EQ(v, 800.0) << "thr moved during the reload";
+  EXPECT_EQ(lamps.value(2), 1);
+
+  // Stop: everything with a park value slews there; the daemon exits 0.
+  d.signal(SIGTERM);
+  ASSERT_EQ(d.wait(), 0) << d.log();
+  std::cout << "panelbridge log:\n" << d.log();
+  EXPECT_EQ(pca.now(), counts(1000));
+  EXPECT_EQ(maestro.target1.last(), 4000.0);
+  EXPECT_EQ(can.thr.last(), 0.0);
+  EXPECT_EQ(can.rud.last(), 500.0);  // no park: it keeps its last value
+  EXPECT_EQ(steps.value(1), 0) << "the stepper's last move was toward 0";
+  EXPECT_EQ(count_of(d.log(), "GET_REPORT"), 0u) << "the uhid joystick answers GET_REPORT";
+
+  // The checker, on the recording and on what the devices received.
+  EXPECT_EQ(recording::describe(recording::check_recording_file(rec)), "");
+  auto s = [&](Steady::time_point t) { return std::chrono::duration<double>(t - t0).count(); };
+  const std::vector<recording::Span> thr_spans = {{0, s(plugged)}, {s(unplugged), s(replugged)}, {s(term), 1e9}};
+  EXPECT_EQ(recording::describe(recording::check_writes("bus/thr", can.thr.writes(t0), thr_spans,
+                                                        {0.0, std::nullopt, false, 1e-6, 0.3})),
+            "");
+  EXPECT_EQ(recording::describe(recording::check_writes("bus/rud", can.rud.writes(t0), thr_spans,
+                                                        {std::nullopt, std::nullopt, false, 1e-6, 0.3})),
+            "");
+  // servo.0 in counts: 2000 us/s is 410 counts/s; sampled every 2 ms (slack: a few counts).
+  EXPECT_EQ(recording::describe(recording::check_writes("servos/servo.0", pca.off0.writes(t0), thr_spans,
+                                                        {double(counts(1000)), 410.0, false, 3.0, 0.3})),
+            "");
+  EXPECT_EQ(recording::describe(recording::check_writes("trim/servo.1", maestro.target1.writes(t0), thr_spans,
+                                                        {4000.0, 8000.0, false, 40.0, 0.3})),
+            "");
+  ::close(gs);
+}
+
+}  // namespace
+}  // namespace pb
