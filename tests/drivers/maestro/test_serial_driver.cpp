@@ -264,9 +264,11 @@ TEST_F(MaestroSerialDriver, WhileAwayOnlyTheLatestTargetIsKeptAndSentOnReopen) {
   s.port = link;
   MaestroDriver drv("maestro", s);
   const auto servo0 = id(drv.bind_output("servo.0"));
+  const auto errors = id(drv.bind_input("errors"));
   drv.start(loop, rec);
   EXPECT_EQ(take(1), (Bytes{0xA1}));
   pty.answer({0, 0});
+  ASSERT_TRUE(run_until([&] { return rec.samples.size() == 1; }));
   drv.write(servo0, 1500);
   drv.flush();
   EXPECT_EQ(take(4), (Bytes{0x84, 0, 0x70, 0x2E}));
@@ -289,6 +291,11 @@ TEST_F(MaestroSerialDriver, WhileAwayOnlyTheLatestTargetIsKeptAndSentOnReopen) {
     for (ssize_t r; (r = ::read(again.master, buf, sizeof buf)) > 0;) replug.insert(replug.end(), buf, buf + r);
   }
   EXPECT_EQ(replug, (Bytes{0x84, 0, 0x20, 0x1F, 0xA1}));  // 1000 us, then the poll: never 1200 or 1100
+  // The first answer after the reopen is delivered though nothing changed (errors still 0):
+  // the daemon marks an input fresh only by a sample newer than the outage.
+  ASSERT_EQ(::write(again.master, "\0\0", 2), 2);
+  ASSERT_TRUE(run_until([&] { return rec.samples.size() == 2; }));
+  EXPECT_EQ(rec.samples[1], (std::pair<ChannelId, double>{errors, 0.0}));
   drv.stop();
   ::unlink(link.c_str());
 }
