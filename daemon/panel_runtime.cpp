@@ -205,7 +205,13 @@ void PanelRuntime::freshened(DatarefId id) {
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
-  for (auto o : outputs_of_dataref_[id]) touch(o);
+  // Parked now, not at the next propagation: a slew tick in between must not take another
+  // step with a value that is no longer true.
+  const double t = started_ ? now() : 0;
+  for (auto o : outputs_of_dataref_[id]) {
+    if (started_) rest_or_track(*outputs_[o], t);
+    touch(o);
+  }
   schedule_propagate();
 }
 

@@ -89,7 +89,16 @@ void OutputChain::set_target(double v, double t) {
 }
 
 void OutputChain::rest(Rest how, double t) {
-  move_to(t);
+  if (rest_ == Rest::tracking) {
+    // The device is where it was last written, not where the slew toward a value that is no
+    // longer true would have taken it since: time passes, the position stays.
+    if (std::isfinite(t)) {
+      last_t_ = time_known_ ? std::max(last_t_, t) : t;
+      time_known_ = true;
+    }
+  } else {
+    move_to(t);
+  }
   if (rest_ == how) return;
   if (rest_ == Rest::tracking || how == Rest::held) hold_ = position_;
   rest_ = how;

@@ -174,8 +174,9 @@ void SimDriver::tick() {
   for (auto& in : inputs_)
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
-    if (in.generator && in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
-    else if (in.generator && !in.sent) emit(in, in.last, t);  // start, or back after a dropout
+    if (!in.generator || in.generator->kind == GeneratorKind::silent) continue;
+    else if (in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
+    else if (!in.sent) emit(in, in.last, t);  // start, or back after a dropout
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
     for (auto& in : inputs_)

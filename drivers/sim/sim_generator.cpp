@@ -19,6 +19,7 @@ double generate(const GeneratorSpec& g, double t) {
   const double cycles = g.period > 0 ? t / g.period + g.phase : 0;
   switch (g.kind) {
     case GeneratorKind::none:
+    case GeneratorKind::silent:
     case GeneratorKind::constant:
       return g.value;
     case GeneratorKind::steps: {
@@ -46,7 +47,7 @@ double generate(const GeneratorSpec& g, double t) {
 }
 
 bool is_static(const GeneratorSpec& g) {
-  return g.kind == GeneratorKind::none || g.kind == GeneratorKind::constant ||
+  return g.kind == GeneratorKind::none || g.kind == GeneratorKind::silent || g.kind == GeneratorKind::constant ||
          (g.kind == GeneratorKind::steps && g.steps.size() <= 1) || g.max == g.min;
 }
 

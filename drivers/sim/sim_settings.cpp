@@ -6,7 +6,7 @@ namespace pb::sim {
 
 namespace {
 
-const std::vector<std::string> kGenerators = {"none", "constant", "steps", "ramp", "sine", "square", "noise"};
+const std::vector<std::string> kGenerators = {"none", "silent", "constant", "steps", "ramp", "sine", "square", "noise"};
 const std::vector<std::string> kFaults = {"dropout", "stuck", "noise", "latency"};
 
 std::string relative_to_panel(const std::string& panel_file, const std::string& path) {
@@ -20,6 +20,7 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   auto kind = r.choice("generate", kGenerators);
   const std::string k = kind.value_or("none");
   if (k == "none") g.kind = GeneratorKind::none;
+  if (k == "silent") g.kind = GeneratorKind::silent;
   if (k == "constant") g.kind = GeneratorKind::constant;
   if (k == "steps") g.kind = GeneratorKind::steps;
   if (k == "ramp") g.kind = GeneratorKind::ramp;
@@ -61,7 +62,7 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
   if (device.has("channels")) {
     auto ch = device.node("channels");
     if (!ch.IsMap()) {
-      device.error("channels", "expected a mapping of CHANNEL: { generate: sine|square|ramp|steps|noise|constant|none, ... }");
+      device.error("channels", "expected a mapping of CHANNEL: { generate: sine|square|ramp|steps|noise|constant|none|silent, ... }");
     } else {
       config::check_unique_keys(ch, device.file(), diags, device.key_path("channels"));
       for (const auto& kv : ch) {

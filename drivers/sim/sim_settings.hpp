@@ -10,7 +10,10 @@
 
 namespace pb::sim {
 
-enum class GeneratorKind { none, constant, steps, ramp, sine, square, noise };
+// none: reports its value (0 until injected or replayed) at start and after a dropout, as a
+// device reports its state when it appears; silent: reports only what is injected or replayed,
+// never on its own (a USB joystick at rest that sends nothing until it is moved).
+enum class GeneratorKind { none, silent, constant, steps, ramp, sine, square, noise };
 
 struct GeneratorSpec {
   GeneratorKind kind = GeneratorKind::none;

@@ -92,7 +92,7 @@ TEST(ChannelBinding, SimGeneratorErrors) {
                         "      c: { generate: sine, phase: 2 }\n"
                         "      d: { generate: steps, steps: [[1, 0], [0, 1]] }\n"),
             (Lines{"p.yaml:6:22: error: devices.q.channels.a.generate: unknown value 'sinus' (did you mean 'sine'?); "
-                   "valid: none, constant, steps, ramp, sine, square or noise",
+                   "valid: none, silent, constant, steps, ramp, sine, square or noise",
                    "p.yaml:7:10: error: devices.q.channels.b: missing required key 'steps'",
                    "p.yaml:8:35: error: devices.q.channels.c.phase: 2 is out of range; valid: from 0 to 1",
                    "p.yaml:9:36: error: devices.q.channels.d.steps: the times (first numbers) must increase from step "

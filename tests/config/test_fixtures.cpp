@@ -82,7 +82,7 @@ TEST(InvalidFixture, OutOfRange) {
 
 TEST(InvalidFixture, UnknownGenerator) {
   expect_invalid("unknown-generator", {"7:22: error: devices.box.channels.x.generate: unknown value 'sinewave'; valid: "
-                                       "none, constant, steps, ramp, sine, square or noise"});
+                                       "none, silent, constant, steps, ramp, sine, square or noise"});
 }
 
 TEST(InvalidFixture, UnknownSimChannel) {

@@ -329,6 +329,21 @@ TEST(OutputChain, ArriveEndsASlewAtOnce) {
   EXPECT_FALSE(out.settling());
 }
 
+TEST(OutputChain, ParkingTurnsBackFromTheLastWrittenPosition) {
+  // Between two ticks the slew would have moved on toward a target that is no longer true;
+  // parked at that moment, the needle turns back from where it was last written, not after
+  // one more step away from park.
+  OutputParams p;
+  p.slew = 100;
+  p.park = 0;
+  auto out = make(p);
+  out.set_target(100, 0);
+  out.advance(0);
+  EXPECT_DOUBLE_EQ(*out.advance(0.2), 20);
+  out.park(0.3);  // the value went stale at 0.3; the last write was 20 at 0.2
+  EXPECT_DOUBLE_EQ(*out.advance(0.35), 15);
+}
+
 TEST(OutputChain, ValidateRejectsBadParameters) {
   OutputParams p;
   p.slew = -1;

@@ -1,1 +1,2 @@
-pb_test(NAME test_panel_runtime SOURCES test_panel_runtime.cpp LIBS pb_daemon)
+pb_test(NAME test_panel_runtime SOURCES test_panel_runtime.cpp test_runtime_boundaries.cpp
+        LIBS pb_daemon pb_recording_check)

@@ -4,8 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <cmath>
 
-#include "daemon/panel_runtime.hpp"
-#include "drivers/sim/sim_driver.hpp"
+#include "runtime_fixture.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -26,37 +25,6 @@ outputs:
   - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
   - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }
 )";
-
-struct Fixture : ::testing::Test {
-  boost::asio::io_context loop;
-  std::shared_ptr<sim::OutputRecorder> recorder = std::make_shared<sim::OutputRecorder>();
-  std::unique_ptr<PanelRuntime> rt;
-
-  void build(std::string text, std::string slew = "") {
-    if (auto pos = text.find("%SLEW%"); pos != std::string::npos) text.replace(pos, 6, slew);
-    Diagnostics diags;
-    auto panel = config::load_panel_text(text, "t.yaml", diags);
-    ASSERT_TRUE(panel) << diags.format();
-    PanelRuntime::Options o;
-    o.recorder = recorder;
-    rt = PanelRuntime::build(*panel, loop, o, diags);
-    ASSERT_TRUE(rt) << diags.format();
-    rt->start();
-    spin(20ms);
-  }
-  // run_for() leaves the context stopped once it runs out of work: restart before each spin.
-  std::size_t spin(std::chrono::milliseconds d) {
-    loop.restart();
-    return loop.run_for(d);
-  }
-  sim::SimDriver& sim(const char* name) { return dynamic_cast<sim::SimDriver&>(*rt->device(name)); }
-  std::vector<sim::Record> writes(const std::string& channel) {
-    std::vector<sim::Record> out;
-    for (auto& r : recorder->records())
-      if (r.channel == channel) out.push_back(r);
-    return out;
-  }
-};
 
 TEST_F(Fixture, SampleReachesItsOutputThroughEngineAndCalibration) {
   build(kPanel);

@@ -1,0 +1,308 @@
+// The output guarantee at every boundary (README "What a needle shows"): an output shows its
+// park value until every value it depends on has been measured since the last outage, and then
+// moves only by its own slew. Start, outage and return, reload, stop, the sim link.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "runtime_fixture.hpp"
+
+namespace pb::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+
+// rpm -> a needle with park (servo.0) and one without (servo.1); `silent` channels report
+// nothing until a sample is given (a joystick at rest).
+const char* kPanel = R"(panel: t
+devices:
+  engine: { driver: sim, channels: { rpm: { generate: silent }, oil: { generate: silent } } }
+  gauges: { driver: sim }
+inputs:
+  - { from: engine/rpm, to: "sim/rpm[0]" }
+  - { from: engine/oil, to: sim/oil }
+animations:
+  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
+outputs:
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
+  - { from: sim/oil, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]] }
+)";
+
+std::string panel_with(const std::string& extra) {
+  std::string p = kPanel;
+  return p.replace(p.find("%SLEW%"), 6, extra);
+}
+
+std::vector<double> values(const std::vector<sim::Record>& w) {
+  std::vector<double> v;
+  for (const auto& r : w)
+    if (!r.released) v.push_back(r.value);
+  return v;
+}
+
+TEST_F(Fixture, AtStartOnlyParkIsWrittenAndAnOutputWithoutParkWritesNothing) {
+  build(kPanel);
+  spin(50ms);
+  EXPECT_EQ(values(writes("servo.0")), std::vector<double>{1000.0}) << "the park value, nothing measured yet";
+  EXPECT_TRUE(writes("servo.1").empty()) << "no park: nothing is written before a measurement (not 0)";
+  EXPECT_EQ(rt->freshness(*rt->names().find("sim/oil")), Freshness::unknown);
+  sim("engine").inject("oil", 50);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.1")), std::vector<double>{1500.0});
+  EXPECT_EQ(values(writes("servo.0")), (std::vector<double>{1000.0, 1500.0}));
+  EXPECT_EQ(rt->freshness(*rt->names().find("sim/oil")), Freshness::fresh);
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, AfterAnOutageOnlyAValueMeasuredAfterItLeavesPark) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  sim("engine").report_stale("rpm");  // a CAN signal past its timeout
+  spin(20ms);
+  EXPECT_EQ(rt->freshness(*rt->names().find("sim/rpm[0]")), Freshness::stale);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1000.0);
+  sim("engine").inject("rpm", 3500);  // the first value after the outage
+  spin(20ms);
+  // 1000 (start), 1500, 1000 (park), 2000: never the old 1500 again on the way out of park.
+  EXPECT_EQ(values(writes("servo.0")), (std::vector<double>{1000.0, 1500.0, 1000.0, 2000.0}));
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, AnOutputWithoutParkHoldsThroughAnOutageAndAtStop) {
+  build(kPanel);
+  sim("engine").inject("oil", 50);
+  spin(20ms);
+  ASSERT_EQ(values(writes("servo.1")), std::vector<double>{1500.0});
+  sim("engine").report_stale("oil");
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.1")), std::vector<double>{1500.0}) << "held where it is: not 0";
+  sim("engine").inject("oil", 50);  // fresh again, same value: nothing new to write
+  spin(20ms);
+  sim("engine").inject("oil", 60);
+  spin(20ms);
+  rt->stop();
+  EXPECT_EQ(values(writes("servo.1")), (std::vector<double>{1500.0, 1600.0})) << "it holds at stop too";
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, ADeviceBackWithoutASampleKeepsItsOutputsParked) {
+  // The device reports online again but has measured nothing yet: the old value is not shown.
+  build(R"(panel: t
+devices:
+  engine: { driver: sim, channels: { rpm: { generate: silent } }, faults: [ { kind: dropout, at: 0.15, duration: 0.1 } ] }
+  gauges: { driver: sim }
+inputs:
+  - { from: engine/rpm, to: "sim/rpm[0]" }
+animations:
+  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
+outputs:
+  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 }
+)");
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  ASSERT_EQ(values(writes("servo.0")).back(), 1500.0);
+  while (rt->now() < 0.4) spin(20ms);  // through the dropout and back
+  EXPECT_NE(rt->status().line().find("devices 2/2 online"), std::string::npos) << rt->status().line();
+  EXPECT_EQ(values(writes("servo.0")).back(), 1000.0) << "online, but nothing measured since the outage";
+  sim("engine").inject("rpm", 1750);  // the same value, measured again
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1500.0);
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, LeavingParkSlewsFromParkAndParkingSlewsToPark) {
+  build(kPanel, ", slew: 270");  // 270 deg/s: 1000 us/s through the table
+  sim("engine").inject("rpm", 3500);
+  spin(300ms);
+  sim("engine").report_stale("rpm");
+  spin(300ms);
+  sim("engine").inject("rpm", 3500);
+  spin(300ms);
+  const auto w = values(writes("servo.0"));
+  ASSERT_GE(w.size(), 10u);
+  EXPECT_EQ(w.front(), 1000.0);
+  EXPECT_EQ(guarantee(), "") << "every step within the slew, park while stale";
+}
+
+TEST_F(Fixture, OnStaleHoldKeepsTheLastDeviceValue) {
+  build(panel_with(", on_stale: hold"));
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  sim("engine").report_stale("rpm");
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.0")), (std::vector<double>{1000.0, 1500.0}));
+  sim("engine").inject("rpm", 3500);
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.0")).back(), 2000.0);
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, ASelectorIsMeasuredOnlyWhenEveryPositionReported) {
+  build(R"(panel: t
+devices:
+  sel: { driver: sim, channels: { p1: { generate: silent }, p2: { generate: silent }, p3: { generate: silent } } }
+  gauges: { driver: sim }
+inputs:
+  - { positions: [sel/p1, sel/p2, sel/p3], values: [1, 2, 3], none: 0, to: sim/mags }
+outputs:
+  - { from: sim/mags, to: gauges/lamp.0, park: -1 }
+)");
+  const auto mags = *rt->names().find("sim/mags");
+  sim("sel").inject("p2", 1);
+  spin(20ms);
+  EXPECT_EQ(rt->freshness(mags), Freshness::unknown) << "two positions have not said where they are";
+  sim("sel").inject("p1", 0);
+  sim("sel").inject("p3", 0);
+  spin(20ms);
+  EXPECT_EQ(rt->freshness(mags), Freshness::fresh);
+  EXPECT_EQ(values(writes("lamp.0")), (std::vector<double>{-1.0, 2.0}));
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, StopSlewsEveryOutputToParkAtItsOwnSlew) {
+  build(kPanel, ", slew: 540");  // 2000 us/s
+  sim("engine").inject("rpm", 3500);
+  spin(700ms);
+  ASSERT_EQ(values(writes("servo.0")).back(), 2000.0);
+  bool done = false;
+  const auto before = writes("servo.0").size();
+  rt->begin_stop(2.0, [&] { done = true; });
+  for (int i = 0; i < 200 && !done; ++i) spin(10ms);
+  ASSERT_TRUE(done);
+  const auto w = writes("servo.0");
+  EXPECT_GT(w.size(), before + 10) << "it slewed to park: many steps, not one jump";
+  EXPECT_EQ(w.back().value, 1000.0);
+  EXPECT_GT(w.back().t - w[before].t, 0.3) << "1000 us at 2000 us/s takes half a second";
+  rt->finish_stop();
+  EXPECT_EQ(guarantee(), "");
+}
+
+TEST_F(Fixture, AStopBudgetTooShortForTheSlewEndsAtParkAtTheDeadline) {
+  build(kPanel, ", slew: 27");  // 100 us/s: 10 s from 2000 to park
+  sim("engine").inject("rpm", 3500);
+  spin(20ms);
+  bool done = false;
+  rt->begin_stop(0.2, [&] { done = true; });
+  for (int i = 0; i < 100 && !done; ++i) spin(10ms);
+  ASSERT_TRUE(done);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1000.0) << "at park when the budget ran out";
+  rt->finish_stop();
+}
+
+TEST_F(Fixture, AReloadedOutputHoldsWhereItWasUntilItsInputIsMeasured) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  auto positions = rt->handover();
+  auto next = make(panel_with(""));
+  ASSERT_TRUE(next);
+  next->adopt_positions(positions);
+  const auto before = writes("servo.0").size();
+  rt = std::move(next);
+  rt->start();
+  spin(100ms);
+  EXPECT_EQ(writes("servo.0").size(), before + 1) << "the position is rewritten as it is (1500), no park flicker";
+  EXPECT_EQ(writes("servo.0").back().value, 1500.0);
+  sim("engine").inject("rpm", 3500);
+  spin(20ms);
+  EXPECT_EQ(writes("servo.0").back().value, 2000.0);
+}
+
+TEST_F(Fixture, AReloadedOutputWhoseInputNeverComesParksAfterTheGrace) {
+  build(kPanel);
+  sim("engine").inject("rpm", 1750);
+  spin(20ms);
+  auto positions = rt->handover();
+  auto next = make(panel_with(""));
+  ASSERT_TRUE(next);
+  next->adopt_positions(positions);
+  rt = std::move(next);
+  rt->start();
+  const double started = rt->now();
+  while (rt->now() < started + kReloadGrace + 0.2) spin(50ms);
+  EXPECT_EQ(writes("servo.0").back().value, 1000.0) << "nothing measured within the grace: park";
+}
+
+// Stands in for the X-Plane link (the real one is tested in tests/integration/xplane).
+struct RecordingLink : SimLink {
+  std::vector<std::pair<std::string, double>> writes;
+  void write_dataref(const std::string& name, double value) override { writes.emplace_back(name, value); }
+  void send_command(const std::string&) override {}
+};
+
+const char* kSimPanel = R"(panel: t
+devices:
+  quadrant: { driver: sim, channels: { throttle: { generate: silent } } }
+  gauges: { driver: sim }
+inputs:
+  - { from: quadrant/throttle, to: "sim/throttle[0]", calibrate: [[0, 0], [1000, 1]] }
+outputs:
+  - { from: sim/asi, to: gauges/servo.0, calibrate: [[0, 1000], [200, 2000]], park: 0 }
+)";
+
+TEST_F(Fixture, ALeverAtRestIsSentWhenTheLinkComesUpAndAfterARestart) {
+  rt = make(kSimPanel, true);
+  RecordingLink link;
+  rt->set_sim_link(&link);
+  rt->start();
+  sim("quadrant").inject("throttle", 400);  // the one sample the lever ever sends
+  spin(20ms);
+  ASSERT_EQ(link.writes.size(), 1u);
+  link.writes.clear();
+  rt->on_sim_state(true, "X-Plane answering");  // the link comes up after the sample
+  rt->send_local_state();
+  ASSERT_EQ(link.writes.size(), 1u);
+  EXPECT_EQ(link.writes[0], std::make_pair(std::string("sim/throttle[0]"), 0.4));
+  rt->on_sim_state(false, "no data for 2 s");  // X-Plane restarts
+  rt->on_sim_state(true, "X-Plane answering");
+  rt->send_local_state();
+  EXPECT_EQ(link.writes.size(), 2u) << "the restarted sim learns the lever's position again";
+  rt->set_sim_link(nullptr);
+}
+
+TEST_F(Fixture, AnUnmeasuredOrStaleLocalValueIsNeverSent) {
+  rt = make(kSimPanel, true);
+  RecordingLink link;
+  rt->set_sim_link(&link);
+  rt->start();
+  rt->send_local_state();
+  EXPECT_TRUE(link.writes.empty()) << "the lever has not said where it is";
+  sim("quadrant").inject("throttle", 400);
+  spin(20ms);
+  sim("quadrant").report_stale("throttle");
+  spin(20ms);
+  link.writes.clear();
+  rt->send_local_state();
+  EXPECT_TRUE(link.writes.empty()) << "stale: its last value is not the lever's position now";
+  rt->set_sim_link(nullptr);
+}
+
+TEST_F(Fixture, SimDatarefsAreUnknownUntilTheirFirstAnswerAndStaleAfterSilence) {
+  rt = make(kSimPanel, true);
+  rt->start();
+  spin(20ms);
+  const auto asi = *rt->names().find("sim/asi");
+  EXPECT_EQ(rt->freshness(asi), Freshness::unknown);
+  EXPECT_EQ(values(writes("servo.0")), std::vector<double>{1000.0});
+  rt->on_sim_value("sim/asi", 100);
+  rt->on_sim_state(true, "X-Plane answering");
+  spin(20ms);
+  EXPECT_EQ(rt->freshness(asi), Freshness::fresh);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1500.0);
+  rt->on_sim_state(false, "no data for 2 s");
+  spin(20ms);
+  EXPECT_EQ(rt->freshness(asi), Freshness::stale);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1000.0);
+  rt->on_sim_state(true, "X-Plane answering");  // live again, but this dataref has not come yet
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1000.0);
+  rt->on_sim_value("sim/asi", 120);
+  spin(20ms);
+  EXPECT_EQ(values(writes("servo.0")).back(), 1600.0);
+  EXPECT_EQ(guarantee(), "");
+}
+
+}  // namespace
+}  // namespace pb::daemon
