@@ -40,9 +40,13 @@ struct Judge {
     }
     if (not_fresh) {
       if ((rule.hold && !stopping) || !rule.park) {
-        if (!(rule.park && std::fabs(w.value - *rule.park) <= rule.tolerance && (!last || last->value == w.value)))
+        // Holding: the device keeps what it had. Writing that again (a reloaded driver that
+        // must drive its servo again) moves nothing; anything else does.
+        const bool same = last && std::fabs(w.value - last->value) <= rule.tolerance;
+        const bool park_first = !last && rule.park && std::fabs(w.value - *rule.park) <= rule.tolerance;
+        if (!same && !park_first)
           problems.push_back(name + ": at t=" + num(w.t) + " wrote " + num(w.value) +
-                             " while a value it reads was not fresh (it should hold: write nothing)");
+                             " while a value it reads was not fresh (it should hold: write nothing new)");
       } else if (!rule.rate) {
         if (std::fabs(w.value - *rule.park) > rule.tolerance)
           problems.push_back(name + ": at t=" + num(w.t) + " wrote " + num(w.value) +

@@ -8,7 +8,8 @@
 //   park while not fresh  every write made while a dependency of the output is unknown or
 //                         stale (and every write after a stop began) moves toward the park
 //                         value and never away (with no slew: is the park value); an output
-//                         with no park value, or `on_stale: hold`, writes nothing new then;
+//                         with no park value, or `on_stale: hold`, writes nothing new then
+//                         (writing its last value again moves nothing and is allowed);
 //   slew                  consecutive writes differ by at most rate * (dt + 2 ms: the time
 //                         stamps' jitter), where rate is the output's slew in device units per
 //                         second;

@@ -51,6 +51,10 @@ TEST(RecordingCheck, AnOutputWithNoParkMustNotWriteWhileUnknown) {
   ASSERT_EQ(p.size(), 1u);
   EXPECT_NE(p[0].find("should hold"), std::string::npos) << p[0];
   EXPECT_EQ(describe(check_recording({kHeaderNoPark, fresh(0.1), write(0.2, 42)})), "");
+  // Held after an outage: its last value again is no movement; another value is.
+  EXPECT_EQ(describe(check_recording({kHeaderNoPark, fresh(0.1), write(0.2, 42), fresh(0.3, "stale"), write(0.4, 42)})),
+            "");
+  EXPECT_EQ(check_recording({kHeaderNoPark, fresh(0.1), write(0.2, 42), fresh(0.3, "stale"), write(0.4, 43)}).size(), 1u);
 }
 
 TEST(RecordingCheck, AfterAStopEveryWriteMovesTowardPark) {

@@ -1,13 +1,17 @@
 # The X-Plane link through the whole daemon (issue 5): the real binary and an in-process host
 # against the fake X-Plane (tests/drivers/xplane) on 127.0.0.1.
 pb_test(NAME test_xplane_panel_run SOURCES test_xplane_panel_run.cpp
-        LIBS pb_fake_xplane nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+        LIBS pb_fake_xplane pb_recording_check nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+# The panel's own values reach X-Plane at every boundary (issue 13): late X-Plane, restart, reload.
+pb_test(NAME test_xplane_panel_sync SOURCES test_xplane_panel_sync.cpp
+        LIBS pb_fake_xplane pb_recording_check nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 pb_test(NAME test_xplane_panel_check SOURCES test_xplane_panel_check.cpp
         LIBS pb_fake_xplane nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 pb_test(NAME test_xplane_panel_host SOURCES test_xplane_panel_host.cpp
         LIBS pb_daemon pb_fake_xplane nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
-foreach(t test_xplane_panel_run test_xplane_panel_check test_xplane_panel_host)
+foreach(t test_xplane_panel_run test_xplane_panel_sync test_xplane_panel_check test_xplane_panel_host)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()
 add_dependencies(test_xplane_panel_run panelbridge)
+add_dependencies(test_xplane_panel_sync panelbridge)
 add_dependencies(test_xplane_panel_check panelbridge)

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "support/child_process.hpp"
+#include "support/recording_check.hpp"
 #include "xplane_panel_fixture.hpp"
 
 namespace pb::test::xp {
@@ -30,6 +31,8 @@ struct Daemon {
   std::vector<Rec> stop(const std::string& channel = "servo.asi") {
     p->signal(SIGTERM);
     EXPECT_EQ(p->wait(), 0) << p->err();
+    // Every run keeps the output guarantee (tests/support/recording_check).
+    EXPECT_EQ(recording::describe(recording::check_recording_file(out.string())), "") << out;
     return read_records(out, channel);
   }
   std::string err() const { return p->err(); }

@@ -94,7 +94,7 @@ struct Workdir {
   fs::path dir = fs::temp_directory_path() / ("pb-xp-" + std::to_string(getpid()) + "-" +
                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
   Workdir() { fs::create_directories(dir); }
-  ~Workdir() { fs::remove_all(dir); }
+  ~Workdir() { if (!getenv("PB_KEEP")) fs::remove_all(dir); }
   fs::path write(const std::string& name, const std::string& text) const {
     std::ofstream(dir / name) << text;
     return dir / name;
