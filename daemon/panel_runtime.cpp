@@ -212,10 +212,9 @@ void PanelRuntime::freshened(DatarefId id) {
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
-  // Each output that reads it turns toward park now, at the outage, not at the propagation or
-  // settling tick that writes it next: a slew step taken meanwhile toward the target from
-  // before the outage would show a value that is no longer measured.
-  const double t = now();
+  // Parked now, not at the next propagation: a slew tick in between must not take another
+  // step with a value that is no longer true.
+  const double t = started_ ? now() : 0;
   for (auto o : outputs_of_dataref_[id]) {
     if (started_) rest_or_track(*outputs_[o], t);
     touch(o);

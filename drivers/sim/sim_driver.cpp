@@ -136,9 +136,12 @@ void SimDriver::come_back(double t) {
       if (context_.recorder) context_.recorder->record(t, name_, out.name, out.value);
     }
   // Every input reports its state once, changed or not: the value it holds now (a replayed
-  // or injected channel: the latest given while away; a generator: computed by tick()).
-  for (auto& in : inputs_)
-    if (!(in.generator && in.generator->kind != GeneratorKind::none) && in.state) emit(in, *in.state, t);
+  // or `generate: none` channel: the latest given while away; a generator: computed by
+  // tick()). A `silent` channel reports only what is injected after.
+  for (auto& in : inputs_) {
+    const bool reports = !in.generator || in.generator->kind == GeneratorKind::none;
+    if (reports && in.state) emit(in, *in.state, t);
+  }
 }
 
 void SimDriver::deliver(ChannelId id, double value, drivers::Clock::time_point when) {
@@ -189,8 +192,9 @@ void SimDriver::tick() {
   for (auto& in : inputs_)
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
-    if (in.generator && in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
-    else if (in.generator && !in.sent) emit(in, in.state.value_or(in.last), t);  // start: its state
+    if (!in.generator || in.generator->kind == GeneratorKind::silent) continue;
+    else if (in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
+    else if (!in.sent) emit(in, in.state.value_or(in.last), t);  // start: its state
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
     for (auto& in : inputs_)
