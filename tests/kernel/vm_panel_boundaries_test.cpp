@@ -235,7 +235,9 @@ std::vector<std::uint8_t> stick(std::uint16_t x, std::uint16_t y) {
 
 // thr = X x 100, rud = Y x 100. On the devices: CAN raw thr x 10 (park 0) and rud x 10 (no
 // park); servo.0 and the Maestro's servo.1 1000 + 10 x thr us at 200 thr/s (2000 us/s), park
-// 0; the stepper 0.3 degree per thr; the lamp lit at thr >= 50 (no park: it holds).
+// 0 (the Maestro's servo.2 the same from rud: channels 1 and 2 of one change set are one Set
+// Multiple Targets); the stepper 0.3 degree per thr; the lamp lit at thr >= 50 (no park: it
+// holds).
 std::string panel(const std::string& bus) {
   return "panel: vm-boundaries\n"
          "devices:\n"
@@ -260,6 +262,7 @@ std::string panel(const std::string& bus) {
          "  - { from: sim/rud, to: bus/rud, calibrate: [[0, 0], [100, 1000]] }\n"
          "  - { from: sim/thr, to: servos/servo.0, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
          "  - { from: sim/thr, to: trim/servo.1, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
+         "  - { from: sim/rud, to: trim/servo.2, calibrate: [[0, 1000], [100, 2000]], slew: 200, park: 0 }\n"
          "  - { from: sim/thr, to: needles/vsi, calibrate: [[0, 0], [100, 30]], slew: 200, park: 0 }\n"
          "  - { from: sim/thr, to: lamps/lamp, threshold: 50 }\n"
          // The same shapes on a sim device: the --record file has their writes for the checker.
@@ -358,7 +361,10 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) 
   PcaSampler pca(bus);
 
   const auto dir = fs::current_path();
-  const std::string cfg = (dir / "vm-boundaries.yaml").string(), rec = (dir / "vm-boundaries.jsonl").string();
+  // The recording goes to the guest's tmpfs, not the run directory (the host's share over 9p):
+  // a slow write there would hold the loop between a value's computation and its time stamp,
+  // and the checker would see a slew step that never happened.
+  const std::string cfg = (dir / "vm-boundaries.yaml").string(), rec = "/tmp/vm-boundaries.jsonl";
   std::ofstream(cfg) << panel(bus);
   const auto t0 = Steady::now();
   Daemon d(cfg, rec, (dir / "vm-boundaries.log").string());
@@ -386,7 +392,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) 
   ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 6400.0; })) << d.log();
   ASSERT_TRUE(eventually([&] { return lamps.value(2) == 1; }));
   EXPECT_GE(joy->get_reports(), 1);
-  EXPECT_GT(maestro.multi.load(), 0) << "a Mini Maestro gets Set Multiple Targets";
+  EXPECT_GT(maestro.multi.load(), 0) << "a Mini Maestro gets a change set as Set Multiple Targets";
 
   // Unplugged: the outputs park (CAN thr at once, the servos at their slew); the lamp and rud
   // hold. Back with the levers elsewhere (thr 80, rud 50): only those values are shown.
@@ -453,12 +459,16 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) 
   EXPECT_EQ(recording::describe(recording::check_writes("bus/rud", can.rud.writes(t0), thr_spans,
                                                         {std::nullopt, std::nullopt, false, 1e-6, 0.3})),
             "");
-  // servo.0 in counts: 2000 us/s is 410 counts/s; sampled every 2 ms (slack: a few counts).
+  // What the devices received is timed by its receiver, and under emulation (TCG, a USB gadget,
+  // a sampler thread) writes the daemon made 4 ms apart arrive bunched: the slew is judged with
+  // 100 ms worth of slack (41 counts, 800 quarter-us), far below the jump to park it is there
+  // to catch (123 counts, 2400). The recording's copy of the same output (rec/servo) is judged
+  // exactly, by the daemon's own times.
   EXPECT_EQ(recording::describe(recording::check_writes("servos/servo.0", pca.off0.writes(t0), thr_spans,
-                                                        {double(counts(1000)), 410.0, false, 3.0, 0.3})),
+                                                        {double(counts(1000)), 410.0, false, 41.0, 0.3})),
             "");
   EXPECT_EQ(recording::describe(recording::check_writes("trim/servo.1", maestro.target1.writes(t0), thr_spans,
-                                                        {4000.0, 8000.0, false, 40.0, 0.3})),
+                                                        {4000.0, 8000.0, false, 800.0, 0.3})),
             "");
   ::close(gs);
 }
