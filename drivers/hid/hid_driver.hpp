@@ -16,8 +16,10 @@
 // that refuses GET_REPORT (EPIPE, EIO, ENOSYS: said once in the log) is read from the first
 // report it sends. After that only changes are delivered.
 // Reports shorter than the descriptor says are decoded zero-filled, as the kernel's HID core
-// does, counted (short_reports(), and in `errors`) and logged once per report id (on_fault:
-// the status line's last error says so).
+// did for its own events while passing the short report on to hidraw unchanged, counted
+// (short_reports(), and in `errors`) and logged once per report id (on_fault: the status
+// line's last error says so). Recent stable kernels (Debian 12's 6.1.0-58 among them) drop a
+// short report in hid-core ("Event data for report N was too short") before hidraw sees it.
 // Outputs: write() updates the report image, flush() (once per loop turn, by the daemon)
 // sends each changed output report once: one report per change set, never one per LED.
 // Output reports are re-sent on reconnect, with the latest values written while away.

@@ -4,6 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
 #include <thread>
 #include <variant>
@@ -252,9 +253,24 @@ TEST(HidDriverInKernel, ADeviceRefusingGetReportIsReadFromItsFirstReportAndSaysS
   drv.stop();
 }
 
-// Issue 13, point 7: a short input report was dropped silently. It is read zero-filled, as the
-// kernel's HID core does, counted, and said once (the status line's last error shows it).
-TEST(HidDriverInKernel, AShortReportIsReadZeroFilledCountedAndSaidOnce) {
+// What the kernel logged (dmesg), for what hid-core says about a report.
+std::string kernel_log() {
+  std::string out;
+  if (FILE* p = ::popen("dmesg 2>/dev/null", "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    ::pclose(p);
+  }
+  return out;
+}
+
+// Issue 13, point 7: a short input report was dropped silently. hid-core used to zero-fill a
+// short report and pass it on to hidraw; recent stable kernels (the 6.1 series included) drop
+// it with "Event data for report N was too short" before hidraw sees it. Either way the driver
+// does what the kernel did: a short report that reaches it is read zero-filled, counted and
+// said once (the status line's last error shows it); one the kernel dropped never arrives, and
+// nothing is delivered or counted for it. The zero-fill itself is tested on the decoder.
+TEST(HidDriverInKernel, AShortReportIsReadZeroFilledOrDroppedAsTheKernelDoes) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-SHORT");
   boost::asio::io_context loop;
   Recorder rec;
@@ -267,16 +283,29 @@ TEST(HidDriverInKernel, AShortReportIsReadZeroFilledCountedAndSaidOnce) {
   ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 900.0; }));
   const auto faults = rec.faults.size();  // GET_REPORT had nothing to answer at open
   dev.input({0x03, 0x01, 0x00, 0x00});  // 3 data bytes of 27: button 1, the axes missing
-  ASSERT_TRUE(run_until(loop, [&] { return rec.last(b1) == 1.0; }));
-  EXPECT_EQ(rec.last(x), 0.0);  // the missing bytes read as zero
+  // A whole report after it (X 901): once that is read, the short one was read or dropped.
+  dev.input(joystick_report(0x00, 0x88, 901, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 901.0; }));
+  const bool kernel_dropped = kernel_log().find("was too short") != std::string::npos;
+  std::printf("the kernel %s the short report\n", kernel_dropped ? "dropped" : "passed on");
+  if (kernel_dropped) {
+    EXPECT_EQ(drv.short_reports(), 0u);
+    EXPECT_EQ(rec.faults.size(), faults);
+    EXPECT_EQ(rec.count(b1), 1u) << "nothing from the dropped report";
+    return drv.stop();
+  }
   EXPECT_EQ(drv.short_reports(), 1u);
   ASSERT_EQ(rec.faults.size(), faults + 1);
   EXPECT_NE(rec.faults.back().find("input report 3 has 3 data bytes, the descriptor says 27"), std::string::npos)
       << rec.faults.back();
-  EXPECT_NE(rec.faults.back().find("zero"), std::string::npos);
+  // Read zero-filled: button 1 on, X at 0 (not its last value), then the whole report again.
+  std::vector<double> xs;
+  for (const auto& smp : rec.samples)
+    if (smp.channel == x) xs.push_back(smp.value);
+  EXPECT_EQ(xs, (std::vector<double>{900, 0, 901}));
+  EXPECT_EQ(rec.count(b1), 3u);  // 0, 1 (the short report), 0
   dev.input({0x03, 0x00, 0x00});
-  ASSERT_TRUE(run_until(loop, [&] { return rec.last(b1) == 0.0; }));
-  EXPECT_EQ(drv.short_reports(), 2u);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.short_reports() == 2; }));
   EXPECT_EQ(rec.faults.size(), faults + 1);  // counted, said once
   EXPECT_GE(drv.counters().errors, 2u);
   drv.stop();
