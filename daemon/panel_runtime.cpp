@@ -121,6 +121,25 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
   }
 }
 
+void PanelRuntime::on_samples(Device& d, std::span<const drivers::Sample> batch, drivers::Clock::time_point when) {
+  Batch scope(*this);
+  // Folded: a channel only axes read that comes again later in the batch is applied there
+  // (an axis's value is its latest; a switch or an encoder needs every edge).
+  for (std::uint32_t i = 0; i < batch.size(); ++i)
+    if (batch[i].channel < d.last_in_batch.size()) d.last_in_batch[batch[i].channel] = i;
+  for (std::uint32_t i = 0; i < batch.size(); ++i) {
+    const auto ch = batch[i].channel;
+    if (ch < d.foldable.size() && d.foldable[ch] && d.last_in_batch[ch] != i) continue;
+    on_sample(d, ch, batch[i].value, when);
+  }
+}
+
+void PanelRuntime::end_batch() {
+  if (--batch_depth_ > 0 || !propagate_wanted_) return;
+  propagate_wanted_ = false;
+  if (started_) propagate();
+}
+
 void PanelRuntime::on_stale(Device& d, drivers::ChannelId ch) {
   // The input holds its last value on the bus, but the outputs it feeds park (or hold, per
   // output) until a fresh sample comes: a needle never shows a value nobody measured.
@@ -243,6 +262,11 @@ void PanelRuntime::on_sim_value(DatarefId id, double value) {
   if (fresh_.measured(id)) freshened(id);
 }
 
+void PanelRuntime::on_sim_values(std::span<const std::pair<DatarefId, double>> values) {
+  Batch scope(*this);
+  for (const auto& [id, v] : values) on_sim_value(id, v);
+}
+
 void PanelRuntime::on_sim_value(std::string_view name, double value) {
   if (auto id = names_->find(name)) on_sim_value(*id, value);
 }
@@ -265,6 +289,10 @@ void PanelRuntime::touch(std::uint32_t o) {
 }
 
 void PanelRuntime::schedule_propagate() {
+  if (batch_depth_ > 0) {
+    propagate_wanted_ = true;  // the batch's end propagates
+    return;
+  }
   if (propagate_posted_ || !started_) return;
   propagate_posted_ = true;
   boost::asio::post(*loop_, [this, alive = alive_] {

@@ -124,6 +124,9 @@ class PanelRuntime {
   // A value from the sim (its dataref must be in sim_datarefs()).
   void on_sim_value(DatarefId id, double value);
   void on_sim_value(std::string_view name, double value);
+  // The values of one X-Plane packet: applied, then evaluated and written once, at once (the
+  // latency is per packet, not per frame).
+  void on_sim_values(std::span<const std::pair<DatarefId, double>> values);
   void on_sim_state(bool live, std::string_view why);
   // Sends the value of every fresh local dataref to the sim (when the link becomes live, after
   // a resubscribe, an X-Plane restart, a reload). Unknown and stale ones are not sent.
@@ -146,6 +149,14 @@ class PanelRuntime {
  private:
   PanelRuntime();
   void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
+  void on_samples(Device& d, std::span<const drivers::Sample> batch, drivers::Clock::time_point when);
+  // While a batch is applied, propagation waits for its end; then it runs once, at once.
+  struct Batch {
+    explicit Batch(PanelRuntime& rt) : rt(rt) { ++rt.batch_depth_; }
+    ~Batch() { rt.end_batch(); }
+    PanelRuntime& rt;
+  };
+  void end_batch();
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
   void publish(Input& in, double value);
@@ -161,6 +172,7 @@ class PanelRuntime {
   void propagate();
   void update_output(Output& out, double t);
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
+  void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
   void flush_writes();  // flush() every device written since the last call
   void arm_release(double at);
@@ -204,6 +216,8 @@ class PanelRuntime {
   double release_timer_at_ = 0;
   bool release_armed_ = false;
   bool propagate_posted_ = false;
+  int batch_depth_ = 0;             // inside on_samples() or on_sim_values()
+  bool propagate_wanted_ = false;   // something changed inside the batch
   bool tick_armed_ = false;
   bool started_ = false;
   bool adopted_ = false;   // adopt_positions() ran: a reload

@@ -285,6 +285,15 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
     if (rt->inputs_[i]->follows_sim) rt->follower_[rt->inputs_[i]->dataref] = i;
   rt->touched_.reserve(rt->outputs_.size());
   rt->written_devices_.reserve(rt->devices_.size());
+  for (auto& d : rt->devices_) {
+    d->last_in_batch.assign(d->routes.size(), 0);
+    d->foldable.assign(d->routes.size(), 0);
+    for (std::size_t ch = 0; ch < d->routes.size(); ++ch) {
+      bool axes = !d->routes[ch].empty();
+      for (const auto& r : d->routes[ch]) axes = axes && rt->inputs_[r.input]->axis.has_value();
+      d->foldable[ch] = axes;
+    }
+  }
   rt->wire_freshness();
   if (diags.error_count() > errors) return nullptr;
   return rt;

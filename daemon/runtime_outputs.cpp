@@ -43,6 +43,10 @@ void PanelRuntime::update_output(Output& out, double t) {
 void PanelRuntime::rest_or_track(Output& out, double t) {
   out.waiting = stopping_ || !fresh_.all_fresh(out.deps);
   if (!out.waiting) return;  // unparked in update_output(), once the fresh target is set
+  rest(out, t);
+}
+
+void PanelRuntime::rest(Output& out, double t) {
   if (stopping_) return out.chain.park(t);
   // Just reloaded, and its values are only not measured yet (none went stale): it stays where
   // the previous panel left it while the new drivers deliver their first samples.

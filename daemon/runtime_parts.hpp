@@ -27,8 +27,14 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   std::vector<double> raw;                 // last raw value per bound input channel
   std::vector<std::uint32_t> inputs;       // every input fed by this device, once each
 
+  std::vector<char> foldable;              // per bound input channel: only axes read it
+  std::vector<std::uint32_t> last_in_batch;  // scratch of on_samples: a channel's last index
+
   void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point t) override {
     runtime->on_sample(*this, ch, value, t);
+  }
+  void on_samples(std::span<const drivers::Sample> batch, drivers::Clock::time_point t) override {
+    runtime->on_samples(*this, batch, t);
   }
   void on_stale(drivers::ChannelId ch) override { runtime->on_stale(*this, ch); }
   void on_state(drivers::DeviceState s, std::string_view why) override { runtime->on_device_state(*this, s, why); }

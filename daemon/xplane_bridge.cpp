@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "daemon/log.hpp"
+#include "drivers/xplane/xplane_wire.hpp"
 
 namespace pb::daemon {
 
@@ -39,6 +40,8 @@ void XPlaneBridge::attach(PanelRuntime& runtime) {
   slot_names_ = runtime.sim_datarefs();
   for (auto& name : runtime.followed_datarefs()) slot_names_.push_back(std::move(name));
   slot_values_.assign(slot_names_.size(), std::nan(""));
+  packet_.clear();
+  packet_.reserve(xplane::wire::kMaxRrefPairs);
   // What the sim sent is handed over only while the link is live: those values were measured
   // since the last outage. A silent link's last values are stale; the new runtime waits.
   const bool live = link_->live();
@@ -72,7 +75,13 @@ void XPlaneBridge::send_command(const std::string& command) { link_->send_comman
 void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
   if (slot >= slot_ids_.size()) return;
   slot_values_[slot] = value;
-  if (runtime_) runtime_->on_sim_value(slot_ids_[slot], value);
+  packet_.emplace_back(slot_ids_[slot], value);
+}
+
+void XPlaneBridge::on_values_done() {
+  // One packet, one evaluation, now: a frame's later packets do not delay its first.
+  if (runtime_) runtime_->on_sim_values(packet_);
+  packet_.clear();
 }
 
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {

@@ -34,6 +34,7 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   void send_command(const std::string& command) override;
   // LinkListener
   void on_value(std::size_t slot, std::string_view dataref, double value) override;
+  void on_values_done() override;
   void on_link_state(bool live, std::string_view why) override;
   void on_resubscribed() override;
 
@@ -46,6 +47,8 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   // the new runtime, so its gauges do not park or read 0 until the next packet.
   std::vector<std::string> slot_names_;
   std::vector<double> slot_values_;
+  // The values of the packet being delivered (reserved for the most one RREF answer holds).
+  std::vector<std::pair<DatarefId, double>> packet_;
 };
 
 }  // namespace pb::daemon

@@ -19,12 +19,16 @@
 // release(channel) asks an output to stop driving (servo pulse off, stepper coils off) where it
 // is; the next write() drives it again. The daemon calls it after a park value was written to
 // an output whose panel entry says `off_when_parked: true`.
-// Samples and state changes are delivered to DriverEvents on the loop thread.
+// Samples and state changes are delivered to DriverEvents on the loop thread. A driver that
+// reads several channels at one moment (a HID report, a CAN read burst, a Modbus reply, a sim
+// tick) delivers them as one batch (on_samples): the daemon applies them all, then evaluates
+// and writes once, so the work per batch is paid once, not per channel.
 #include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -51,6 +55,12 @@ struct ChannelInfo {
   std::string detail;     // free text: range, type, units
 };
 
+// One channel's new value in a batch (DriverEvents::on_samples).
+struct Sample {
+  ChannelId channel = 0;
+  double value = 0;
+};
+
 struct Counters {
   std::uint64_t samples_in = 0;
   std::uint64_t writes_out = 0;
@@ -64,6 +74,12 @@ class DriverEvents {
   virtual ~DriverEvents() = default;
   // A new value of a bound input channel. `t` is when the device produced it.
   virtual void on_sample(ChannelId channel, double value, Clock::time_point t) = 0;
+  // Values of several bound input channels measured at `t` (the span is valid for the call).
+  // In order: a channel that appears twice had both values, the later one last. The daemon
+  // evaluates and writes before it returns: it may call this driver's write() and flush().
+  virtual void on_samples(std::span<const Sample> samples, Clock::time_point t) {
+    for (const auto& s : samples) on_sample(s.channel, s.value, t);
+  }
   // A bound input channel has no fresh value (device timeout, signal timeout).
   virtual void on_stale(ChannelId /*channel*/) {}
   virtual void on_state(DeviceState state, std::string_view reason) = 0;

@@ -60,10 +60,4 @@ Freshness FreshnessTable::state(DatarefId id) const {
   return stamp_[id] == now ? Freshness::fresh : Freshness::stale;
 }
 
-bool FreshnessTable::all_fresh(std::span<const DatarefId> ids) const {
-  for (DatarefId id : ids)
-    if (!fresh(id)) return false;
-  return true;
-}
-
 }  // namespace pb

@@ -49,13 +49,23 @@ class FreshnessTable {
   bool outage(SourceId s);
 
   Freshness state(DatarefId id) const;
-  bool fresh(DatarefId id) const { return state(id) == Freshness::fresh; }
+  // Inline: asked for every output an update touches.
+  bool fresh(DatarefId id) const {
+    if (id >= stamp_.size() || stamp_[id] == 0) return false;
+    const SourceId s = source_[id];
+    return stamp_[id] == (s == kNoSource ? 1u : epoch_[s]);
+  }
   // True when every id is fresh (an empty list is fresh: a constant needs no measurement).
-  bool all_fresh(std::span<const DatarefId> ids) const;
+  bool all_fresh(std::span<const DatarefId> ids) const {
+    for (DatarefId id : ids)
+      if (!fresh(id)) return false;
+    return true;
+  }
   std::uint32_t epoch(SourceId s) const { return s < epoch_.size() ? epoch_[s] : 0; }
 
  private:
-  // Epochs start at 1; stamp 0 means never measured.
+  // Epochs start at 1 (a dataref with no source lives in epoch 1 for ever); stamp 0 means
+  // never measured.
   std::vector<std::uint32_t> epoch_;      // per source
   std::vector<std::uint32_t> live_;       // per source: datarefs fed by it that are fresh (counts)
   std::vector<SourceId> source_;          // per dataref

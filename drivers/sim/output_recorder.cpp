@@ -10,6 +10,7 @@ std::optional<std::string> OutputRecorder::open(const std::string& path, bool tr
   std::lock_guard lock(mutex_);
   if (file_) std::fclose(file_);
   file_ = std::fopen(path.c_str(), truncate ? "w" : "a");
+  active_ = keep_ || file_;
   if (!file_) return "cannot open record file " + path + ": " + std::strerror(errno);
   return std::nullopt;
 }
@@ -54,8 +55,9 @@ void OutputRecorder::write_line(const std::string& line) {
 }
 
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
-  std::lock_guard lock(mutex_);
   if (observer_) observer_(t, device, channel, value);
+  if (!active_.load(std::memory_order_relaxed)) return;
+  std::lock_guard lock(mutex_);
   if (keep_) records_.push_back({t, device, channel, value, false});
   if (!file_ && !keep_) return;
   char buf[40];
@@ -78,10 +80,7 @@ void OutputRecorder::record_note(double t, const std::string& fields) {
   write_line(buf + fields.substr(1));
 }
 
-bool OutputRecorder::active() const {
-  std::lock_guard lock(mutex_);
-  return keep_ || file_ != nullptr;
-}
+bool OutputRecorder::active() const { return active_.load(std::memory_order_relaxed); }
 
 void OutputRecorder::flush() {
   std::lock_guard lock(mutex_);

@@ -9,6 +9,7 @@
 // One recorder serves every sim device of a run and outlives reloads, so a run's file is one
 // continuous record.
 #include <cstdio>
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -42,11 +43,15 @@ class OutputRecorder {
   // Every line so far (writes, releases, notes) in order, as written to the file (kept in
   // memory like records()).
   std::vector<std::string> lines() const;
-  void keep_in_memory(bool keep) { keep_ = keep; }
+  void keep_in_memory(bool keep) {
+    std::lock_guard lock(mutex_);
+    keep_ = keep;
+    active_ = keep_ || file_;
+  }
   // Something is kept: in memory or in a file (callers skip building notes otherwise).
   bool active() const;
-  // Called on every record (benchmarks measure write times with it); not thread-safe to set
-  // while recording.
+  // Called on every record, outside the lock (benchmarks measure write times with it); not
+  // thread-safe to set while recording.
   using Observer = std::function<void(double t, const std::string& device, const std::string& channel, double value)>;
   void set_observer(Observer o) { observer_ = std::move(o); }
 
@@ -55,6 +60,9 @@ class OutputRecorder {
   mutable std::mutex mutex_;
   std::FILE* file_ = nullptr;
   bool keep_ = true;
+  // keep_ || file_, read without the lock on the write path: a panel that records nothing pays
+  // for nothing (set under the lock, before recording starts, like the observer).
+  std::atomic<bool> active_{true};
   std::vector<Record> records_;
   std::vector<std::string> lines_;
   Observer observer_;

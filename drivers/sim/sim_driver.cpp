@@ -89,6 +89,7 @@ void SimDriver::start(boost::asio::io_context& loop, drivers::DriverEvents& even
   loop_ = &loop;
   events_ = &events;
   timer_ = std::make_unique<boost::asio::steady_timer>(loop);
+  batch_.reserve(inputs_.size() * 2);  // a tick emits each input once; a replay line or two more
   state_ = DeviceState::online;
   events_->on_state(state_, "simulated device ready");
   // Replay lines already in the past (a slow start, a reload mid-run) are not replayed in a
@@ -129,7 +130,18 @@ void SimDriver::update_dropout(double t) {
 
 void SimDriver::deliver(ChannelId id, double value, drivers::Clock::time_point when) {
   ++counters_.samples_in;
+  if (batching_) {  // a tick or an injected batch: delivered together at its end
+    batch_.push_back({id, value});
+    batch_time_ = when;
+    return;
+  }
   events_->on_sample(id, value, when);
+}
+
+void SimDriver::deliver_batch() {
+  batching_ = false;
+  if (!batch_.empty()) events_->on_samples(batch_, batch_time_);
+  batch_.clear();
 }
 
 drivers::Clock::time_point SimDriver::at(double t) const {
@@ -171,6 +183,7 @@ void SimDriver::emit(Input& in, double value, double t) {
 void SimDriver::tick() {
   const double t = now();
   update_dropout(t);
+  batching_ = true;  // one tick, one batch: every channel it changed, with one time stamp
   for (auto& in : inputs_)
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
@@ -182,6 +195,7 @@ void SimDriver::tick() {
     for (auto& in : inputs_)
       if (in.name == line.channel) emit(in, line.value, t);
   }
+  deliver_batch();
   arm();
 }
 
@@ -241,6 +255,19 @@ std::vector<drivers::ChannelInfo> SimDriver::channels() const {
 
 void SimDriver::inject(std::string_view channel, double value) {
   if (auto it = input_index_.find(channel); it != input_index_.end()) emit(inputs_[it->second], value, now());
+}
+
+void SimDriver::inject(std::span<const Injection> values) {
+  const double t = now();
+  batching_ = true;
+  for (const auto& [channel, value] : values)
+    if (channel < inputs_.size()) emit(inputs_[channel], value, t);
+  deliver_batch();
+}
+
+std::optional<drivers::ChannelId> SimDriver::input_channel(std::string_view name) const {
+  if (auto it = input_index_.find(name); it != input_index_.end()) return static_cast<drivers::ChannelId>(it->second);
+  return std::nullopt;
 }
 
 void SimDriver::report_stale(std::string_view channel) {

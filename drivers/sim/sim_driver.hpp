@@ -43,6 +43,11 @@ class SimDriver final : public drivers::Driver {
 
   // Test hook: a new value of an input channel, delivered at once (as a real device would).
   void inject(std::string_view channel, double value);
+  // Test and bench hook: new values of several bound inputs, delivered as one batch (as one
+  // HID report or CAN burst is), by the ids input_channel() gives.
+  using Injection = std::pair<drivers::ChannelId, double>;
+  void inject(std::span<const Injection> values);
+  std::optional<drivers::ChannelId> input_channel(std::string_view name) const;
   double last_output(std::string_view channel) const;
   // Test hook: the channel has no fresh value (as a CAN signal past its timeout reports).
   void report_stale(std::string_view channel);
@@ -59,6 +64,7 @@ class SimDriver final : public drivers::Driver {
   void arm();
   void emit(Input& in, double value, double t);
   void deliver(drivers::ChannelId id, double value, drivers::Clock::time_point when);
+  void deliver_batch();  // what deliver() collected while batching_
   drivers::Clock::time_point at(double t) const;  // run time -> clock time
   bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
   void update_dropout(double t);
@@ -79,6 +85,9 @@ class SimDriver final : public drivers::Driver {
   drivers::DeviceState state_ = drivers::DeviceState::offline;
   drivers::Counters counters_;
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
+  bool batching_ = false;
+  std::vector<drivers::Sample> batch_;  // reserved for every input at start(): no allocation
+  drivers::Clock::time_point batch_time_{};
 };
 
 }  // namespace pb::sim

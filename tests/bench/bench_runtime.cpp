@@ -1,11 +1,19 @@
-// bench_runtime: a whole panel in one process on sim devices. 256 input channels, each
-// feeding one dataref, one OBJ8 block and one servo output; every input changes at RATE Hz
-// (default 1000). Measures, on the loop thread (the only thread):
-//   - input-sample-to-output-write latency: from SimDriver::inject() of a channel to the
-//     sim gauge's write() of the output that channel drives, p50/p99/max;
-//   - CPU seconds per second (CLOCK_THREAD_CPUTIME_ID), injection included;
-//   - idle CPU: the same panel with nothing changing.
+// bench_runtime: a whole panel in one process on sim devices, on the loop thread (the only
+// thread). Three loads, each in the same run:
+//   full    N inputs (default 256), each feeding one dataref, one OBJ8 block and one servo
+//           output, every input changing at RATE Hz (default 1000), delivered as one batch per
+//           round (as one HID report or CAN burst carries many channels): CPU per sample, and
+//           the latency from a sample's arrival (the batch's injection) to its output's write
+//           (the sim gauge's write), p50/p99/max;
+//   sparse  32 inputs at 100 Hz each, every sample its own wake-up (phases spread over the
+//           period): CPU per wake-up, the cost of the loop around the work;
+//   idle    nothing changes: the loop should sleep.
+// CPU is CLOCK_THREAD_CPUTIME_ID, the injection included.
 // usage: bench_runtime [seconds=5] [rate_hz=1000] [channels=256]
+//        bench_runtime --count [rounds=2000] [channels=256]   (for callgrind: no timers, no
+//        sleeping; `rounds` full batches, then rounds*8 single-sample wake-ups, each a poll of
+//        the loop; instruction counts per sample are then exact and repeatable:
+//        valgrind --tool=callgrind --toggle-collect='*inject*' build/bin/bench_runtime --count)
 #include <time.h>
 
 #include <algorithm>
@@ -14,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,12 +37,12 @@ namespace {
 double thread_cpu() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + ts.tv_nsec * 1e-9;
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 std::string panel_text(int n) {
   std::string s = "panel: bench\ndevices:\n  in:\n    driver: sim\n    channels:\n";
-  for (int i = 0; i < n; ++i) s += "      ch." + std::to_string(i) + ": { generate: none }\n";
+  for (int i = 0; i < n; ++i) s += "      ch." + std::to_string(i) + ": { generate: silent }\n";
   s += "  gauges: { driver: sim }\ninputs:\n";
   for (int i = 0; i < n; ++i)
     s += "  - from: in/ch." + std::to_string(i) + "\n    to: bench/value[" + std::to_string(i) +
@@ -45,7 +54,7 @@ std::string panel_text(int n) {
   s += "outputs:\n";
   for (int i = 0; i < n; ++i)
     s += "  - { from: a" + std::to_string(i) + ".rotation, to: gauges/servo." + std::to_string(i) +
-         ", calibrate: [[0, 1000], [270, 2000]], limits: [900, 2100] }\n";
+         ", calibrate: [[0, 1000], [270, 2000]], limits: [900, 2100], park: 0 }\n";
   return s;
 }
 
@@ -55,90 +64,145 @@ double pct(std::vector<double>& v, double p) {
   return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
 }
 
+struct Panel {
+  boost::asio::io_context loop;
+  std::shared_ptr<sim::OutputRecorder> recorder = std::make_shared<sim::OutputRecorder>();
+  std::unique_ptr<daemon::PanelRuntime> rt;
+  sim::SimDriver* in = nullptr;
+  std::vector<drivers::ChannelId> ids;
+  Clock::time_point epoch;
+
+  bool build(int n) {
+    Diagnostics diags;
+    auto panel = config::load_panel_text(panel_text(n), "bench.yaml", diags);
+    if (!panel) {
+      std::fputs(diags.format().c_str(), stderr);
+      return false;
+    }
+    recorder->keep_in_memory(false);
+    daemon::PanelRuntime::Options opt;
+    opt.recorder = recorder;
+    epoch = opt.epoch;
+    rt = daemon::PanelRuntime::build(*panel, loop, opt, diags);
+    if (!rt) {
+      std::fputs(diags.format().c_str(), stderr);
+      return false;
+    }
+    rt->start();
+    in = &dynamic_cast<sim::SimDriver&>(*rt->device("in"));
+    for (int i = 0; i < n; ++i) ids.push_back(*in->input_channel("ch." + std::to_string(i)));
+    return true;
+  }
+  double since_epoch() const { return std::chrono::duration<double>(Clock::now() - epoch).count(); }
+};
+
+// Runs `tick` every `period` on p's loop for `seconds`; returns {wall, cpu} seconds.
+std::pair<double, double> drive(Panel& p, double period, double seconds, const std::function<void()>& tick) {
+  boost::asio::steady_timer timer(p.loop);
+  const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  auto next = Clock::now();
+  std::function<void()> arm = [&] {
+    tick();
+    next += step;
+    timer.expires_at(next);
+    timer.async_wait([&](const boost::system::error_code& ec) {
+      if (!ec) arm();
+    });
+  };
+  p.loop.restart();
+  const double cpu0 = thread_cpu();
+  const auto wall0 = Clock::now();
+  arm();
+  p.loop.run_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return {wall, thread_cpu() - cpu0};
+}
+
 }  // namespace
 
+// The same two loads without timers, for instruction counts.
+int count_mode(int rounds, int n) {
+  Panel full;
+  if (!full.build(n)) return 1;
+  std::vector<sim::SimDriver::Injection> batch(static_cast<std::size_t>(n));
+  for (int r = 0; r < rounds; ++r) {
+    for (int i = 0; i < n; ++i)
+      batch[static_cast<std::size_t>(i)] = {full.ids[static_cast<std::size_t>(i)], static_cast<double>((r * 7 + i) % 1024)};
+    full.in->inject(batch);
+    full.loop.restart();
+    full.loop.poll();
+  }
+  Panel sparse;
+  if (!sparse.build(32)) return 1;
+  for (long long w = 0; w < rounds * 8LL; ++w) {
+    const auto i = static_cast<std::size_t>(w % 32);
+    const sim::SimDriver::Injection one{sparse.ids[i], static_cast<double>((w / 32 * 7 + static_cast<long long>(i)) % 1024)};
+    sparse.in->inject(std::span<const sim::SimDriver::Injection>(&one, 1));
+    sparse.loop.restart();
+    sparse.loop.poll();
+  }
+  std::printf("count mode: %d batches of %d samples, %d single-sample wake-ups\n", rounds, n, rounds * 8);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--count")
+    return count_mode(argc > 2 ? std::atoi(argv[2]) : 2000, argc > 3 ? std::atoi(argv[3]) : 256);
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
   const double rate = argc > 2 ? std::atof(argv[2]) : 1000.0;
   const int n = argc > 3 ? std::atoi(argv[3]) : 256;
 
-  boost::asio::io_context loop;
-  Diagnostics diags;
-  auto panel = config::load_panel_text(panel_text(n), "bench.yaml", diags);
-  if (!panel) {
-    std::fputs(diags.format().c_str(), stderr);
-    return 1;
-  }
-  auto recorder = std::make_shared<sim::OutputRecorder>();
-  recorder->keep_in_memory(false);
-  daemon::PanelRuntime::Options opt;
-  opt.recorder = recorder;
-  const auto epoch = opt.epoch;
-  auto rt = daemon::PanelRuntime::build(*panel, loop, opt, diags);
-  if (!rt) {
-    std::fputs(diags.format().c_str(), stderr);
-    return 1;
-  }
-  rt->start();
-  auto& in = dynamic_cast<sim::SimDriver&>(*rt->device("in"));
-  std::vector<std::string> names;
-  for (int i = 0; i < n; ++i) names.push_back("ch." + std::to_string(i));
-
-  std::vector<double> inject_t(n, 0);
+  // full: every input at `rate`, one batch per round.
+  Panel full;
+  if (!full.build(n)) return 1;
   std::vector<double> latencies;
   latencies.reserve(static_cast<std::size_t>(seconds * rate * n) + 16);
+  double batch_t = 0;
   bool measuring = false;
-  recorder->set_observer([&](double t, const std::string&, const std::string& ch, double) {
-    if (!measuring) return;
-    const int i = std::atoi(ch.c_str() + 6);  // "servo.N"
-    if (i >= 0 && i < n && inject_t[i] > 0) latencies.push_back(t - inject_t[i]);
+  full.recorder->set_observer([&](double t, const std::string&, const std::string&, double) {
+    if (measuring) latencies.push_back(t - batch_t);
   });
-  auto since_epoch = [&] { return std::chrono::duration<double>(Clock::now() - epoch).count(); };
-
-  // Idle: nothing changes; the loop should sleep.
-  double cpu0 = thread_cpu();
-  loop.run_for(std::chrono::milliseconds(static_cast<int>(std::min(2.0, seconds) * 1000)));
-  const double idle_cpu = (thread_cpu() - cpu0) / std::min(2.0, seconds);
-
-  // Load: every channel gets a new value at `rate` Hz.
-  boost::asio::steady_timer timer(loop);
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
-  auto next = Clock::now();
+  // Idle first: nothing changes; the loop should sleep.
+  const auto idle = drive(full, 3600, std::min(2.0, seconds), [] {});
+  std::vector<sim::SimDriver::Injection> batch(static_cast<std::size_t>(n));
   long long round = 0;
-  std::function<void()> tick = [&] {
-    ++round;
-    for (int i = 0; i < n; ++i) {
-      inject_t[i] = since_epoch();
-      // A triangle wave so every round changes every value.
-      in.inject(names[i], static_cast<double>((round * 7 + i) % 1024));
-    }
-    next += period;
-    timer.expires_at(next);
-    timer.async_wait([&](const boost::system::error_code& ec) {
-      if (!ec) tick();
-    });
-  };
   measuring = true;
-  loop.restart();
-  cpu0 = thread_cpu();
-  const auto wall0 = Clock::now();
-  tick();
-  loop.run_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
-  const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
-  const double cpu = (thread_cpu() - cpu0) / wall;
+  const auto [wall, cpu] = drive(full, 1.0 / rate, seconds, [&] {
+    ++round;
+    // A triangle wave so every round changes every value.
+    for (int i = 0; i < n; ++i) batch[static_cast<std::size_t>(i)] = {full.ids[static_cast<std::size_t>(i)],
+                                                                       static_cast<double>((round * 7 + i) % 1024)};
+    batch_t = full.since_epoch();
+    full.in->inject(batch);
+  });
   measuring = false;
   const double samples = static_cast<double>(round) * n;
 
-  std::printf("bench_runtime: %d inputs -> %d outputs, every input at %.0f Hz, %.1f s\n", n, n, rate, wall);
+  // sparse: 32 inputs at 100 Hz, one sample per wake-up.
+  Panel sparse;
+  if (!sparse.build(32)) return 1;
+  long long wakes = 0;
+  const auto [swall, scpu] = drive(sparse, 1.0 / (32 * 100.0), seconds, [&] {
+    const auto i = static_cast<std::size_t>(wakes % 32);
+    const sim::SimDriver::Injection one{sparse.ids[i], static_cast<double>((wakes / 32 * 7 + static_cast<long long>(i)) % 1024)};
+    ++wakes;
+    sparse.in->inject(std::span<const sim::SimDriver::Injection>(&one, 1));
+  });
+
+  std::printf("bench_runtime: %d inputs -> %d outputs at %.0f Hz (batched per round), %.1f s; "
+              "32 inputs at 100 Hz (one sample per wake-up)\n", n, n, rate, wall);
   std::printf("| measure | value | goal |\n|---|---|---|\n");
   std::printf("| samples delivered | %.0f (%.0f /s) | |\n", samples, samples / wall);
-  std::printf("| output writes | %zu | |\n", latencies.size());
-  std::printf("| latency p50 | %.1f us | |\n", pct(latencies, 0.50) * 1e6);
-  std::printf("| latency p99 | %.1f us | <= 100 us |\n", pct(latencies, 0.99) * 1e6);
+  std::printf("| CPU per sample, %d x %.0f Hz | %.0f ns | <= 150 ns |\n", n, rate, samples > 0 ? cpu / samples * 1e9 : 0.0);
+  std::printf("| CPU, loaded | %.2f %% of one core | <= 4 %% |\n", cpu / wall * 100);
+  std::printf("| latency p50 (arrival -> output written) | %.1f us | |\n", pct(latencies, 0.50) * 1e6);
+  std::printf("| latency p99 | %.1f us | <= 50 us |\n", pct(latencies, 0.99) * 1e6);
   std::printf("| latency max | %.1f us | |\n", pct(latencies, 1.0) * 1e6);
-  std::printf("| CPU, loaded | %.2f %% of one core | <= 5 %% |\n", cpu * 100);
-  std::printf("| CPU, idle | %.4f %% of one core | <= 0.1 %% |\n", idle_cpu * 100);
-  std::printf("| CPU per sample | %.0f ns | |\n", samples > 0 ? cpu * wall / samples * 1e9 : 0.0);
-  rt->stop();
+  std::printf("| CPU per wake-up, 32 x 100 Hz | %.0f ns (%lld wake-ups) | <= 1000 ns |\n",
+              wakes > 0 ? scpu / static_cast<double>(wakes) * 1e9 : 0.0, wakes);
+  std::printf("| CPU, idle | %.4f %% of one core | ~0 |\n", idle.second / idle.first * 100);
+  (void)swall;
+  full.rt->stop();
+  sparse.rt->stop();
   return 0;
 }
