@@ -7,9 +7,11 @@
 // device does not have, a dataref with two writers) still point at FILE:LINE:COL.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -108,6 +110,20 @@ struct OutputSpec {
   double hysteresis = 0;
 };
 
+// `web: { listen, token_file, read_only }`: the web console (daemon/web). Off without it (and
+// without `run --web`).
+struct WebSpec {
+  std::string host = "127.0.0.1";  // loopback unless asked: any other address needs the token
+  std::uint16_t port = 8088;       // 0: the system picks one (logged)
+  std::optional<std::string> token_file;  // default: the service's state directory
+  bool read_only = false;          // look, never change (no test mode, no save)
+  SourcePos pos;
+};
+inline constexpr std::uint16_t kDefaultWebPort = 8088;
+// "[ADDR:]PORT" (ADDR an IPv4 address, or an IPv6 one in brackets; default 127.0.0.1): the host
+// and port, or nullopt with `error` saying what would be valid.
+std::optional<std::pair<std::string, std::uint16_t>> parse_listen(std::string_view text, std::string* error);
+
 // The longest stop budget a panel may ask for: systemd/panelbridge@.service's TimeoutStopSec
 // covers it plus the longest off_delay (10 s) with room to spare.
 inline constexpr double kMaxStopWithin = 30.0;
@@ -120,6 +136,7 @@ struct PanelConfig {
   double stop_within = 2.0;
   std::vector<DeviceSpec> devices;
   std::optional<YAML::Node> xplane;         // `sim: { xplane: {...} }`, read by the link
+  std::optional<WebSpec> web;               // `web:`, the console
   std::vector<InputSpec> inputs;
   std::vector<AnimationSpec> animations;
   std::vector<OutputSpec> outputs;

@@ -148,6 +148,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
   read_animations(top, cfg, text, diags);
   read_inputs(top, cfg, diags);
   read_outputs(top, cfg, diags);
+  read_web(top, cfg);
   top.finish();
   check_writers(cfg, diags);
   check_output_channels(cfg, diags);

@@ -9,6 +9,7 @@ void read_inputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 // yaml_text: the file's text, to place OBJ8 diagnostics of `anim:` snippets.
 void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
 void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
+void read_web(MapReader& top, PanelConfig& cfg);  // web_reader.cpp
 
 // "device/channel" with the device resolved against cfg.devices.
 std::optional<ChannelRef> read_channel_ref(const YAML::Node& n, const PanelConfig& cfg, Diagnostics& diags,

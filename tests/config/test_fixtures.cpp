@@ -62,7 +62,7 @@ TEST(InvalidFixture, SyntaxError) {
 
 TEST(InvalidFixture, UnknownTopKey) {
   expect_invalid("unknown-top-key", {"5:1: error: panel file: unknown key 'output' (did you mean 'outputs'?); valid "
-                                     "keys: animations, devices, inputs, outputs, panel, sim or stop_within"});
+                                     "keys: animations, devices, inputs, outputs, panel, sim, stop_within or web"});
 }
 
 TEST(InvalidFixture, UnknownInputKey) {

@@ -43,7 +43,7 @@ TEST(PanelLoader, InvalidPanelName) {
 TEST(PanelLoader, UnknownTopLevelKeySuggests) {
   EXPECT_EQ(load_lines(std::string(kDevices) + "outptus: []\n"),
             Lines{"p.yaml:9:1: error: panel file: unknown key 'outptus' (did you mean 'outputs'?); valid keys: "
-                  "animations, devices, inputs, outputs, panel, sim or stop_within"});
+                  "animations, devices, inputs, outputs, panel, sim, stop_within or web"});
 }
 
 TEST(PanelLoader, DuplicateTopLevelKey) {
@@ -121,7 +121,7 @@ TEST(PanelLoader, EveryErrorOfTheFileInOneRun) {
                    "quadrant, gauges",
                    "p.yaml:15:13: error: outputs[0].limits: expected [low, high] in device units with low < high",
                    "p.yaml:16:1: error: panel file: unknown key 'extra'; valid keys: animations, devices, inputs, "
-                   "outputs, panel, sim or stop_within"}));
+                   "outputs, panel, sim, stop_within or web"}));
   EXPECT_FALSE(ok);
 }
 
