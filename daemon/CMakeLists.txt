@@ -6,7 +6,7 @@ add_library(pb_daemon STATIC ${PB_DAEMON_SOURCES})
 target_include_directories(pb_daemon PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(pb_daemon PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(pb_daemon PRIVATE PB_VERSION="${PROJECT_VERSION}" PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(pb_daemon PUBLIC pb_core pb_config pb_drivers nlohmann_json::nlohmann_json)
+target_link_libraries(pb_daemon PUBLIC pb_core pb_config pb_drivers pb_web nlohmann_json::nlohmann_json)
 # sd_notify/sd_watchdog_enabled (sd_notify.cpp) and sd_journal_send (log.cpp).
 target_link_libraries(pb_daemon PUBLIC PkgConfig::LIBSYSTEMD)
 # Every driver family library found under drivers/ (pb_driver_*) is linked into the daemon.
@@ -16,3 +16,4 @@ target_link_libraries(pb_daemon PUBLIC ${_pb_families})
 add_executable(panelbridge main.cpp)
 target_link_libraries(panelbridge PRIVATE pb_daemon)
 install(TARGETS panelbridge RUNTIME DESTINATION bin)
+add_subdirectory(web)
