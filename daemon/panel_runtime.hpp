@@ -44,6 +44,8 @@
 
 namespace pb::daemon {
 
+struct ConsoleView;  // daemon/console_view.hpp
+
 // What the sim link does for the runtime (implemented over the X-Plane UDP link).
 class SimLink {
  public:
@@ -137,6 +139,20 @@ class PanelRuntime {
   const DatarefBus& bus() const { return bus_; }
   const DatarefTable& names() const { return *names_; }
   double now() const;
+
+  // The web console (daemon/runtime_console.cpp). bind_every_channel(), before start(): the
+  // input channels the panel does not name deliver samples too (raw only, for learn).
+  void bind_every_channel();
+  void console_view(ConsoleView& out) const;
+  // Output test mode: the output leaves its inputs and is driven in device units (clamped to
+  // its limits) until end_test(), which returns it to its live value by its slew (or to park
+  // while what it reads is not fresh). begin_stop() and handover() end every test first.
+  std::optional<std::string> test_output(std::size_t output, double device_value);
+  void end_test(std::size_t output);
+  void end_all_tests();
+  bool testing(std::size_t output) const;
+  // A lamp's device value when lit (its calibration of 1); nullopt for an output that is no lamp.
+  std::optional<double> lamp_on_value(std::size_t output) const;
 
   struct Device;
   struct Input;

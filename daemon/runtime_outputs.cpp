@@ -31,6 +31,7 @@ double PanelRuntime::source_value(const Output& out) const {
 }
 
 void PanelRuntime::update_output(Output& out, double t) {
+  if (out.under_test) return;  // the console drives it until end_test()
   // Rest first, then the target: a target computed from values that are not all fresh is
   // recorded by a resting chain, never shown.
   rest_or_track(out, t);
@@ -54,6 +55,7 @@ void PanelRuntime::rest_or_track(Output& out, double t) {
 }
 
 void PanelRuntime::drive(Output& out, double t) {
+  if (out.under_test) return;
   auto v = out.chain.advance(t);
   Device& d = *devices_[out.device];
   // A device that is not there still gets the latest value: it sends it when it is back (and
@@ -172,6 +174,7 @@ void PanelRuntime::begin_stop(double budget, std::function<void()> done) {
   if (!started_ || stopping_) return;
   // Park values are written last: the device rests where a stopped panel belongs, reached at
   // each output's own slew (a needle does not jump at stop), within the budget.
+  end_all_tests();
   const double t = now();
   stopping_ = true;
   stop_phase_ = StopPhase::slewing;
@@ -246,6 +249,7 @@ void PanelRuntime::finish_stop() {
 }
 
 std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
+  end_all_tests();
   std::map<std::string, Position> positions;
   for (const auto& out : outputs_)
     if (out->chain.position_known()) positions[out->spec->to.text()] = {out->chain.position(), out->chain.device_value()};

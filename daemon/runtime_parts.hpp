@@ -90,6 +90,8 @@ struct PanelRuntime::Output {
   std::optional<Threshold> threshold;         // a lamp lit above (or below) a level
   bool released = false;                      // release() sent since the last write
   std::optional<double> release_at;           // parked and still: when release() is due
+  bool under_test = false;                    // the console drives it (runtime_console.cpp)
+  double test_value = 0;                      // device units, while under_test
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 
