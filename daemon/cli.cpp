@@ -28,12 +28,14 @@ int cli_main(int argc, char** argv) {
   r->add_option("--duration", run.duration, "Stop after SECONDS (as on SIGTERM)")->check(CLI::PositiveNumber);
   r->add_option("--record", run.record, "Record every output write of sim devices to FILE (JSON lines)");
   r->add_flag("--verbose,-v", run.verbose, "Log debug messages");
+  r->add_option("--web", run.web, "Serve the web console on [ADDR:]PORT (default address 127.0.0.1; any other needs the token)");
 
   DemoArgs demo;
   auto* d = app.add_subcommand("demo", "Run the shipped demo panel on simulated devices with a live view");
   d->add_option("--duration", demo.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
   d->add_option("--config", demo.config, "Another panel file to show instead of the demo panel");
   d->add_option("--record", demo.record, "Record output writes to FILE (JSON lines)");
+  d->add_option("--web", demo.web, "Serve the web console on [ADDR:]PORT (default address 127.0.0.1)");
 
   DevicesArgs devices;
   auto* dv = app.add_subcommand("devices", "List the devices panelbridge can see: HID, serial ports, I2C buses, CAN interfaces, GPIO chips");

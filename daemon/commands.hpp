@@ -26,6 +26,7 @@ struct RunArgs {
   std::optional<double> duration;    // seconds; stop (as on SIGTERM) after this long
   std::optional<std::string> record; // JSON lines of every sim output write
   bool verbose = false;
+  std::optional<std::string> web;    // [ADDR:]PORT of the web console
 };
 int run_run(const RunArgs& args);
 
@@ -33,6 +34,7 @@ struct DemoArgs {
   std::optional<double> duration;
   std::optional<std::string> config;  // default: the shipped demo panel
   std::optional<std::string> record;
+  std::optional<std::string> web;     // [ADDR:]PORT of the web console
 };
 int run_demo(const DemoArgs& args);
 

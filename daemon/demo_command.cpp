@@ -30,7 +30,7 @@ std::string find_examples_dir() {
 int run_demo(const DemoArgs& args) {
   const std::string config = args.config ? *args.config : find_examples_dir() + "/demo.yaml";
   LiveView view(stdout);
-  PanelHost host({config, args.duration, args.record, [&](const PanelRuntime& rt) { view.show(rt); }, 0.25});
+  PanelHost host({config, args.duration, args.record, [&](const PanelRuntime& rt) { view.show(rt); }, 0.25, args.web, true});
   const int rc = host.run();
   if (rc == 0 && host.runtime()) {
     std::fputs(render_view(host.runtime()->view(), host.runtime()->now()).c_str(), stdout);

@@ -46,7 +46,7 @@ int run_monitor(const MonitorArgs& args) {
                     std::fputs(render_monitor(rt.view(), args).c_str(), stdout);
                     std::fflush(stdout);
                   },
-                  0.1});
+                  0.1, std::nullopt, false});
   return host.run();
 }
 

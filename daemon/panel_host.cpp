@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "daemon/log.hpp"
+#include "daemon/web_console.hpp"
 
 namespace pb::daemon {
 
@@ -20,7 +21,7 @@ void log_diagnostics(const Diagnostics& diags) {
 
 PanelHost::PanelHost(Options options) : options_(std::move(options)) {}
 
-PanelHost::~PanelHost() = default;
+PanelHost::~PanelHost() { console_.reset(); }
 
 PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
@@ -36,6 +37,8 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  // With the console, the channels the panel does not name are read too (learn).
+  if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
 }
 
@@ -72,6 +75,10 @@ int PanelHost::run() {
   }
   runtime_->start();
   connect_sim(loaded.xplane);
+  if (!start_console()) {
+    runtime_->stop();
+    return 1;
+  }
   log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
   notifier_.ready();
   wait_signals();
@@ -110,8 +117,10 @@ bool PanelHost::reload() {
     // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
     runtime_->start();
+    ++reloads_;
     log::notice("reloaded: " + runtime_->status().line());
   }
+  if (console_) console_->after_reload(ok);
   notifier_.ready();
   last_status_.clear();
   return ok;
@@ -122,6 +131,7 @@ void PanelHost::request_stop(const char* why) {
   stopping_ = true;
   log::notice(std::string("stopping: ") + why);
   notifier_.stopping();
+  if (console_) console_->stop();  // the pages see it go; tests end (the outputs slew to park next)
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
   signals_.cancel();
   auto finish = [this] {
@@ -179,6 +189,35 @@ void PanelHost::arm_view() {
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();
   });
+}
+
+bool PanelHost::start_console() {
+  // Off unless asked: no --web and no `web:` opens no socket.
+  const auto& spec = runtime_->panel().web;
+  if (!options_.console || (!options_.web && !spec)) return true;
+  WebConsole::Options o;
+  if (spec) {
+    o.host = spec->host;
+    o.port = spec->port;
+    o.token_file = spec->token_file;
+    o.read_only = spec->read_only;
+  }
+  if (options_.web) {
+    std::string why;
+    auto hp = config::parse_listen(*options_.web, &why);
+    if (!hp) {
+      log::error("--web " + why);
+      return false;
+    }
+    std::tie(o.host, o.port) = *hp;
+  }
+  console_ = std::make_unique<WebConsole>(*this, o);
+  if (auto err = console_->start()) {
+    // The panel runs on without its console: the cockpit matters more than the page.
+    log::error(*err + "; the panel runs without the web console");
+    console_.reset();
+  }
+  return true;
 }
 
 void PanelHost::arm_stall_hook() {

@@ -16,6 +16,8 @@
 
 namespace pb::daemon {
 
+class WebConsole;
+
 class PanelHost {
  public:
   struct Options {
@@ -25,6 +27,9 @@ class PanelHost {
     // Called every `view_period` seconds with the live runtime (the demo's view).
     std::function<void(const PanelRuntime&)> on_view;
     double view_period = 0.25;
+    // `--web [ADDR:]PORT`: the web console (also on with a `web:` section in the panel file).
+    std::optional<std::string> web;
+    bool console = true;  // false: no console even with `web:` (monitor)
   };
 
   explicit PanelHost(Options options);
@@ -38,6 +43,9 @@ class PanelHost {
 
   boost::asio::io_context& loop() { return loop_; }
   PanelRuntime* runtime() { return runtime_.get(); }
+  XPlaneBridge* xplane() { return xplane_.get(); }
+  const std::string& config_path() const { return options_.config; }
+  std::uint64_t reloads() const { return reloads_; }
 
  private:
   struct Loaded {
@@ -51,6 +59,7 @@ class PanelHost {
   void arm_watchdog();
   void arm_view();
   void arm_stall_hook();
+  bool start_console();
 
   Options options_;
   boost::asio::io_context loop_;
@@ -67,6 +76,9 @@ class PanelHost {
       stop_timer_{loop_}, stall_timer_{loop_};
   std::string last_status_;
   bool stopping_ = false;
+  std::uint64_t reloads_ = 0;
+  // Declared last: destroyed first (it reads the runtime and the link).
+  std::unique_ptr<WebConsole> console_;
 };
 
 }  // namespace pb::daemon

@@ -1,0 +1,296 @@
+// WebConsole: the server, the state as JSON, the test mode and its owners (see web_console.hpp).
+#include "daemon/web_console.hpp"
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "daemon/console_view.hpp"
+#include "daemon/log.hpp"
+#include "daemon/panel_host.hpp"
+#include "daemon/web/token_file.hpp"
+
+namespace pb::daemon {
+
+using nlohmann::json;
+
+WebConsole::WebConsole(PanelHost& host, Options options) : host_(host), options_(std::move(options)) {
+  // Test hook: PB_TEST_CONSOLE_IDLE=SECONDS shortens the 60 s idle end of the test mode.
+  if (const char* env = std::getenv("PB_TEST_CONSOLE_IDLE")) idle_seconds_ = std::atof(env);
+}
+
+WebConsole::~WebConsole() { stop(); }
+
+std::optional<std::string> WebConsole::start() {
+  web::ServerOptions so;
+  so.host = options_.host;
+  so.port = options_.port;
+  if (!web::is_loopback_address(options_.host)) {
+    // Beyond loopback every request needs the token.
+    token_path_ = options_.token_file ? *options_.token_file : web::default_token_path(host_.runtime()->panel().panel);
+    auto t = web::load_or_create_token(token_path_);
+    if (!t.error.empty()) return "web console: " + t.error;
+    so.token = t.token;
+    token_required_ = true;
+    if (t.created) log::notice("web console: new token in " + token_path_ + " (mode 0600)");
+  }
+  server_ = std::make_unique<web::WebServer>(host_.loop(), so, *this);
+  if (auto err = server_->start()) return err;
+  idle_timer_ = std::make_unique<boost::asio::steady_timer>(host_.loop());
+  const std::string shown = options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host;
+  log::notice("web console on http://" + shown + ":" + std::to_string(server_->port()) + "/" +
+              (token_required_ ? " (token: " + token_path_ + ")" : " (loopback only)") +
+              (options_.read_only ? ", read-only" : ""));
+  return std::nullopt;
+}
+
+void WebConsole::stop() {
+  if (auto* rt = host_.runtime())
+    for (const auto& [o, t] : tests_) rt->end_test(o);
+  tests_.clear();
+  if (idle_timer_) idle_timer_->cancel();
+  if (server_) server_->stop();
+}
+
+std::uint16_t WebConsole::port() const { return server_ ? server_->port() : 0; }
+
+void WebConsole::after_reload(bool ok) {
+  (void)ok;
+  tests_.clear();  // the old runtime ended them; indices may differ now
+  if (server_) server_->push_now();
+}
+
+namespace {
+
+json points(const config::Points& p) {
+  json a = json::array();
+  for (const auto& [x, y] : p) a.push_back({x, y});
+  return a;
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json link_json(XPlaneBridge* bridge) {
+  if (!bridge) return nullptr;
+  auto& link = bridge->link();
+  const auto c = link.counters();
+  json j;
+  j["live"] = link.live();
+  if (auto ep = link.sim_endpoint()) j["host"] = ep->address().to_string() + ":" + std::to_string(ep->port());
+  else j["host"] = nullptr;
+  j["packets_in"] = c.packets_in;
+  j["values_in"] = c.values_in;
+  j["drefs_out"] = c.drefs_out;
+  j["cmnds_out"] = c.cmnds_out;
+  j["subscribes"] = c.subscribes_sent;
+  j["resubscribes"] = c.resubscribes;
+  j["dropped"] = c.dropped_foreign + c.dropped_wrong_header + c.dropped_truncated + c.dropped_oversized +
+                 c.dropped_malformed + c.dropped_unknown_index;
+  j["send_errors"] = c.send_errors;
+  return j;
+}
+
+}  // namespace
+
+std::string WebConsole::state_json() {
+  auto* rt = host_.runtime();
+  if (!rt) return "{}";
+  ConsoleView v;
+  rt->console_view(v);
+  json j;
+  j["type"] = "state";
+  j["t"] = rt->now();
+  j["panel"] = v.panel;
+  j["file"] = v.file;
+  j["reloads"] = host_.reloads();
+  j["read_only"] = options_.read_only;
+  j["status"] = rt->status().line();
+  std::string why;
+  j["can_save"] = can_save(&why);
+  j["save_note"] = why;
+  json devices = json::array();
+  for (const auto& d : v.devices) {
+    json chans = json::array();
+    for (const auto& c : d.channels)
+      chans.push_back({{"name", c.name}, {"input", c.input}, {"mapped", c.mapped}, {"detail", c.detail}, {"raw", c.raw}});
+    devices.push_back({{"name", d.name},
+                       {"driver", d.driver},
+                       {"state", d.state},
+                       {"reason", d.reason},
+                       {"counters",
+                        {{"samples", d.counters.samples_in},
+                         {"writes", d.counters.writes_out},
+                         {"errors", d.counters.errors},
+                         {"reconnects", d.counters.reconnects},
+                         {"dropped", d.counters.dropped}}},
+                       {"channels", chans}});
+  }
+  j["devices"] = devices;
+  json inputs = json::array();
+  for (const auto& in : v.inputs)
+    inputs.push_back({{"label", in.label},
+                      {"kind", in.kind},
+                      {"to", in.to},
+                      {"from", in.from},
+                      {"raw", in.raw},
+                      {"value", in.value},
+                      {"calibrate", points(in.calibrate)},
+                      {"centre", optional_number(in.centre)}});
+  j["inputs"] = inputs;
+  json datarefs = json::array();
+  for (const auto& d : v.datarefs)
+    datarefs.push_back({{"name", d.name}, {"value", d.value}, {"freshness", d.freshness}, {"writer", d.writer}});
+  j["datarefs"] = datarefs;
+  json blocks = json::array();
+  for (const auto& b : v.blocks) blocks.push_back({{"name", b.name}, {"angle", b.angle}, {"visible", b.visible}});
+  j["blocks"] = blocks;
+  json outputs = json::array();
+  for (std::size_t i = 0; i < v.outputs.size(); ++i) {
+    const auto& o = v.outputs[i];
+    json lim = o.limits ? json::array({o.limits->first, o.limits->second}) : json(nullptr);
+    auto owner = tests_.find(i);
+    outputs.push_back({{"label", o.label},
+                       {"from", o.from},
+                       {"to", o.to},
+                       {"kind", o.kind},
+                       {"units", o.units},
+                       {"from_value", o.from_value},
+                       {"position", o.position},
+                       {"device_value", o.device_value},
+                       {"parked", o.parked},
+                       {"waiting", o.waiting},
+                       {"testing", o.testing},
+                       {"tester", owner == tests_.end() ? json(nullptr) : json(owner->second.client)},
+                       {"calibrate", points(o.calibrate)},
+                       {"limits", lim},
+                       {"park", optional_number(o.park)},
+                       {"slew", o.slew},
+                       {"lamp_on", optional_number(rt->lamp_on_value(i))}});
+  }
+  j["outputs"] = outputs;
+  j["xplane"] = link_json(host_.xplane());
+  return j.dump();
+}
+
+web::HttpReply WebConsole::get(std::string_view target) {
+  const auto path = target.substr(0, target.find('?'));
+  if (path == "/api/snapshot") return {200, state_json()};
+  if (path == "/api/file") return file_reply();
+  return {404, json{{"error", "no such API: " + std::string(path)}}.dump()};
+}
+
+web::HttpReply WebConsole::post(std::string_view target, std::string_view body) {
+  const auto path = target.substr(0, target.find('?'));
+  if (path == "/api/save") {
+    if (options_.read_only) return {403, json{{"error", "this console is read-only (web: { read_only: true })"}}.dump()};
+    return save(body);
+  }
+  return {404, json{{"error", "no such API: " + std::string(path)}}.dump()};
+}
+
+std::string WebConsole::reply(std::string_view op, const std::string& error, const std::string& extra) const {
+  json j{{"type", "reply"}, {"op", op}, {"ok", error.empty()}};
+  if (!error.empty()) j["error"] = error;
+  if (!extra.empty()) j["note"] = extra;
+  return j.dump();
+}
+
+std::optional<std::string> WebConsole::test(std::uint64_t client, std::size_t output, double value) {
+  auto* rt = host_.runtime();
+  if (!rt) return "no panel";
+  auto it = tests_.find(output);
+  if (it != tests_.end() && it->second.client != client) return "another console is testing this output";
+  if (auto err = rt->test_output(output, value)) return err;
+  tests_[output] = {client, std::chrono::steady_clock::now()};
+  arm_idle();
+  return std::nullopt;
+}
+
+std::string WebConsole::message(std::uint64_t client, std::string_view text) {
+  const json m = json::parse(text, nullptr, false);
+  if (m.is_discarded() || !m.is_object() || !m.contains("op") || !m["op"].is_string())
+    return reply("?", "a message is a JSON object with \"op\"");
+  const std::string op = m["op"];
+  if (op == "ping") return "";
+  if (options_.read_only) return reply(op, "this console is read-only (web: { read_only: true })");
+  auto* rt = host_.runtime();
+  if (!rt) return reply(op, "no panel");
+  auto index = [&]() -> std::optional<std::size_t> {
+    if (!m.contains("output") || !m["output"].is_number_unsigned()) return std::nullopt;
+    return m["output"].get<std::size_t>();
+  };
+  if (op == "test") {
+    auto o = index();
+    if (!o || !m.contains("value") || !m["value"].is_number()) return reply(op, "test needs \"output\" and \"value\"");
+    if (auto err = test(client, *o, m["value"].get<double>())) return reply(op, *err);
+    return reply(op, "");
+  }
+  if (op == "test_end") {
+    auto o = index();
+    if (!o) return reply(op, "test_end needs \"output\"");
+    auto it = tests_.find(*o);
+    if (it != tests_.end() && it->second.client == client) {
+      rt->end_test(*o);
+      tests_.erase(it);
+    }
+    return reply(op, "");
+  }
+  if (op == "test_end_all") {
+    end_tests_of(client);
+    return reply(op, "");
+  }
+  if (op == "lamps") {
+    // Every lamp lit (the annunciator test); lamps:false gives them back.
+    const bool on = m.value("on", true);
+    ConsoleView v;
+    rt->console_view(v);
+    std::string error;
+    for (std::size_t o = 0; o < v.outputs.size(); ++o) {
+      auto lit = rt->lamp_on_value(o);
+      if (!lit) continue;
+      if (on) {
+        if (auto err = test(client, o, *lit)) error = *err;
+      } else if (auto it = tests_.find(o); it != tests_.end() && it->second.client == client) {
+        rt->end_test(o);
+        tests_.erase(it);
+      }
+    }
+    return reply(op, error);
+  }
+  return reply(op, "unknown op '" + op + "' (test, test_end, test_end_all, lamps, ping)");
+}
+
+void WebConsole::end_tests_of(std::uint64_t client) {
+  auto* rt = host_.runtime();
+  for (auto it = tests_.begin(); it != tests_.end();) {
+    if (it->second.client != client) {
+      ++it;
+      continue;
+    }
+    if (rt) rt->end_test(it->first);
+    it = tests_.erase(it);
+  }
+}
+
+void WebConsole::client_closed(std::uint64_t client) { end_tests_of(client); }
+
+void WebConsole::arm_idle() {
+  if (!idle_timer_ || tests_.empty()) return;
+  idle_timer_->expires_after(std::chrono::milliseconds(500));
+  idle_timer_->async_wait([this](const boost::system::error_code& ec) {
+    if (ec) return;
+    const auto now = std::chrono::steady_clock::now();
+    auto* rt = host_.runtime();
+    for (auto it = tests_.begin(); it != tests_.end();) {
+      if (now - it->second.last_move < std::chrono::duration<double>(idle_seconds_)) {
+        ++it;
+        continue;
+      }
+      log::notice("console: test mode idle for " + std::to_string(static_cast<int>(idle_seconds_)) + " s: output back to its inputs");
+      if (rt) rt->end_test(it->first);
+      it = tests_.erase(it);
+    }
+    arm_idle();
+  });
+}
+
+}  // namespace pb::daemon

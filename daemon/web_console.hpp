@@ -1,0 +1,69 @@
+#pragma once
+// The web console of a running panel: the web::WebServer on the host's loop and what its
+// pages may see and do (web::ConsoleBackend): the state as JSON, the output test mode (one
+// owner per output, ended by the page, by the page closing, or after kIdleSeconds without a
+// move), lamp tests, and saving edits of the panel file in place (console_save.cpp) followed
+// by the same reload as SIGHUP.
+#include <boost/asio/steady_timer.hpp>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "daemon/web/web_server.hpp"
+
+namespace pb::daemon {
+
+class PanelHost;
+
+class WebConsole final : public web::ConsoleBackend {
+ public:
+  static constexpr double kIdleSeconds = 60;  // a test with no move this long ends by itself
+
+  struct Options {
+    std::string host = "127.0.0.1";
+    std::uint16_t port = 8088;
+    std::optional<std::string> token_file;
+    bool read_only = false;
+  };
+  WebConsole(PanelHost& host, Options options);
+  ~WebConsole() override;
+
+  std::optional<std::string> start();
+  void stop();
+  // The host reloaded (ok) or kept the running panel: every test has ended (the old runtime
+  // ended them), the pages get the new state at once.
+  void after_reload(bool ok);
+  std::uint16_t port() const;
+
+  // web::ConsoleBackend
+  std::string state_json() override;
+  web::HttpReply get(std::string_view target) override;
+  web::HttpReply post(std::string_view target, std::string_view body) override;
+  std::string message(std::uint64_t client, std::string_view text) override;
+  void client_closed(std::uint64_t client) override;
+
+ private:
+  struct Test {
+    std::uint64_t client = 0;
+    std::chrono::steady_clock::time_point last_move;
+  };
+  std::string reply(std::string_view op, const std::string& error, const std::string& extra = "") const;
+  std::optional<std::string> test(std::uint64_t client, std::size_t output, double value);
+  void end_tests_of(std::uint64_t client);
+  void arm_idle();
+  web::HttpReply save(std::string_view body);  // console_save.cpp
+  web::HttpReply file_reply() const;           // console_save.cpp
+  bool can_save(std::string* why) const;       // console_save.cpp
+
+  PanelHost& host_;
+  Options options_;
+  std::unique_ptr<web::WebServer> server_;
+  std::map<std::size_t, Test> tests_;  // by output index
+  std::unique_ptr<boost::asio::steady_timer> idle_timer_;
+  double idle_seconds_ = kIdleSeconds;
+  bool token_required_ = false;
+  std::string token_path_;
+};
+
+}  // namespace pb::daemon
