@@ -2,3 +2,10 @@
 # binary (integration: Beast clients over 127.0.0.1; a headless Chromium driven over the
 # DevTools protocol, skipped only where chromium is not installed).
 pb_test(NAME test_web_access SOURCES test_web_access.cpp LIBS pb_web)
+# The Beast clients of the tests and the benchmark, compiled once.
+add_library(pb_web_test_client STATIC web_client.cpp)
+target_include_directories(pb_web_test_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pb_web_test_client PUBLIC pb_web)
+pb_test(NAME test_web_console SOURCES test_web_console.cpp LIBS pb_web_test_client pb_recording_check LABELS integration
+        TIMEOUT 300)
+add_dependencies(test_web_console panelbridge)

@@ -1,0 +1,325 @@
+// The web console against the real binary (`panelbridge run --web`), with Beast clients over
+// 127.0.0.1: the snapshot and the pushes carry the runtime's values, the token and Origin
+// rules hold on a console beyond loopback, bad clients (a malformed request, a 1 MB header, a
+// WebSocket flood, a client that never reads) are refused or dropped while the loop goes on
+// (the recording keeps the output guarantee), the test mode drives an output and gives it back
+// by its slew, and a save edits the file in place, keeps FILE.bak and reloads the panel.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include "support/recording_check.hpp"
+#include "web_fixture.hpp"
+
+namespace pb::test {
+namespace {
+
+using nlohmann::json;
+
+bool settled(const json& s) {
+  return s.contains("outputs") && s["outputs"].size() == 2 && s["outputs"][0]["device_value"] == 1500.0;
+}
+
+TEST(WebConsole, OffUnlessAskedOpensNoSocket) {
+  // The same panel without --web: no "web console" line, nothing listening from the daemon.
+  const auto dir = std::filesystem::temp_directory_path() / ("pb-web-off-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto panel = (dir / "p.yaml").string();
+  std::ofstream(panel) << kWebPanel;
+  ChildProcess child({panelbridge_binary(), "run", "--config", panel, "--duration", "1"});
+  EXPECT_EQ(child.wait(), 0);
+  EXPECT_EQ(child.err().find("web console"), std::string::npos) << child.err();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WebConsole, SnapshotAndPushesCarryTheRuntimesValues) {
+  WebDaemon d(kWebPanel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  const auto s = d.wait_for(settled);
+  ASSERT_TRUE(settled(s)) << s.dump();
+  EXPECT_EQ(s["panel"], "webtest");
+  EXPECT_EQ(s["inputs"][0]["raw"], 512.0);
+  EXPECT_EQ(s["inputs"][0]["value"], 1500.0);
+  EXPECT_EQ(s["blocks"][0]["angle"], 135.0);
+  EXPECT_EQ(s["outputs"][0]["from_value"], 135.0);
+  EXPECT_EQ(s["outputs"][0]["kind"], "dial");
+  EXPECT_EQ(s["outputs"][1]["kind"], "lamp");
+  EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
+  EXPECT_EQ(s["datarefs"][0]["name"], "sim/test/rpm");
+  EXPECT_EQ(s["datarefs"][0]["freshness"], "fresh");
+  EXPECT_EQ(s["datarefs"][0]["writer"], "input 0");
+  // The unmapped channel is seen too (learn), marked as such.
+  bool y_seen = false;
+  for (const auto& c : s["devices"][0]["channels"])
+    if (c["name"] == "axis.Y") y_seen = c["raw"] == 100.0 && c["mapped"] == false;
+  EXPECT_TRUE(y_seen) << s["devices"][0].dump();
+
+  WsClient ws;
+  std::string err;
+  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  auto hello = ws.read(5);
+  ASSERT_TRUE(hello);
+  EXPECT_EQ(json::parse(*hello)["type"], "hello");
+  const auto start = std::chrono::steady_clock::now();
+  int states = 0;
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(2)) {
+    auto m = ws.read(5);
+    ASSERT_TRUE(m);
+    auto j = json::parse(*m);
+    ASSERT_EQ(j["type"], "state");
+    EXPECT_EQ(j["outputs"][0]["device_value"], 1500.0);
+    EXPECT_EQ(j["outputs"][0]["from_value"], 135.0);
+    EXPECT_EQ(j["inputs"][0]["value"], 1500.0);
+    ++states;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(states, 2);
+  EXPECT_LE(states, 30 * seconds + 2) << "pushes are coalesced to at most 30 a second";
+  // The recording saw the same device value the console shows.
+  d.stop();
+  const auto writes = recorded_writes(d.record(), "gauges", "servo.0");
+  bool wrote_1500 = false;
+  for (const auto& w : writes) wrote_1500 = wrote_1500 || w.second == 1500.0;
+  EXPECT_TRUE(wrote_1500);
+}
+
+TEST(WebConsole, LoopbackConsoleRefusesOtherHostNamesAndCrossSitePosts) {
+  WebDaemon d(kWebPanel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  EXPECT_EQ(http(d.port(), "GET", "/api/snapshot", {{"Host", "rebound.example:80"}}).status, 403);
+  EXPECT_EQ(http(d.port(), "GET", "/").status, 200);
+  EXPECT_EQ(http(d.port(), "POST", "/api/save", {}, "{}").status, 403);  // no Origin
+  EXPECT_EQ(http(d.port(), "POST", "/api/save", {{"Origin", "http://evil.example"}}, "{}").status, 403);
+  EXPECT_EQ(http(d.port(), "POST", "/api/save", {{"Origin", d.origin()}}, "{}").status, 400);  // allowed, but empty
+  EXPECT_EQ(http(d.port(), "GET", "/api/save").status, 404);  // no state change on GET
+  WsClient ws;
+  std::string err;
+  EXPECT_FALSE(ws.connect(d.port(), "/ws", {{"Origin", "http://evil.example"}}, &err));
+  EXPECT_NE(err.find("403"), std::string::npos) << err;
+  WsClient none;
+  EXPECT_FALSE(none.connect(d.port(), "/ws", {}, &err));
+}
+
+TEST(WebConsole, BeyondLoopbackEveryRequestNeedsTheToken) {
+  const auto token_dir = std::filesystem::temp_directory_path() / ("pb-web-token-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(token_dir);
+  const auto token_file = (token_dir / "webtest.token").string();
+  std::string panel = kWebPanel;
+  panel += "web: { token_file: " + token_file + " }\n";
+  WebDaemon d(panel, {}, {}, "0.0.0.0:0");
+  ASSERT_NE(d.port(), 0) << d.log();
+  struct stat st{};
+  ASSERT_EQ(::stat(token_file.c_str(), &st), 0) << d.log();
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  std::string token = slurp_file(token_file);
+  token.erase(token.find_last_not_of("\n") + 1);
+  ASSERT_EQ(token.size(), 64u);
+
+  EXPECT_EQ(http(d.port(), "GET", "/api/snapshot").status, 403);
+  EXPECT_EQ(http(d.port(), "GET", "/api/file").status, 403);
+  EXPECT_EQ(http(d.port(), "GET", "/api/snapshot", {{"Cookie", "pb_token=" + std::string(64, '0')}}).status, 403);
+  EXPECT_EQ(http(d.port(), "GET", "/").status, 303);  // to the login page
+  EXPECT_EQ(http(d.port(), "GET", "/login").status, 200);
+  EXPECT_EQ(http(d.port(), "GET", "/api/snapshot", {{"Authorization", "Bearer " + token}}).status, 200);
+  EXPECT_EQ(http(d.port(), "GET", "/api/snapshot", {{"Cookie", "pb_token=" + token}}).status, 200);
+  // The login page's form sets the HttpOnly cookie; a wrong token does not.
+  const Headers form{{"Origin", d.origin()}, {"Content-Type", "application/x-www-form-urlencoded"}};
+  auto bad = http(d.port(), "POST", "/login", form, "token=" + std::string(64, '1'));
+  EXPECT_EQ(bad.status, 303);
+  EXPECT_EQ(bad.headers.count("set-cookie"), 0u);
+  auto good = http(d.port(), "POST", "/login", form, "token=" + token);
+  EXPECT_EQ(good.status, 303);
+  EXPECT_EQ(good.headers["set-cookie"], "pb_token=" + token + "; HttpOnly; SameSite=Strict; Path=/");
+  WsClient ws;
+  std::string err;
+  EXPECT_FALSE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err));
+  WsClient ok;
+  EXPECT_TRUE(ok.connect(d.port(), "/ws", {{"Origin", d.origin()}, {"Cookie", "pb_token=" + token}}, &err)) << err;
+  std::filesystem::remove_all(token_dir);
+}
+
+TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
+  WebDaemon d(kWebPanel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  ASSERT_TRUE(settled(d.wait_for(settled)));
+  // A watcher that reads every push throughout.
+  WsClient watcher;
+  std::string err;
+  ASSERT_TRUE(watcher.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+
+  auto malformed = raw_http(d.port(), "GARBAGE\r\n\r\n");
+  EXPECT_EQ(malformed.status, 400) << malformed.error;
+  auto huge = raw_http(d.port(), "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(1 << 20, 'x') + "\r\n\r\n");
+  EXPECT_TRUE(huge.status == 431 || huge.status == 0) << huge.status;  // answered 431, or cut off mid-send
+  auto big_body = http(d.port(), "POST", "/api/save", {{"Origin", d.origin()}}, std::string(300 * 1024, 'x'));
+  EXPECT_TRUE(big_body.status == 413 || big_body.status == 0) << big_body.status;
+
+  // A flood: far more messages than a page sends; the console closes that connection.
+  WsClient flood;
+  ASSERT_TRUE(flood.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  for (int i = 0; i < 5000 && !flood.closed(); ++i) flood.send("{\"op\":\"ping\"}");
+  bool flood_closed = false;
+  for (int i = 0; i < 400 && !flood_closed; ++i) flood_closed = !flood.read(5);
+  EXPECT_TRUE(flood_closed);
+  // A message over the size limit closes the connection too.
+  WsClient big;
+  ASSERT_TRUE(big.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  big.send(std::string(64 * 1024, ' '));
+  bool big_closed = false;
+  for (int i = 0; i < 400 && !big_closed; ++i) big_closed = !big.read(5);
+  EXPECT_TRUE(big_closed);
+
+  // A client that never reads (a tiny receive window): dropped, not waited for.
+  WsClient slow;
+  ASSERT_TRUE(slow.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err, 2048)) << err;
+  for (int i = 0; i < 40; ++i) ASSERT_TRUE(watcher.read(5)) << "the watcher stopped getting pushes";
+  // Meanwhile pushes kept coming to the watcher; now the slow one reads what is left: the
+  // daemon closed it.
+  bool slow_dropped = false;
+  for (int i = 0; i < 100000 && !slow_dropped; ++i) slow_dropped = !slow.read(5);
+  EXPECT_TRUE(slow_dropped);
+  EXPECT_NE(d.snapshot().dump(), "null");
+  EXPECT_TRUE(watcher.read(5));
+  EXPECT_EQ(d.stop(), 0);
+  // The outputs kept the guarantee and their slew throughout (the recording's checker).
+  EXPECT_EQ(recording::describe(recording::check_recording_file(d.record())), "");
+}
+
+TEST(WebConsole, TestModeDrivesAnOutputAndGivesItBackByItsSlew) {
+  WebDaemon d(kWebPanel, {}, {"PB_TEST_CONSOLE_IDLE=1"});
+  ASSERT_NE(d.port(), 0) << d.log();
+  ASSERT_TRUE(settled(d.wait_for(settled)));
+  WsClient ws;
+  std::string err;
+  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  ws.send(R"({"op":"test","output":0,"value":5000})");  // clamped to the limits
+  auto s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 2100.0);
+  ws.send(R"({"op":"test","output":0,"value":1200})");
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1200.0; });
+  ASSERT_EQ(s["outputs"][0]["device_value"], 1200.0);
+  // A second console cannot take it.
+  WsClient other;
+  ASSERT_TRUE(other.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  other.send(R"({"op":"test","output":0,"value":1300})");
+  bool refused = false;
+  for (int i = 0; i < 50 && !refused; ++i) {
+    auto m = other.read(5);
+    if (!m) break;
+    auto j = json::parse(*m);
+    refused = j["type"] == "reply" && j["ok"] == false;
+  }
+  EXPECT_TRUE(refused);
+  ws.send(R"({"op":"test_end","output":0})");
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
+  // Closing the page ends its tests; so does the idle time (1 s here, 60 s in service).
+  ws.send(R"({"op":"test","output":0,"value":1000})");
+  d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1000.0; });
+  ws.close();
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
+  other.send(R"({"op":"test","output":0,"value":1100})");
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
+  EXPECT_NE(d.log().find("idle"), std::string::npos);
+  // Lamps: all lit, then given back.
+  WsClient lamps;
+  ASSERT_TRUE(lamps.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  lamps.send(R"({"op":"lamps","on":true})");
+  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == true; });
+  EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
+  lamps.send(R"({"op":"lamps","on":false})");
+  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == false; });
+  EXPECT_EQ(d.stop(), 0);
+  // Every return from the test mode moved by the output's slew: 400 degrees/s = 1481 us/s.
+  const auto writes = recorded_writes(d.record(), "gauges", "servo.0");
+  std::vector<recording::Write> after_1200;
+  bool seen = false;
+  for (const auto& [t, v] : writes) {
+    if (v == 1200.0) seen = true;
+    if (seen && v != 1000.0 && v != 1100.0) after_1200.push_back({t, v});
+    if (seen && v == 1500.0) break;
+  }
+  ASSERT_GE(after_1200.size(), 3u);
+  recording::OutputRule rule;
+  rule.park = 1000;
+  rule.rate = 400.0 * 1000.0 / 270.0;
+  EXPECT_EQ(recording::describe(recording::check_writes("gauges/servo.0", after_1200, {}, rule)), "");
+}
+
+TEST(WebConsole, SaveEditsTheFileInPlaceKeepsABackupAndReloads) {
+  WebDaemon d(kWebPanel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  ASSERT_TRUE(settled(d.wait_for(settled)));
+  auto file = json::parse(http(d.port(), "GET", "/api/file").body);
+  ASSERT_EQ(file["text"], kWebPanel);
+  const std::string version = file["version"];
+  const Headers post{{"Origin", d.origin()}, {"Content-Type", "application/json"}};
+
+  // Invalid: the loader's own message, nothing written.
+  json bad{{"version", version}, {"changes", json::array({{{"set", {"outputs", 0, "limits"}}, {"value", {2000, 1000}}}})}};
+  auto r = http(d.port(), "POST", "/api/save", post, bad.dump());
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_NE(r.body.find("limits"), std::string::npos) << r.body;
+  EXPECT_EQ(slurp_file(d.panel()), kWebPanel);
+
+  json ok{{"version", version},
+          {"changes", json::array({{{"set", {"outputs", 0, "calibrate"}}, {"value", {{0, 1010}, {135, 1490}, {270, 1990}}}},
+                                   {{"append", {"inputs"}}, {"entry", {{"from", "knobs/axis.Y"}, {"to", "sim/test/y[0]"}}}}})}};
+  r = http(d.port(), "POST", "/api/save", post, ok.dump());
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(json::parse(r.body)["reloaded"], true);
+  std::string expected = kWebPanel;
+  const std::string old_cal = "calibrate: [[0, 1000], [270, 2000]]   # guessed";
+  expected.replace(expected.find(old_cal), old_cal.size(), "calibrate: [[0, 1010], [135, 1490], [270, 1990]]   # guessed");
+  const std::string after_input = "    calibrate: [[0, 0], [1024, 3000]]\n";
+  expected.insert(expected.find(after_input) + after_input.size() - 1, "\n  - from: knobs/axis.Y\n    to: \"sim/test/y[0]\"");
+  EXPECT_EQ(slurp_file(d.panel()), expected);
+  EXPECT_EQ(slurp_file(d.panel() + ".bak"), kWebPanel);
+  EXPECT_FALSE(std::filesystem::exists(d.panel() + ".tmp"));
+  // The running panel is the new one: reloaded, the new calibration drives the servo.
+  auto s = d.wait_for([](const json& s) { return s["reloads"] == 1 && s["outputs"][0]["device_value"] == 1490.0; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 1490.0);
+  EXPECT_EQ(s["inputs"].size(), 2u);
+  EXPECT_NE(d.log().find("reloaded:"), std::string::npos);
+
+  // A page that read the file before the save (the old version) does not overwrite it.
+  r = http(d.port(), "POST", "/api/save", post, ok.dump());
+  EXPECT_EQ(r.status, 409) << r.body;
+  EXPECT_NE(r.body.find("changed on disk"), std::string::npos);
+  // Nor does one that read it before an editor changed it.
+  const std::string now_version = json::parse(http(d.port(), "GET", "/api/file").body)["version"];
+  std::ofstream(d.panel(), std::ios::app) << "# edited by hand\n";
+  json again{{"version", now_version}, {"changes", json::array({{{"set", {"outputs", 0, "slew"}}, {"value", 300}}})}};
+  r = http(d.port(), "POST", "/api/save", post, again.dump());
+  EXPECT_EQ(r.status, 409) << r.body;
+  EXPECT_EQ(slurp_file(d.panel()), expected + "# edited by hand\n");
+}
+
+TEST(WebConsole, ReadOnlyConsoleChangesNothing) {
+  std::string panel = kWebPanel;
+  panel += "web: { read_only: true }\n";
+  WebDaemon d(panel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  const std::string version = json::parse(http(d.port(), "GET", "/api/file").body)["version"];
+  json change{{"version", version}, {"changes", json::array({{{"set", {"outputs", 0, "slew"}}, {"value", 300}}})}};
+  EXPECT_EQ(http(d.port(), "POST", "/api/save", {{"Origin", d.origin()}}, change.dump()).status, 403);
+  WsClient ws;
+  std::string err;
+  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  ws.send(R"({"op":"test","output":0,"value":1200})");
+  bool refused = false;
+  for (int i = 0; i < 50 && !refused; ++i) {
+    auto m = ws.read(5);
+    if (!m) break;
+    auto j = json::parse(*m);
+    refused = j["type"] == "reply" && j["ok"] == false && j["error"].get<std::string>().find("read-only") != std::string::npos;
+  }
+  EXPECT_TRUE(refused);
+  EXPECT_EQ(d.snapshot()["outputs"][0]["testing"], false);
+  EXPECT_EQ(slurp_file(d.panel()), panel);
+}
+
+}  // namespace
+}  // namespace pb::test

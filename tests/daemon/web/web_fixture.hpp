@@ -1,0 +1,139 @@
+#pragma once
+// A real `panelbridge run --web` for the console's tests: a panel file in a temporary folder,
+// the port the daemon chose (read from its log), its recording, and a clean stop.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "support/child_process.hpp"
+#include "web_client.hpp"
+
+namespace pb::test {
+
+// A sim panel with known values: axis.X is 512 of 1024 -> 1500 RPM -> 135 degrees -> 1500 us.
+// axis.Y is named by nothing (learn sees it); a lamp lit above 1000 RPM.
+inline const char* kWebPanel =
+    "# a panel for the console tests\n"
+    "panel: webtest\n"
+    "devices:\n"
+    "  knobs:\n"
+    "    driver: sim\n"
+    "    channels:\n"
+    "      axis.X: { generate: constant, value: 512 }   # the RPM knob\n"
+    "      axis.Y: { generate: constant, value: 100 }\n"
+    "  gauges: { driver: sim, outputs: [servo.0, lamp.0] }\n"
+    "inputs:\n"
+    "  - from: knobs/axis.X\n"
+    "    to: sim/test/rpm\n"
+    "    calibrate: [[0, 0], [1024, 3000]]\n"
+    "animations:\n"
+    "  rpm:\n"
+    "    anim: |\n"
+    "      ANIM_begin\n"
+    "        ANIM_rotate 0 0 -1 0 270 0 3000 sim/test/rpm\n"
+    "      ANIM_end\n"
+    "outputs:\n"
+    "  - from: rpm.rotation\n"
+    "    to: gauges/servo.0\n"
+    "    calibrate: [[0, 1000], [270, 2000]]   # guessed\n"
+    "    limits: [900, 2100]\n"
+    "    slew: 400\n"
+    "    park: 0\n"
+    "  - from: sim/test/rpm\n"
+    "    to: gauges/lamp.0\n"
+    "    threshold: 1000\n"
+    "    park: 0\n";
+
+class WebDaemon {
+ public:
+  explicit WebDaemon(const std::string& panel_text, std::vector<std::string> extra_args = {},
+                     std::vector<std::string> env = {}, const std::string& listen = "127.0.0.1:0") {
+    dir_ = std::filesystem::temp_directory_path() / ("pb-web-" + std::to_string(::getpid()) + "-" + std::to_string(count()++));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    panel_ = (dir_ / "panel.yaml").string();
+    std::ofstream(panel_, std::ios::binary) << panel_text;
+    record_ = (dir_ / "record.jsonl").string();
+    std::vector<std::string> args{panelbridge_binary(), "run", "--config", panel_, "--web", listen, "--record", record_};
+    for (auto& a : extra_args) args.push_back(a);
+    child_ = std::make_unique<ChildProcess>(args, env);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    static const std::regex re("web console on http://[^:]+:([0-9]+)/");
+    while (std::chrono::steady_clock::now() < until && port_ == 0) {
+      std::smatch m;
+      const auto err = child_->err();
+      if (std::regex_search(err, m, re)) port_ = static_cast<std::uint16_t>(std::stoi(m[1]));
+      else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  ~WebDaemon() {
+    stop();
+    std::filesystem::remove_all(dir_);
+  }
+  int stop() {
+    if (stopped_) return rc_;
+    stopped_ = true;
+    child_->signal(SIGTERM);
+    rc_ = child_->wait(std::chrono::seconds(20));
+    return rc_;
+  }
+  std::uint16_t port() const { return port_; }
+  std::string origin() const { return "http://127.0.0.1:" + std::to_string(port_); }
+  const std::string& panel() const { return panel_; }
+  const std::string& record() const { return record_; }
+  std::filesystem::path dir() const { return dir_; }
+  std::string log() const { return child_->err(); }
+  pid_t pid() const { return child_->pid(); }
+
+  nlohmann::json snapshot() const {
+    auto r = http(port_, "GET", "/api/snapshot");
+    return r.status == 200 ? nlohmann::json::parse(r.body) : nlohmann::json();
+  }
+  // Polls the snapshot until `pred` holds (or 20 s pass); the last snapshot.
+  template <class Pred>
+  nlohmann::json wait_for(Pred pred) const {
+    nlohmann::json s;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < until) {
+      s = snapshot();
+      if (!s.is_null() && pred(s)) return s;
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    }
+    return s;
+  }
+
+ private:
+  static int& count() {
+    static int n = 0;
+    return n;
+  }
+  std::filesystem::path dir_;
+  std::string panel_, record_;
+  std::unique_ptr<ChildProcess> child_;
+  std::uint16_t port_ = 0;
+  bool stopped_ = false;
+  int rc_ = -1;
+};
+
+inline std::string slurp_file(const std::string& path) { return ChildProcess::slurp(path); }
+
+// The recorded writes of one device channel: {t, value}.
+inline std::vector<std::pair<double, double>> recorded_writes(const std::string& record, const std::string& device,
+                                                              const std::string& channel) {
+  std::vector<std::pair<double, double>> out;
+  std::istringstream in(slurp_file(record));
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_object() && j.value("device", "") == device && j.value("channel", "") == channel)
+      out.emplace_back(j["t"].get<double>(), j["value"].get<double>());
+  }
+  return out;
+}
+
+}  // namespace pb::test
