@@ -149,7 +149,9 @@ void PanelRuntime::end_test(std::size_t o) {
   out.under_test = false;
   const double t = now();
   // The chain starts from where the user left the device: back to the live value (or to park)
-  // by its own slew, as after a reload.
+  // by its own slew, as after a reload. Its clock first moves to now (what it returns is not
+  // written), so the slew counts from the end of the test, not from before it.
+  (void)out.chain.advance(t);
   if (!out.chain.set_device_position(out.test_value)) out.chain.set_position(out.chain.position());
   log::notice("console: output " + out.label + " back from the test mode");
   if (options_.recorder) options_.recorder->record_note(t, nlohmann::json{{"test", out.spec->to.text()}, {"on", false}}.dump());

@@ -104,6 +104,7 @@ std::string WebConsole::state_json() {
   j["reloads"] = host_.reloads();
   j["read_only"] = options_.read_only;
   j["status"] = rt->status().line();
+  j["clients"] = server_ ? server_->websocket_clients() : 0;
   std::string why;
   j["can_save"] = can_save(&why);
   j["save_note"] = why;

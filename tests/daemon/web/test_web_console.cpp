@@ -171,12 +171,22 @@ TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
   // A client that never reads (a tiny receive window): dropped, not waited for.
   WsClient slow;
   ASSERT_TRUE(slow.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err, 2048)) << err;
-  for (int i = 0; i < 40; ++i) ASSERT_TRUE(watcher.read(5)) << "the watcher stopped getting pushes";
-  // Meanwhile pushes kept coming to the watcher; now the slow one reads what is left: the
-  // daemon closed it.
+  // The watcher keeps getting pushes all along, until the daemon counts one client again: the
+  // slow one was dropped (its backlog is bounded by a small send buffer and the stall time).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::size_t clients = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    auto m = watcher.read(5);
+    ASSERT_TRUE(m) << "the watcher stopped getting pushes";
+    clients = json::parse(*m).value("clients", 0);
+    if (clients == 1) break;
+  }
+  EXPECT_EQ(clients, 1u);
   bool slow_dropped = false;
-  for (int i = 0; i < 100000 && !slow_dropped; ++i) slow_dropped = !slow.read(5);
-  EXPECT_TRUE(slow_dropped);
+  int backlog = 0;
+  for (; backlog < 20000 && !slow_dropped; ++backlog) slow_dropped = !slow.read(5);
+  EXPECT_TRUE(slow_dropped) << backlog;
+  std::cerr << "backlog " << backlog << "\n";
   EXPECT_NE(d.snapshot().dump(), "null");
   EXPECT_TRUE(watcher.read(5));
   EXPECT_EQ(d.stop(), 0);
