@@ -20,3 +20,5 @@ install(CODE [[
 install(FILES panelbridge.sysusers DESTINATION lib/sysusers.d RENAME panelbridge.conf)
 install(FILES 60-panelbridge.rules DESTINATION lib/udev/rules.d)
 install(FILES README.md DESTINATION share/doc/panelbridge RENAME systemd.md)
+# The drop-in that lets one instance's web console save its panel file.
+install(FILES web-save.conf DESTINATION share/panelbridge/systemd)
