@@ -26,3 +26,12 @@ set_target_properties(bench_runtime PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 add_executable(bench_xplane_panel bench_xplane_panel.cpp)
 target_link_libraries(bench_xplane_panel PRIVATE pb_daemon pb_fake_xplane)
 set_target_properties(bench_xplane_panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The web console's CPU cost (the daemon process, with 0, 1 and 20 WebSocket clients against
+# none). build-rel/bin/bench_web_console [seconds]
+add_executable(bench_web_console bench_web_console.cpp)
+target_link_libraries(bench_web_console PRIVATE pb_web_test_client Threads::Threads)
+target_include_directories(bench_web_console PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_web_console PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+set_target_properties(bench_web_console PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(bench_web_console panelbridge)
