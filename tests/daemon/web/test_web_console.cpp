@@ -141,11 +141,7 @@ TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
   WebDaemon d(kWebPanel);
   ASSERT_NE(d.port(), 0) << d.log();
   ASSERT_TRUE(settled(d.wait_for(settled)));
-  // A watcher that reads every push throughout.
-  WsClient watcher;
   std::string err;
-  ASSERT_TRUE(watcher.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-
   auto malformed = raw_http(d.port(), "GARBAGE\r\n\r\n");
   EXPECT_EQ(malformed.status, 400) << malformed.error;
   auto huge = raw_http(d.port(), "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(1 << 20, 'x') + "\r\n\r\n");
@@ -168,6 +164,9 @@ TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
   for (int i = 0; i < 400 && !big_closed; ++i) big_closed = !big.read(5);
   EXPECT_TRUE(big_closed);
 
+  // A watcher that reads every push from here on (one that stops reading is dropped too).
+  WsClient watcher;
+  ASSERT_TRUE(watcher.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
   // A client that never reads (a tiny receive window): dropped, not waited for.
   WsClient slow;
   ASSERT_TRUE(slow.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err, 2048)) << err;
