@@ -15,7 +15,7 @@ using xplane::testing::FakeXPlane;
 
 class HostThread {
  public:
-  explicit HostThread(const fs::path& cfg) : host_({cfg.string(), std::nullopt, std::nullopt, {}, 0.25}) {
+  explicit HostThread(const fs::path& cfg) : host_({cfg.string(), std::nullopt, std::nullopt, {}, 0.25, std::nullopt, true}) {
     thread_ = std::thread([this] { rc_ = host_.run(); });
   }
   ~HostThread() { stop(); }
