@@ -14,7 +14,18 @@ double unit_noise(unsigned seed, unsigned long long n) {
   return static_cast<double>(z >> 11) / static_cast<double>(1ull << 52) - 1.0;
 }
 
+namespace {
+double raw_value(const GeneratorSpec& g, double t);
+}  // namespace
+
 double generate(const GeneratorSpec& g, double t) {
+  const double v = raw_value(g, t);
+  // A real sensor reports counts: a lever at rest, or moving slowly, repeats its value.
+  return g.resolution > 0 ? std::round(v / g.resolution) * g.resolution : v;
+}
+
+namespace {
+double raw_value(const GeneratorSpec& g, double t) {
   const double span = g.max - g.min;
   const double cycles = g.period > 0 ? t / g.period + g.phase : 0;
   switch (g.kind) {
@@ -45,6 +56,7 @@ double generate(const GeneratorSpec& g, double t) {
   }
   return 0;
 }
+}  // namespace
 
 bool is_static(const GeneratorSpec& g) {
   return g.kind == GeneratorKind::none || g.kind == GeneratorKind::silent || g.kind == GeneratorKind::constant ||

@@ -38,6 +38,7 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   if (auto v = r.boolean("repeat")) g.repeat = *v;
   if (auto v = r.integer("seed", config::Need::optional, 0, 1 << 30)) g.seed = static_cast<unsigned>(*v);
   if (auto v = r.number("rate_hz", config::Need::optional, 0.1, 10000.0)) g.rate_hz = *v;
+  if (auto v = r.number("resolution", config::Need::optional, 0.0)) g.resolution = *v;
   if (auto p = r.pairs("steps", g.kind == GeneratorKind::steps ? config::Need::required : config::Need::optional)) {
     for (std::size_t i = 1; i < p->size(); ++i)
       if ((*p)[i].first <= (*p)[i - 1].first) {

@@ -25,6 +25,7 @@ struct GeneratorSpec {
   std::vector<std::pair<double, double>> steps;  // [t, value], t increasing
   unsigned seed = 1;                             // noise
   double rate_hz = 0;                            // sample rate override (0: the device's)
+  double resolution = 0;                         // values rounded to this step (an ADC's count); 0: none
 };
 
 enum class FaultKind { dropout, stuck, noise, latency };

@@ -35,3 +35,9 @@ target_include_directories(bench_web_console PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(bench_web_console PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PB_BINARY_DIR="${CMAKE_BINARY_DIR}")
 set_target_properties(bench_web_console PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(bench_web_console panelbridge)
+
+# A whole home cockpit idling (issue 16): sim devices at their natural rates and 300 datarefs
+# from the fake X-Plane. build/bin/bench_home_cockpit [seconds]
+add_executable(bench_home_cockpit bench_home_cockpit.cpp)
+target_link_libraries(bench_home_cockpit PRIVATE pb_daemon pb_fake_xplane)
+set_target_properties(bench_home_cockpit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,176 @@
+// bench_home_cockpit: a whole home cockpit idling in one process (issue 16): what the daemon
+// costs a Raspberry Pi while the sim runs and the pilot flies.
+//   - a HID-style throttle quadrant (a sim twin reporting at 1 kHz, as a USB joystick's
+//     interrupt endpoint does): 4 levers moving slowly (a sine over 20 s each, 10-bit counts:
+//     most reports change nothing) and 16 buttons and switches (square waves of seconds);
+//   - two rotary encoders turned now and then (quadrature lines, a detent every 0.5 s);
+//   - 16 panel switches (toggles and momentaries, flipped every few seconds);
+//   40 inputs in all, as in the example panels (config/examples/c172-throttle.yaml, pi-cockpit);
+//   - 20 outputs: 14 servo needles from OBJ8 blocks, 6 annunciator lamps; the 300 sim datarefs
+//     they depend on (each needle's block reads 20: its rotation and the show/hide of power,
+//     failures and lighting) come from the test X-Plane (tests/drivers/xplane/fake_xplane) at
+//     30 Hz over real UDP on 127.0.0.1.
+// The levers are 10-bit counts (resolution: 1), so a report that changes no count delivers
+// nothing, as the HID driver does. Measured: the loop thread's CPU (CLOCK_THREAD_CPUTIME_ID) over the run, as % of one core,
+// and what it handled. Release build:
+//   cmake -S . -B build-rel -G Ninja -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel --target bench_home_cockpit
+//   build-rel/bin/bench_home_cockpit [seconds=20]
+// Goal: <= 0.3 % of one core.
+#include <pthread.h>
+#include <time.h>
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
+#include <string>
+#include <thread>
+
+#include "daemon/panel_runtime.hpp"
+#include "daemon/xplane_bridge.hpp"
+#include "fake_xplane.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double thread_cpu_seconds(pthread_t t) {
+  clockid_t id;
+  if (pthread_getcpuclockid(t, &id) != 0) return 0;
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+std::string n(int i) { return std::to_string(i); }
+
+// The sim datarefs of needle i: its value, and 19 that show or hide parts of it.
+std::string value_ref(int i) { return "sim/bench/needle[" + n(i) + "]"; }
+std::string part_ref(int i, int k) { return "sim/bench/part[" + n(i * 19 + k) + "]"; }
+
+std::string panel_yaml(std::uint16_t port) {
+  std::string y = "panel: home-cockpit\n"
+                  "sim:\n"
+                  "  xplane: { host: 127.0.0.1, port: " + n(port) + ", rate_hz: 30, stale_after: 5 }\n"
+                  "devices:\n"
+                  "  quadrant:\n    driver: sim\n    rate_hz: 1000\n    channels:\n";
+  for (int i = 0; i < 4; ++i)
+    y += "      axis." + n(i) + ": { generate: sine, period: 20, phase: " + n(i) + ", min: 0, max: 1023, rate_hz: 1000, resolution: 1 }\n";
+  for (int i = 0; i < 16; ++i) y += "      button." + n(i + 1) + ": { generate: square, period: " + n(3 + i) + " }\n";
+  y += "  knobs:\n    driver: sim\n    channels:\n";
+  for (int e = 0; e < 2; ++e)
+    y += "      enc" + n(e) + ".a: { generate: square, period: 2 }\n"
+         "      enc" + n(e) + ".b: { generate: square, period: 2, phase: 0.25 }\n";
+  y += "  switches:\n    driver: sim\n    channels:\n";
+  for (int i = 0; i < 16; ++i) y += "      sw." + n(i) + ": { generate: square, period: " + n(5 + i) + " }\n";
+  y += "  gauges: { driver: sim }\n"
+       "inputs:\n";
+  const char* levers[] = {"throttle_ratio[0]", "prop_ratio[0]", "mixture_ratio[0]", "flap_ratio"};
+  for (int i = 0; i < 4; ++i)
+    y += "  - { from: quadrant/axis." + n(i) + ", to: \"sim/cockpit2/controls/" + levers[i] +
+         "\", calibrate: [[0, 0], [1023, 1]], min_change: 0.002 }\n";
+  for (int i = 0; i < 16; ++i)
+    y += "  - { from: quadrant/button." + n(i + 1) + ", to: \"sim/bench/button[" + n(i) + "]\", mode: momentary }\n";
+  for (int e = 0; e < 2; ++e)
+    y += "  - { encoder: { a: knobs/enc" + n(e) + ".a, b: knobs/enc" + n(e) + ".b, min: 0, max: 359, wrap: true }, "
+         "to: \"sim/bench/knob[" + n(e) + "]\" }\n";
+  for (int i = 0; i < 16; ++i)
+    y += "  - { from: switches/sw." + n(i) + ", to: \"sim/bench/switch[" + n(i) + "]\"" +
+         (i % 2 ? ", mode: toggle" : "") + " }\n";
+  y += "animations:\n";
+  for (int i = 0; i < 15; ++i) {
+    y += "  needle" + n(i) + ":\n    anim: |\n      ANIM_begin\n";
+    for (int k = 0; k < 19; ++k) y += "        ANIM_hide 0 0.5 " + part_ref(i, k) + "\n";
+    y += "        ANIM_rotate 0 0 -1 0 300 0 200 " + value_ref(i) + "\n      ANIM_end\n";
+  }
+  y += "outputs:\n";
+  for (int i = 0; i < 14; ++i)
+    y += "  - { from: needle" + n(i) + ".rotation, to: gauges/servo." + n(i) +
+         ", calibrate: [[0, 1000], [300, 2000]], slew: 300, park: 0 }\n";
+  // Lamps: the 15th block's visibility (19 datarefs) and 5 thresholds.
+  y += "  - { from: needle14.visible, to: gauges/lamp.0 }\n";
+  for (int i = 1; i < 6; ++i)
+    y += "  - { from: \"" + value_ref(i) + "\", to: gauges/lamp." + n(i) + ", threshold: 100 }\n";
+  return y;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
+  pb::xplane::testing::FakeOptions fo;
+  fo.frame_hz = 30;
+  pb::xplane::testing::FakeXPlane sim(fo);
+  for (int i = 0; i < 15; ++i) {
+    sim.set_value(value_ref(i), 100.0f + static_cast<float>(i));
+    for (int k = 0; k < 19; ++k) sim.set_value(part_ref(i, k), 1.0f);
+  }
+  pb::Diagnostics diags;
+  auto panel = pb::config::load_panel_text(panel_yaml(sim.port()), "home-cockpit.yaml", diags);
+  bool invalid = false;
+  auto xcfg = panel ? pb::daemon::parse_sim_section(*panel, diags, &invalid) : std::nullopt;
+  if (!panel || !xcfg) {
+    std::fputs(diags.format().c_str(), stderr);
+    return 1;
+  }
+  boost::asio::io_context io;
+  pb::daemon::PanelRuntime::Options ro;
+  ro.sim_link = true;
+  auto rt = pb::daemon::PanelRuntime::build(*panel, io, ro, diags);
+  if (!rt) {
+    std::fputs(diags.format().c_str(), stderr);
+    return 1;
+  }
+  pb::daemon::XPlaneBridge bridge(io, *xcfg);
+  if (auto why = bridge.start()) {
+    std::fprintf(stderr, "%s\n", why->c_str());
+    return 1;
+  }
+  bridge.attach(*rt);
+  rt->start();
+  auto work = boost::asio::make_work_guard(io);
+  std::thread loop([&] { io.run(); });
+  auto on_loop = [&](auto f) {
+    std::promise<decltype(f())> p;
+    boost::asio::post(io, [&] { p.set_value(f()); });
+    return p.get_future().get();
+  };
+  const std::size_t datarefs = on_loop([&] { return rt->sim_datarefs().size(); });
+  const auto until = Clock::now() + std::chrono::seconds(30);
+  while (sim.subscriptions().size() < datarefs && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+
+  auto counters = [&] {
+    std::uint64_t samples = 0, writes = 0;
+    for (const char* d : {"quadrant", "knobs", "switches"}) samples += rt->device(d)->counters().samples_in;
+    writes = rt->device("gauges")->counters().writes_out;
+    return std::make_tuple(samples, writes, bridge.link().counters().values_in);
+  };
+  const auto [s0, w0, v0] = on_loop(counters);
+  const double cpu0 = thread_cpu_seconds(loop.native_handle());
+  const auto t0 = Clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  const double cpu = thread_cpu_seconds(loop.native_handle()) - cpu0;
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto [s1, w1, v1] = on_loop(counters);
+  on_loop([&] {
+    rt->stop();
+    bridge.stop();
+    work.reset();
+    return 0;
+  });
+  loop.join();
+
+  std::printf("bench_home_cockpit: 40 inputs (4 levers sampled at 1 kHz, 16 buttons, 2 encoders, 16 switches), "
+              "20 outputs, %zu sim datarefs at 30 Hz, %.1f s\n", datarefs, wall);
+  std::printf("| measure | value | goal |\n|---|---|---|\n");
+  std::printf("| input samples delivered | %.0f /s | |\n", static_cast<double>(s1 - s0) / wall);
+  std::printf("| sim values received | %.0f /s | |\n", static_cast<double>(v1 - v0) / wall);
+  std::printf("| output writes | %.0f /s | |\n", static_cast<double>(w1 - w0) / wall);
+  std::printf("| loop thread CPU | %.3f %% of one core | <= 0.3 %% |\n", 100.0 * cpu / wall);
+  return 0;
+}
