@@ -14,7 +14,7 @@ JOBS=${JOBS:-$(nproc)}
 step() { echo; echo "=== $* ($(date -u +%H:%M:%S))"; }
 
 step "build"
-bash "$root/scripts/build.sh"
+bash "$root/scripts/build.sh" -DPB_BUILD_TESTS=ON -DPB_BUILD_BENCH=ON
 
 step "fuzzers"
 bash "$root/scripts/run-fuzzers.sh"
