@@ -4,6 +4,7 @@
 add_library(pb_hid_descriptor STATIC
   report_descriptor.cpp
   channel_table.cpp
+  channel_listing.cpp
   report_decoder.cpp
   report_encoder.cpp)
 target_include_directories(pb_hid_descriptor PUBLIC ${CMAKE_SOURCE_DIR})

@@ -135,6 +135,13 @@ int find_channel(const std::vector<ChannelDef>& channels, std::string_view name)
 int find_channel(const std::vector<ChannelDef>& channels, std::string_view name, bool input) {
   for (std::size_t i = 0; i < channels.size(); ++i)
     if (channels[i].is_input() == input && channels[i].name == name) return int(i);
+  // NAME.1 is the first of a repeated usage (NAME, NAME.2, ...), as `devices --channels`
+  // lists the run: usage.0xff00.0x0021.1..48.
+  if (name.size() > 2 && name.substr(name.size() - 2) == ".1") {
+    const std::string_view base = name.substr(0, name.size() - 2);
+    const int first = find_channel(channels, base, input);
+    if (first >= 0 && find_channel(channels, std::string(base) + ".2", input) >= 0) return first;
+  }
   return -1;
 }
 

@@ -1,5 +1,7 @@
 #include "drivers/hid/hid_enumeration.hpp"
 
+#include "drivers/hid/channel_listing.hpp"
+
 #include <hidapi/hidapi.h>
 #include <unistd.h>
 
@@ -88,6 +90,8 @@ std::vector<HidDeviceInfo> list_hid_devices() {
       if (read_hidraw_info(fd, info, error)) {
         if (d.name.empty()) d.name = info.name;
         d.channels = channel_infos(info.descriptor, error);
+        if (auto parsed = parse_report_descriptor(info.descriptor); parsed.descriptor)
+          d.channel_lines = channel_listing(*parsed.descriptor);
       }
       ::close(fd);
     }

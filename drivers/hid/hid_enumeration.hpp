@@ -19,6 +19,7 @@ struct HidDeviceInfo {
   std::uint16_t usage_page = 0, usage = 0;  // of the first top-level collection
   int interface = -1;        // USB interface number, -1 when not USB
   std::vector<drivers::ChannelInfo> channels;  // from the report descriptor
+  std::vector<std::string> channel_lines;      // the same folded for reading (channel_listing.hpp)
   std::string error;         // why channels are missing (no permission, bad descriptor)
 };
 

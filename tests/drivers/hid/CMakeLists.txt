@@ -12,3 +12,5 @@ if(PB_BUILD_BENCH)
   set_target_properties(bench_hid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 pb_test(NAME test_hid_driver SOURCES test_hid_driver.cpp LIBS pb_driver_hid)
+# `devices --channels`: real descriptors listed folded, padding left out.
+pb_test(NAME test_hid_channel_listing SOURCES test_channel_listing.cpp LIBS pb_hid_descriptor)
