@@ -21,6 +21,7 @@ int cli_main(int argc, char** argv) {
   CheckArgs check;
   auto* c = app.add_subcommand("check", "Validate panel files without opening devices (exit 0 valid, 2 invalid)");
   c->add_option("FILE", check.files, "Panel YAML file(s)")->required();
+  c->add_flag("--devices", check.devices, "Also open every device (writing nothing) and check each channel the panel names");
 
   RunArgs run;
   auto* r = app.add_subcommand("run", "Run a panel: devices, datarefs, animations, outputs (SIGHUP reloads, SIGTERM parks and stops)");
@@ -40,7 +41,7 @@ int cli_main(int argc, char** argv) {
   dv->add_flag("--channels", devices.channels, "List every channel of every device");
 
   MonitorArgs monitor;
-  auto* m = app.add_subcommand("monitor", "Show a device's channels (raw and calibrated) or the sim's datarefs, live");
+  auto* m = app.add_subcommand("monitor", "Show a device's inputs (raw and calibrated, opening only that device) or the datarefs X-Plane sends (the link alone), live");
   m->add_option("--config,-c", monitor.config, "Panel YAML file")->required();
   m->add_option("DEVICE", monitor.device, "Device name from the panel file");
   m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
@@ -66,6 +67,10 @@ int cli_main(int argc, char** argv) {
   if (m->parsed()) {
     if (!monitor.device && !monitor.sim) {
       std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);
+      return 1;
+    }
+    if (monitor.device && monitor.sim) {
+      std::fputs("panelbridge monitor: name a DEVICE or --sim, not both (each opens only what it shows)\n", stderr);
       return 1;
     }
     return run_monitor(monitor);

@@ -18,6 +18,7 @@ int run_eval(const EvalArgs& args);
 
 struct CheckArgs {
   std::vector<std::string> files;    // panel files
+  bool devices = false;              // also open the devices and check the named channels
 };
 int run_check(const CheckArgs& args);
 

@@ -29,11 +29,12 @@ std::string find_examples_dir() {
 
 int run_demo(const DemoArgs& args) {
   const std::string config = args.config ? *args.config : find_examples_dir() + "/demo.yaml";
-  LiveView view(stdout);
-  PanelHost host({config, args.duration, args.record, [&](const PanelRuntime& rt) { view.show(rt); }, 0.25});
+  LiveView view(stdout, args.config ? "panelbridge demo --config " + *args.config : "panelbridge demo");
+  PanelHost host({config, args.duration, args.record,
+                  [&](const PanelRuntime& rt, const std::string& sim_link) { view.show(rt, sim_link); }, 0.25, {}});
   const int rc = host.run();
   if (rc == 0 && host.runtime()) {
-    std::fputs(render_view(host.runtime()->view(), host.runtime()->now()).c_str(), stdout);
+    view.finish(*host.runtime(), host.sim_link_text());
     std::cout << "demo finished: outputs parked. Run your own panel with: panelbridge run --config FILE\n";
   }
   return rc;

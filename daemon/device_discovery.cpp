@@ -51,7 +51,31 @@ std::string by_id_link(const DiscoveryRoots& roots, const std::string& tty) {
   return {};
 }
 
+std::string maestro_snippet(const std::string& port) { return "{ driver: maestro, port: " + yaml_quoted(port) + " }"; }
+
+// Modbus needs at least one channel: a placeholder holding register to rename.
+std::string modbus_snippet(const std::string& port) {
+  return "{ driver: modbus, rtu: { port: " + yaml_quoted(port) +
+         ", baud: 19200 }, channels: [{ name: reg0, unit: 1, table: holding, address: 0 }] }";
+}
+
 }  // namespace
+
+std::string hid_snippet(const hid::HidDeviceInfo& d) {
+  char ids[64];
+  std::snprintf(ids, sizeof ids, "vid: 0x%04x, pid: 0x%04x", d.vid, d.pid);
+  return std::string("{ driver: hid, match: { ") + ids + (d.serial.empty() ? "" : ", serial: " + yaml_quoted(d.serial)) +
+         (d.interface >= 0 ? ", interface: " + std::to_string(d.interface) : "") + " } }";
+}
+
+std::string yaml_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
 
 std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
   std::vector<FoundDevice> out;
@@ -73,12 +97,12 @@ std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
       d.description = "USB " + vid + ":" + pid + " " + (maker.empty() ? "" : maker + " ") + product +
                       (serial.empty() ? "" : " (serial " + serial + ")");
       // Pololu (0x1ffb): the Maestro's first ACM port is its command port.
-      d.suggestion = vid == "1ffb" ? "driver: maestro, port: " + port : "driver: modbus, port: " + port;
+      d.suggestion = vid == "1ffb" ? maestro_snippet(port) : modbus_snippet(port);
     } else {
       std::error_code ec;
       const auto driver = fs::canonical(dir / "device" / "driver", ec).filename().string();
       d.description = driver.empty() ? "serial port" : "serial port (" + driver + ")";
-      d.suggestion = "driver: modbus, port: " + port;
+      d.suggestion = modbus_snippet(port);
     }
     out.push_back(std::move(d));
   }
@@ -93,7 +117,8 @@ std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots) {
     auto adapter = read_line(dir / "name");
     if (adapter.empty()) adapter = read_line(dir / "device" / "name");
     out.push_back({(fs::path(roots.dev) / name).string(), adapter.empty() ? "I2C bus" : adapter,
-                   "driver: pca9685, bus: " + (fs::path(roots.dev) / name).string() + ", address: 0x40"});
+                   // The kernel's node name (the reader wants /dev/i2c-N, whatever root was scanned).
+                   "{ driver: pca9685, bus: " + yaml_quoted("/dev/" + name) + ", address: 0x40 }"});
   }
   return out;
 }
@@ -104,7 +129,8 @@ std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots) {
     if (read_line(dir / "type") != "280") continue;  // ARPHRD_CAN
     const std::string name = dir.filename().string();
     const auto state = read_line(dir / "operstate");
-    out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"), "driver: can, interface: " + name});
+    out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"),
+                   "{ driver: can, interface: " + yaml_quoted(name) + " }"});
   }
   return out;
 }
@@ -114,12 +140,16 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
   for (const auto& p : entries(fs::path(roots.dev))) {
     const std::string name = p.filename().string();
     if (!starts_with(name, "gpiochip")) continue;
-    FoundDevice d{p.string(), "GPIO chip", "driver: gpio, chip: " + name};
+    // A gpio device declares at least one line: a placeholder input on line 0 to rename.
+    auto snippet = [](const std::string& chip) {
+      return "{ driver: gpio, chip: " + yaml_quoted(chip) + ", inputs: { line0: { line: 0 } } }";
+    };
+    FoundDevice d{p.string(), "GPIO chip", snippet(name)};
     try {
       const auto chip = gpio::GpioChip::open(p.string());
       d.description = chip.label() + ", " + std::to_string(chip.num_lines()) + " lines";
       // A label names the chip across boots (numbers can change when another chip appears).
-      if (!chip.label().empty()) d.suggestion = "driver: gpio, chip: " + chip.label();
+      if (!chip.label().empty()) d.suggestion = snippet(chip.label());
     } catch (const gpio::GpioError&) {
       d.description = "GPIO chip (not readable by this user)";
     }

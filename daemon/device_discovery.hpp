@@ -7,13 +7,25 @@
 #include <string>
 #include <vector>
 
+#include "drivers/hid/hid_enumeration.hpp"
+
 namespace pb::daemon {
 
 struct FoundDevice {
   std::string path;         // /dev/ttyACM0, /dev/i2c-1, can0, /dev/gpiochip0
   std::string description;  // what the kernel says it is
-  std::string suggestion;   // panel file keys, e.g. "driver: maestro, port: /dev/serial/by-id/..."
+  // The device's settings as a flow mapping that passes `check` when pasted under `devices:`
+  // after a name: "{ driver: maestro, port: \"/dev/serial/by-id/...\" }". Where the family
+  // needs a channel to be valid (Modbus, GPIO), one placeholder channel to rename.
+  std::string suggestion;
 };
+
+// `{ driver: hid, match: { vid: 0x2341, pid: 0x8037, serial: "...", interface: 2 } }`: ids in
+// hex as lsusb prints them, serial and interface when the device has them.
+std::string hid_snippet(const hid::HidDeviceInfo& d);
+
+// A path or name as a YAML double-quoted scalar (safe inside { }, whatever it holds).
+std::string yaml_quoted(const std::string& s);
 
 struct DiscoveryRoots {
   std::string sys = "/sys";

@@ -5,15 +5,18 @@
 #include "daemon/commands.hpp"
 #include "daemon/device_discovery.hpp"
 #include "daemon/driver_registry.hpp"
+#include "diag/plural.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
 
 namespace pb::daemon {
 namespace {
 
-void print_found(const char* title, const std::vector<FoundDevice>& found, const char* none) {
+// Each entry's snippet after a name (NAME1, NAME2, ...): pasted under `devices:` it passes check.
+void print_found(const char* title, const char* name, const std::vector<FoundDevice>& found, const char* none) {
   std::cout << "\n" << title << " (" << found.size() << "):\n";
+  int n = 0;
   for (const auto& d : found)
-    std::cout << "  " << d.path << "  " << d.description << "\n    " << d.suggestion << "\n";
+    std::cout << "  " << d.path << "  " << d.description << "\n    " << name << ++n << ": " << d.suggestion << "\n";
   if (found.empty()) std::cout << "  " << none << "\n";
 }
 
@@ -24,25 +27,24 @@ int run_devices(const DevicesArgs& args) {
   for (const auto& f : driver_families()) std::cout << "  " << f.name << "  " << f.summary << "\n";
   const auto hid = hid::list_hid_devices();
   std::cout << "\nHID devices (" << hid.size() << "):\n";
+  int n = 0;
   for (const auto& d : hid) {
-    char ids[64];
-    std::snprintf(ids, sizeof ids, "vid: 0x%04x, pid: 0x%04x", d.vid, d.pid);
     std::cout << "  " << d.path << "  " << (d.name.empty() ? "(no name)" : d.name) << "\n"
-              << "    match: { " << ids << (d.serial.empty() ? "" : ", serial: \"" + d.serial + "\"")
-              << (d.interface >= 0 ? ", interface: " + std::to_string(d.interface) : "") << " }\n";
+              << "    hid" << ++n << ": " << hid_snippet(d) << "\n";
     if (!d.error.empty()) std::cout << "    channels unknown: " << d.error << "\n";
     if (args.channels)
-      for (const auto& c : d.channels)
-        std::cout << "    " << (c.direction == drivers::Direction::input ? "in  " : "out ") << c.name
-                  << (c.detail.empty() ? "" : "  (" + c.detail + ")") << "\n";
+      for (const auto& line : d.channel_lines) std::cout << "    " << line << "\n";
     else if (!d.channels.empty())
-      std::cout << "    " << d.channels.size() << " channels (--channels lists them)\n";
+      std::cout << "    " << count_of(d.channels.size(), "channel") << " (--channels lists them)\n";
   }
   if (hid.empty()) std::cout << "  none found (are /dev/hidraw* readable by this user?)\n";
-  print_found("Serial ports", discover_serial_ports(), "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
-  print_found("I2C buses", discover_i2c_buses(), "none found (load i2c-dev: modprobe i2c-dev; on a Raspberry Pi enable I2C)");
-  print_found("CAN interfaces", discover_can_interfaces(), "none found (ip link shows them; bring one up with ip link set can0 up type can bitrate 500000)");
-  print_found("GPIO chips", discover_gpio_chips(), "none found");
+  print_found("Serial ports", "serial", discover_serial_ports(),
+              "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
+  print_found("I2C buses", "i2c", discover_i2c_buses(),
+              "none found (load i2c-dev: modprobe i2c-dev; on a Raspberry Pi enable I2C)");
+  print_found("CAN interfaces", "can", discover_can_interfaces(),
+              "none found (ip link shows them; bring one up with ip link set can0 up type can bitrate 500000)");
+  print_found("GPIO chips", "gpio", discover_gpio_chips(), "none found");
   return 0;
 }
 

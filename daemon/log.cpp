@@ -19,8 +19,11 @@ constexpr std::array<std::string_view, 8> kNames = {"emerg",   "alert",  "crit",
 struct State {
   std::mutex mutex;
   bool initialised = false;
-  bool journal = false;
+  bool journal = false;         // entries go to journald (sd_journal_send)
+  bool journal_stream = false;  // stderr is the journal stream: "<N>" prefixes
+  bool colour = false;
   Priority min = Priority::info;
+  Sink sink;
   std::string panel;
 };
 
@@ -46,8 +49,19 @@ bool stderr_is_journal_locked() {
 // sd_journal_send's fixed address (sd-journal's journal-send.c).
 constexpr const char* kJournalSocket = "/run/systemd/journal/socket";
 
+// https://no-color.org: NO_COLOR set to anything but "" turns colour off.
+bool colour_wanted() {
+  if (::isatty(STDERR_FILENO) != 1) return false;
+  const char* no = std::getenv("NO_COLOR");
+  if (no != nullptr && *no != '\0') return false;
+  const char* term = std::getenv("TERM");
+  return term == nullptr || std::string_view(term) != "dumb";
+}
+
 void init_locked(State& s) {
-  s.journal = stderr_is_journal_locked() && ::access(kJournalSocket, W_OK) == 0;
+  s.journal_stream = stderr_is_journal_locked();
+  s.journal = s.journal_stream && ::access(kJournalSocket, W_OK) == 0;
+  s.colour = !s.journal_stream && colour_wanted();
   s.min = Priority::info;
   if (const char* level = std::getenv("PB_LOG_LEVEL")) parse_priority(level, s.min);
   s.initialised = true;
@@ -85,6 +99,31 @@ bool send_journal(Priority p, const std::string& text, const std::string& panel)
                                       "PANEL=%s", panel.c_str(), "SYSLOG_IDENTIFIER=panelbridge",
                                       nullptr);
   return r >= 0;
+}
+
+// The level word a reader needs (as gcc writes them): none for notice, info and debug.
+std::string_view level_word(Priority p) {
+  if (p <= Priority::crit) return "critical";
+  if (p == Priority::err) return "error";
+  if (p == Priority::warning) return "warning";
+  return {};
+}
+
+std::string format_line(const State& s, Priority p, const std::string& text) {
+  std::string line;
+  if (s.journal_stream) line = "<" + std::to_string(static_cast<int>(p)) + ">";
+  if (!s.panel.empty()) line += "[" + s.panel + "] ";
+  if (!s.journal_stream) {
+    if (const auto word = level_word(p); !word.empty()) {
+      // Bold red for errors, bold magenta for warnings: gcc's colours.
+      if (s.colour) line += p <= Priority::err ? "\x1b[1;31m" : "\x1b[1;35m";
+      line += word;
+      line += ':';
+      if (s.colour) line += "\x1b[0m";
+      line += ' ';
+    }
+  }
+  return line + text;
 }
 
 }  // namespace
@@ -131,6 +170,20 @@ Priority min_priority() {
 
 bool stderr_is_journal_stream() { return stderr_is_journal_locked(); }
 
+bool colour_active() {
+  State& s = state();
+  std::lock_guard lock(s.mutex);
+  if (!s.initialised) init_locked(s);
+  return s.colour;
+}
+
+void set_sink(Sink sink) {
+  State& s = state();
+  std::lock_guard lock(s.mutex);
+  if (!s.initialised) init_locked(s);
+  s.sink = std::move(sink);
+}
+
 bool journal_active() {
   State& s = state();
   std::lock_guard lock(s.mutex);
@@ -146,9 +199,8 @@ void write(Priority p, std::string_view message) {
     if (p > s.min) return;
     std::string text = one_line(message);
     if (s.journal && send_journal(p, text, s.panel)) return;
-    std::string line = "<" + std::to_string(static_cast<int>(p)) + ">";
-    if (!s.panel.empty()) line += "[" + s.panel + "] ";
-    line += text;
+    std::string line = format_line(s, p, text);
+    if (s.sink) return s.sink(p, line);
     line += '\n';
     write_all(line);
   } catch (...) {

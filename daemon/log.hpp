@@ -1,9 +1,14 @@
 #pragma once
-// The daemon's one logger. Under systemd (stderr is the journal stream named by JOURNAL_STREAM)
-// every call becomes one structured journal entry (MESSAGE, PRIORITY, PANEL,
-// SYSLOG_IDENTIFIER=panelbridge); anywhere else it is one stderr line "<N>[panel] message", the
-// syslog-prefix form journald also understands if stderr is piped into it later.
+// The daemon's one logger. Where a line goes depends on what stderr is:
+//   the journal (stderr is the journal stream named by JOURNAL_STREAM, and journald's socket is
+//     there): one structured entry per call (MESSAGE, PRIORITY, PANEL,
+//     SYSLOG_IDENTIFIER=panelbridge);
+//   the journal stream without the socket: "<N>[panel] message", the syslog-prefix form
+//     journald's stream parser turns back into PRIORITY=N;
+//   anything else (a terminal, a file, a pipe): "[panel] error: message" (the level word only
+//     for warnings and worse), in colour on a terminal unless NO_COLOR is set or TERM=dumb.
 // All functions are thread-safe; write() never throws.
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -33,7 +38,18 @@ bool stderr_is_journal_stream();
 // when it is missing, so without this check lines would vanish).
 bool journal_active();
 
-// Re-reads PB_LOG_LEVEL and JOURNAL_STREAM (they are read once, at the first write). For tests
+// True when lines on stderr are coloured (a terminal, NO_COLOR unset or empty, TERM not dumb).
+bool colour_active();
+
+// While set, the lines that would go to stderr go to `sink` instead (formatted as for stderr,
+// colour included, without the newline): the live view shows them in its log area rather than
+// letting them scroll under its redraws. Called under the logger's lock, from any thread: the
+// sink must be quick and must not log. Journal entries are not affected. An empty function
+// restores stderr.
+using Sink = std::function<void(Priority, const std::string& line)>;
+void set_sink(Sink sink);
+
+// Re-reads PB_LOG_LEVEL, NO_COLOR, TERM and JOURNAL_STREAM (they are read once, at the first write). For tests
 // and for a process that changed its stderr after the first log line.
 void reinit_from_environment();
 

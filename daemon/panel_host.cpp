@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "daemon/log.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -26,6 +27,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
   auto panel = config::load_panel(options_.config, diags);
   if (!panel) return out;
+  if (options_.transform) options_.transform(*panel);
   log::set_panel(panel->panel);
   bool invalid = false;
   out.xplane = parse_sim_section(*panel, diags, &invalid);
@@ -66,13 +68,12 @@ int PanelHost::run() {
   runtime_ = std::move(loaded.runtime);
   log_diagnostics(diags);
   if (!runtime_) {
-    log::error(options_.config + ": invalid panel file, not started (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid panel file, not started (" + count_of(diags.error_count(), "error") + ")");
     return 2;
   }
   runtime_->start();
   connect_sim(loaded.xplane);
-  log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
+  log::notice("panel " + runtime_->panel().panel + " running: " + status_line());
   notifier_.ready();
   wait_signals();
   arm_status();
@@ -99,8 +100,8 @@ bool PanelHost::reload() {
   log_diagnostics(diags);
   bool ok = next != nullptr;
   if (!ok) {
-    log::error(options_.config + ": invalid, keeping the running panel (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid, keeping the running panel (" + count_of(diags.error_count(), "error") +
+               ")");
   } else {
     if (xplane_) xplane_->detach();
     auto positions = runtime_->handover();
@@ -110,7 +111,7 @@ bool PanelHost::reload() {
     // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
     runtime_->start();
-    log::notice("reloaded: " + runtime_->status().line());
+    log::notice("reloaded: " + status_line());
   }
   notifier_.ready();
   last_status_.clear();
@@ -148,9 +149,15 @@ void PanelHost::wait_signals() {
   });
 }
 
+std::string PanelHost::sim_link_text() const {
+  return xplane_ ? xplane_->state_text() : "none (the panel has no sim: section)";
+}
+
+std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text()); }
+
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
-  const auto line = runtime_->status().line();
+  const auto line = status_line();
   if (line != last_status_) {
     notifier_.status(line);
     last_status_ = line;
@@ -174,7 +181,7 @@ void PanelHost::arm_watchdog() {
 
 void PanelHost::arm_view() {
   if (!options_.on_view) return;
-  options_.on_view(*runtime_);
+  options_.on_view(*runtime_, sim_link_text());
   view_timer_.expires_after(seconds(options_.view_period));
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();

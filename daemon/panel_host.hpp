@@ -22,9 +22,13 @@ class PanelHost {
     std::string config;
     std::optional<double> duration;
     std::optional<std::string> record;
-    // Called every `view_period` seconds with the live runtime (the demo's view).
-    std::function<void(const PanelRuntime&)> on_view;
+    // Called every `view_period` seconds with the live runtime and the X-Plane link's state in
+    // words (sim_link_text()), for the demo's and monitor's views.
+    std::function<void(const PanelRuntime&, const std::string& sim_link)> on_view;
     double view_period = 0.25;
+    // Applied to the panel after it is read, before anything is built: `monitor DEVICE` keeps
+    // only that device and its inputs (nothing else is opened) and drops the sim section.
+    std::function<void(config::PanelConfig&)> transform;
   };
 
   explicit PanelHost(Options options);
@@ -37,6 +41,11 @@ class PanelHost {
   void request_stop(const char* why);
 
   boost::asio::io_context& loop() { return loop_; }
+  // "waiting for a beacon on 239.255.1.1:49707 (host: auto)", "live (HOST:PORT)",
+  // "stale for N s (...)", or "none (the panel has no sim: section)".
+  std::string sim_link_text() const;
+  // STATUS=: the runtime's line and the link's state.
+  std::string status_line() const;
   PanelRuntime* runtime() { return runtime_.get(); }
 
  private:

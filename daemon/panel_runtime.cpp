@@ -8,6 +8,7 @@
 
 #include "daemon/log.hpp"
 #include "daemon/runtime_parts.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -19,10 +20,11 @@ double PanelRuntime::now() const {
   return std::chrono::duration<double>(drivers::Clock::now() - options_.epoch).count();
 }
 
-std::string RuntimeStatus::line() const {
+std::string RuntimeStatus::line(std::string_view sim_link) const {
   std::string s = "devices " + std::to_string(devices_online) + "/" + std::to_string(devices_total) + " online, " +
-                  std::to_string(datarefs) + " datarefs";
-  if (!sim_live) s += ", sim stale";
+                  count_of(datarefs, "dataref");
+  if (!sim_link.empty()) s += ", X-Plane " + std::string(sim_link);
+  else if (!sim_live) s += ", sim stale";
   s += ", last error: " + (last_error.empty() ? std::string("none") : last_error);
   return s;
 }

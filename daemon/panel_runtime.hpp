@@ -27,6 +27,8 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -60,7 +62,8 @@ struct RuntimeStatus {
   std::size_t devices_online = 0, devices_total = 0, datarefs = 0;
   bool sim_live = true;
   std::string last_error;
-  std::string line() const;  // one-line summary for STATUS= and the demo view
+  // One-line summary for STATUS=; `sim_link` (the link's state in words) replaces "sim stale".
+  std::string line(std::string_view sim_link = {}) const;
 };
 
 // A snapshot for the live view and tests.
@@ -68,9 +71,15 @@ struct RuntimeView {
   struct Row {
     std::string label;
     double a = 0, b = 0;  // inputs: raw, value; datarefs: value; blocks: angle, visible; outputs: from, device
+    // inputs and datarefs: unknown/fresh/stale (an input: its dataref's); devices: online...;
+    // outputs: "parked", and "lit"/"dark" for a threshold lamp (then `a` is the value compared).
+    // blocks: `a` is NaN when nothing rotates.
     std::string state;
   };
   std::vector<Row> inputs, datarefs, blocks, outputs, devices;
+  // Per block row: where the moving translation has put the block's origin (metres, x y z);
+  // none when nothing translates.
+  std::vector<std::optional<obj8::Vec3>> block_offsets;
 };
 
 class PanelRuntime {

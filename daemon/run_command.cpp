@@ -7,7 +7,7 @@ namespace pb::daemon {
 
 int run_run(const RunArgs& args) {
   if (args.verbose) log::set_min_priority(log::Priority::debug);
-  PanelHost host({args.config, args.duration, args.record, {}, 0.25});
+  PanelHost host({args.config, args.duration, args.record, {}, 0.25, {}});
   return host.run();
 }
 

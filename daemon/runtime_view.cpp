@@ -1,7 +1,10 @@
 // What a PanelRuntime tells the outside: the datarefs the sim link subscribes and sends, the
 // status line, the live view's snapshot, and the recording's own lines (the outputs' header
 // and every freshness change) that tests/support/recording_check reads.
+#include <filesystem>
 #include <nlohmann/json.hpp>
+
+#include "obj8/motion.hpp"
 
 #include "daemon/runtime_parts.hpp"
 
@@ -46,17 +49,34 @@ drivers::Driver* PanelRuntime::device(std::string_view name) const {
 
 RuntimeView PanelRuntime::view() const {
   RuntimeView v;
-  for (const auto& in : inputs_) v.inputs.push_back({in->label, in->raw, in->value, ""});
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& in : inputs_)
+    v.inputs.push_back({in->label, in->raw, in->value, in->dataref == kNoDataref ? "" : to_string(fresh_.state(in->dataref))});
   for (DatarefId id = 0; id < names_->size(); ++id)
     v.datarefs.push_back({names_->name(id), bus_.get(id), 0, to_string(fresh_.state(id))});
   for (const auto& a : animations_) {
     const auto b = a->block();
     const auto axis = evaluator_->default_axis(b);
-    v.blocks.push_back({a->spec->name + " (line " + std::to_string(model_->blocks[b].line) + ")",
-                        axis ? evaluator_->rotation_about(b, *axis) : 0.0, evaluator_->visible(b) ? 1.0 : 0.0, ""});
+    // An inline `anim:` is named by its animation name; a block of an .obj file also by where.
+    std::string label = a->spec->name;
+    if (a->spec->source_file != panel_->file)
+      label += " (" + std::filesystem::path(a->spec->source_file).filename().string() + " line " +
+               std::to_string(model_->blocks[b].line) + ")";
+    v.blocks.push_back({label, axis ? evaluator_->rotation_about(b, *axis) : kNaN, evaluator_->visible(b) ? 1.0 : 0.0, ""});
+    std::optional<obj8::Vec3> offset;
+    if (obj8::moving_translation_axis(*model_, b))
+      offset = obj8::Vec3{evaluator_->translation_along(b, {1, 0, 0}), evaluator_->translation_along(b, {0, 1, 0}),
+                          evaluator_->translation_along(b, {0, 0, 1})};
+    v.block_offsets.push_back(offset);
   }
-  for (const auto& out : outputs_)
-    v.outputs.push_back({out->label, out->from_value, out->chain.device_value(), out->chain.parked() ? "parked" : ""});
+  for (const auto& out : outputs_) {
+    RuntimeView::Row r{out->label, out->from_value, out->chain.device_value(), out->chain.parked() ? "parked" : ""};
+    if (out->threshold) {
+      r.a = source_value(*out);
+      r.state = std::string(out->threshold->lit() ? "lit" : "dark") + (r.state.empty() ? "" : ", " + r.state);
+    }
+    v.outputs.push_back(std::move(r));
+  }
   for (const auto& d : devices_) v.devices.push_back({d->name, 0, 0, drivers::to_string(d->state)});
   return v;
 }

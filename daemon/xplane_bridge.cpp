@@ -22,11 +22,19 @@ std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig&
 }
 
 XPlaneBridge::XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config)
-    : config_(std::move(config)), link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)) {}
+    : config_(std::move(config)),
+      link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)),
+      reporter_(loop, config_) {}
 
 XPlaneBridge::~XPlaneBridge() = default;
 
-std::optional<std::string> XPlaneBridge::start() { return link_->start(); }
+std::optional<std::string> XPlaneBridge::start() {
+  auto err = link_->start();
+  reporter_.start();
+  return err;
+}
+
+std::string XPlaneBridge::state_text() const { return reporter_.text(); }
 
 void XPlaneBridge::attach(PanelRuntime& runtime) {
   runtime_ = &runtime;
@@ -62,6 +70,7 @@ void XPlaneBridge::detach() {
 
 void XPlaneBridge::stop() {
   detach();
+  reporter_.stop();
   link_->stop();
 }
 
@@ -76,8 +85,7 @@ void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
 }
 
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {
-  if (live) log::notice("X-Plane link live: " + std::string(why));
-  else log::warning("X-Plane link stale: " + std::string(why));
+  reporter_.on_link_state(live, why, *link_);
   if (!runtime_) return;
   runtime_->on_sim_state(live, why);
   // X-Plane (perhaps a restarted one) learns where every lever and switch of the panel is.

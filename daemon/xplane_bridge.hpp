@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "daemon/panel_runtime.hpp"
+#include "daemon/sim_link_reporter.hpp"
 #include "drivers/xplane/xplane_config.hpp"
 #include "drivers/xplane/xplane_link.hpp"
 
@@ -28,6 +29,8 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   void detach();
   void stop();
   xplane::XPlaneLink& link() { return *link_; }
+  // The link's state in words: "waiting for a beacon on ...", "live (HOST:PORT)", "stale for N s".
+  std::string state_text() const;
 
   // SimLink
   void write_dataref(const std::string& name, double value) override;
@@ -40,6 +43,8 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
  private:
   xplane::XPlaneConfig config_;
   std::unique_ptr<xplane::XPlaneLink> link_;
+  // The log says what the link waits for at start, then every 30 s while nothing comes.
+  SimLinkReporter reporter_;
   PanelRuntime* runtime_ = nullptr;
   std::vector<DatarefId> slot_ids_;  // subscription slot -> dataref id in the runtime
   // The sim's last value per slot (NaN: none yet). A reload hands the kept datarefs' values to

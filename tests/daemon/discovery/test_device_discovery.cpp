@@ -4,6 +4,9 @@
 // in the VM for that.
 #include "daemon/device_discovery.hpp"
 
+#include <boost/asio/io_context.hpp>
+#include "daemon/panel_runtime.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,6 +29,22 @@ struct FakeSysfs : ::testing::Test {
     fs::create_directories(root / "dev");
   }
   void TearDown() override { fs::remove_all(root); }
+  // What a user does with `devices` output: paste each snippet under `devices:` after a name,
+  // and run `check` (here: the same load and build, nothing opened).
+  static void expect_passes_check(const std::vector<FoundDevice>& found) {
+    int n = 0;
+    for (const auto& d : found) expect_snippet_passes_check("dev" + std::to_string(++n) + ": " + d.suggestion);
+  }
+  static void expect_snippet_passes_check(const std::string& line) {
+    const std::string text = "panel: pasted\ndevices:\n  " + line + "\n";
+    Diagnostics diags;
+    auto panel = config::load_panel_text(text, "pasted.yaml", diags);
+    std::unique_ptr<PanelRuntime> rt;
+    boost::asio::io_context loop;
+    if (panel) rt = PanelRuntime::build(*panel, loop, {}, diags);
+    EXPECT_TRUE(rt) << text << diags.format();
+    EXPECT_EQ(diags.items().size(), 0u) << text << diags.format();
+  }
   void file(const fs::path& p, const std::string& text) {
     fs::create_directories(p.parent_path());
     std::ofstream(p) << text << "\n";
@@ -57,8 +76,9 @@ TEST_F(FakeSysfs, MaestroAcmPortSuggestsTheMaestroFamilyByItsStableLink) {
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].path, (root / "dev/ttyACM0").string());
   EXPECT_EQ(found[0].description, "USB 1ffb:0089 Maker Pololu Micro Maestro 6-Servo Controller (serial 00012345)");
-  EXPECT_EQ(found[0].suggestion,
-            "driver: maestro, port: " + (root / "dev/serial/by-id/usb-Pololu_Micro_Maestro_00012345-if00").string());
+  EXPECT_EQ(found[0].suggestion, "{ driver: maestro, port: \"" +
+                                     (root / "dev/serial/by-id/usb-Pololu_Micro_Maestro_00012345-if00").string() + "\" }");
+  expect_passes_check(found);
 }
 
 TEST_F(FakeSysfs, OtherUsbSerialSuggestsModbusAndPlaceholderUartsAreSkipped) {
@@ -78,7 +98,9 @@ TEST_F(FakeSysfs, OtherUsbSerialSuggestsModbusAndPlaceholderUartsAreSkipped) {
   auto found = discover_serial_ports(roots);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].description, "USB 0403:6001 Maker FT232R USB UART");
-  EXPECT_EQ(found[0].suggestion, "driver: modbus, port: " + (root / "dev/ttyUSB0").string());
+  EXPECT_EQ(found[0].suggestion, "{ driver: modbus, rtu: { port: \"" + (root / "dev/ttyUSB0").string() +
+                                     "\", baud: 19200 }, channels: [{ name: reg0, unit: 1, table: holding, address: 0 }] }");
+  expect_passes_check(found);
 }
 
 TEST_F(FakeSysfs, ARealUartIsListedWithItsDriverModule) {
@@ -94,7 +116,9 @@ TEST_F(FakeSysfs, ARealUartIsListedWithItsDriverModule) {
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].path, (root / "dev/ttyAMA0").string());
   EXPECT_EQ(found[0].description, "serial port (uart-pl011)");
-  EXPECT_EQ(found[0].suggestion, "driver: modbus, port: " + (root / "dev/ttyAMA0").string());
+  EXPECT_EQ(found[0].suggestion, "{ driver: modbus, rtu: { port: \"" + (root / "dev/ttyAMA0").string() +
+                                     "\", baud: 19200 }, channels: [{ name: reg0, unit: 1, table: holding, address: 0 }] }");
+  expect_passes_check(found);
 }
 
 TEST_F(FakeSysfs, I2cBusesWithTheirAdapterNames) {
@@ -105,7 +129,8 @@ TEST_F(FakeSysfs, I2cBusesWithTheirAdapterNames) {
   EXPECT_EQ(found[0].path, (root / "dev/i2c-0").string());
   EXPECT_EQ(found[0].description, "SMBus stub driver");
   EXPECT_EQ(found[1].description, "bcm2835 (i2c@7e804000)");
-  EXPECT_EQ(found[1].suggestion, "driver: pca9685, bus: " + (root / "dev/i2c-1").string() + ", address: 0x40");
+  EXPECT_EQ(found[1].suggestion, "{ driver: pca9685, bus: \"/dev/i2c-1\", address: 0x40 }");
+  expect_passes_check(found);
 }
 
 TEST_F(FakeSysfs, OnlyCanTypeNetworkInterfaces) {
@@ -117,8 +142,9 @@ TEST_F(FakeSysfs, OnlyCanTypeNetworkInterfaces) {
   ASSERT_EQ(found.size(), 2u);
   EXPECT_EQ(found[0].path, "can0");
   EXPECT_EQ(found[0].description, "CAN interface (up)");
-  EXPECT_EQ(found[0].suggestion, "driver: can, interface: can0");
+  EXPECT_EQ(found[0].suggestion, "{ driver: can, interface: \"can0\" }");
   EXPECT_EQ(found[1].description, "CAN interface");
+  expect_passes_check(found);
 }
 
 TEST_F(FakeSysfs, NothingThereIsAnEmptyListNotAnError) {
@@ -133,7 +159,28 @@ TEST_F(FakeSysfs, AGpioChipNodeThatIsNotAChipIsListedAsUnreadable) {
   auto found = discover_gpio_chips(roots);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_EQ(found[0].description, "GPIO chip (not readable by this user)");
-  EXPECT_EQ(found[0].suggestion, "driver: gpio, chip: gpiochip3");
+  EXPECT_EQ(found[0].suggestion, "{ driver: gpio, chip: \"gpiochip3\", inputs: { line0: { line: 0 } } }");
+  expect_passes_check(found);
+}
+
+TEST_F(FakeSysfs, TheHidSnippetPassesCheckWithSerialAndInterface) {
+  hid::HidDeviceInfo d;
+  d.vid = 0x2341;
+  d.pid = 0x8037;
+  d.serial = "HIDAF";
+  d.interface = 2;
+  EXPECT_EQ(hid_snippet(d), "{ driver: hid, match: { vid: 0x2341, pid: 0x8037, serial: \"HIDAF\", interface: 2 } }");
+  expect_snippet_passes_check("hid1: " + hid_snippet(d));
+  hid::HidDeviceInfo bare;
+  bare.vid = 0x068e;
+  bare.pid = 0x00f2;
+  EXPECT_EQ(hid_snippet(bare), "{ driver: hid, match: { vid: 0x068e, pid: 0x00f2 } }");
+  expect_snippet_passes_check("hid2: " + hid_snippet(bare));
+}
+
+TEST(YamlQuoted, QuotesAndBackslashesAreEscaped) {
+  EXPECT_EQ(yaml_quoted("/dev/serial/by-id/usb-A_B:1.0"), "\"/dev/serial/by-id/usb-A_B:1.0\"");
+  EXPECT_EQ(yaml_quoted("a\"b\\c"), "\"a\\\"b\\\\c\"");
 }
 
 }  // namespace

@@ -124,18 +124,18 @@ TEST_F(DaemonNotify, ReadyReloadStopSequenceAndSyslogPrefixedStderr) {
   pid_ = -1;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
-  // Off systemd (no JOURNAL_STREAM) every log line carries its syslog priority and the panel.
+  // Off systemd (no JOURNAL_STREAM) every log line names the panel, and carries no syslog
+  // "<N>" prefix (that is for journald's stream parser only) and no colour (not a terminal).
   std::istringstream lines(stderr_text());
   std::string line;
   int count = 0;
   while (std::getline(lines, line)) {
     ++count;
-    ASSERT_GE(line.size(), 3u) << line;
-    EXPECT_EQ(line[0], '<') << line;
-    EXPECT_TRUE(line[1] >= '0' && line[1] <= '7' && line[2] == '>') << line;
+    EXPECT_EQ(line.rfind("[demo] ", 0), 0u) << line;
+    EXPECT_EQ(line.find('\x1b'), std::string::npos) << line;
   }
   EXPECT_GT(count, 0);
-  EXPECT_NE(stderr_text().find("<5>[demo] "), std::string::npos) << stderr_text();
+  EXPECT_NE(stderr_text().find("[demo] panel demo running: "), std::string::npos) << stderr_text();
 }
 
 TEST_F(DaemonNotify, NoWatchdogPingsWithoutWatchdogUsec) {

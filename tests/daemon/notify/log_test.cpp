@@ -1,9 +1,13 @@
-// The logger off systemd: one "<priority>[panel] message" line per call on stderr, filtered by
-// the minimum priority; journal detection follows JOURNAL_STREAM's dev:ino rule.
+// The logger off systemd: one "[panel] level: message" line per call on stderr (colour on a
+// terminal), filtered by the minimum priority; "<priority>" prefixes only when stderr is the
+// journal stream (JOURNAL_STREAM's dev:ino rule) and journald's socket is missing.
 #include "daemon/log.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <pty.h>
 #include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -32,6 +36,7 @@ class CapturedStderr : public ::testing::Test {
     ASSERT_EQ(dup2(file_fd_, STDERR_FILENO), STDERR_FILENO);
     unsetenv("JOURNAL_STREAM");
     unsetenv("PB_LOG_LEVEL");
+    unsetenv("NO_COLOR");
     log::reinit_from_environment();
     log::set_panel("");
   }
@@ -61,32 +66,51 @@ class CapturedStderr : public ::testing::Test {
   int file_fd_ = -1, saved_fd_ = -1;
 };
 
-TEST_F(CapturedStderr, ErrorLineHasSyslogPrefix3) {
+TEST_F(CapturedStderr, ErrorLineSaysErrorWithoutSyslogPrefix) {
   log::error("device hidraw3 gone");
-  EXPECT_EQ(captured(), "<3>device hidraw3 gone\n");
+  EXPECT_EQ(captured(), "error: device hidraw3 gone\n");
 }
 
-TEST_F(CapturedStderr, EachLevelUsesItsSyslogNumber) {
+TEST_F(CapturedStderr, WarningsAndWorseSayTheirLevelTheRestNothing) {
   log::set_min_priority(log::Priority::debug);
   log::warning("w");
   log::notice("n");
   log::info("i");
   log::debug("d");
   log::write(log::Priority::crit, "c");
-  EXPECT_EQ(captured(), "<4>w\n<5>n\n<6>i\n<7>d\n<2>c\n");
+  EXPECT_EQ(captured(), "warning: w\nn\ni\nd\ncritical: c\n");
 }
 
 TEST_F(CapturedStderr, PanelBecomesBracketedPrefix) {
   log::set_panel("overhead");
   log::info("link up");
-  EXPECT_EQ(captured(), "<6>[overhead] link up\n");
+  log::warning("slow");
+  EXPECT_EQ(captured(), "[overhead] link up\n[overhead] warning: slow\n");
+}
+
+TEST_F(CapturedStderr, AFileGetsNoColour) {
+  log::reinit_from_environment();
+  EXPECT_FALSE(log::colour_active());
+  log::error("plain");
+  EXPECT_EQ(captured().find('\x1b'), std::string::npos) << captured();
+}
+
+TEST_F(CapturedStderr, SinkTakesTheLinesInsteadOfStderr) {
+  std::vector<std::string> got;
+  log::set_panel("demo");
+  log::set_sink([&](log::Priority, const std::string& line) { got.push_back(line); });
+  log::warning("X-Plane link: waiting");
+  log::set_sink({});
+  log::info("back on stderr");
+  EXPECT_EQ(got, std::vector<std::string>{"[demo] warning: X-Plane link: waiting"});
+  EXPECT_EQ(captured(), "[demo] back on stderr\n");
 }
 
 TEST_F(CapturedStderr, DefaultMinimumIsInfoSoDebugIsDropped) {
   EXPECT_EQ(log::min_priority(), log::Priority::info);
   log::debug("hidden");
   log::info("shown");
-  EXPECT_EQ(captured(), "<6>shown\n");
+  EXPECT_EQ(captured(), "shown\n");
 }
 
 TEST_F(CapturedStderr, SetMinPriorityDropsLessSevere) {
@@ -94,14 +118,14 @@ TEST_F(CapturedStderr, SetMinPriorityDropsLessSevere) {
   log::notice("hidden");
   log::warning("shown");
   log::error("also shown");
-  EXPECT_EQ(captured(), "<4>shown\n<3>also shown\n");
+  EXPECT_EQ(captured(), "warning: shown\nerror: also shown\n");
 }
 
 TEST_F(CapturedStderr, PbLogLevelNameSetsMinimum) {
   setenv("PB_LOG_LEVEL", "debug", 1);
   log::reinit_from_environment();
   log::debug("verbose");
-  EXPECT_EQ(captured(), "<7>verbose\n");
+  EXPECT_EQ(captured(), "verbose\n");
 }
 
 TEST_F(CapturedStderr, PbLogLevelNumberSetsMinimum) {
@@ -109,7 +133,7 @@ TEST_F(CapturedStderr, PbLogLevelNumberSetsMinimum) {
   log::reinit_from_environment();
   log::warning("hidden");
   log::error("shown");
-  EXPECT_EQ(captured(), "<3>shown\n");
+  EXPECT_EQ(captured(), "error: shown\n");
 }
 
 TEST_F(CapturedStderr, InvalidPbLogLevelKeepsInfo) {
@@ -120,7 +144,7 @@ TEST_F(CapturedStderr, InvalidPbLogLevelKeepsInfo) {
 
 TEST_F(CapturedStderr, NewlinesInMessageStayOnOneLine) {
   log::error("first\nsecond\r\nthird");
-  EXPECT_EQ(captured(), "<3>first second  third\n");
+  EXPECT_EQ(captured(), "error: first second  third\n");
 }
 
 TEST_F(CapturedStderr, JournalStreamOfAnotherFileMeansStderr) {
@@ -130,7 +154,7 @@ TEST_F(CapturedStderr, JournalStreamOfAnotherFileMeansStderr) {
   EXPECT_FALSE(log::stderr_is_journal_stream());
   EXPECT_FALSE(log::journal_active());
   log::error("plain");
-  EXPECT_EQ(captured(), "<3>plain\n");
+  EXPECT_EQ(captured(), "error: plain\n");
 }
 
 TEST_F(CapturedStderr, JournalStreamMatchingStderrIsRecognised) {
@@ -150,7 +174,10 @@ TEST_F(CapturedStderr, UnreachableJournalFallsBackToStderr) {
   log::reinit_from_environment();
   EXPECT_FALSE(log::journal_active());
   log::error("kept");
-  EXPECT_EQ(captured(), "<3>kept\n");
+  log::set_panel("overhead");
+  log::info("info");
+  // journald parses "<N>" off its stream: the priority survives, and no colour or level word.
+  EXPECT_EQ(captured(), "<3>kept\n<6>[overhead] info\n");
 }
 
 TEST_F(CapturedStderr, ConcurrentWritersNeverSplitALine) {
@@ -166,12 +193,79 @@ TEST_F(CapturedStderr, ConcurrentWritersNeverSplitALine) {
   std::string line;
   int count = 0;
   std::set<std::string> allowed;
-  for (int t = 0; t < kThreads; ++t) allowed.insert("<6>" + std::to_string(t) + payload);
+  for (int t = 0; t < kThreads; ++t) allowed.insert(std::to_string(t) + payload);
   while (std::getline(lines, line)) {
     ++count;
     ASSERT_TRUE(allowed.count(line)) << "torn line: " << line.substr(0, 40);
   }
   EXPECT_EQ(count, kThreads * kLines);
+}
+
+// stderr on a real terminal (a pty): colour for the level word, unless NO_COLOR or TERM=dumb.
+class TerminalStderr : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(openpty(&master_, &slave_, nullptr, nullptr, nullptr), 0);
+    termios t{};
+    tcgetattr(slave_, &t);
+    cfmakeraw(&t);  // no \n -> \r\n translation: the bytes as written
+    tcsetattr(slave_, TCSANOW, &t);
+    saved_ = dup(STDERR_FILENO);
+    ASSERT_EQ(dup2(slave_, STDERR_FILENO), STDERR_FILENO);
+    unsetenv("JOURNAL_STREAM");
+    unsetenv("NO_COLOR");
+    setenv("TERM", "xterm", 1);
+    log::set_panel("");
+  }
+  void TearDown() override {
+    dup2(saved_, STDERR_FILENO);
+    close(saved_);
+    close(slave_);
+    close(master_);
+    unsetenv("NO_COLOR");
+    log::reinit_from_environment();
+  }
+  std::string read_back() {
+    std::string out;
+    char buf[512];
+    pollfd p{master_, POLLIN, 0};
+    while (poll(&p, 1, 100) == 1) {
+      const ssize_t n = read(master_, buf, sizeof buf);
+      if (n <= 0) break;
+      out.append(buf, static_cast<std::size_t>(n));
+    }
+    return out;
+  }
+  int master_ = -1, slave_ = -1, saved_ = -1;
+};
+
+TEST_F(TerminalStderr, ErrorsRedWarningsMagentaInfoPlain) {
+  log::reinit_from_environment();
+  EXPECT_TRUE(log::colour_active());
+  log::error("e");
+  log::warning("w");
+  log::info("i");
+  EXPECT_EQ(read_back(), "\x1b[1;31merror:\x1b[0m e\n\x1b[1;35mwarning:\x1b[0m w\ni\n");
+}
+
+TEST_F(TerminalStderr, NoColorTurnsColourOff) {
+  setenv("NO_COLOR", "1", 1);
+  log::reinit_from_environment();
+  EXPECT_FALSE(log::colour_active());
+  log::error("e");
+  EXPECT_EQ(read_back(), "error: e\n");
+}
+
+TEST_F(TerminalStderr, EmptyNoColorKeepsColour) {
+  setenv("NO_COLOR", "", 1);
+  log::reinit_from_environment();
+  EXPECT_TRUE(log::colour_active());
+}
+
+TEST_F(TerminalStderr, DumbTerminalGetsNoColour) {
+  setenv("TERM", "dumb", 1);
+  log::reinit_from_environment();
+  EXPECT_FALSE(log::colour_active());
 }
 
 TEST(ParsePriority, AcceptsNamesAndNumbersOnly) {

@@ -11,3 +11,8 @@ foreach(t test_xplane_panel_run test_xplane_panel_check test_xplane_panel_host)
 endforeach()
 add_dependencies(test_xplane_panel_run panelbridge)
 add_dependencies(test_xplane_panel_check panelbridge)
+# The link as a newcomer sees it: what the log says it waits for, monitor --sim (issue 14).
+pb_test(NAME test_sim_link_visible SOURCES test_sim_link_visible.cpp
+        LIBS pb_fake_xplane nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+target_include_directories(test_sim_link_visible PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_dependencies(test_sim_link_visible panelbridge)

@@ -15,7 +15,7 @@ using xplane::testing::FakeXPlane;
 
 class HostThread {
  public:
-  explicit HostThread(const fs::path& cfg) : host_({cfg.string(), std::nullopt, std::nullopt, {}, 0.25}) {
+  explicit HostThread(const fs::path& cfg) : host_({cfg.string(), std::nullopt, std::nullopt, {}, 0.25, {}}) {
     thread_ = std::thread([this] { rc_ = host_.run(); });
   }
   ~HostThread() { stop(); }
@@ -29,6 +29,17 @@ class HostThread {
     if (fut.wait_for(10s) != std::future_status::ready) {
       ADD_FAILURE() << "the loop did not answer within 10 s";
       std::abort();  // the posted handler still refers to `done`
+    }
+    return fut.get();
+  }
+  // The host's STATUS= line, read on the loop thread.
+  std::string status_line() {
+    std::promise<std::string> done;
+    auto fut = done.get_future();
+    boost::asio::post(host_.loop(), [&] { done.set_value(host_.status_line()); });
+    if (fut.wait_for(10s) != std::future_status::ready) {
+      ADD_FAILURE() << "the loop did not answer within 10 s";
+      std::abort();
     }
     return fut.get();
   }
@@ -88,6 +99,27 @@ TEST(XPlanePanelHost, StaleLinkParksSimOutputsAndHoldsTheHoldOnes) {
   sim.pause_data(false);
   ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(80); }); }));
   EXPECT_TRUE(host.on_loop([](auto& rt) { return rt.status().sim_live; }));
+  EXPECT_EQ(host.stop(), 0);
+}
+
+// STATUS= says what the link waits for, then that it is live and where, then how long it has
+// been stale (the words of daemon/sim_link_watch).
+TEST(XPlanePanelHost, StatusShowsWaitingLiveAndStaleForNSeconds) {
+  FakeXPlane sim;
+  sim.set_value(kAirspeed, 120.0f);
+  sim.pause_data(true);
+  Workdir w;
+  HostThread host(w.write("p.yaml", panel_yaml(sim.port())));
+  const std::string at = "127.0.0.1:" + std::to_string(sim.port());
+  EXPECT_NE(host.status_line().find(", X-Plane waiting for answers from " + at + ", last error: "), std::string::npos)
+      << host.status_line();
+  sim.pause_data(false);
+  ASSERT_TRUE(wait_until([&] { return host.status_line().find(", X-Plane live (" + at + "), ") != std::string::npos; }))
+      << host.status_line();
+  sim.pause_data(true);
+  ASSERT_TRUE(wait_until([&] { return host.status_line().find(", X-Plane stale for ") != std::string::npos; }))
+      << host.status_line();
+  EXPECT_NE(host.status_line().find(" s (no data from " + at + "), "), std::string::npos) << host.status_line();
   EXPECT_EQ(host.stop(), 0);
 }
 

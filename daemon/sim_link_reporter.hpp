@@ -1,0 +1,35 @@
+#pragma once
+// Says what the X-Plane link is doing, in the log and for the views: SimLinkWatch's words on
+// the loop's clock. At start "X-Plane link: waiting for ...", then every 30 s while nothing
+// comes; the link's own sentences when it goes live or stale. The bridge (run, demo) and
+// `monitor --sim` each own one.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <string_view>
+
+#include "daemon/sim_link_watch.hpp"
+#include "drivers/xplane/xplane_link.hpp"
+
+namespace pb::daemon {
+
+class SimLinkReporter {
+ public:
+  SimLinkReporter(boost::asio::io_context& loop, const xplane::XPlaneConfig& config);
+  void start();  // logs what the link waits for, arms the reminders
+  void stop();
+  // From LinkListener::on_link_state; `link` tells where the sim is.
+  void on_link_state(bool live, std::string_view why, const xplane::XPlaneLink& link);
+  std::string text() const { return watch_.text(now()); }
+  SimLinkWatch::State state() const { return watch_.state(); }
+
+ private:
+  double now() const;
+  void arm();
+
+  SimLinkWatch watch_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  boost::asio::steady_timer timer_;
+};
+
+}  // namespace pb::daemon
