@@ -15,7 +15,7 @@ TEST(CheckCommand, ValidFileExitsZero) {
   const std::string f = kFixtures + "valid/minimal.yaml";
   auto r = run_panelbridge({"check", f});
   EXPECT_EQ(r.exit, 0) << r.err;
-  EXPECT_EQ(r.out, f + ": ok (panel minimal: 1 devices, 0 inputs, 0 animations, 0 outputs)\n");
+  EXPECT_EQ(r.out, f + ": ok (panel minimal: 1 device, 0 inputs, 0 animations, 0 outputs)\n");
   EXPECT_EQ(r.err, "");
 }
 
@@ -45,7 +45,7 @@ TEST(CheckCommand, OneInvalidFileAmongSeveralExitsTwo) {
   const std::string bad = kFixtures + "invalid/out-of-range.yaml";
   auto r = run_panelbridge({"check", good, bad});
   EXPECT_EQ(r.exit, 2);
-  EXPECT_EQ(r.out, good + ": ok (panel minimal: 1 devices, 0 inputs, 0 animations, 0 outputs)\n");
+  EXPECT_EQ(r.out, good + ": ok (panel minimal: 1 device, 0 inputs, 0 animations, 0 outputs)\n");
   EXPECT_EQ(r.err, bad + ":8:13: error: inputs[0].smooth: 100 is out of range; valid: from 0 to 60\n" + bad +
                        ": invalid (1 error)\n");
 }
