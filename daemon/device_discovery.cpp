@@ -1,4 +1,5 @@
 #include "daemon/device_discovery.hpp"
+#include "diag/plural.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -147,7 +148,7 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
     FoundDevice d{p.string(), "GPIO chip", snippet(name)};
     try {
       const auto chip = gpio::GpioChip::open(p.string());
-      d.description = chip.label() + ", " + std::to_string(chip.num_lines()) + " lines";
+      d.description = chip.label() + ", " + count_of(chip.num_lines(), "line");
       // A label names the chip across boots (numbers can change when another chip appears).
       if (!chip.label().empty()) d.suggestion = snippet(chip.label());
     } catch (const gpio::GpioError&) {

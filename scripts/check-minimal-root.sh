@@ -37,6 +37,8 @@ unmount_all() {
   for m in $(mounts_under "$root"); do umount -l "$m" 2>/dev/null || true; done
 }
 trap unmount_all EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
 
 # 1. The base: debootstrap once (a few minutes), then kept.
 if [ ! -f "$base/.pb-minbase" ]; then

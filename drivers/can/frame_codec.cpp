@@ -1,4 +1,5 @@
 #include "drivers/can/frame_codec.hpp"
+#include "core/diag/plural.hpp"
 
 #include <bitset>
 
@@ -12,7 +13,7 @@ std::vector<LayoutProblem> check_layout(const FrameSpec& spec) {
     if (!fits(s.field, spec.length)) {
       problems.push_back({i, "signal '" + s.name + "' (start bit " + std::to_string(s.field.start_bit) + ", length " +
                                  std::to_string(s.field.length) + ") runs past the frame's " +
-                                 std::to_string(spec.length) + " bytes (bits 0.." +
+                                 count_of(spec.length, "byte") + " (bits 0.." +
                                  std::to_string(spec.length * 8 - 1) + ")"});
       continue;
     }

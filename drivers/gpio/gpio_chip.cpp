@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "drivers/gpio/gpio_chip_native.hpp"
+#include "core/diag/plural.hpp"
 
 namespace pb::gpio {
 
@@ -26,7 +27,7 @@ std::string chips_present() {
   std::string out;
   try {
     for (const auto& c : gpiod::make_chip_iter())
-      out += (out.empty() ? "" : ", ") + c.name() + " [" + c.label() + "] " + std::to_string(c.num_lines()) + " lines";
+      out += (out.empty() ? "" : ", ") + c.name() + " [" + c.label() + "] " + count_of(c.num_lines(), "line");
   } catch (const std::exception&) {
     // No /dev or no permission to list it: nothing to name.
   }
@@ -218,7 +219,7 @@ void OutputLines::set(std::size_t index, bool on) {
 void OutputLines::set_values(const std::vector<bool>& on) {
   auto& i = *impl_;
   if (on.size() != i.specs.size())
-    throw GpioError("set_values: " + std::to_string(on.size()) + " values for " + std::to_string(i.specs.size()) + " lines");
+    throw GpioError("set_values: " + count_of(on.size(), "value") + " for " + count_of(i.specs.size(), "line"));
   i.values = on;
   for (const auto& g : i.groups) i.apply(g);
 }

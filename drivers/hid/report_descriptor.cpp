@@ -1,4 +1,5 @@
 #include "drivers/hid/report_descriptor.hpp"
+#include "core/diag/plural.hpp"
 
 #include <cstdio>
 #include <map>
@@ -120,7 +121,7 @@ class Parser {
     }
     offset_ = bytes_.size();
     if (!open_.empty())
-      return fail(std::to_string(open_.size()) + " collection(s) not closed by End Collection");
+      return fail(count_of(open_.size(), "collection") + " not closed by End Collection");
     for (auto& [key, bits] : bits_) out_.reports.push_back({key.first, key.second, std::uint32_t(bits)});
     ParseResult r;
     r.descriptor = std::move(out_);
@@ -186,7 +187,7 @@ class Parser {
     auto& used = bits_[{type, g.report_id}];
     if (used + bits > std::uint64_t(max_report_bytes) * 8)
       return fail_bool(std::string(to_string(type)) + " report " + std::to_string(g.report_id) + " would be " +
-                       std::to_string((used + bits + 7) / 8) + " bytes; at most " +
+                       count_of((used + bits + 7) / 8, "byte") + "; at most " +
                        std::to_string(max_report_bytes) + " are allowed (Report Count too large?)");
     ReportItem it;
     it.type = type;

@@ -11,6 +11,7 @@
 #include "drivers/maestro/protocol.hpp"
 #include "drivers/maestro/serial_link.hpp"
 #include "drivers/maestro/usb_link.hpp"
+#include "core/diag/plural.hpp"
 
 namespace pb::maestro {
 
@@ -130,7 +131,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     for (const auto& [ch, c] : settings.channels) highest = std::max(highest, ch + 1);
     if (highest > link->channel_count()) {
       link->close();
-      set_state(DeviceState::offline, what + " has " + std::to_string(link->channel_count()) + " channels, but channel " +
+      set_state(DeviceState::offline, what + " has " + count_of(link->channel_count(), "channel") + ", but channel " +
                                           std::to_string(highest - 1) + " is used (set `model:` to the one you have)");
       return schedule_retry();
     }

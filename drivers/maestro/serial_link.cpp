@@ -1,4 +1,5 @@
 #include "drivers/maestro/serial_link.hpp"
+#include "core/diag/plural.hpp"
 
 #include <fcntl.h>
 #include <termios.h>
@@ -189,7 +190,7 @@ struct SerialLink::State : std::enable_shared_from_this<State> {
       self->answer.clear();
       cb(std::nullopt, "port " + self->port + ": no complete answer to Get Position/Get Errors within " +
                            std::to_string(self->reply_timeout.count()) + " ms (got " + std::to_string(got) + " of " +
-                           std::to_string(self->expected) + " bytes)");
+                           count_of(self->expected, "byte") + ")");
     });
     drain();
   }

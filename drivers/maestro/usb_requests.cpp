@@ -1,4 +1,5 @@
 #include "drivers/maestro/usb_requests.hpp"
+#include "core/diag/plural.hpp"
 
 namespace pb::maestro {
 
@@ -56,7 +57,7 @@ std::optional<DeviceStatus> decode_poll(const Model& m, const std::vector<std::v
   for (std::size_t i = 0; i < wanted.size(); ++i)
     if (answers[i].size() < wanted[i].length) {
       why = "short answer to request 0x" + std::string(wanted[i].request == kRequestGetVariables ? "83" : "87") + ": " +
-            std::to_string(answers[i].size()) + " of " + std::to_string(wanted[i].length) + " bytes";
+            std::to_string(answers[i].size()) + " of " + count_of(wanted[i].length, "byte");
       return std::nullopt;
     }
   DeviceStatus s;

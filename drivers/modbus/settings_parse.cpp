@@ -17,6 +17,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/modbus/settings.hpp"
+#include "core/diag/plural.hpp"
 
 namespace pb::modbus {
 namespace {
@@ -183,14 +184,14 @@ bool read_channel(MapReader& c, const ModbusSettings& s, bool units_declared, Ch
   if (auto v = c.integer("min_period_ms", Need::optional, 0, 3600000)) ch.min_period = std::chrono::milliseconds(*v);
   c.finish();
   if (address && ch.address + span_of(ch) - 1 > 65535) {
-    c.error("address", "a " + std::string(to_string(ch.type)) + " needs " + std::to_string(span_of(ch)) +
-                           " registers, " + std::to_string(ch.address) + ".." +
+    c.error("address", "a " + std::string(to_string(ch.type)) + " needs " + count_of(span_of(ch), "register") +
+                           ", " + std::to_string(ch.address) + ".." +
                            std::to_string(ch.address + span_of(ch) - 1) + " ends past 65535; valid: 0.." +
                            std::to_string(65536 - span_of(ch)));
   }
   if (!is_bit_table(ch.table) && span_of(ch) > s.max_read_registers)
-    c.error("type", std::string("a ") + to_string(ch.type) + " needs " + std::to_string(span_of(ch)) +
-                        " registers in one read, but max_read_registers is " + std::to_string(s.max_read_registers) +
+    c.error("type", std::string("a ") + to_string(ch.type) + " needs " + count_of(span_of(ch), "register") +
+                        " in one read, but max_read_registers is " + std::to_string(s.max_read_registers) +
                         "; valid: a type of at most that many registers");
   return c.diags().error_count() == errors;
 }

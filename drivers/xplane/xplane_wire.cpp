@@ -1,4 +1,5 @@
 #include "drivers/xplane/xplane_wire.hpp"
+#include "core/diag/plural.hpp"
 
 #include <bit>
 #include <cmath>
@@ -43,7 +44,7 @@ bool check_name(std::string_view what, std::string_view name, std::size_t field,
   if (name.size() >= field) {
     if (why)
       *why = std::string(what) + " '" + std::string(name.substr(0, 40)) + "...' is " +
-             std::to_string(name.size()) + " bytes; at most " + std::to_string(field - 1) +
+             count_of(name.size(), "byte") + "; at most " + std::to_string(field - 1) +
              " fit the " + std::to_string(field) + "-byte field with its NUL";
     return false;
   }
@@ -136,7 +137,7 @@ std::optional<Beacon> decode_beacon(std::span<const std::uint8_t> d, std::string
   };
   if (!has_label(d, "BECN")) return fail("not a BECN packet");
   constexpr std::size_t kFixed = kHeaderSize + 1 + 1 + 4 + 4 + 4 + 2;  // <BBiiIH
-  if (d.size() < kFixed + 1) return fail("BECN of " + std::to_string(d.size()) + " bytes; at least " +
+  if (d.size() < kFixed + 1) return fail("BECN of " + count_of(d.size(), "byte") + "; at least " +
                                          std::to_string(kFixed + 1) + " expected");
   Beacon b;
   const std::uint8_t* p = d.data() + kHeaderSize;

@@ -41,6 +41,24 @@ TEST(Commands, DemoRunsForItsDurationPrintsLinesAndParks) {
   EXPECT_NE(out.find("demo finished: outputs parked."), std::string::npos) << out;
 }
 
+TEST(Commands, DemoOfAnotherPanelNamesObjBlocksByFileAndLineAndLampsByTheirLevel) {
+  const std::string dir = std::string(PB_SOURCE_DIR) + "/config/examples";
+  ChildProcess obj({panelbridge_binary(), "demo", "--config", dir + "/six-pack.yaml", "--duration", "0.3"});
+  ASSERT_EQ(obj.wait(), 0) << obj.err();
+  EXPECT_NE(obj.out().find("\n  alt100 (six-pack.obj line 22)  "), std::string::npos) << obj.out();
+  const std::string panel = write_panel(
+      "panel: lamp\ndevices:\n"
+      "  engine: { driver: sim, channels: { rpm: { generate: constant, value: 800 } } }\n"
+      "  lamps: { driver: sim, outputs: [lamp.0] }\n"
+      "inputs:\n  - { from: engine/rpm, to: sim/rpm }\n"
+      "outputs:\n  - { from: sim/rpm, to: lamps/lamp.0, threshold: 1000, lit_when: below }\n");
+  ChildProcess lamp({panelbridge_binary(), "demo", "--config", panel, "--duration", "0.5"});
+  ASSERT_EQ(lamp.wait(), 0) << lamp.err();
+  // The lamp's row shows the value it compares (800), the device value and lit.
+  EXPECT_NE(lamp.out().find("\n  sim/rpm -> lamps/lamp.0  800.00    1.00  lit"), std::string::npos) << lamp.out();
+  std::remove(panel.c_str());
+}
+
 TEST(Commands, LogLinesOffATerminalHaveNoSyslogPrefixAndNoColour) {
   ChildProcess p({panelbridge_binary(), "demo", "--duration", "0.5"}, {"TERM=xterm"});
   ASSERT_EQ(p.wait(), 0) << p.err();
