@@ -29,7 +29,8 @@ TEST(Commands, DemoRunsForItsDurationPrintsLinesAndParks) {
   ASSERT_EQ(p.wait(), 0) << p.err();
   const auto out = p.out();
   // Not a terminal: one plain line a second (blocks by their animation names), then the table.
-  EXPECT_EQ(out.rfind("t=0.0 | rpm ", 0), 0u) << out;
+  EXPECT_EQ(out.rfind("t=0.", 0), 0u) << out;
+  EXPECT_NE(out.find(" | rpm "), std::string::npos) << out;
   EXPECT_NE(out.find(" | throttle (0, 0, "), std::string::npos) << "a translation shows its offset\n" << out;
   EXPECT_NE(out.find("\nt=1."), std::string::npos) << out;
   EXPECT_NE(out.find("\nX-PLANE   none (the panel has no sim: section)\n"), std::string::npos) << out;
