@@ -21,6 +21,7 @@ int cli_main(int argc, char** argv) {
   CheckArgs check;
   auto* c = app.add_subcommand("check", "Validate panel files without opening devices (exit 0 valid, 2 invalid)");
   c->add_option("FILE", check.files, "Panel YAML file(s)")->required();
+  c->add_flag("--devices", check.devices, "Also open every device (writing nothing) and check each channel the panel names");
 
   RunArgs run;
   auto* r = app.add_subcommand("run", "Run a panel: devices, datarefs, animations, outputs (SIGHUP reloads, SIGTERM parks and stops)");
@@ -28,19 +29,21 @@ int cli_main(int argc, char** argv) {
   r->add_option("--duration", run.duration, "Stop after SECONDS (as on SIGTERM)")->check(CLI::PositiveNumber);
   r->add_option("--record", run.record, "Record every output write of sim devices to FILE (JSON lines)");
   r->add_flag("--verbose,-v", run.verbose, "Log debug messages");
+  r->add_option("--web", run.web, "Serve the web console on [ADDR:]PORT (default address 127.0.0.1; any other needs the token)");
 
   DemoArgs demo;
   auto* d = app.add_subcommand("demo", "Run the shipped demo panel on simulated devices with a live view");
   d->add_option("--duration", demo.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
   d->add_option("--config", demo.config, "Another panel file to show instead of the demo panel");
   d->add_option("--record", demo.record, "Record output writes to FILE (JSON lines)");
+  d->add_option("--web", demo.web, "Serve the web console on [ADDR:]PORT (default address 127.0.0.1)");
 
   DevicesArgs devices;
   auto* dv = app.add_subcommand("devices", "List the devices panelbridge can see: HID, serial ports, I2C buses, CAN interfaces, GPIO chips");
   dv->add_flag("--channels", devices.channels, "List every channel of every device");
 
   MonitorArgs monitor;
-  auto* m = app.add_subcommand("monitor", "Show a device's channels (raw and calibrated) or the sim's datarefs, live");
+  auto* m = app.add_subcommand("monitor", "Show a device's inputs (raw and calibrated, opening only that device) or the datarefs X-Plane sends (the link alone), live");
   m->add_option("--config,-c", monitor.config, "Panel YAML file")->required();
   m->add_option("DEVICE", monitor.device, "Device name from the panel file");
   m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
@@ -66,6 +69,10 @@ int cli_main(int argc, char** argv) {
   if (m->parsed()) {
     if (!monitor.device && !monitor.sim) {
       std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);
+      return 1;
+    }
+    if (monitor.device && monitor.sim) {
+      std::fputs("panelbridge monitor: name a DEVICE or --sim, not both (each opens only what it shows)\n", stderr);
       return 1;
     }
     return run_monitor(monitor);

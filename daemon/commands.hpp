@@ -18,6 +18,7 @@ int run_eval(const EvalArgs& args);
 
 struct CheckArgs {
   std::vector<std::string> files;    // panel files
+  bool devices = false;              // also open the devices and check the named channels
 };
 int run_check(const CheckArgs& args);
 
@@ -26,6 +27,7 @@ struct RunArgs {
   std::optional<double> duration;    // seconds; stop (as on SIGTERM) after this long
   std::optional<std::string> record; // JSON lines of every sim output write
   bool verbose = false;
+  std::optional<std::string> web;    // [ADDR:]PORT of the web console
 };
 int run_run(const RunArgs& args);
 
@@ -33,6 +35,7 @@ struct DemoArgs {
   std::optional<double> duration;
   std::optional<std::string> config;  // default: the shipped demo panel
   std::optional<std::string> record;
+  std::optional<std::string> web;     // [ADDR:]PORT of the web console
 };
 int run_demo(const DemoArgs& args);
 

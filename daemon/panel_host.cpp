@@ -5,6 +5,8 @@
 #include <thread>
 
 #include "daemon/log.hpp"
+#include "daemon/web_console.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -20,12 +22,13 @@ void log_diagnostics(const Diagnostics& diags) {
 
 PanelHost::PanelHost(Options options) : options_(std::move(options)) {}
 
-PanelHost::~PanelHost() = default;
+PanelHost::~PanelHost() { console_.reset(); }
 
 PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
   auto panel = config::load_panel(options_.config, diags);
   if (!panel) return out;
+  if (options_.transform) options_.transform(*panel);
   log::set_panel(panel->panel);
   bool invalid = false;
   out.xplane = parse_sim_section(*panel, diags, &invalid);
@@ -36,6 +39,8 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  // With the console, the channels the panel does not name are read too (learn).
+  if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
 }
 
@@ -66,13 +71,16 @@ int PanelHost::run() {
   runtime_ = std::move(loaded.runtime);
   log_diagnostics(diags);
   if (!runtime_) {
-    log::error(options_.config + ": invalid panel file, not started (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid panel file, not started (" + count_of(diags.error_count(), "error") + ")");
     return 2;
   }
   runtime_->start();
   connect_sim(loaded.xplane);
-  log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
+  if (!start_console()) {
+    runtime_->stop();
+    return 1;
+  }
+  log::notice("panel " + runtime_->panel().panel + " running: " + status_line());
   notifier_.ready();
   wait_signals();
   arm_status();
@@ -99,8 +107,8 @@ bool PanelHost::reload() {
   log_diagnostics(diags);
   bool ok = next != nullptr;
   if (!ok) {
-    log::error(options_.config + ": invalid, keeping the running panel (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid, keeping the running panel (" + count_of(diags.error_count(), "error") +
+               ")");
   } else {
     if (xplane_) xplane_->detach();
     auto positions = runtime_->handover();
@@ -110,8 +118,10 @@ bool PanelHost::reload() {
     // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
     runtime_->start();
-    log::notice("reloaded: " + runtime_->status().line());
+    ++reloads_;
+    log::notice("reloaded: " + status_line());
   }
+  if (console_) console_->after_reload(ok);
   notifier_.ready();
   last_status_.clear();
   return ok;
@@ -122,6 +132,7 @@ void PanelHost::request_stop(const char* why) {
   stopping_ = true;
   log::notice(std::string("stopping: ") + why);
   notifier_.stopping();
+  if (console_) console_->stop();  // the pages see it go; tests end (the outputs slew to park next)
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
   signals_.cancel();
   auto finish = [this] {
@@ -148,9 +159,15 @@ void PanelHost::wait_signals() {
   });
 }
 
+std::string PanelHost::sim_link_text() const {
+  return xplane_ ? xplane_->state_text() : "none (the panel has no sim: section)";
+}
+
+std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text()); }
+
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
-  const auto line = runtime_->status().line();
+  const auto line = status_line();
   if (line != last_status_) {
     notifier_.status(line);
     last_status_ = line;
@@ -174,11 +191,40 @@ void PanelHost::arm_watchdog() {
 
 void PanelHost::arm_view() {
   if (!options_.on_view) return;
-  options_.on_view(*runtime_);
+  options_.on_view(*runtime_, sim_link_text());
   view_timer_.expires_after(seconds(options_.view_period));
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();
   });
+}
+
+bool PanelHost::start_console() {
+  // Off unless asked: no --web and no `web:` opens no socket.
+  const auto& spec = runtime_->panel().web;
+  if (!options_.console || (!options_.web && !spec)) return true;
+  WebConsole::Options o;
+  if (spec) {
+    o.host = spec->host;
+    o.port = spec->port;
+    o.token_file = spec->token_file;
+    o.read_only = spec->read_only;
+  }
+  if (options_.web) {
+    std::string why;
+    auto hp = config::parse_listen(*options_.web, &why);
+    if (!hp) {
+      log::error("--web " + why);
+      return false;
+    }
+    std::tie(o.host, o.port) = *hp;
+  }
+  console_ = std::make_unique<WebConsole>(*this, o);
+  if (auto err = console_->start()) {
+    // The panel runs on without its console: the cockpit matters more than the page.
+    log::error(*err + "; the panel runs without the web console");
+    console_.reset();
+  }
+  return true;
 }
 
 void PanelHost::arm_stall_hook() {

@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "daemon/log.hpp"
+#include "drivers/xplane/xplane_wire.hpp"
 
 namespace pb::daemon {
 
@@ -22,11 +23,19 @@ std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig&
 }
 
 XPlaneBridge::XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config)
-    : config_(std::move(config)), link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)) {}
+    : config_(std::move(config)),
+      link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)),
+      reporter_(loop, config_) {}
 
 XPlaneBridge::~XPlaneBridge() = default;
 
-std::optional<std::string> XPlaneBridge::start() { return link_->start(); }
+std::optional<std::string> XPlaneBridge::start() {
+  auto err = link_->start();
+  reporter_.start();
+  return err;
+}
+
+std::string XPlaneBridge::state_text() const { return reporter_.text(); }
 
 void XPlaneBridge::attach(PanelRuntime& runtime) {
   runtime_ = &runtime;
@@ -39,6 +48,8 @@ void XPlaneBridge::attach(PanelRuntime& runtime) {
   slot_names_ = runtime.sim_datarefs();
   for (auto& name : runtime.followed_datarefs()) slot_names_.push_back(std::move(name));
   slot_values_.assign(slot_names_.size(), std::nan(""));
+  packet_.clear();
+  packet_.reserve(xplane::wire::kMaxRrefPairs);
   // What the sim sent is handed over only while the link is live: those values were measured
   // since the last outage. A silent link's last values are stale; the new runtime waits.
   const bool live = link_->live();
@@ -62,6 +73,7 @@ void XPlaneBridge::detach() {
 
 void XPlaneBridge::stop() {
   detach();
+  reporter_.stop();
   link_->stop();
 }
 
@@ -72,12 +84,17 @@ void XPlaneBridge::send_command(const std::string& command) { link_->send_comman
 void XPlaneBridge::on_value(std::size_t slot, std::string_view, double value) {
   if (slot >= slot_ids_.size()) return;
   slot_values_[slot] = value;
-  if (runtime_) runtime_->on_sim_value(slot_ids_[slot], value);
+  packet_.emplace_back(slot_ids_[slot], value);
+}
+
+void XPlaneBridge::on_values_done() {
+  // One packet, one evaluation, now: a frame's later packets do not delay its first.
+  if (runtime_) runtime_->on_sim_values(packet_);
+  packet_.clear();
 }
 
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {
-  if (live) log::notice("X-Plane link live: " + std::string(why));
-  else log::warning("X-Plane link stale: " + std::string(why));
+  reporter_.on_link_state(live, why, *link_);
   if (!runtime_) return;
   runtime_->on_sim_state(live, why);
   // X-Plane (perhaps a restarted one) learns where every lever and switch of the panel is.
