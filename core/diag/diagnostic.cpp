@@ -10,15 +10,22 @@ std::string Diagnostic::format() const {
   }
   out += severity == Severity::error ? ": error: " : ": warning: ";
   out += message;
+  if (!hint.empty()) out += "; " + hint;
   return out;
 }
 
-void Diagnostics::error(SourcePos where, std::string message) {
-  items_.push_back({Severity::error, std::move(where), std::move(message)});
+void Diagnostics::error(SourcePos where, std::string message, std::string hint) {
+  items_.push_back({Severity::error, std::move(where), std::move(message), std::move(hint)});
 }
 
-void Diagnostics::warning(SourcePos where, std::string message) {
-  items_.push_back({Severity::warning, std::move(where), std::move(message)});
+void Diagnostics::warning(SourcePos where, std::string message, std::string hint) {
+  items_.push_back({Severity::warning, std::move(where), std::move(message), std::move(hint)});
+}
+
+std::size_t Diagnostics::warning_count() const { return items_.size() - error_count(); }
+
+void Diagnostics::warnings_to_errors() {
+  for (auto& d : items_) d.severity = Severity::error;
 }
 
 void Diagnostics::append(const Diagnostics& other) {

@@ -1,0 +1,2 @@
+# core/diag: diagnostics and the gcc-style rendering `check` prints.
+pb_test(NAME test_diag_render SOURCES test_render.cpp LIBS pb_core)
