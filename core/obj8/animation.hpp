@@ -55,6 +55,12 @@ struct TrisRange {
 
 struct Block {
   int line = 0;                    // line of its ANIM_begin
+  int end_line = 0;                // line of its ANIM_end
+  // The name an exporter wrote before its ANIM_begin (XPlane2Blender: "# 1 Empty: Airspeed
+  // Empty"), "" if none; and the names of the objects it draws ("# 2 Object: Airspeed Needle"
+  // before a TRIS of this block).
+  std::string name;
+  std::vector<std::string> objects;
   BlockIndex parent = kNoBlock;
   std::uint32_t depth = 0;         // 0 for a top-level block
   // Its own commands, in file order, as indices into AnimModel::commands.
@@ -91,10 +97,25 @@ struct BlockSelector {
   std::optional<int> line{};               // line of the block's ANIM_begin
   std::optional<long long> tris_offset{};  // a TRIS offset drawn in the block
   std::optional<std::string> dataref{};    // a dataref the block's own commands read
+  std::optional<std::string> name{};       // the block's name, or of an object it draws
 };
-// The block, or a message naming what matched (none, or several with their lines).
+// The block, or a message naming what matched (none, or several), with the file's blocks
+// listed (block_list) and "did you mean" for a misspelt name or dataref. A line inside a
+// block (not its ANIM_begin) is an error that names the block it is in.
 std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const DatarefTable& names,
                                                   const BlockSelector& selector);
+
+// One block as lists show it: its line, name, the datarefs its own commands read, and each
+// moving axis with its range and key range, e.g.
+//   line 23 "Airspeed Empty": reads sim/cockpit2/gauges/indicators/airspeed_kts_pilot;
+//   rotation about [0, 1, 0]: -300 to 0 degrees over keys 0 to 200
+std::string describe_block(const AnimModel& model, const DatarefTable& names, BlockIndex b);
+// The blocks, one per line, each line "\n  " + describe_block(); after `max` of them
+// "\n  and N more".
+std::string block_list(const AnimModel& model, const DatarefTable& names, const std::vector<BlockIndex>& blocks,
+                       std::size_t max = 20);
+// Adds `delta` to every line number of the model (a snippet's lines -> its panel file's).
+void shift_lines(AnimModel& model, int delta);
 
 class Evaluator {
  public:

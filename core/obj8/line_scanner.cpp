@@ -28,7 +28,8 @@ bool LineScanner::next() {
   std::size_t i = 0;
   while (i < len && (begin[i] == ' ' || begin[i] == '\t')) ++i;
   std::size_t start = i;
-  if (i < len && begin[i] == '#') {
+  comment_ = i < len && begin[i] == '#';
+  if (comment_) {
     first_ = {{}, column_of(i)};
     after_first_ = len;
     return true;

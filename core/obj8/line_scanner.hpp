@@ -23,6 +23,10 @@ class LineScanner {
   int line() const { return line_; }
   // First token of the current line (empty for blank and comment-only lines).
   const Token& first() const { return first_; }
+  // A comment-only line's text after its '#' (empty for any other line).
+  std::string_view comment() const {
+    return comment_ && first_.column > 0 ? cur_.substr(static_cast<std::size_t>(first_.column)) : std::string_view();
+  }
 
   // Up to N tokens after the first one (comments cut), into `out`; returns how many. Stops
   // scanning once `out` is full, so a 10 MB line costs no more than its first tokens.
@@ -39,6 +43,7 @@ class LineScanner {
   std::string_view cur_;         // the current line, without its line ending
   std::size_t after_first_ = 0;  // offset in cur_ just past the first token
   Token first_;
+  bool comment_ = false;
   int line_ = 0;
 };
 

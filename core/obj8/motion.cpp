@@ -41,19 +41,23 @@ bool on_line(const Command& c, const Vec3& dir) {
   return true;
 }
 
-void add_to_groups(std::vector<Motion>& groups, const Vec3& axis, double lo, double hi, int line, bool straight) {
+void add_to_groups(std::vector<Motion>& groups, const Vec3& axis, double lo, double hi, const Command& c,
+                   bool straight) {
+  // Keys are sorted by input (R2).
+  const double key_lo = c.keys.front().input, key_hi = c.keys.back().input;
   for (auto& g : groups) {
     const double d = dot(g.axis, axis);
     if (d >= kParallel || d <= -kParallel) {
       // Antiparallel commands turn the other way: their range counts negated (R10).
       const double a = d > 0 ? lo : -hi, b = d > 0 ? hi : -lo;
       g.lo += a, g.hi += b;
-      g.lines.push_back(line);
+      g.lines.push_back(c.line);
       g.straight = g.straight && straight;
+      g.key_lo = std::min(g.key_lo, key_lo), g.key_hi = std::max(g.key_hi, key_hi);
       return;
     }
   }
-  groups.push_back({axis, lo, hi, {line}, straight});
+  groups.push_back({axis, lo, hi, {c.line}, straight, key_lo, key_hi});
 }
 
 void sorted_unique(std::vector<DatarefId>& ids) {
@@ -78,7 +82,7 @@ std::vector<Motion> moving_rotations(const AnimModel& m, BlockIndex b) {
     if (c.kind != CommandKind::rotate || !moves(c)) return;
     double lo = c.keys.front().output.x, hi = lo;
     for (const auto& k : c.keys) lo = std::min(lo, k.output.x), hi = std::max(hi, k.output.x);
-    add_to_groups(groups, c.axis, lo, hi, c.line, true);
+    add_to_groups(groups, c.axis, lo, hi, c, true);
   });
   return groups;
 }
@@ -95,7 +99,7 @@ std::vector<Motion> moving_translations(const AnimModel& m, BlockIndex b) {
       const double along = dot(k.output, *dir);
       lo = std::min(lo, along), hi = std::max(hi, along);
     }
-    add_to_groups(groups, *dir, lo, hi, c.line, on_line(c, *dir));
+    add_to_groups(groups, *dir, lo, hi, c, on_line(c, *dir));
   });
   return groups;
 }

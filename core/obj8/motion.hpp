@@ -26,6 +26,7 @@ struct Motion {
   double lo = 0, hi = 0;      // the range its keys cover: degrees (rotation) or metres (translation)
   std::vector<int> lines;     // the lines of its commands
   bool straight = true;       // translation only: every key lies on one line through the first
+  double key_lo = 0, key_hi = 0;  // the dataref values its keys span (of all its commands)
 };
 std::vector<Motion> moving_rotations(const AnimModel& m, BlockIndex b);
 std::vector<Motion> moving_translations(const AnimModel& m, BlockIndex b);

@@ -2,6 +2,7 @@
 // classified by its first token and, unless it is an animation command or TRIS, skipped
 // without looking further (R0a), so megabytes of VT lines cost little more than a memchr.
 // The first error stops the reader: later errors would mostly be echoes of it.
+#include <algorithm>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -34,6 +35,37 @@ const Shape kRotateBegin{"ANIM_rotate_begin x y z [dataref]", {"x", "y", "z"}};
 const Shape kRotateKey{"ANIM_rotate_key value angle", {"value", "angle"}};
 const Shape kTransKey{"ANIM_trans_key value x y z", {"value", "x", "y", "z"}};
 const Shape kLoop{"ANIM_keyframe_loop loop", {"loop"}};
+
+// The object name in an exporter's comment (the text after '#'), or "". XPlane2Blender 3.x and
+// 4.x write "# 1 Empty: Airspeed Empty" (depth, Blender type, name) before each object's
+// commands; older versions "# ARMATURE: name<TAB>weight: 0". "# MATERIAL: ..." is no object.
+std::string_view exporter_name(std::string_view c) {
+  auto skip_spaces = [&] {
+    while (!c.empty() && (c.front() == ' ' || c.front() == '\t')) c.remove_prefix(1);
+  };
+  skip_spaces();
+  std::size_t i = 0;
+  while (i < c.size() && c[i] >= '0' && c[i] <= '9') ++i;
+  const bool numbered = i > 0;
+  if (numbered) {
+    if (i >= c.size() || c[i] != ' ') return {};
+    c.remove_prefix(i);
+    skip_spaces();
+  }
+  const auto colon = c.find(": ");
+  if (colon == std::string_view::npos || colon == 0) return {};
+  const std::string_view kind = c.substr(0, colon);
+  for (char ch : kind)
+    if (!((ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z'))) return {};
+  if (!numbered) {
+    static constexpr std::string_view kOld[] = {"EMPTY", "ARMATURE", "LIGHT", "LAMP", "PRIMITIVE", "BONE", "OBJECT"};
+    if (std::find(std::begin(kOld), std::end(kOld), kind) == std::end(kOld)) return {};
+  }
+  c.remove_prefix(colon + 2);
+  c = c.substr(0, c.find('\t'));  // "<TAB>weight: 0" follows in the older form
+  while (!c.empty() && (c.back() == ' ' || c.back() == '\r')) c.remove_suffix(1);
+  return c;
+}
 
 struct OpenTable {
   Op kind = Op::rotate_begin;
@@ -79,7 +111,11 @@ class Parser {
 
   void line() {
     const Token& t = sc_.first();
-    if (t.text.empty()) return;
+    if (t.text.empty()) {
+      if (auto c = sc_.comment(); !c.empty())
+        if (auto name = exporter_name(c); !name.empty()) pending_name_ = name;
+      return;
+    }
     if (header_ != Header::done && !header(t)) return;
     Op op = classify(t.text);
     if (op == Op::skip) return;
@@ -195,6 +231,8 @@ class Parser {
   void begin_block() {
     Block b;
     b.line = sc_.line();
+    b.name = std::string(pending_name_);
+    pending_name_ = {};
     b.depth = static_cast<std::uint32_t>(stack_.size());
     if (!stack_.empty()) {
       b.parent = stack_.back();
@@ -205,12 +243,20 @@ class Parser {
   }
 
   void end_block(const Token& t) {
+    pending_name_ = {};
     if (stack_.empty()) return error(t.column, "ANIM_end with no open ANIM_begin");
+    model_.blocks[stack_.back()].end_line = sc_.line();
     stack_.pop_back();
   }
 
   void tris() {
+    const std::string_view object = pending_name_;
+    pending_name_ = {};
     if (stack_.empty()) return;  // drawn outside any block: nothing binds to it
+    if (!object.empty()) {
+      auto& objects = model_.blocks[stack_.back()].objects;
+      if (std::find(objects.begin(), objects.end(), object) == objects.end()) objects.emplace_back(object);
+    }
     Toks toks;
     std::size_t n = sc_.rest(toks);
     std::optional<long long> off = n > 0 ? parse_integer(toks[0].text) : std::nullopt;
@@ -223,6 +269,7 @@ class Parser {
   }
 
   std::uint32_t add(Command c) {
+    pending_name_ = {};
     auto idx = static_cast<std::uint32_t>(model_.commands.size());
     c.line = sc_.line();
     model_.commands.push_back(std::move(c));
@@ -244,6 +291,7 @@ class Parser {
   std::vector<BlockIndex> stack_;
   std::optional<OpenTable> table_;
   std::vector<std::string_view> unknown_seen_;
+  std::string_view pending_name_;  // the last exporter name comment, for the next ANIM_begin or TRIS
   bool unknown_capped_ = false;
   bool failed_ = false;
   Header header_ = Header::undecided;
