@@ -3,7 +3,9 @@
 // fires an X-Plane command; otherwise `from:` + `to:` with `mode:` axis (default), momentary,
 // toggle or hysteresis.
 #include <algorithm>
+#include <limits>
 
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
 
 namespace pb::config {
@@ -49,7 +51,7 @@ std::optional<std::string> read_dataref(const YAML::Node& n, PanelConfig& cfg, D
 namespace {
 
 void read_axis(MapReader& r, AxisSpec& a) {
-  if (auto p = r.pairs("calibrate", Need::optional, 2)) {
+  if (auto p = r.pairs("calibrate")) {
     for (std::size_t i = 1; i < p->size(); ++i)
       if ((*p)[i].first <= (*p)[i - 1].first) {
         r.error("calibrate", "raw values must increase from point to point (point " + std::to_string(i + 1) +
@@ -60,11 +62,10 @@ void read_axis(MapReader& r, AxisSpec& a) {
     if (p) a.calibrate = *p;
   }
   if (auto v = r.boolean("invert")) a.invert = *v;
-  if (auto v = r.number("deadzone", Need::optional, 0.0)) a.deadzone = *v;
-  if (auto v = r.number("deadzone_ends", Need::optional, 0.0)) a.deadzone_ends = *v;
+  if (auto v = r.number("deadzone")) a.deadzone = *v;
+  if (auto v = r.number("deadzone_ends")) a.deadzone_ends = *v;
   if (auto v = r.number("centre")) a.centre = *v;
-  // node() before has(): 'curve' is then a known key even when absent (a typo of it is
-  // reported with "did you mean 'curve'?").
+  // A number or a table: the key table says "custom", the two forms are read here.
   if (auto n = r.node("curve"); r.has("curve")) {
     if (n.IsSequence()) {
       if (auto p = r.pairs("curve", Need::optional, 2)) a.curve_table = *p;
@@ -72,12 +73,12 @@ void read_axis(MapReader& r, AxisSpec& a) {
       a.curve = *v;
     }
   }
-  if (auto v = r.number("smooth", Need::optional, 0.0, 60.0)) a.smooth = *v;
-  if (auto v = r.number("min_change", Need::optional, 0.0)) a.min_change = *v;
+  if (auto v = r.number("smooth")) a.smooth = *v;
+  if (auto v = r.number("min_change")) a.min_change = *v;
 }
 
 void read_encoder(MapReader& in, InputSpec& spec, const PanelConfig& cfg, Diagnostics& diags) {
-  auto e = in.map("encoder", Need::required);
+  auto e = in.map("encoder");
   auto ref = [&](const char* key) -> std::optional<ChannelRef> {
     auto n = e.node(key);
     if (!n.IsDefined() || n.IsNull()) return std::nullopt;
@@ -93,7 +94,8 @@ void read_encoder(MapReader& in, InputSpec& spec, const PanelConfig& cfg, Diagno
     diags.error(e.where(), e.path() + ": an encoder has two quadrature lines (a: and b:) or two buttons (up: and down:)");
   for (const auto* r : {&spec.encoder.a, &spec.encoder.b, &spec.encoder.up, &spec.encoder.down})
     if (*r) spec.from.push_back(**r);
-  if (auto v = e.integer("transitions")) {
+  if (auto v = e.integer("transitions", Need::optional, std::numeric_limits<long long>::min(),
+                          std::numeric_limits<long long>::max())) {  // 1, 2 or 4: said below
     if (*v == 1 || *v == 2 || *v == 4) spec.encoder.transitions = static_cast<int>(*v);
     else e.error("transitions", "quadrature transitions per detent are 1, 2 or 4, got " + std::to_string(*v));
   }
@@ -108,31 +110,55 @@ void read_encoder(MapReader& in, InputSpec& spec, const PanelConfig& cfg, Diagno
   e.finish();
 }
 
+// The entry's kind, from its keys (before its reader is made: each kind has its own table).
+const KeyTable& kind_table(const YAML::Node& node, bool* bad_mode) {
+  *bad_mode = false;
+  if (!node.IsMap()) return axis_input_keys();
+  if (node["encoder"]) return encoder_input_keys();
+  if (node["positions"]) return multi_input_keys();
+  if (node["command"]) return command_input_keys();
+  const YAML::Node mode = node["mode"];
+  const std::string m = mode && mode.IsScalar() ? mode.Scalar() : "axis";
+  if (m == "momentary" || m == "toggle") return switch_input_keys();
+  if (m == "hysteresis") return hysteresis_input_keys();
+  *bad_mode = m != "axis" || (mode && !mode.IsNull() && !mode.IsScalar());
+  return axis_input_keys();
+}
+
+const std::vector<std::string> kModes = {"axis", "momentary", "toggle", "hysteresis"};
+
 std::optional<InputSpec> read_input(const YAML::Node& node, std::size_t index, PanelConfig& cfg, Diagnostics& diags) {
   const std::string path = "inputs[" + std::to_string(index) + "]";
-  MapReader in(node, cfg.file, diags, path);
+  bool bad_mode = false;
+  const KeyTable& table = kind_table(node, &bad_mode);
+  MapReader in(node, cfg.file, diags, path, &table);
   if (!in.valid()) return std::nullopt;
   InputSpec spec;
   spec.pos = in.where();
   const auto errors = diags.error_count();
+  if (bad_mode) {
+    // A misspelt mode is one error: the keys of the mode meant are not reported as unknown too.
+    in.choice("mode", kModes);
+    return std::nullopt;
+  }
 
-  auto read_to = [&](Need need) {
-    auto n = in.node("to", need);
+  auto read_to = [&] {
+    auto n = in.node("to");
     if (!n.IsDefined() || n.IsNull()) return;
     spec.to_pos = pos_of(n, cfg.file);
     if (auto d = read_dataref(n, cfg, diags, in.key_path("to"))) spec.to = *d;
   };
   auto read_from = [&] {
-    auto n = in.node("from", Need::required);
+    auto n = in.node("from");
     if (!n.IsDefined() || n.IsNull()) return;
     if (auto r = read_channel_ref(n, cfg, diags, in.key_path("from"))) spec.from.push_back(*r);
   };
 
-  if (in.has("encoder")) {
+  if (&table == &encoder_input_keys()) {
     spec.kind = InputKind::encoder;
     read_encoder(in, spec, cfg, diags);
-    read_to(Need::required);
-  } else if (in.has("positions")) {
+    read_to();
+  } else if (&table == &multi_input_keys()) {
     spec.kind = InputKind::multi;
     auto pos = in.node("positions");
     if (!pos.IsSequence() || pos.size() < 2) {
@@ -153,23 +179,18 @@ std::optional<InputSpec> read_input(const YAML::Node& node, std::size_t index, P
       for (std::size_t i = 0; i < pos.size(); ++i) spec.values.push_back(static_cast<double>(i));
     }
     if (auto v = in.number("none")) spec.none_value = *v;
-    read_to(Need::required);
-  } else if (in.has("command")) {
+    read_to();
+  } else if (&table == &command_input_keys()) {
     spec.kind = InputKind::command;
     read_from();
-    auto c = in.string("command", Need::required);
+    spec.command_pos = in.where("command");
+    auto c = in.string("command");
     if (c && c->find(' ') == std::string::npos && !c->empty()) spec.command = *c;
     else if (c) in.error("command", "an X-Plane command path has no spaces, e.g. sim/flight_controls/flaps_down");
   } else {
     read_from();
-    read_to(Need::required);
-    auto mode = in.choice("mode", {"axis", "momentary", "toggle", "hysteresis"});
-    // A misspelt mode is one error: the keys of every mode are accepted so that they are not
-    // reported as unknown too.
-    if (!mode && in.has("mode"))
-      in.allow({"calibrate", "invert", "deadzone", "deadzone_ends", "centre", "curve", "smooth", "min_change", "on",
-                "off", "hysteresis"});
-    const std::string m = mode.value_or("axis");
+    read_to();
+    const std::string m = in.choice("mode", kModes).value_or("axis");
     if (m == "axis") {
       spec.kind = InputKind::axis;
       read_axis(in, spec.axis);
@@ -178,8 +199,7 @@ std::optional<InputSpec> read_input(const YAML::Node& node, std::size_t index, P
       if (auto v = in.number("on")) spec.on = *v;
       if (auto v = in.number("off")) spec.off = *v;
       if (spec.kind == InputKind::hysteresis) {
-        auto p = in.node("hysteresis", Need::required);
-        // An absent key is a yaml-cpp zombie node, which throws on IsSequence().
+        auto p = in.node("hysteresis");
         if (!p.IsDefined() || p.IsNull()) {
           // reported as missing by node()
         } else if (p.IsSequence() && p.size() == 2) {

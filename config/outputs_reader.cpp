@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
 #include "io/number_text.hpp"
 #include "obj8/motion.hpp"
@@ -134,21 +135,24 @@ std::optional<std::string> parse_from(const std::string& text, OutputSpec& out, 
 
 std::optional<OutputSpec> read_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
                                       const std::vector<std::string>& declared, Diagnostics& diags) {
-  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]");
+  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]", &output_keys());
   if (!r.valid()) return std::nullopt;
   const auto errors = diags.error_count();
   OutputSpec out;
   out.pos = r.where();
   bool usable = true;
-  if (auto from = r.string("from", Need::required)) {
+  out.from_pos = r.where("from");
+  out.calibrate_pos = r.where("calibrate");
+  out.limits_pos = r.where("limits");
+  if (auto from = r.string("from")) {
     out.from_text = *from;
     auto err = parse_from(*from, out, cfg, declared);
     if (!err) usable = false;
     else if (!err->empty()) r.error("from", *err);
   }
-  if (auto to = r.node("to", Need::required); to.IsDefined() && !to.IsNull())
+  if (auto to = r.node("to"); to.IsDefined() && !to.IsNull())
     if (auto ref = read_channel_ref(to, cfg, diags, r.key_path("to"))) out.to = *ref;
-  if (auto p = r.pairs("calibrate", Need::optional, 2)) {
+  if (auto p = r.pairs("calibrate")) {
     bool ok = true;
     for (std::size_t i = 1; i < p->size(); ++i)
       if ((*p)[i].first <= (*p)[i - 1].first) ok = false;
@@ -168,18 +172,18 @@ std::optional<OutputSpec> read_output(const YAML::Node& node, std::size_t index,
     if (ok && numbers && lo < hi) out.limits = std::make_pair(lo, hi);
     else if (numbers) r.error("limits", "expected [low, high] in device units with low < high");
   }
-  if (auto v = r.number("slew", Need::optional, 0.0)) out.slew = *v;
-  if (auto v = r.number("deadband", Need::optional, 0.0)) out.deadband = *v;
+  if (auto v = r.number("slew")) out.slew = *v;
+  if (auto v = r.number("deadband")) out.deadband = *v;
   if (auto v = r.number("park")) out.park = *v;
-  if (auto v = r.choice("on_stale", {"park", "hold"})) out.hold_when_stale = *v == "hold";
+  if (auto v = r.choice("on_stale")) out.hold_when_stale = *v == "hold";
   if (auto v = r.boolean("off_when_parked")) out.off_when_parked = *v;
-  if (auto v = r.number("off_delay", Need::optional, 0.0, 10.0)) {
+  if (auto v = r.number("off_delay")) {
     out.off_delay = *v;
     if (!out.off_when_parked) r.error("off_delay", "off_delay needs off_when_parked: true (it is how long a parked output is still driven)");
   }
   out.threshold = r.number("threshold");
-  if (auto v = r.choice("lit_when", {"above", "below"})) out.lit_below = *v == "below";
-  if (auto v = r.number("hysteresis", Need::optional, 0.0)) out.hysteresis = *v;
+  if (auto v = r.choice("lit_when")) out.lit_below = *v == "below";
+  if (auto v = r.number("hysteresis")) out.hysteresis = *v;
   if (!out.threshold)
     for (const char* key : {"lit_when", "hysteresis"})
       if (r.has(key)) r.error(key, std::string(key) + " needs a threshold: (the level that lights the lamp)");

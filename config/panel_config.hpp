@@ -66,6 +66,7 @@ struct InputSpec {
   std::string to;                // dataref (empty for kind command)
   SourcePos to_pos;
   std::string command;           // kind command: X-Plane command sent on press
+  SourcePos command_pos;
   AxisSpec axis;
   EncoderSpec encoder;
   double on = 1, off = 0;        // momentary/toggle/hysteresis values
@@ -80,6 +81,11 @@ struct AnimationSpec {
   std::string source_file;                  // the .obj path, or the panel file for `anim:`
   std::shared_ptr<const obj8::AnimModel> model;
   obj8::BlockIndex block = obj8::kNoBlock;  // the selected block
+  // Where a snippet's text stands (its model's lines are the panel file's already): a block
+  // scalar's first column (snippet column c is file column c + snippet_column - 1), or 0 for a
+  // quoted snippet (every line of it stands at snippet_pos).
+  int snippet_column = 0;
+  SourcePos snippet_pos;
 };
 
 enum class OutputSource { rotation, translation, visible, dataref };
@@ -88,6 +94,7 @@ const char* to_string(OutputSource s);
 struct OutputSpec {
   SourcePos pos;
   std::string from_text;
+  SourcePos from_pos, calibrate_pos, limits_pos;
   OutputSource source = OutputSource::rotation;
   std::string animation;                    // index into PanelConfig::animations by name
   std::optional<obj8::Vec3> axis;           // rotation/translation axis; rotation default: the block's
@@ -130,10 +137,13 @@ struct PanelConfig {
 };
 
 // Reads and validates a panel file. All errors of the file are reported in one run (into
-// diags, with FILE:LINE:COL); returns nullopt if there was any error.
-std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags);
+// diags, with FILE:LINE:COL); returns nullopt if there was any error. With `partial`, what
+// could be read of a file with errors is left there (its devices, for `check` to read their
+// settings too and report every error at once).
+std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags, PanelConfig* partial = nullptr);
 // The same from text (tests, stdin); `file` is the name used in messages and the directory
 // that relative `obj:` paths start from.
-std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags);
+std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags,
+                                           PanelConfig* partial = nullptr);
 
 }  // namespace pb::config

@@ -1,8 +1,12 @@
 #include "config/yaml_reader.hpp"
 
+#include "diag/suggest.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 namespace pb::config {
 
@@ -15,20 +19,6 @@ SourcePos pos_of(const YAML::Node& node, const std::string& file) {
 }
 
 namespace {
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 std::string describe(const YAML::Node& n) {
   if (n.IsScalar()) return "'" + n.Scalar() + "'";
@@ -63,21 +53,11 @@ std::string range_text(std::optional<double> min, std::optional<double> max) {
 }  // namespace
 
 std::string closest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
-  for (const auto& c : candidates) {
-    const auto d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  return best;
+  return pb::closest(word, candidates);
 }
 
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
-  auto c = closest(word, candidates);
-  return c.empty() ? std::string() : " (did you mean '" + c + "'?)";
+  return pb::did_you_mean(word, candidates);
 }
 
 std::optional<double> to_number(const YAML::Node& n, const std::string& file, Diagnostics& d,
@@ -117,8 +97,9 @@ YAML::Node usable(const YAML::Node& n) {
 }
 }  // namespace
 
-MapReader::MapReader(YAML::Node node, std::string file, Diagnostics& diags, std::string path)
-    : node_(usable(node)), file_(std::move(file)), diags_(&diags), path_(std::move(path)) {
+MapReader::MapReader(YAML::Node node, std::string file, Diagnostics& diags, std::string path,
+                     const KeyTable* table)
+    : node_(usable(node)), file_(std::move(file)), diags_(&diags), path_(std::move(path)), table_(table) {
   valid_ = node_.IsMap();
   if (!valid_)
     diags_->error(pos_of(node_, file_), label() + ": expected a mapping of key: value, got " + describe(node_));
@@ -146,6 +127,17 @@ bool check_unique_keys(const YAML::Node& map, const std::string& file, Diagnosti
   return unique;
 }
 
+MapReader MapReader::child(YAML::Node node, std::string path, const KeyTable* table) const {
+  return MapReader(std::move(node), file_, *diags_, std::move(path), table);
+}
+
+const KeySpec* MapReader::spec(std::string_view key) const {
+  if (!table_) return nullptr;
+  if (const auto* s = table_->find(key)) return s;
+  throw std::logic_error("panelbridge bug: the reader of " + label() + " reads key '" + std::string(key) +
+                         "', which its key table '" + std::string(table_->id) + "' does not declare");
+}
+
 YAML::Node MapReader::lookup(std::string_view key) const {
   // Through a const node: a non-const operator[] on yaml-cpp nodes may insert the key.
   const YAML::Node& n = node_;
@@ -161,15 +153,24 @@ SourcePos MapReader::where(std::string_view key) const {
 }
 
 bool MapReader::has(std::string_view key) const {
+  spec(key);
   if (!valid_) return false;
   auto v = lookup(key);
   return v.IsDefined() && !v.IsNull();
 }
 
+namespace {
+KeyObserver g_observer = nullptr;
+}
+
+void set_key_observer(KeyObserver observer) { g_observer = observer; }
+
 YAML::Node MapReader::node(std::string_view key, Need need) {
+  if (const auto* s = spec(key); s && s->required) need = Need::required;
   known_.emplace(key);
   if (!valid_) return YAML::Node();
   YAML::Node v = lookup(key);
+  if (g_observer && table_ && v.IsDefined()) g_observer(*table_, key);
   if ((!v.IsDefined() || v.IsNull()) && need == Need::required)
     diags_->error(where(), label() + ": missing required key '" + std::string(key) + "'");
   // An absent key gives a null node, never yaml-cpp's "zombie" node that throws when asked
@@ -179,11 +180,18 @@ YAML::Node MapReader::node(std::string_view key, Need need) {
 }
 
 void MapReader::allow(std::initializer_list<std::string_view> keys) {
-  for (auto k : keys) known_.emplace(k);
+  for (auto k : keys) {
+    spec(k);
+    known_.emplace(k);
+  }
 }
 
 std::optional<double> MapReader::number(std::string_view key, Need need, std::optional<double> min,
                                         std::optional<double> max) {
+  if (const auto* s = spec(key)) {
+    if (!min) min = s->min;
+    if (!max) max = s->max;
+  }
   auto n = node(key, need);
   if (!n.IsDefined() || n.IsNull()) return std::nullopt;
   auto v = to_number(n, file_, *diags_, key_path(key));
@@ -198,6 +206,10 @@ std::optional<double> MapReader::number(std::string_view key, Need need, std::op
 
 std::optional<long long> MapReader::integer(std::string_view key, Need need, std::optional<long long> min,
                                             std::optional<long long> max) {
+  if (const auto* s = spec(key)) {
+    if (!min && s->min) min = static_cast<long long>(*s->min);
+    if (!max && s->max) max = static_cast<long long>(*s->max);
+  }
   auto n = node(key, need);
   if (!n.IsDefined() || n.IsNull()) return std::nullopt;
   auto v = to_number(n, file_, *diags_, key_path(key));
@@ -247,8 +259,79 @@ std::optional<std::string> MapReader::choice(std::string_view key, const std::ve
   return std::nullopt;
 }
 
+std::optional<std::string> MapReader::choice(std::string_view key, Need need) {
+  std::vector<std::string> options;
+  if (const auto* s = spec(key))
+    for (auto o : s->options) options.emplace_back(o);
+  return choice(key, options, need);
+}
+
+std::optional<unsigned long long> MapReader::hex_id(std::string_view key, std::string_view tool, Need need,
+                                                    std::optional<unsigned long long> max) {
+  if (const auto* s = spec(key); s && !max && s->max) max = static_cast<unsigned long long>(*s->max);
+  auto n = node(key, need);
+  if (!n.IsDefined() || n.IsNull()) return std::nullopt;
+  const std::string what = key_path(key);
+  // As the tool prints it: lsusb's 4 digits for a 16-bit id, candump's 3 for an 11-bit one,
+  // i2cdetect's 2 for a byte.
+  const int width = !max ? 1 : *max <= 0xff ? 2 : *max <= 0xfff ? 3 : *max <= 0xffff ? 4 : 1;
+  auto hex_text = [](unsigned long long v, int w) {
+    char b[24];
+    std::snprintf(b, sizeof b, "0x%0*llx", w, v);
+    return std::string(b);
+  };
+  auto parse_hex = [](std::string_view t) -> std::optional<unsigned long long> {
+    if (t.empty() || t.size() > 16) return std::nullopt;
+    unsigned long long v = 0;
+    auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v, 16);
+    if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
+    return v;
+  };
+  if (!n.IsScalar()) {
+    diags_->error(pos_of(n, file_), what + ": expected an id in hex such as 0x2341, got " + describe(n));
+    return std::nullopt;
+  }
+  const std::string& text = n.Scalar();
+  const bool quoted = n.Tag() == "!";
+  std::optional<unsigned long long> v;
+  if (text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X')) {
+    v = parse_hex(std::string_view(text).substr(2));
+  } else if (!text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    if (quoted) {
+      v = parse_hex(text);
+    } else {
+      unsigned long long d = 0;
+      std::from_chars(text.data(), text.data() + text.size(), d);
+      if (d >= 10) {
+        std::string msg = what + ": " + text + " is a decimal number here (" + hex_text(d, width) + "); ids are hex " +
+                          std::string(tool) + ": write " + std::string(key) + ": 0x" + text + " (or \"" + text + "\")";
+        if (!max || d <= *max)
+          msg += ", or " + std::string(key) + ": " + hex_text(d, width) + " if decimal " + text + " is meant";
+        diags_->error(pos_of(n, file_), msg);
+        return std::nullopt;
+      }
+      v = d;
+    }
+  } else {
+    v = parse_hex(text);  // 23a1, as lsusb prints it
+  }
+  if (!v) {
+    diags_->error(pos_of(n, file_), what + ": expected an id in hex such as 0x2341 (or \"2341\"), got '" + text + "'");
+    return std::nullopt;
+  }
+  if (max && *v > *max) {
+    diags_->error(pos_of(n, file_), what + ": " + hex_text(*v, 1) + " is out of range; valid: 0x0 to " + hex_text(*max, 1));
+    return std::nullopt;
+  }
+  return v;
+}
+
 std::optional<std::vector<std::pair<double, double>>> MapReader::pairs(std::string_view key, Need need,
                                                                        std::size_t min_points) {
+  if (min_points == 0) {
+    const auto* s = spec(key);
+    min_points = s ? s->min_points : 1;
+  }
   auto n = node(key, need);
   if (!n.IsDefined() || n.IsNull()) return std::nullopt;
   const std::string what = key_path(key);
@@ -279,16 +362,22 @@ std::optional<std::vector<std::pair<double, double>>> MapReader::pairs(std::stri
 }
 
 MapReader MapReader::map(std::string_view key, Need need) {
+  const auto* s = spec(key);
   auto n = node(key, need);
-  return MapReader(n, file_, *diags_, key_path(key));
+  return MapReader(n, file_, *diags_, key_path(key), s ? s->sub : nullptr);
+}
+
+std::vector<std::string> MapReader::known_keys() const {
+  if (table_) return table_->names();
+  return {known_.begin(), known_.end()};
 }
 
 void MapReader::finish() {
   if (!valid_) return;
-  std::vector<std::string> known(known_.begin(), known_.end());
+  const std::vector<std::string> known = known_keys();
   for (const auto& kv : node_) {
     const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
-    if (known_.count(k)) continue;
+    if (std::find(known.begin(), known.end(), k) != known.end()) continue;
     std::string msg = label() + ": unknown key '" + k + "'" + did_you_mean(k, known);
     if (!known.empty()) msg += "; valid keys: " + join_options(known);
     diags_->error(pos_of(kv.first, file_), msg);
