@@ -1,10 +1,11 @@
 // The `animations:` section: NAME: { anim: "<OBJ8 snippet>" } or { obj: FILE, block: {...} }.
 // OBJ8 diagnostics of a snippet are moved to where the snippet's text stands in the YAML file.
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
+#include "config/text_file.hpp"
 
 namespace pb::config {
 
@@ -46,52 +47,61 @@ SnippetMap locate_snippet(const YAML::Node& n, const std::string& yaml_text) {
 }
 
 std::optional<obj8::BlockSelector> read_selector(MapReader& a, Diagnostics& diags) {
-  a.allow({"block"});  // known even when absent, so that a misspelt `block:` is suggested
   if (!a.has("block")) return std::nullopt;
   auto b = a.map("block");
   obj8::BlockSelector sel;
   int set = 0;
-  if (auto v = b.integer("line", Need::optional, 1)) sel.line = static_cast<int>(*v), ++set;
-  if (auto v = b.integer("tris", Need::optional, 0)) sel.tris_offset = *v, ++set;
+  if (auto v = b.string("name")) sel.name = *v, ++set;
+  if (auto v = b.integer("line")) sel.line = static_cast<int>(*v), ++set;
+  if (auto v = b.integer("tris")) sel.tris_offset = *v, ++set;
   if (auto v = b.string("dataref")) sel.dataref = *v, ++set;
+  const auto errors = diags.error_count();
   b.finish();
+  if (set == 0 && diags.error_count() > errors) return std::nullopt;  // a misspelt key: said once, above
   if (set != 1) {
-    diags.error(b.where(), b.path() + ": choose the block by exactly one of line: (its ANIM_begin), tris: (a TRIS offset it draws) or dataref: (one its commands read)");
+    diags.error(b.where(), b.path() + ": choose the block by exactly one of name: (the Blender object's name), line: "
+                                      "(of its ANIM_begin), tris: (a TRIS offset it draws) or dataref: (one its "
+                                      "commands read)");
     return std::nullopt;
   }
   return sel;
 }
 
-std::string candidates(const obj8::AnimModel& m) {
-  std::string out;
-  for (std::size_t i = 0; i < m.blocks.size() && i < 20; ++i)
-    out += (i ? ", " : "") + std::string("line ") + std::to_string(m.blocks[i].line);
-  if (m.blocks.size() > 20) out += ", ...";
-  return out;
+std::vector<obj8::BlockIndex> every_block(const obj8::AnimModel& m) {
+  std::vector<obj8::BlockIndex> all(m.blocks.size());
+  for (obj8::BlockIndex b = 0; b < m.blocks.size(); ++b) all[b] = b;
+  return all;
 }
 
-std::optional<std::string> read_file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// An entry that has both anim: and obj:, or neither: one error, and its other keys are
+// checked against both forms.
+const KeyTable& either_animation_keys() {
+  static const KeyTable t{.id = "anim_or_obj_animation",
+                          .keys = {anim_animation_keys().keys[0], obj_animation_keys().keys[0],
+                                   anim_animation_keys().keys[1]}};
+  return t;
 }
 
 void read_animation(const std::string& name, const YAML::Node& node, const SourcePos& pos, PanelConfig& cfg,
                     const std::string& yaml_text, Diagnostics& diags) {
-  MapReader a(node, cfg.file, diags, "animations." + name);
+  const bool has_anim = node.IsMap() && node["anim"], has_obj = node.IsMap() && node["obj"];
+  const KeyTable* table = has_anim == has_obj ? &either_animation_keys()
+                          : has_anim          ? &anim_animation_keys()
+                                              : &obj_animation_keys();
+  MapReader a(node, cfg.file, diags, "animations." + name, table);
   if (!a.valid()) return;
   AnimationSpec spec;
   spec.name = name;
   spec.pos = pos;
   Diagnostics local;
   std::optional<obj8::AnimModel> model;
-  const bool has_anim = a.has("anim"), has_obj = a.has("obj");
+  // A snippet in a block scalar (anim: |) counts its lines in the panel file's lines, as
+  // editors and messages do; `line:` counted from the snippet's start is still accepted.
+  std::optional<SnippetMap> snippet;
+  int snippet_lines = 0;
   if (has_anim == has_obj) {
     diags.error(a.where(), a.path() + (has_anim ? ": give either anim: (an OBJ8 snippet) or obj: (an .obj file), not both"
                                                 : ": give anim: (an OBJ8 snippet) or obj: (an .obj file)"));
-    a.allow({"anim", "obj", "block"});
     a.finish();
     return;
   }
@@ -99,32 +109,35 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
     auto n = a.node("anim");
     auto text = to_string(n, cfg.file, diags, a.key_path("anim"));
     if (!text) {
-      a.allow({"block"});
       a.finish();
       return;
     }
     spec.source_file = cfg.file;
     model = obj8::parse(*text, {cfg.file}, *cfg.datarefs, local);
-    const auto where = locate_snippet(n, yaml_text);
+    snippet = locate_snippet(n, yaml_text);
     for (auto d : local.items()) {
-      d.where = where.map(d.where, cfg.file);
+      d.where = snippet->map(d.where, cfg.file);
       d.message = a.path() + ": " + d.message;
       diags.add(std::move(d));
     }
+    snippet_lines = static_cast<int>(std::count(text->begin(), text->end(), '\n')) + 1;
+    if (model && snippet->block) obj8::shift_lines(*model, snippet->first_line - 1);
+    spec.snippet_column = snippet->block ? snippet->column : 0;
+    spec.snippet_pos = snippet->map({cfg.file, 1, 1}, cfg.file);
   } else {
     auto rel = a.string("obj");
     if (!rel) {
-      a.allow({"block"});
       a.finish();
       return;
     }
     std::filesystem::path p(*rel);
     if (p.is_relative()) p = std::filesystem::path(cfg.file).parent_path() / p;
     spec.source_file = p.string();
-    auto text = read_file_text(spec.source_file);
+    std::string why;
+    auto text = read_text_file(spec.source_file,
+                               {.what = ".obj file", .max_bytes = kMaxObjFileBytes, .refuse_nul = false}, &why);
     if (!text) {
-      a.error("obj", "cannot read '" + spec.source_file + "' (paths are relative to the panel file)");
-      a.allow({"block"});
+      a.error("obj", spec.source_file + ": " + why + " (paths are relative to the panel file)");
       a.finish();
       return;
     }
@@ -140,6 +153,21 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
   }
   if (sel) {
     auto r = obj8::select_block(*model, *cfg.datarefs, *sel);
+    // A line counted from the snippet's start (the form before file lines): accepted when no
+    // block stands at that file line, with a warning saying the line to write.
+    if (std::holds_alternative<std::string>(r) && sel->line && snippet && snippet->block && *sel->line >= 1 &&
+        *sel->line <= snippet_lines) {
+      auto old = *sel;
+      old.line = *sel->line + snippet->first_line - 1;
+      auto r2 = obj8::select_block(*model, *cfg.datarefs, old);
+      if (std::holds_alternative<obj8::BlockIndex>(r2)) {
+        diags.warning(a.where("block"),
+                      a.key_path("block") + ": line " + std::to_string(*sel->line) +
+                          " counts from the snippet's start, but block lines count in the panel file",
+                      "write line: " + std::to_string(*old.line));
+        r = r2;
+      }
+    }
     if (auto* msg = std::get_if<std::string>(&r)) {
       diags.error(a.where("block"), a.key_path("block") + ": " + *msg);
       return;
@@ -149,7 +177,8 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
     spec.block = 0;
   } else {
     diags.error(a.where(), a.path() + ": " + std::to_string(model->blocks.size()) +
-                               " blocks; choose one with block: { line: N } (blocks at " + candidates(*model) + ")");
+                               " blocks; choose one with block: { name: ... } or block: { line: N }:" +
+                               obj8::block_list(*model, *cfg.datarefs, every_block(*model)));
     return;
   }
   spec.model = std::make_shared<const obj8::AnimModel>(std::move(*model));

@@ -2,13 +2,14 @@
 // (inputs_reader.cpp, animations_reader.cpp, outputs_reader.cpp); this file reads the frame
 // (panel, devices, sim) and the cross-section checks (one writer per dataref, one output per
 // channel).
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "config/panel_config.hpp"
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
+#include "config/text_file.hpp"
 #include "config/yaml_reader.hpp"
+#include "config/yaml_syntax.hpp"
 
 namespace pb::config {
 
@@ -61,7 +62,7 @@ bool valid_panel_name(const std::string& s) {
 }
 
 void read_devices(MapReader& top, PanelConfig& cfg, Diagnostics& diags) {
-  auto node = top.node("devices", Need::required);
+  auto node = top.node("devices");
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsMap()) {
     diags.error(pos_of(node, cfg.file), "devices: expected a mapping of device name: { driver: ..., ... }");
@@ -121,28 +122,39 @@ void check_output_channels(const PanelConfig& cfg, Diagnostics& diags) {
 
 }  // namespace
 
-std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags) {
+std::optional<PanelConfig> load_panel_text(const std::string& text, const std::string& file, Diagnostics& diags,
+                                           PanelConfig* partial) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    diags.error({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    diags.add(explain_yaml_error(text, file, e.mark.line, e.mark.column, e.msg));
+    return std::nullopt;
+  }
+  // yaml-cpp lets a quoted text run to the end of the file; nobody means that.
+  if (auto d = unclosed_quote(text, file)) {
+    diags.add(std::move(*d));
     return std::nullopt;
   }
   PanelConfig cfg;
   cfg.file = file;
   cfg.datarefs = std::make_shared<DatarefTable>();
   const auto errors_before = diags.error_count();
+  if (root.IsNull()) {
+    diags.error({file, 0, 0}, "the panel file has no YAML in it (only comments or blank lines)",
+                "a panel file has at least panel: NAME and devices:, see config/examples/demo.yaml");
+    return std::nullopt;
+  }
   if (!root.IsMap()) {
     diags.error({file, 1, 1}, "a panel file is a mapping with keys panel, devices, inputs, animations, outputs");
     return std::nullopt;
   }
-  MapReader top(root, file, diags, "");
-  if (auto name = top.string("panel", Need::required)) {
+  MapReader top(root, file, diags, "", &panel_keys());
+  if (auto name = top.string("panel")) {
     if (valid_panel_name(*name)) cfg.panel = *name;
     else top.error("panel", "'" + *name + "' is not a valid panel name: use letters, digits, '-' and '_' (it names the systemd instance)");
   }
-  if (auto v = top.number("stop_within", Need::optional, 0.0, kMaxStopWithin)) cfg.stop_within = *v;
+  if (auto v = top.number("stop_within")) cfg.stop_within = *v;
   read_devices(top, cfg, diags);
   read_sim(top, cfg);
   read_animations(top, cfg, text, diags);
@@ -151,19 +163,21 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
   top.finish();
   check_writers(cfg, diags);
   check_output_channels(cfg, diags);
-  if (diags.error_count() > errors_before) return std::nullopt;
+  if (diags.error_count() > errors_before) {
+    if (partial) *partial = std::move(cfg);
+    return std::nullopt;
+  }
   return cfg;
 }
 
-std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    diags.error({path, 0, 0}, "cannot read the panel file (does it exist, and may this user read it?)");
+std::optional<PanelConfig> load_panel(const std::string& path, Diagnostics& diags, PanelConfig* partial) {
+  std::string why;
+  auto text = read_text_file(path, {.what = "panel file", .max_bytes = kMaxPanelFileBytes}, &why);
+  if (!text) {
+    diags.error({path, 0, 0}, why);
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return load_panel_text(ss.str(), path, diags);
+  return load_panel_text(*text, path, diags, partial);
 }
 
 }  // namespace pb::config
