@@ -51,6 +51,17 @@ struct ChannelInfo {
   std::string detail;     // free text: range, type, units
 };
 
+// What a channel can do, as far as its driver knows from its settings alone (nothing opened):
+// `check` warns from it (a switch on an analog axis, output limits past what the device can
+// take, an output bound to an input). Unknown is always a valid answer.
+struct ChannelTraits {
+  enum class Kind : std::uint8_t { unknown, binary, analog };
+  Kind kind = Kind::unknown;          // an input's values: a button's 0/1, or an axis's range
+  std::optional<double> min, max;     // an output's device units the device can take
+  std::string range_note;             // why those, e.g. "a PCA9685 period at 50 Hz is 20000 us"
+  bool input_only = false;            // an input the driver would accept as an output by its name
+};
+
 struct Counters {
   std::uint64_t samples_in = 0;
   std::uint64_t writes_out = 0;
@@ -104,6 +115,8 @@ class Driver {
   virtual DeviceState state() const = 0;
   virtual Counters counters() const = 0;
   virtual std::vector<ChannelInfo> channels() const = 0;
+  // The traits of a channel by name (bound or not); {} when the driver cannot tell.
+  virtual ChannelTraits traits(std::string_view /*channel*/) const { return {}; }
 };
 
 }  // namespace pb::drivers

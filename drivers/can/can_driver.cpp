@@ -459,6 +459,15 @@ void CanDriver::stop() { impl_->stop(); }
 DeviceState CanDriver::state() const { return impl_->state; }
 drivers::Counters CanDriver::counters() const { return impl_->counters; }
 
+drivers::ChannelTraits CanDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  if (auto found = find_signal(impl_->settings, channel)) {
+    const auto& s = impl_->settings.frames[found->first].spec.signals[found->second];
+    t.kind = s.field.length == 1 ? drivers::ChannelTraits::Kind::binary : drivers::ChannelTraits::Kind::analog;
+  }
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> CanDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   for (const auto& f : impl_->settings.frames)

@@ -41,6 +41,7 @@ class CanDriver final : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
  private:
   struct Impl;

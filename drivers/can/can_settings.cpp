@@ -10,9 +10,70 @@ namespace pb::can {
 
 namespace {
 
-const std::vector<std::string> kOrders = {"intel", "motorola"};
-const std::vector<std::string> kDirections = {"input", "output"};
+using config::KeyType;
+
 constexpr std::uint32_t kStdMax = 0x7FF, kExtMax = 0x1FFFFFFF;
+constexpr const char* kAsCandump = "as candump prints them";
+
+const config::KeyTable& signal_keys() {
+  static const config::KeyTable t{
+      .id = "can_signal",
+      .doc = "a signal in a CAN frame (DBC style)",
+      .keys = {
+          {.name = "name", .type = KeyType::string, .doc = "the channel's name", .required = true},
+          {.name = "id", .type = KeyType::custom,
+           .doc = "the frame id in hex as candump prints it: 0x123 or \"123\" (11 bits, 29 with extended)",
+           .max = kExtMax, .required = true,
+           .schema = R"j({"allOf": [{"$ref": "#/definitions/hex_id"}], "maximum": 536870911})j"},
+          {.name = "extended", .type = KeyType::boolean, .doc = "a 29-bit id", .default_text = "false"},
+          {.name = "mask", .type = KeyType::custom, .doc = "id bits that must match, in hex (default all)",
+           .max = kExtMax, .schema = R"j({"allOf": [{"$ref": "#/definitions/hex_id"}], "maximum": 536870911})j"},
+          {.name = "dlc", .type = KeyType::integer,
+           .doc = "payload bytes: 0..8, or 12, 16, 20, 24, 32, 48, 64 with fd", .min = 0, .max = 64,
+           .default_text = "8"},
+          {.name = "start_bit", .type = KeyType::integer, .doc = "the signal's start bit (DBC numbering)", .min = 0,
+           .max = 511, .required = true},
+          {.name = "length", .type = KeyType::integer, .doc = "bits", .min = 1, .max = 64, .required = true},
+          {.name = "byte_order", .type = KeyType::choice, .doc = "intel (little-endian) or motorola (big-endian)",
+           .options = {"intel", "motorola"}, .default_text = "intel"},
+          {.name = "signed", .type = KeyType::boolean, .doc = "two's complement", .default_text = "false"},
+          {.name = "scale", .type = KeyType::number, .doc = "value = raw x scale + offset (not 0)",
+           .default_text = "1"},
+          {.name = "offset", .type = KeyType::number, .doc = "value = raw x scale + offset", .default_text = "0"},
+          {.name = "min", .type = KeyType::number, .doc = "the lowest value (clamped)"},
+          {.name = "max", .type = KeyType::number, .doc = "the highest value (clamped)"},
+          {.name = "multiplexer", .type = KeyType::boolean, .doc = "this signal selects the frame's page",
+           .default_text = "false"},
+          {.name = "mux", .type = KeyType::integer, .doc = "the page this signal is on (its multiplexer's value)",
+           .min = 0},
+          {.name = "direction", .type = KeyType::choice, .doc = "input (received) or output (sent)",
+           .options = {"input", "output"}, .default_text = "input"},
+          {.name = "timeout", .type = KeyType::number, .doc = "inputs: seconds without a frame before it is stale",
+           .min = 0.001, .max = 3600.0},
+          {.name = "period", .type = KeyType::number, .doc = "outputs: resend every this many seconds", .min = 0.001,
+           .max = 3600.0},
+      }};
+  return t;
+}
+
+const config::KeyTable& canaerospace_keys() {
+  static const config::KeyTable t{
+      .id = "canaerospace",
+      .doc = "the CANaerospace profile: its normal-operation ids as named channels",
+      .keys = {
+          {.name = "node_id", .type = KeyType::integer, .doc = "our node id (sent in the frames we send)", .min = 0,
+           .max = 255, .required = true},
+          {.name = "from_node", .type = KeyType::integer, .doc = "accept frames of this node only", .min = 0,
+           .max = 255},
+          {.name = "service_code", .type = KeyType::integer, .doc = "the service code we send", .min = 0, .max = 255,
+           .default_text = "0"},
+          {.name = "timeout", .type = KeyType::number, .doc = "inputs: seconds without a frame before stale",
+           .min = 0.001, .max = 3600.0},
+          {.name = "period", .type = KeyType::number, .doc = "outputs: resend period, seconds", .min = 0.001,
+           .max = 3600.0},
+      }};
+  return t;
+}
 
 bool valid_dlc(long long n, bool fd) {
   if (n >= 0 && n <= 8) return true;
@@ -33,14 +94,14 @@ struct ParsedSignal {
 std::optional<ParsedSignal> read_signal(config::MapReader& r, bool fd) {
   const auto errors = r.diags().error_count();
   ParsedSignal p;
-  if (auto v = r.string("name", config::Need::required)) p.spec.name = *v;
+  if (auto v = r.string("name")) p.spec.name = *v;
   if (auto v = r.boolean("extended")) p.id.extended = *v;
-  const long long id_max = p.id.extended ? kExtMax : kStdMax;
-  if (auto v = r.integer("id", config::Need::required, 0, id_max)) p.id.id = static_cast<std::uint32_t>(*v);
+  const unsigned long long id_max = p.id.extended ? kExtMax : kStdMax;
+  if (auto v = r.hex_id("id", kAsCandump, config::Need::required, id_max)) p.id.id = static_cast<std::uint32_t>(*v);
   p.mask = static_cast<std::uint32_t>(id_max);
-  if (auto v = r.integer("mask", config::Need::optional, 0, id_max)) p.mask = static_cast<std::uint32_t>(*v);
+  if (auto v = r.hex_id("mask", kAsCandump, config::Need::optional, id_max)) p.mask = static_cast<std::uint32_t>(*v);
   if (r.has("dlc")) {
-    if (auto v = r.integer("dlc", config::Need::optional, 0, 64)) {
+    if (auto v = r.integer("dlc")) {
       if (!valid_dlc(*v, fd))
         r.error("dlc", "expected a payload length of 0..8 bytes" +
                            std::string(fd ? " or 12, 16, 20, 24, 32, 48, 64 (CAN FD)" : " (64 needs fd: true)") +
@@ -48,9 +109,9 @@ std::optional<ParsedSignal> read_signal(config::MapReader& r, bool fd) {
       else p.dlc = static_cast<std::size_t>(*v);
     }
   }
-  if (auto v = r.integer("start_bit", config::Need::required, 0, 511)) p.spec.field.start_bit = static_cast<unsigned>(*v);
-  if (auto v = r.integer("length", config::Need::required, 1, 64)) p.spec.field.length = static_cast<unsigned>(*v);
-  if (auto v = r.choice("byte_order", kOrders)) p.spec.field.order = *v == "motorola" ? ByteOrder::motorola : ByteOrder::intel;
+  if (auto v = r.integer("start_bit")) p.spec.field.start_bit = static_cast<unsigned>(*v);
+  if (auto v = r.integer("length")) p.spec.field.length = static_cast<unsigned>(*v);
+  if (auto v = r.choice("byte_order")) p.spec.field.order = *v == "motorola" ? ByteOrder::motorola : ByteOrder::intel;
   if (auto v = r.boolean("signed")) p.spec.scaling.is_signed = *v;
   if (auto v = r.number("scale")) {
     if (*v == 0) r.error("scale", "must not be 0 (a signal with scale 0 carries no value)");
@@ -62,11 +123,11 @@ std::optional<ParsedSignal> read_signal(config::MapReader& r, bool fd) {
   if (p.spec.scaling.min && p.spec.scaling.max && *p.spec.scaling.min > *p.spec.scaling.max)
     r.error("max", "must not be below min (" + std::to_string(*p.spec.scaling.min) + ")");
   if (auto v = r.boolean("multiplexer")) p.spec.is_multiplexer = *v;
-  if (auto v = r.integer("mux", config::Need::optional, 0)) p.spec.mux_value = static_cast<std::uint64_t>(*v);
+  if (auto v = r.integer("mux")) p.spec.mux_value = static_cast<std::uint64_t>(*v);
   if (p.spec.is_multiplexer && p.spec.mux_value) r.error("mux", "a multiplexer signal cannot itself be on a multiplexer page");
-  if (auto v = r.choice("direction", kDirections)) p.use.direction = *v == "output" ? SignalDirection::output : SignalDirection::input;
-  p.use.timeout = r.number("timeout", config::Need::optional, 0.001, 3600.0);
-  p.use.period = r.number("period", config::Need::optional, 0.001, 3600.0);
+  if (auto v = r.choice("direction")) p.use.direction = *v == "output" ? SignalDirection::output : SignalDirection::input;
+  p.use.timeout = r.number("timeout");
+  p.use.period = r.number("period");
   if (p.use.timeout && p.use.direction == SignalDirection::output) r.error("timeout", "only input signals go stale; outputs take `period`");
   if (p.use.period && p.use.direction == SignalDirection::input) r.error("period", "only output signals are sent; inputs take `timeout`");
   if (p.spec.name.starts_with("canaerospace."))
@@ -78,11 +139,11 @@ std::optional<ParsedSignal> read_signal(config::MapReader& r, bool fd) {
 
 void read_canaerospace(config::MapReader& r, CanSettings& s) {
   CanAerospaceSettings c;
-  if (auto v = r.integer("node_id", config::Need::required, 0, 255)) c.node_id = static_cast<std::uint8_t>(*v);
-  if (auto v = r.integer("from_node", config::Need::optional, 0, 255)) c.from_node = static_cast<std::uint8_t>(*v);
-  if (auto v = r.integer("service_code", config::Need::optional, 0, 255)) c.service_code = static_cast<std::uint8_t>(*v);
-  c.timeout = r.number("timeout", config::Need::optional, 0.001, 3600.0);
-  c.period = r.number("period", config::Need::optional, 0.001, 3600.0);
+  if (auto v = r.integer("node_id")) c.node_id = static_cast<std::uint8_t>(*v);
+  if (auto v = r.integer("from_node")) c.from_node = static_cast<std::uint8_t>(*v);
+  if (auto v = r.integer("service_code")) c.service_code = static_cast<std::uint8_t>(*v);
+  c.timeout = r.number("timeout");
+  c.period = r.number("period");
   r.finish();
   s.canaerospace = c;
 }
@@ -96,12 +157,32 @@ std::optional<std::pair<std::size_t, std::size_t>> find_signal(const CanSettings
   return std::nullopt;
 }
 
+const config::KeyTable& can_keys() {
+  static const config::KeyTable t{
+      .id = "can_device",
+      .family = "can",
+      .doc = "a SocketCAN interface: DBC-style signals and the CANaerospace profile",
+      .keys = {
+          {.name = "interface", .type = KeyType::string, .doc = "the network interface: can0, vcan0",
+           .required = true},
+          {.name = "fd", .type = KeyType::boolean, .doc = "CAN FD frames (payloads up to 64 bytes)",
+           .default_text = "false"},
+          config::kReconnectKey,
+          {.name = "signals", .type = KeyType::table_list, .doc = "the signals: [{ name, id, start_bit, length, ... }]",
+           .sub = &signal_keys()},
+          {.name = "canaerospace", .type = KeyType::table,
+           .doc = "the CANaerospace profile: { node_id, from_node, service_code, timeout, period }",
+           .sub = &canaerospace_keys()},
+      }};
+  return t;
+}
+
 std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
+  device.use_table(can_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   CanSettings s;
-  device.allow({"driver", "signals"});
-  if (auto v = device.string("interface", config::Need::required)) {
+  if (auto v = device.string("interface")) {
     // IFNAMSIZ is 16 including the terminator.
     if (v->empty() || v->size() > 15 || v->find('/') != std::string::npos || v->find(' ') != std::string::npos)
       device.error("interface", "expected a network interface name of 1..15 characters, e.g. can0 or vcan0");
@@ -117,7 +198,7 @@ std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
     } else {
       for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string path = device.key_path("signals") + "[" + std::to_string(i) + "]";
-        config::MapReader r(list[i], device.file(), diags, path);
+        config::MapReader r(list[i], device.file(), diags, path, &signal_keys());
         if (!r.valid()) continue;
         if (auto p = read_signal(r, s.fd)) {
           p->node = list[i];

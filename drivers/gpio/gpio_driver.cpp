@@ -420,6 +420,12 @@ void GpioDriver::stop() { impl_->stop(); }
 DeviceState GpioDriver::state() const { return impl_->state; }
 drivers::Counters GpioDriver::counters() const { return impl_->counters; }
 
+drivers::ChannelTraits GpioDriver::traits(std::string_view) const {
+  drivers::ChannelTraits t;
+  t.kind = drivers::ChannelTraits::Kind::binary;  // every GPIO channel is a line: 0 or 1
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> GpioDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   for (const auto& c : impl_->table.all()) out.push_back(c.info());

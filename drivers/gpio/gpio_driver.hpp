@@ -49,6 +49,7 @@ class GpioDriver final : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
  private:
   struct Impl;

@@ -10,7 +10,67 @@ namespace pb::gpio {
 
 namespace {
 
-const std::vector<std::string> kBiases = {"as-is", "disable", "pull-up", "pull-down"};
+using config::KeyType;
+
+constexpr std::string_view kLine = R"j({"$ref": "#/definitions/gpio_line"})j";
+constexpr std::string_view kDuration = R"j({"$ref": "#/definitions/duration"})j";
+const config::KeySpec kLineKey{.name = "line", .type = KeyType::custom,
+                               .doc = "a line offset (17) or the chip's line name (GPIO17)", .required = true,
+                               .schema = kLine};
+const config::KeySpec kBiasKey{.name = "bias", .type = KeyType::choice,
+                               .doc = "the line's pull resistor; as-is: leave it as it is",
+                               .options = {"as-is", "disable", "pull-up", "pull-down"}, .default_text = "as-is"};
+const config::KeySpec kDebounceKey{.name = "debounce", .type = KeyType::custom,
+                                   .doc = "how long a change must hold: 5ms, 250us, 0.02s, or 0 (the device's debounce)",
+                                   .schema = kDuration};
+
+const config::KeyTable& input_keys() {
+  static const config::KeyTable t{
+      .id = "gpio_input",
+      .doc = "an input line: CHANNEL: 17, or CHANNEL: { line, bias, active_low, debounce }",
+      .keys = {kLineKey, kBiasKey,
+               {.name = "active_low", .type = KeyType::boolean, .doc = "reads 1 when the line is low (a switch to ground)",
+                .default_text = "false"},
+               kDebounceKey},
+      .short_form = kLine};
+  return t;
+}
+
+const config::KeyTable& matrix_keys() {
+  static const config::KeyTable t{
+      .id = "gpio_matrix",
+      .doc = "a key matrix: rows driven in turn, columns read; channels NAME.ROW.COLUMN",
+      .keys = {
+          {.name = "rows", .type = KeyType::custom, .doc = "the row lines, driven one at a time", .required = true,
+           .schema = R"j({"type": "array", "items": {"$ref": "#/definitions/gpio_line"}, "minItems": 1})j"},
+          {.name = "columns", .type = KeyType::custom, .doc = "the column lines, read", .required = true,
+           .schema = R"j({"type": "array", "items": {"$ref": "#/definitions/gpio_line"}, "minItems": 1})j"},
+          {.name = "scan_hz", .type = KeyType::number, .doc = "full scans per second", .min = 1.0, .max = 2000.0,
+           .default_text = "100"},
+          {.name = "active_low", .type = KeyType::boolean, .doc = "a pressed key pulls its column low",
+           .default_text = "true"},
+          {.name = "bias", .type = KeyType::choice, .doc = "the columns' pull resistor",
+           .options = {"as-is", "disable", "pull-up", "pull-down"}, .default_text = "pull-up (pull-down if not active_low)"},
+          kDebounceKey,
+          {.name = "idle_rows", .type = KeyType::choice,
+           .doc = "rows not being scanned: released (high impedance) or driven inactive",
+           .options = {"released", "driven"}, .default_text = "released"},
+      }};
+  return t;
+}
+
+const config::KeyTable& output_keys() {
+  static const config::KeyTable t{
+      .id = "gpio_output",
+      .doc = "an output line (a lamp): CHANNEL: 24, or CHANNEL: { line, active_low, open_drain }; on at >= 0.5",
+      .keys = {kLineKey,
+               {.name = "active_low", .type = KeyType::boolean, .doc = "on drives the line low",
+                .default_text = "false"},
+               {.name = "open_drain", .type = KeyType::boolean, .doc = "drive low only; off leaves the line floating",
+                .default_text = "false"}},
+      .short_form = kLine};
+  return t;
+}
 
 Bias bias_of(const std::string& s) {
   if (s == "disable") return Bias::disable;
@@ -69,12 +129,13 @@ std::optional<LineRef> line_from(config::MapReader& device, const YAML::Node& n,
 // `channel: { line: 17, ... }` or the short form `channel: 17`. Returns the line node's
 // reader-free parts; `extra` reads the section's own keys.
 template <typename Extra>
-std::optional<LineRef> read_line_entry(config::MapReader& device, const YAML::Node& value, const std::string& path, Extra extra) {
+std::optional<LineRef> read_line_entry(config::MapReader& device, const YAML::Node& value, const std::string& path,
+                                       const config::KeyTable& table, Extra extra) {
   if (value.IsScalar()) return line_from(device, value, device.key_path(path));
-  config::MapReader r(value, device.file(), device.diags(), device.key_path(path));
+  config::MapReader r(value, device.file(), device.diags(), device.key_path(path), &table);
   if (!r.valid()) return std::nullopt;
   std::optional<LineRef> ref;
-  auto n = r.node("line", config::Need::required);
+  auto n = r.node("line");
   if (n.IsDefined() && !n.IsNull()) ref = line_from(device, n, r.key_path("line"));
   extra(r);
   r.finish();
@@ -93,8 +154,8 @@ void read_inputs(config::MapReader& device, GpioSettings& s, Uses& uses) {
     in.channel = kv.first.Scalar();
     in.debounce = s.debounce;
     const std::string where = "inputs." + in.channel;
-    auto ref = read_line_entry(device, kv.second, where, [&](config::MapReader& r) {
-      if (auto v = r.choice("bias", kBiases)) in.bias = bias_of(*v);
+    auto ref = read_line_entry(device, kv.second, where, input_keys(), [&](config::MapReader& r) {
+      if (auto v = r.choice("bias")) in.bias = bias_of(*v);
       if (auto v = r.boolean("active_low")) in.active_low = *v;
       if (auto v = read_duration(r, "debounce")) in.debounce = *v;
     });
@@ -108,7 +169,7 @@ void read_inputs(config::MapReader& device, GpioSettings& s, Uses& uses) {
 std::vector<LineRef> read_line_list(config::MapReader& device, config::MapReader& r, std::string_view key, const std::string& where,
                                     Uses& uses) {
   std::vector<LineRef> out;
-  auto list = r.node(key, config::Need::required);
+  auto list = r.node(key);
   if (!list.IsDefined() || list.IsNull()) return out;
   if (!list.IsSequence() || list.size() == 0) {
     r.error(key, "expected a list of lines, e.g. [5, 6, 7]");
@@ -136,17 +197,17 @@ void read_matrices(config::MapReader& device, GpioSettings& s, Uses& uses) {
     m.name = kv.first.Scalar();
     m.debounce = s.debounce;
     const std::string where = "matrix." + m.name;
-    config::MapReader r(kv.second, device.file(), device.diags(), device.key_path(where));
+    config::MapReader r(kv.second, device.file(), device.diags(), device.key_path(where), &matrix_keys());
     if (!r.valid()) continue;
     const auto errors = device.diags().error_count();
     m.rows = read_line_list(device, r, "rows", where, uses);
     m.columns = read_line_list(device, r, "columns", where, uses);
-    if (auto v = r.number("scan_hz", config::Need::optional, 1.0, 2000.0)) m.scan_hz = *v;
+    if (auto v = r.number("scan_hz")) m.scan_hz = *v;
     if (auto v = r.boolean("active_low")) m.active_low = *v;
     m.bias = m.active_low ? Bias::pull_up : Bias::pull_down;
-    if (auto v = r.choice("bias", kBiases)) m.bias = bias_of(*v);
+    if (auto v = r.choice("bias")) m.bias = bias_of(*v);
     if (auto v = read_duration(r, "debounce")) m.debounce = *v;
-    if (auto v = r.choice("idle_rows", {"released", "driven"})) m.idle_rows = *v == "driven" ? IdleRows::driven : IdleRows::released;
+    if (auto v = r.choice("idle_rows")) m.idle_rows = *v == "driven" ? IdleRows::driven : IdleRows::released;
     r.finish();
     if (!check_channel_name(device, kv.first, m.name, where, uses)) continue;
     // Every key is a channel too: NAME.R.C must not be some other channel's name.
@@ -168,7 +229,7 @@ void read_outputs(config::MapReader& device, GpioSettings& s, Uses& uses) {
     OutputSettings out;
     out.channel = kv.first.Scalar();
     const std::string where = "outputs." + out.channel;
-    auto ref = read_line_entry(device, kv.second, where, [&](config::MapReader& r) {
+    auto ref = read_line_entry(device, kv.second, where, output_keys(), [&](config::MapReader& r) {
       if (auto v = r.boolean("active_low")) out.active_low = *v;
       if (auto v = r.boolean("open_drain")) out.open_drain = *v;
     });
@@ -191,12 +252,37 @@ const char* to_string(Bias b) {
   return "?";
 }
 
+const config::KeyTable& gpio_keys() {
+  static const config::KeyTable t{
+      .id = "gpio_device",
+      .family = "gpio",
+      .doc = "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs",
+      .keys = {
+          {.name = "chip", .type = KeyType::custom,
+           .doc = "gpiochip0, /dev/gpiochip0, 0, or the chip's label (pinctrl-bcm2835)", .required = true,
+           .schema = R"j({"oneOf": [{"type": "string"}, {"type": "integer", "minimum": 0}]})j"},
+          {.name = "debounce", .type = KeyType::custom, .doc = "the inputs' and matrices' default debounce",
+           .default_text = "5ms", .schema = kDuration},
+          {.name = "consumer", .type = KeyType::custom, .doc = "the name the kernel shows as the lines' user",
+           .default_text = "panelbridge",
+           .schema = R"j({"type": "string", "minLength": 1, "maxLength": 31})j"},
+          config::kReconnectKey,
+          {.name = "inputs", .type = KeyType::table_map, .doc = "CHANNEL: LINE or { line, bias, active_low, debounce }",
+           .sub = &input_keys()},
+          {.name = "matrix", .type = KeyType::table_map, .doc = "NAME: a key matrix { rows, columns, ... }",
+           .sub = &matrix_keys()},
+          {.name = "outputs", .type = KeyType::table_map, .doc = "CHANNEL: LINE or { line, active_low, open_drain }",
+           .sub = &output_keys()},
+      }};
+  return t;
+}
+
 std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
+  device.use_table(gpio_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   GpioSettings s;
-  device.allow({"driver"});
-  if (auto v = device.string("chip", config::Need::required)) {
+  if (auto v = device.string("chip")) {
     if (v->empty()) device.error("chip", "expected a chip name (gpiochip0), a /dev path, a number or a label");
     s.chip = *v;
   }

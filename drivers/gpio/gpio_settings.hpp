@@ -33,6 +33,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::gpio {
@@ -78,6 +79,8 @@ struct GpioSettings {
 };
 
 // Reads the device's mapping (driver: gpio already chosen).
+// The keys of a `driver: gpio` device (config/key_table.hpp).
+const config::KeyTable& gpio_keys();
 std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device);
 
 }  // namespace pb::gpio

@@ -335,6 +335,18 @@ void HidDriver::write(ChannelId channel, double value) { impl_->write(channel, v
 void HidDriver::stop() { impl_->stop(); }
 DeviceState HidDriver::state() const { return impl_->state; }
 drivers::Counters HidDriver::counters() const { return impl_->counters; }
+drivers::ChannelTraits HidDriver::traits(std::string_view channel) const {
+  // By the channel's name (the descriptor is not read before start()): axes and their kin are
+  // ranges, buttons are bits; all of them are inputs (outputs are led.N, usages and features).
+  drivers::ChannelTraits t;
+  for (std::string_view p : {"axis.", "slider.", "dial.", "wheel."})
+    if (channel.starts_with(p)) t.kind = drivers::ChannelTraits::Kind::analog, t.input_only = true;
+  if (channel.starts_with("button.")) t.kind = drivers::ChannelTraits::Kind::binary, t.input_only = true;
+  if (channel.starts_with("hat.")) t.input_only = true;
+  if (channel.ends_with(".raw") && t.kind == drivers::ChannelTraits::Kind::binary) t.kind = drivers::ChannelTraits::Kind::unknown;
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> HidDriver::channels() const { return impl_->channel_list(); }
 std::string HidDriver::path() const { return impl_->current_path; }
 

@@ -5,8 +5,8 @@
 //     quadrant:
 //       driver: hid
 //       match:                 # every key given must match; at least vid or path
-//         vid: 0x068e          # USB vendor id (0..0xffff)
-//         pid: 0x00f2          # product id (needs vid)
+//         vid: 0x068e          # USB vendor id in hex, as lsusb prints it (or "068e")
+//         pid: 0x00f2          # product id (needs vid); a bare 2341 is an error (decimal)
 //         serial: "A1B2"       # USB serial string, exact
 //         usage_page: 0x01     # top-level collection usage page (0x01 Generic Desktop)
 //         usage: 0x04          # top-level usage (0x04 joystick, 0x05 gamepad)
@@ -22,6 +22,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::hid {
@@ -42,6 +43,9 @@ struct HidSettings {
   std::chrono::milliseconds reconnect_initial{250};
   std::chrono::milliseconds reconnect_max{5000};
 };
+
+// The keys of a `driver: hid` device (config/key_table.hpp).
+const config::KeyTable& hid_keys();
 
 // Reads the device entry (the `driver` key is accepted and left to the caller). Reports every
 // problem to the reader's diagnostics at its FILE:LINE:COL and calls finish(), so unknown keys

@@ -279,6 +279,18 @@ void Pca9685Driver::stop() { impl_->stop(); }
 DeviceState Pca9685Driver::state() const { return impl_->state; }
 drivers::Counters Pca9685Driver::counters() const { return impl_->counters; }
 
+drivers::ChannelTraits Pca9685Driver::traits(std::string_view) const {
+  // Every channel is a pulse in microseconds, at most 4095 of the period's 4096 counts.
+  drivers::ChannelTraits t;
+  const double period = impl_->period();
+  t.min = 0;
+  t.max = period * 4095 / 4096;  // 12-bit counts
+  char note[160];
+  std::snprintf(note, sizeof note, "a PCA9685 pulse is shorter than its period, %.0f us at %.4g Hz", period, 1e6 / period);
+  t.range_note = note;
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> Pca9685Driver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   const double period = impl_->period();

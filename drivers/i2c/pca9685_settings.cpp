@@ -12,8 +12,8 @@ namespace pb::i2c {
 
 namespace {
 
-const std::vector<std::string> kDrives = {"totem_pole", "open_drain"};
-const std::vector<std::string> kStops = {"hold", "release"};
+using config::KeyType;
+
 constexpr std::string_view kPrefix = "servo.";
 
 std::string hex(unsigned v) {
@@ -78,13 +78,44 @@ void read_outputs(config::MapReader& device, Pca9685Settings& s) {
 
 std::string servo_channel_name(unsigned channel) { return std::string(kPrefix) + std::to_string(channel); }
 
+const config::KeyTable& pca9685_keys() {
+  static const config::KeyTable t{
+      .id = "pca9685_device",
+      .family = "pca9685",
+      .doc = "a PCA9685 16-channel servo/PWM controller on a Linux I2C bus (i2c-dev)",
+      .keys = {
+          {.name = "bus", .type = KeyType::custom, .doc = "/dev/i2c-1 or its bus number (1)", .required = true,
+           .schema = R"j({"oneOf": [{"type": "string", "pattern": "^/dev/"}, {"type": "integer", "minimum": 0}]})j"},
+          {.name = "address", .type = KeyType::custom,
+           .doc = "the 7-bit address in hex as i2cdetect shows it: 0x40..0x7F (0x40 + the A5..A0 pins)", .min = 0x40,
+           .max = 0x7F, .default_text = "0x40",
+           .schema = R"j({"allOf": [{"$ref": "#/definitions/hex_id"}], "minimum": 64, "maximum": 127})j"},
+          {.name = "frequency", .type = KeyType::number, .doc = "PWM frequency in Hz (servos: 50)", .min = 1.0,
+           .max = 10000.0, .default_text = "50"},
+          {.name = "oscillator", .type = KeyType::number,
+           .doc = "the board's oscillator in Hz (measure it: 25 MHz nominal, 27 MHz is common)", .min = 1e6,
+           .max = 50e6, .default_text = "25000000"},
+          {.name = "output_drive", .type = KeyType::choice, .doc = "the outputs' driver stage",
+           .options = {"totem_pole", "open_drain"}, .default_text = "totem_pole"},
+          {.name = "invert", .type = KeyType::boolean, .doc = "invert the outputs (an external inverting driver)",
+           .default_text = "false"},
+          {.name = "outputs", .type = KeyType::custom,
+           .doc = "the channels used: servo.0, or ranges servo.2..servo.5 (default all 16)",
+           .schema = R"j({"type": "array", "items": {"type": "string", "pattern": "^servo\\.[0-9]+(\\.\\.servo\\.[0-9]+)?$"}})j"},
+          {.name = "on_stop", .type = KeyType::choice, .doc = "at stop: hold the last pulses, or release (no pulse)",
+           .options = {"hold", "release"}, .default_text = "hold"},
+          config::kReconnectKey,
+      }};
+  return t;
+}
+
 std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device) {
+  device.use_table(pca9685_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   Pca9685Settings s;
-  device.allow({"driver", "outputs"});
   if (device.has("bus")) {
-    auto n = device.node("bus", config::Need::required);
+    auto n = device.node("bus");
     const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
     unsigned number = 0;
     auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), number);
@@ -92,16 +123,17 @@ std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device)
     else if (text.starts_with("/dev/")) s.bus = text;
     else device.error("bus", "expected an i2c-dev node like /dev/i2c-1 or its bus number (1), got '" + text + "'");
   } else {
-    device.node("bus", config::Need::required);  // reports it missing, with the section's position
+    device.node("bus");  // reports it missing, with the section's position
   }
-  if (auto v = device.integer("address")) {
+  // i2cdetect shows 40: a bare `address: 40` would be decimal 40 = 0x28.
+  if (auto v = device.hex_id("address", "as i2cdetect shows them", config::Need::optional, 0xFF)) {
     if (*v < 0x40 || *v > 0x7F)
       device.error("address", "PCA9685 addresses are 0x40..0x7F (0x40 + the A5..A0 pins), got " +
-                                  (*v >= 0 && *v < 256 ? hex(static_cast<unsigned>(*v)) : std::to_string(*v)));
+                                  hex(static_cast<unsigned>(*v)));
     else s.address = static_cast<unsigned>(*v);
   }
-  if (auto v = device.number("oscillator", config::Need::optional, 1e6, 50e6)) s.oscillator_hz = *v;
-  if (auto v = device.number("frequency", config::Need::optional, 1.0, 10000.0)) s.frequency_hz = *v;
+  if (auto v = device.number("oscillator")) s.oscillator_hz = *v;
+  if (auto v = device.number("frequency")) s.frequency_hz = *v;
   const auto pre = pca9685::prescale_for(s.frequency_hz, s.oscillator_hz);
   if (pre.clamped)
     device.error(device.has("frequency") ? "frequency" : "oscillator",
@@ -109,12 +141,12 @@ std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device)
                      " Hz is out of range: PRE_SCALE must be 3..255, which allows " +
                      pca9685::frequency_range_text(s.oscillator_hz));
   s.prescale = pre.value;
-  if (auto v = device.choice("output_drive", kDrives)) s.totem_pole = *v == "totem_pole";
+  if (auto v = device.choice("output_drive")) s.totem_pole = *v == "totem_pole";
   if (auto v = device.boolean("invert")) s.invert = *v;
   if (device.has("outputs")) read_outputs(device, s);
   else
     for (unsigned c = 0; c < pca9685::kChannels; ++c) s.outputs.push_back(c);
-  if (auto v = device.choice("on_stop", kStops)) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
+  if (auto v = device.choice("on_stop")) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
   config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
   device.finish();
   if (diags.error_count() != errors) return std::nullopt;

@@ -23,6 +23,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::i2c {
@@ -45,6 +46,8 @@ struct Pca9685Settings {
 std::string servo_channel_name(unsigned channel);  // "servo.3"
 
 // Reads the device's mapping (driver: pca9685 already chosen).
+// The keys of a `driver: pca9685` device (config/key_table.hpp).
+const config::KeyTable& pca9685_keys();
 std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device);
 
 }  // namespace pb::i2c

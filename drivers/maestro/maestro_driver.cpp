@@ -300,6 +300,18 @@ drivers::Counters MaestroDriver::counters() const {
   return c;
 }
 
+drivers::ChannelTraits MaestroDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  if (channel.starts_with("servo.")) {
+    t.min = 0;
+    t.max = 4095.75;  // 14 bits of quarter microseconds
+    t.range_note = "a Maestro target is 0 to 4095.75 us (quarter microseconds on the wire)";
+  } else if (channel.starts_with("position.")) {
+    t.kind = drivers::ChannelTraits::Kind::analog;
+  }
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> MaestroDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   const unsigned n = impl_->settings.channel_limit();

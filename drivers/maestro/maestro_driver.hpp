@@ -46,6 +46,7 @@ class MaestroDriver final : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
  private:
   struct Impl;

@@ -22,6 +22,29 @@ std::optional<std::chrono::milliseconds> parse_duration(std::string_view text) {
 
 namespace {
 
+using config::KeyType;
+
+std::vector<std::string_view> model_options() {
+  std::vector<std::string_view> out;
+  for (const auto& m : models()) out.emplace_back(m.name);
+  return out;
+}
+
+const config::KeyTable& channel_keys() {
+  static const config::KeyTable t{
+      .id = "maestro_channel",
+      .doc = "a servo channel's limits, set in the Maestro at start",
+      .keys = {
+          {.name = "speed", .type = KeyType::integer,
+           .doc = "the Maestro's speed limit (0.25 us per 10 ms per unit; 0: none)", .min = 0, .max = kMaxSpeed,
+           .default_text = "0"},
+          {.name = "acceleration", .type = KeyType::integer,
+           .doc = "the Maestro's acceleration limit (0.25 us per 10 ms per 80 ms per unit; 0: none)", .min = 0,
+           .max = kMaxAcceleration, .default_text = "0"},
+      }};
+  return t;
+}
+
 std::string model_names() {
   std::string out;
   for (const auto& m : models()) out += (out.empty() ? "" : ", ") + std::string(m.name);
@@ -54,12 +77,12 @@ void read_channels(config::MapReader& device, MaestroSettings& s) {
                                      (s.model ? std::string(" (") + s.model->product + ")" : std::string()));
       continue;
     }
-    config::MapReader r(it->second, device.file(), device.diags(), device.key_path("channels") + "." + key);
+    config::MapReader r(it->second, device.file(), device.diags(), device.key_path("channels") + "." + key,
+                        &channel_keys());
     if (!r.valid()) continue;
     ChannelSettings c;
-    if (auto v = r.integer("speed", config::Need::optional, 0, kMaxSpeed)) c.speed = static_cast<std::uint16_t>(*v);
-    if (auto v = r.integer("acceleration", config::Need::optional, 0, kMaxAcceleration))
-      c.acceleration = static_cast<std::uint16_t>(*v);
+    if (auto v = r.integer("speed")) c.speed = static_cast<std::uint16_t>(*v);
+    if (auto v = r.integer("acceleration")) c.acceleration = static_cast<std::uint16_t>(*v);
     r.finish();
     s.channels[*n] = c;
   }
@@ -67,11 +90,34 @@ void read_channels(config::MapReader& device, MaestroSettings& s) {
 
 }  // namespace
 
+const config::KeyTable& maestro_keys() {
+  static const config::KeyTable t{
+      .id = "maestro_device",
+      .family = "maestro",
+      .doc = "a Pololu Maestro servo controller: serial command port (compact or Pololu protocol) or native USB",
+      .keys = {
+          {.name = "port", .type = KeyType::string,
+           .doc = "the command port (/dev/ttyACM0, or its /dev/serial/by-id link); absent: native USB (libusb)"},
+          {.name = "serial", .type = KeyType::string, .doc = "native USB: which Maestro, by its serial number"},
+          {.name = "device_number", .type = KeyType::integer,
+           .doc = "serial port: use the Pololu protocol with this device number (default: the compact protocol)",
+           .min = 0, .max = kMaxDeviceNumber},
+          {.name = "model", .type = KeyType::choice, .doc = "native USB: which model to accept (default any)",
+           .options = model_options()},
+          {.name = "channels", .type = KeyType::table_map, .doc = "servo.N: { speed, acceleration }",
+           .sub = &channel_keys(), .schema = R"j({"propertyNames": {"pattern": "^servo\\.[0-9]+$"}})j"},
+          {.name = "poll", .type = KeyType::custom, .doc = "how often positions and errors are read: 10ms to 60s",
+           .default_text = "100ms", .schema = R"j({"type": "string", "pattern": "^[0-9.]+(ms|s)$"})j"},
+          config::kReconnectKey,
+      }};
+  return t;
+}
+
 std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device) {
+  device.use_table(maestro_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   MaestroSettings s;
-  device.allow({"driver"});
   if (auto v = device.string("port")) {
     if (v->empty() || v->front() != '/')
       device.error("port", "expected a device path, e.g. /dev/ttyACM0 (omit `port` for native USB)");
@@ -82,7 +128,7 @@ std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device)
       device.error("serial", "picks a Maestro on native USB; with `port:` the port names the device (omit one of them)");
     s.serial = *v;
   }
-  if (auto v = device.integer("device_number", config::Need::optional, 0, kMaxDeviceNumber)) {
+  if (auto v = device.integer("device_number")) {
     if (!s.port)
       device.error("device_number", "selects the Pololu protocol on the serial `port:`; native USB has no device number");
     s.device_number = static_cast<std::uint8_t>(*v);

@@ -23,6 +23,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::maestro {
@@ -48,6 +49,8 @@ struct MaestroSettings {
 std::optional<std::chrono::milliseconds> parse_duration(std::string_view text);
 
 // Reads the device's mapping (driver: maestro already chosen).
+// The keys of a `driver: maestro` device (config/key_table.hpp).
+const config::KeyTable& maestro_keys();
 std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device);
 
 }  // namespace pb::maestro

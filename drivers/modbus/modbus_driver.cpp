@@ -193,6 +193,14 @@ drivers::Counters ModbusDriver::counters() const {
   return c;
 }
 
+drivers::ChannelTraits ModbusDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  for (const auto& c : settings_.channels)
+    if (c.name == channel)
+      t.kind = c.type == ValueType::boolean ? drivers::ChannelTraits::Kind::binary : drivers::ChannelTraits::Kind::analog;
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> ModbusDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   for (const auto& c : settings_.channels) out.push_back({c.name, c.direction, describe(c)});

@@ -34,6 +34,7 @@ class ModbusDriver : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // Per-unit detail for `monitor` and tests; empty before start().
   std::vector<UnitStatus> units() const;

@@ -14,6 +14,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::modbus {
@@ -89,7 +90,10 @@ std::string describe(const TcpBus& b);
 std::string describe(const RtuBus& b);
 std::string unit_name(const ModbusSettings& s, int unit);
 
-// Reads the device's section (keys `driver` and `name` belong to the caller). Reports every
+// The keys of a `driver: modbus` device (config/key_table.hpp).
+const config::KeyTable& modbus_keys();
+
+// Reads the device's section (the key `driver` belongs to the caller). Reports every
 // problem to the reader's diagnostics at its FILE:LINE:COL; nullopt if there was any.
 std::optional<ModbusSettings> parse_modbus_settings(config::MapReader& device_section);
 

@@ -231,6 +231,22 @@ void SimDriver::stop() {
   state_ = DeviceState::offline;
 }
 
+drivers::ChannelTraits SimDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  const auto it = settings_.inputs.find(std::string(channel));
+  if (it == settings_.inputs.end()) return t;
+  switch (it->second.kind) {
+    case GeneratorKind::square: t.kind = drivers::ChannelTraits::Kind::binary; break;
+    case GeneratorKind::sine:
+    case GeneratorKind::ramp:
+    case GeneratorKind::noise: t.kind = drivers::ChannelTraits::Kind::analog; break;
+    default: break;  // constant, steps, none: as given
+  }
+  // With no `outputs:` list any name is an output; a declared input is not one.
+  t.input_only = std::find(settings_.outputs.begin(), settings_.outputs.end(), channel) == settings_.outputs.end();
+  return t;
+}
+
 std::vector<drivers::ChannelInfo> SimDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
   for (const auto& [name, g] : settings_.inputs) out.push_back({name, drivers::Direction::input, "generated"});

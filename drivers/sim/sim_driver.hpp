@@ -40,6 +40,7 @@ class SimDriver final : public drivers::Driver {
   drivers::DeviceState state() const override { return state_; }
   drivers::Counters counters() const override { return counters_; }
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // Test hook: a new value of an input channel, delivered at once (as a real device would).
   void inject(std::string_view channel, double value);

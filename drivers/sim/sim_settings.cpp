@@ -6,8 +6,58 @@ namespace pb::sim {
 
 namespace {
 
-const std::vector<std::string> kGenerators = {"none", "constant", "steps", "ramp", "sine", "square", "noise"};
-const std::vector<std::string> kFaults = {"dropout", "stuck", "noise", "latency"};
+using config::KeyType;
+
+const config::KeyTable& generator_keys() {
+  static const config::KeyTable t{
+      .id = "sim_generator",
+      .doc = "a simulated input channel: what it generates",
+      .keys = {
+          {.name = "generate", .type = KeyType::choice,
+           .doc = "the waveform; none: the channel reads 0 unless replayed",
+           .options = {"none", "constant", "steps", "ramp", "sine", "square", "noise"}, .default_text = "none"},
+          {.name = "value", .type = KeyType::number, .doc = "constant: the value", .default_text = "0"},
+          {.name = "min", .type = KeyType::number, .doc = "sine, square, noise: the low end", .default_text = "0"},
+          {.name = "max", .type = KeyType::number, .doc = "sine, square, noise: the high end", .default_text = "1"},
+          {.name = "from", .type = KeyType::number, .doc = "ramp: the start value (same as min)", .default_text = "0"},
+          {.name = "to", .type = KeyType::number, .doc = "ramp: the end value (same as max)", .default_text = "1"},
+          {.name = "period", .type = KeyType::number, .doc = "sine, square: seconds per cycle", .min = 1e-3,
+           .default_text = "1"},
+          {.name = "duration", .type = KeyType::number, .doc = "ramp: seconds from start to end (same as period)",
+           .min = 1e-3, .default_text = "1"},
+          {.name = "phase", .type = KeyType::number, .doc = "fraction of a period, 0..1", .min = 0, .max = 1,
+           .default_text = "0"},
+          {.name = "repeat", .type = KeyType::boolean,
+           .doc = "ramp: start again at the end (a saw-tooth); false: hold at the end", .default_text = "true"},
+          {.name = "steps", .type = KeyType::points, .doc = "steps: [[seconds, value], ...], times increasing"},
+          {.name = "seed", .type = KeyType::integer, .doc = "noise: random seed", .min = 0, .max = 1 << 30,
+           .default_text = "1"},
+          {.name = "rate_hz", .type = KeyType::number, .doc = "this channel's sample rate (default: the device's)",
+           .min = 0.1, .max = 10000.0},
+      },
+      .extra_schema = R"j({"if": {"type": "object", "properties": {"generate": {"const": "steps"}}, "required": ["generate"]},
+                           "then": {"required": ["steps"]}})j",
+      .short_form = R"j({"type": "null"})j"};
+  return t;
+}
+
+const config::KeyTable& fault_keys() {
+  static const config::KeyTable t{
+      .id = "sim_fault",
+      .doc = "a fault injected into the device's inputs",
+      .keys = {
+          {.name = "kind", .type = KeyType::choice,
+           .doc = "dropout: the device goes offline; stuck: values freeze; noise: added noise; latency: samples late",
+           .options = {"dropout", "stuck", "noise", "latency"}, .required = true},
+          {.name = "at", .type = KeyType::number, .doc = "seconds from the start of the run", .min = 0,
+           .required = true},
+          {.name = "duration", .type = KeyType::number, .doc = "seconds", .min = 0, .required = true},
+          {.name = "channel", .type = KeyType::string, .doc = "stuck, noise: one channel (default every channel)"},
+          {.name = "amount", .type = KeyType::number, .doc = "noise: amplitude; latency: seconds", .min = 0,
+           .default_text = "0"},
+      }};
+  return t;
+}
 
 std::string relative_to_panel(const std::string& panel_file, const std::string& path) {
   std::filesystem::path p(path);
@@ -17,7 +67,7 @@ std::string relative_to_panel(const std::string& panel_file, const std::string& 
 
 std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   GeneratorSpec g;
-  auto kind = r.choice("generate", kGenerators);
+  auto kind = r.choice("generate");
   const std::string k = kind.value_or("none");
   if (k == "none") g.kind = GeneratorKind::none;
   if (k == "constant") g.kind = GeneratorKind::constant;
@@ -31,12 +81,12 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   if (auto v = r.number("max")) g.max = *v;
   if (auto v = r.number("from")) g.min = *v;
   if (auto v = r.number("to")) g.max = *v;
-  if (auto v = r.number("period", config::Need::optional, 1e-3)) g.period = *v;
-  if (auto v = r.number("duration", config::Need::optional, 1e-3)) g.period = *v;
-  if (auto v = r.number("phase", config::Need::optional, 0.0, 1.0)) g.phase = *v;
+  if (auto v = r.number("period")) g.period = *v;
+  if (auto v = r.number("duration")) g.period = *v;
+  if (auto v = r.number("phase")) g.phase = *v;
   if (auto v = r.boolean("repeat")) g.repeat = *v;
-  if (auto v = r.integer("seed", config::Need::optional, 0, 1 << 30)) g.seed = static_cast<unsigned>(*v);
-  if (auto v = r.number("rate_hz", config::Need::optional, 0.1, 10000.0)) g.rate_hz = *v;
+  if (auto v = r.integer("seed")) g.seed = static_cast<unsigned>(*v);
+  if (auto v = r.number("rate_hz")) g.rate_hz = *v;
   if (auto p = r.pairs("steps", g.kind == GeneratorKind::steps ? config::Need::required : config::Need::optional)) {
     for (std::size_t i = 1; i < p->size(); ++i)
       if ((*p)[i].first <= (*p)[i - 1].first) {
@@ -51,13 +101,34 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
 
 }  // namespace
 
+const config::KeyTable& sim_keys() {
+  static const config::KeyTable t{
+      .id = "sim_device",
+      .family = "sim",
+      .doc = "a simulated device: generated or replayed inputs, recorded outputs, fault injection",
+      .keys = {
+          {.name = "rate_hz", .type = KeyType::number, .doc = "generator sample rate", .min = 0.1, .max = 10000.0,
+           .default_text = "100"},
+          {.name = "channels", .type = KeyType::table_map, .doc = "input channels: CHANNEL: { generate: ..., ... }",
+           .sub = &generator_keys()},
+          {.name = "outputs", .type = KeyType::custom, .doc = "declared output channels; absent: any name is accepted",
+           .schema = R"j({"type": "array", "items": {"type": "string"}})j"},
+          {.name = "replay", .type = KeyType::string,
+           .doc = "JSON lines {\"t\":S,\"channel\":C,\"value\":V} to play (relative to the panel file)"},
+          {.name = "record", .type = KeyType::string,
+           .doc = "JSON lines of every output write (relative to the panel file)"},
+          {.name = "faults", .type = KeyType::table_list, .doc = "faults to inject: [{ kind, at, duration, ... }]",
+           .sub = &fault_keys()},
+      }};
+  return t;
+}
+
 std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
+  device.use_table(sim_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   SimSettings s;
-  // Known even when absent, so that a misspelt one is suggested ("did you mean 'channels'?").
-  device.allow({"driver", "channels", "outputs", "faults"});
-  if (auto v = device.number("rate_hz", config::Need::optional, 0.1, 10000.0)) s.rate_hz = *v;
+  if (auto v = device.number("rate_hz")) s.rate_hz = *v;
   if (device.has("channels")) {
     auto ch = device.node("channels");
     if (!ch.IsMap()) {
@@ -66,7 +137,7 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
       config::check_unique_keys(ch, device.file(), diags, device.key_path("channels"));
       for (const auto& kv : ch) {
         const std::string name = kv.first.Scalar();
-        config::MapReader r(kv.second, device.file(), diags, device.key_path("channels") + "." + name);
+        config::MapReader r(kv.second, device.file(), diags, device.key_path("channels") + "." + name, &generator_keys());
         if (auto g = read_generator(r)) s.inputs[name] = *g;
       }
     }
@@ -86,17 +157,18 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
       device.error("faults", "expected a list of { kind: dropout|stuck|noise|latency, at: S, duration: S, ... }");
     } else {
       for (std::size_t i = 0; i < list.size(); ++i) {
-        config::MapReader r(list[i], device.file(), diags, device.key_path("faults") + "[" + std::to_string(i) + "]");
+        config::MapReader r(list[i], device.file(), diags, device.key_path("faults") + "[" + std::to_string(i) + "]",
+                            &fault_keys());
         FaultSpec f;
-        auto kind = r.choice("kind", kFaults, config::Need::required);
+        auto kind = r.choice("kind");
         if (kind == "dropout") f.kind = FaultKind::dropout;
         if (kind == "stuck") f.kind = FaultKind::stuck;
         if (kind == "noise") f.kind = FaultKind::noise;
         if (kind == "latency") f.kind = FaultKind::latency;
-        if (auto v = r.number("at", config::Need::required, 0.0)) f.at = *v;
-        if (auto v = r.number("duration", config::Need::required, 0.0)) f.duration = *v;
+        if (auto v = r.number("at")) f.at = *v;
+        if (auto v = r.number("duration")) f.duration = *v;
         if (auto v = r.string("channel")) f.channel = *v;
-        if (auto v = r.number("amount", config::Need::optional, 0.0)) f.amount = *v;
+        if (auto v = r.number("amount")) f.amount = *v;
         r.finish();
         s.faults.push_back(f);
       }

@@ -42,6 +42,9 @@ struct SimSettings {
   std::vector<FaultSpec> faults;
 };
 
+// The keys of a `driver: sim` device (config/key_table.hpp).
+const config::KeyTable& sim_keys();
+
 // Reads the device's mapping (driver: sim already chosen). Paths are relative to the panel file.
 std::optional<SimSettings> parse_sim_settings(config::MapReader& device);
 

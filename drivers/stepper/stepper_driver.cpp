@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
@@ -359,6 +360,19 @@ DeviceState StepperDriver::state() const { return impl_->state.load(); }
 drivers::Counters StepperDriver::counters() const {
   std::lock_guard g(impl_->mutex);
   return impl_->counters;
+}
+
+drivers::ChannelTraits StepperDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  for (const auto& m : impl_->settings.motors)
+    if (m.name == channel) {
+      t.min = 0;
+      t.max = m.range;
+      char note[96];
+      std::snprintf(note, sizeof note, "motor %s turns 0 to %g degrees (its range)", m.name.c_str(), m.range);
+      t.range_note = note;
+    }
+  return t;
 }
 
 std::vector<drivers::ChannelInfo> StepperDriver::channels() const {

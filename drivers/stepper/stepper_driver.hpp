@@ -54,6 +54,7 @@ class StepperDriver final : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // For `monitor` and tests; nullopt for an unknown motor.
   std::optional<MotorStatus> status(std::string_view motor) const;

@@ -10,9 +10,46 @@ namespace pb::stepper {
 
 namespace {
 
-const std::vector<std::string> kPresets = {"x27.168", "x25.168"};
-const std::vector<std::string> kHomeModes = {"at-start", "never"};
-const std::vector<std::string> kLevels = {"high", "low"};
+using config::KeyType;
+
+constexpr std::string_view kLine = R"j({"$ref": "#/definitions/gpio_line"})j";
+
+const config::KeyTable& motor_keys() {
+  static const config::KeyTable t{
+      .id = "stepper_motor",
+      .doc = "a gauge stepper: its lines and mechanics; its channel is its name, in degrees 0..range",
+      .keys = {
+          {.name = "step", .type = KeyType::custom, .doc = "the driver's STEP line (offset or name)", .required = true,
+           .schema = kLine},
+          {.name = "dir", .type = KeyType::custom, .doc = "the driver's DIR line", .required = true, .schema = kLine},
+          {.name = "enable", .type = KeyType::custom, .doc = "the driver's enable (or /RESET) line, if wired",
+           .schema = kLine},
+          {.name = "enable_active", .type = KeyType::choice, .doc = "the enable line's active level",
+           .options = {"high", "low"}, .default_text = "high"},
+          {.name = "preset", .type = KeyType::choice,
+           .doc = "the mechanics of a known motor (315 degrees in 1/3 degree steps); keys below override it",
+           .options = {"x27.168", "x25.168"}},
+          {.name = "steps_per_degree", .type = KeyType::number, .doc = "steps per degree (required without preset)",
+           .min = 0.001, .max = 1000.0},
+          {.name = "range", .type = KeyType::number,
+           .doc = "degrees from the zero stop to full scale (required without preset)", .min = 0.001, .max = 36000.0},
+          {.name = "max_speed", .type = KeyType::number, .doc = "degrees per second (required without preset)",
+           .min = 0.001, .max = 1e6},
+          {.name = "accel", .type = KeyType::number, .doc = "degrees per second squared (required without preset)",
+           .min = 0.001, .max = 1e8},
+          {.name = "home_speed", .type = KeyType::number, .doc = "degrees per second while homing against the stop",
+           .min = 0.001, .max = 1e6},
+          {.name = "backlash", .type = KeyType::number, .doc = "degrees of slack taken up on each reversal",
+           .min = 0.0, .max = 36000.0, .default_text = "0"},
+          {.name = "home", .type = KeyType::choice, .doc = "at-start: drive against the zero stop at start",
+           .options = {"at-start", "never"}, .default_text = "at-start"},
+          {.name = "idle_off", .type = KeyType::custom,
+           .doc = "coils off this long after the last step (needs enable): 2s, 500ms or seconds",
+           .schema = R"j({"oneOf": [{"type": "number", "minimum": 0}, {"type": "string", "pattern": "^[0-9.]+(ms|s)$"}]})j"},
+          {.name = "reverse", .type = KeyType::boolean, .doc = "turn the other way", .default_text = "false"},
+      }};
+  return t;
+}
 
 // X27.168 and Switec X25.168 are the same mechanism: 315 degrees in 1/3 degree steps. Speed
 // and acceleration follow the SwitecX25 library's ramp (333 -> 1667 steps/s over 300 steps,
@@ -63,18 +100,18 @@ std::optional<MotorSettings> read_motor(config::MapReader& r, const std::string&
   if (auto v = read_line(r, "step", config::Need::required)) m.step = *v;
   if (auto v = read_line(r, "dir", config::Need::required)) m.dir = *v;
   m.enable = read_line(r, "enable", config::Need::optional);
-  if (auto v = r.choice("enable_active", kLevels)) m.enable_active_low = *v == "low";
+  if (auto v = r.choice("enable_active")) m.enable_active_low = *v == "low";
   const bool preset = r.has("preset");
-  if (auto v = r.choice("preset", kPresets)) apply_preset(m);
+  if (auto v = r.choice("preset")) apply_preset(m);
   const auto need = preset ? config::Need::optional : config::Need::required;
-  if (auto v = r.number("steps_per_degree", need, 0.001, 1000.0)) m.steps_per_degree = *v;
-  if (auto v = r.number("range", need, 0.001, 36000.0)) m.range = *v;
-  if (auto v = r.number("max_speed", need, 0.001, 1e6)) m.max_speed = *v;
-  if (auto v = r.number("accel", need, 0.001, 1e8)) m.accel = *v;
-  if (auto v = r.number("home_speed", config::Need::optional, 0.001, 1e6)) m.home_speed = *v;
+  if (auto v = r.number("steps_per_degree", need)) m.steps_per_degree = *v;
+  if (auto v = r.number("range", need)) m.range = *v;
+  if (auto v = r.number("max_speed", need)) m.max_speed = *v;
+  if (auto v = r.number("accel", need)) m.accel = *v;
+  if (auto v = r.number("home_speed")) m.home_speed = *v;
   else m.home_speed = std::min(m.home_speed, m.max_speed);
-  if (auto v = r.number("backlash", config::Need::optional, 0.0, 36000.0)) m.backlash = *v;
-  if (auto v = r.choice("home", kHomeModes)) m.home = *v == "never" ? HomeMode::never : HomeMode::at_start;
+  if (auto v = r.number("backlash")) m.backlash = *v;
+  if (auto v = r.choice("home")) m.home = *v == "never" ? HomeMode::never : HomeMode::at_start;
   m.idle_off = read_duration(r, "idle_off");
   if (auto v = r.boolean("reverse")) m.reverse = *v;
   if (r.diags().error_count() == errors) {
@@ -112,16 +149,32 @@ StepperParams MotorSettings::motion() const {
   return p;
 }
 
+const config::KeyTable& stepper_keys() {
+  static const config::KeyTable t{
+      .id = "stepper_device",
+      .family = "stepper",
+      .doc = "gauge steppers (X27.168 / Switec X25) on step/dir drivers (VID6606) over GPIO lines",
+      .keys = {
+          {.name = "chip", .type = KeyType::custom, .doc = "gpiochip0, /dev/gpiochip0, 0, or the chip's label",
+           .required = true, .schema = R"j({"oneOf": [{"type": "string"}, {"type": "integer", "minimum": 0}]})j"},
+          {.name = "motors", .type = KeyType::table_map,
+           .doc = "MOTOR: { step, dir, enable, preset, ... }; the channel is the motor's name", .required = true,
+           .sub = &motor_keys()},
+      }};
+  return t;
+}
+
 std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device) {
+  device.use_table(stepper_keys());
   auto& diags = device.diags();
   const auto errors = diags.error_count();
   StepperSettings s;
-  if (auto v = device.string("chip", config::Need::required)) {
+  if (auto v = device.string("chip")) {
     if (v->empty()) device.error("chip", "expected a chip: gpiochip0, /dev/gpiochip0, 0 or the chip's label");
     s.chip = *v;
   }
   const bool have_motors = device.has("motors");
-  auto motors = device.node("motors", config::Need::required);
+  auto motors = device.node("motors");
   if (have_motors && !motors.IsMap()) {
     device.error("motors", "expected a mapping of motor name -> { step, dir, enable, preset, ... }");
   } else if (have_motors) {
@@ -134,7 +187,7 @@ std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device)
                                       "' is a channel name: non-empty, without '/'");
         continue;
       }
-      config::MapReader r(kv.second, device.file(), diags, device.key_path("motors") + "." + name);
+      config::MapReader r(kv.second, device.file(), diags, device.key_path("motors") + "." + name, &motor_keys());
       if (!r.valid()) continue;
       if (auto m = read_motor(r, name)) s.motors.push_back(std::move(*m));
     }

@@ -39,6 +39,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::stepper {
@@ -73,6 +74,8 @@ struct StepperSettings {
 };
 
 // Reads the device's mapping (driver: stepper already chosen).
+// The keys of a `driver: stepper` device (config/key_table.hpp).
+const config::KeyTable& stepper_keys();
 std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device);
 
 }  // namespace pb::stepper

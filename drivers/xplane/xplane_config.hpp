@@ -6,6 +6,7 @@
 
 namespace pb::config {
 class MapReader;
+struct KeyTable;
 }
 
 namespace pb::xplane {
@@ -24,13 +25,19 @@ struct XPlaneConfig {
   std::uint16_t beacon_port = 49707;
   // A beacon gap longer than this means the sim instance was restarted, seconds.
   double beacon_silence = 3;
+  // X-Plane's DataRefs.txt (Resources/plugins/ of the install), relative to the panel file:
+  // `check` validates the panel's datarefs against it. The link does not read it.
+  std::string datarefs;
 
   bool auto_discover() const { return host == "auto"; }
   // A reload keeps the running link when its settings are unchanged.
   bool operator==(const XPlaneConfig&) const = default;
 };
 
-// Reads the inner map of `sim: { xplane: ... }`. Every problem is reported to the reader's
+// The keys of `sim: { xplane: {...} }` (config/key_table.hpp).
+const config::KeyTable& xplane_keys();
+
+// Reads the inner map of `sim: { xplane: ... }` (with xplane_keys()). Every problem is reported to the reader's
 // diagnostics at its FILE:LINE:COL with what would be valid; unknown keys are rejected. nullopt
 // if anything was wrong.
 std::optional<XPlaneConfig> parse_xplane_config(config::MapReader& section);
