@@ -1,26 +1,78 @@
-// `panelbridge check FILE...`: everything `run` would do before opening a device.
+// `panelbridge check [--strict] [--datarefs FILE] FILE...`: everything `run` would do before
+// opening a device, then the warnings (check_warnings.hpp) and, given X-Plane's DataRefs.txt,
+// the datarefs (check_datarefs.hpp). Every error and warning is printed with its source line
+// and a caret (the one-line form is what the daemon logs).
+#include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <iostream>
+#include <tuple>
 
+#include "config/yaml_reader.hpp"
+#include "daemon/check_datarefs.hpp"
+#include "daemon/check_warnings.hpp"
 #include "daemon/commands.hpp"
+#include "daemon/driver_registry.hpp"
 #include "daemon/panel_runtime.hpp"
+#include "daemon/source_texts.hpp"
 #include "daemon/xplane_bridge.hpp"
 
 namespace pb::daemon {
 
+namespace {
+
+// Everything `check` reports about one panel file; true if it is valid.
+bool check_one(const std::string& file, const CheckArgs& args, Diagnostics& diags,
+               std::optional<config::PanelConfig>& panel) {
+  config::PanelConfig partial;
+  panel = config::load_panel(file, diags, &partial);
+  if (!panel) {
+    // Every error at once: the devices' own settings too, though the rest failed (a device
+    // without driver: is reported already).
+    std::erase_if(partial.devices, [](const config::DeviceSpec& d) { return d.driver.empty(); });
+    parse_devices(partial, diags);
+    return false;
+  }
+  bool sim_invalid = false;
+  auto xplane = parse_sim_section(*panel, diags, &sim_invalid);
+  boost::asio::io_context loop;  // never run: nothing is opened
+  auto rt = PanelRuntime::build(*panel, loop, {}, diags);
+  if (!rt || sim_invalid) return false;
+  add_check_warnings(*panel, *rt, xplane.has_value(), diags);
+  if (args.datarefs)
+    check_datarefs(*panel, *args.datarefs, {*args.datarefs, 0, 0}, diags);
+  else if (xplane && !xplane->datarefs.empty())
+    check_datarefs(*panel, xplane->datarefs, config::pos_of((*panel->xplane)["datarefs"], panel->file), diags);
+  if (args.strict) diags.warnings_to_errors();
+  return !diags.has_errors();
+}
+
+// By file (in the order each first appears), then line and column: the panel read top to
+// bottom, whichever check found what.
+void sort_by_place(Diagnostics& diags) {
+  std::vector<std::string> files;
+  for (const auto& d : diags.items())
+    if (std::find(files.begin(), files.end(), d.where.file) == files.end()) files.push_back(d.where.file);
+  auto items = diags.items();
+  auto rank = [&](const Diagnostic& d) {
+    return std::tuple(std::find(files.begin(), files.end(), d.where.file) - files.begin(), d.where.line, d.where.column);
+  };
+  std::stable_sort(items.begin(), items.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+  diags.clear();
+  for (auto& d : items) diags.add(std::move(d));
+}
+
+}  // namespace
+
 int run_check(const CheckArgs& args) {
   bool all_ok = true;
+  SourceTexts texts;
   for (const auto& file : args.files) {
     Diagnostics diags;
-    auto panel = config::load_panel(file, diags);
-    std::unique_ptr<PanelRuntime> rt;
-    boost::asio::io_context loop;  // never run: nothing is opened
-    bool sim_invalid = false;
-    if (panel) parse_sim_section(*panel, diags, &sim_invalid);
-    if (panel) rt = PanelRuntime::build(*panel, loop, {}, diags);
-    if (sim_invalid) rt.reset();
-    std::cerr << diags.format();
-    if (!rt) {
+    std::optional<config::PanelConfig> panel;
+    const bool ok = check_one(file, args, diags, panel);
+    sort_by_place(diags);
+    std::cerr << render_all(diags, texts);
+    if (!ok) {
       all_ok = false;
       std::cerr << file << ": invalid (" << diags.error_count() << " error" << (diags.error_count() == 1 ? "" : "s")
                 << ")\n";

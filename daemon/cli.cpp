@@ -21,6 +21,8 @@ int cli_main(int argc, char** argv) {
   CheckArgs check;
   auto* c = app.add_subcommand("check", "Validate panel files without opening devices (exit 0 valid, 2 invalid)");
   c->add_option("FILE", check.files, "Panel YAML file(s)")->required();
+  c->add_flag("--strict", check.strict, "Warnings are errors (exit 2)");
+  c->add_option("--datarefs", check.datarefs, "X-Plane's Resources/plugins/DataRefs.txt: check every dataref against it");
 
   RunArgs run;
   auto* r = app.add_subcommand("run", "Run a panel: devices, datarefs, animations, outputs (SIGHUP reloads, SIGTERM parks and stops)");
@@ -46,6 +48,10 @@ int cli_main(int argc, char** argv) {
   m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
   m->add_option("--duration", monitor.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
 
+  SchemaArgs schema;
+  auto* sc = app.add_subcommand("schema", "Print the panel file's JSON Schema (config/panel.schema.json), from the readers' key tables");
+  sc->add_flag("--markdown", schema.markdown, "Print the key reference of README.md instead");
+
   UdevRulesArgs udev;
   auto* u = app.add_subcommand("udev-rules", "Print udev rules that give the service access to exactly this panel's devices");
   u->add_option("--config,-c", udev.config, "Panel YAML file")->required();
@@ -63,6 +69,7 @@ int cli_main(int argc, char** argv) {
   if (d->parsed()) return run_demo(demo);
   if (dv->parsed()) return run_devices(devices);
   if (u->parsed()) return run_udev_rules(udev);
+  if (sc->parsed()) return run_schema(schema);
   if (m->parsed()) {
     if (!monitor.device && !monitor.sim) {
       std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);

@@ -18,6 +18,8 @@ int run_eval(const EvalArgs& args);
 
 struct CheckArgs {
   std::vector<std::string> files;    // panel files
+  bool strict = false;               // warnings are errors
+  std::optional<std::string> datarefs;  // X-Plane's DataRefs.txt (wins over sim.xplane.datarefs)
 };
 int run_check(const CheckArgs& args);
 
@@ -48,6 +50,11 @@ struct MonitorArgs {
   std::optional<double> duration;
 };
 int run_monitor(const MonitorArgs& args);
+
+struct SchemaArgs {
+  bool markdown = false;  // the README's key reference instead of the JSON Schema
+};
+int run_schema(const SchemaArgs& args);
 
 struct UdevRulesArgs {
   std::string config;

@@ -21,6 +21,7 @@ namespace pb::daemon {
 const std::vector<DriverFamily>& driver_families() {
   static const std::vector<DriverFamily> families = {
       {"sim", "simulated device: generated or replayed inputs, recorded outputs, fault injection",
+       &sim::sim_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = sim::parse_sim_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -30,6 +31,7 @@ const std::vector<DriverFamily>& driver_families() {
                                                  sim::SimContext{ctx.epoch, ctx.recorder});
        }},
       {"hid", "USB HID device (joystick, throttle, switch panel) through Linux hidraw",
+       &hid::hid_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = hid::parse_hid_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -38,6 +40,7 @@ const std::vector<DriverFamily>& driver_families() {
          return hid::make_hid_driver(device, std::any_cast<const hid::HidSettings&>(settings));
        }},
       {"modbus", "Modbus RTU or TCP I/O modules (libmodbus, one worker thread per bus)",
+       &modbus::modbus_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = modbus::parse_modbus_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -46,6 +49,7 @@ const std::vector<DriverFamily>& driver_families() {
          return modbus::make_modbus_driver(device, std::any_cast<const modbus::ModbusSettings&>(settings));
        }},
       {"can", "SocketCAN interface: DBC-style signals and the CANaerospace profile (raw socket in the loop)",
+       &can::can_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = can::parse_can_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -54,6 +58,7 @@ const std::vector<DriverFamily>& driver_families() {
          return can::make_can_driver(device, std::any_cast<const can::CanSettings&>(settings));
        }},
       {"gpio", "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs (event fds in the loop)",
+       &gpio::gpio_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = gpio::parse_gpio_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -62,6 +67,7 @@ const std::vector<DriverFamily>& driver_families() {
          return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings));
        }},
       {"maestro", "Pololu Maestro servo controller: serial command port (compact/Pololu protocol) or native USB (libusb)",
+       &maestro::maestro_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = maestro::parse_maestro_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -70,6 +76,7 @@ const std::vector<DriverFamily>& driver_families() {
          return maestro::make_maestro_driver(device, std::any_cast<const maestro::MaestroSettings&>(settings));
        }},
       {"pca9685", "PCA9685 16-channel servo/PWM controller on a Linux I2C bus (/dev/i2c-N, i2c-dev ioctls)",
+       &i2c::pca9685_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = i2c::parse_pca9685_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -78,6 +85,7 @@ const std::vector<DriverFamily>& driver_families() {
          return i2c::make_pca9685_driver(device, std::any_cast<const i2c::Pca9685Settings&>(settings));
        }},
       {"stepper", "gauge steppers (X27.168 / Switec X25) on step/dir drivers (VID6606) over GPIO lines (libgpiod)",
+       &stepper::stepper_keys(),
        [](config::MapReader& r) -> std::optional<std::any> {
          if (auto s = stepper::parse_stepper_settings(r)) return std::any(std::move(*s));
          return std::nullopt;
@@ -109,8 +117,7 @@ std::vector<ParsedDevice> parse_devices(const config::PanelConfig& panel, Diagno
                       config::did_you_mean(d.driver, names) + "; valid: " + valid);
       continue;
     }
-    config::MapReader reader(d.settings, panel.file, diags, "devices." + d.name);
-    reader.allow({"driver"});
+    config::MapReader reader(d.settings, panel.file, diags, "devices." + d.name, family->keys);
     if (auto settings = family->parse(reader)) out.push_back({&d, family, std::move(*settings)});
   }
   return out;

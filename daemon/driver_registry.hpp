@@ -26,6 +26,9 @@ struct DriverContext {
 struct DriverFamily {
   std::string name;
   std::string summary;
+  // Its device keys (config/key_table.hpp): what parse() reads, what `panelbridge schema`
+  // writes, what the README documents. The table's `family` is `name`.
+  const config::KeyTable* keys = nullptr;
   // Typed settings (in a std::any) or nullopt; errors go to the reader's diagnostics.
   std::function<std::optional<std::any>(config::MapReader&)> parse;
   // Throws std::runtime_error with a message naming the device when it cannot be created.

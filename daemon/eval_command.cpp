@@ -160,6 +160,7 @@ void print_json(const AnimModel& m, const DatarefTable& names, const obj8::Evalu
       cmds.push_back(std::move(cmd));
     }
     block["commands"] = std::move(cmds);
+    block["name"] = blk.name;  // the exporter's object name ("" if none), last: the order above is documented
     blocks.push_back(std::move(block));
   }
   J out;
@@ -173,7 +174,15 @@ std::string g(double v) {
   return buf;
 }
 
-void print_table(const AnimModel& m, const obj8::Evaluator& ev) {
+// The blocks as every block list shows them (name, line, datarefs, moving axes and key ranges),
+// then the table of values.
+void print_table(const AnimModel& m, const DatarefTable& names, const obj8::Evaluator& ev) {
+  if (!m.blocks.empty()) {
+    std::vector<obj8::BlockIndex> all(m.blocks.size());
+    for (obj8::BlockIndex b = 0; b < m.blocks.size(); ++b) all[b] = b;
+    std::printf("%zu block%s:%s\n\n", m.blocks.size(), m.blocks.size() == 1 ? "" : "s",
+                obj8::block_list(m, names, all).c_str());
+  }
   std::printf("%-6s %-6s %-7s %-8s %-34s %s\n", "block", "line", "parent", "visible", "rotation (deg about axis)",
               "translation x y z (m, root frame)");
   for (obj8::BlockIndex b = 0; b < m.blocks.size(); ++b) {
@@ -217,7 +226,7 @@ int run_eval(const EvalArgs& args) {
     if (args.json)
       print_json(*model, names, ev);
     else
-      print_table(*model, ev);
+      print_table(*model, names, ev);
     return 0;
   } catch (const Failed& f) {
     flush();

@@ -4,7 +4,13 @@
 #include <boost/asio/post.hpp>
 #include <thread>
 
+#include <unistd.h>
+
+#include <iostream>
+
+#include "daemon/check_warnings.hpp"
 #include "daemon/log.hpp"
+#include "daemon/source_texts.hpp"
 
 namespace pb::daemon {
 
@@ -13,6 +19,13 @@ drivers::Clock::duration seconds(double s) {
   return std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(s));
 }
 void log_diagnostics(const Diagnostics& diags) {
+  // On a terminal as `check` prints them (source line, caret, hint); the journal and a pipe
+  // get one line each.
+  if (::isatty(STDERR_FILENO) && !log::journal_active()) {
+    SourceTexts texts;
+    std::cerr << render_all(diags, texts) << std::flush;
+    return;
+  }
   for (const auto& d : diags.items())
     log::write(d.severity == Severity::error ? log::Priority::err : log::Priority::warning, d.format());
 }
@@ -36,6 +49,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  if (out.runtime) add_check_warnings(*panel, *out.runtime, out.xplane.has_value(), diags);
   return out;
 }
 

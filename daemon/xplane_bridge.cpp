@@ -12,7 +12,7 @@ std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig&
   *invalid = false;
   if (!panel.xplane) return std::nullopt;
   const auto errors = diags.error_count();
-  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane");
+  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane", &xplane::xplane_keys());
   auto cfg = xplane::parse_xplane_config(reader);
   if (!cfg || diags.error_count() > errors) {
     *invalid = true;
