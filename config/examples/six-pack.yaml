@@ -1,8 +1,8 @@
 # yaml-language-server: $schema=../panel.schema.json
 # Gauges driven by the animations of the aircraft's own OBJ8 file (six-pack.obj beside this
 # file; `obj:` paths are relative to the panel file). Each animation picks one ANIM_begin
-# block of the file: by the line of its ANIM_begin, by a TRIS offset it draws, or by a dataref
-# its commands read.
+# block of the file: by the Blender object's name XPlane2Blender writes before it, by the line
+# of its ANIM_begin, by a TRIS offset it draws, or by a dataref its commands read.
 #   panelbridge check config/examples/six-pack.yaml
 panel: six-pack
 
@@ -26,10 +26,10 @@ inputs:
     to: sim/flightmodel2/gear/deploy_ratio[0]
 
 animations:
-  asi:      { obj: six-pack.obj, block: { dataref: sim/cockpit2/gauges/indicators/airspeed_kts_pilot } }
-  alt100:   { obj: six-pack.obj, block: { line: 22 } }    # the nested block (its ANIM_begin is line 22)
+  asi:      { obj: six-pack.obj, block: { name: "Airspeed Needle" } }
+  alt100:   { obj: six-pack.obj, block: { line: 27 } }    # the nested block (its ANIM_begin is line 27)
   alt1000:  { obj: six-pack.obj, block: { tris: 24 } }
-  gear:     { obj: six-pack.obj, block: { line: 42 } }
+  gear:     { obj: six-pack.obj, block: { dataref: "sim/flightmodel2/gear/deploy_ratio[0]" } }
 
 outputs:
   - from: asi.rotation

@@ -5,6 +5,9 @@
 #   panelbridge check config/examples/switch-panel.yaml
 panel: switch-panel
 
+sim:                         # the command button's command goes to X-Plane (found by its beacon)
+  xplane: { host: auto }
+
 devices:
   ap:                        # an autopilot panel
     driver: sim

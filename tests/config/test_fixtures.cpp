@@ -57,7 +57,8 @@ TEST(ValidFixture, EveryKey) {
 }
 
 TEST(InvalidFixture, SyntaxError) {
-  expect_invalid("syntax-error", {"7:4: error: YAML syntax: end of sequence not found"});
+  expect_invalid("syntax-error", {"7:4: error: YAML syntax: inconsistent indentation: 3 spaces here; indent it 4 "
+                                  "spaces, like 'from:' on line 6"});
 }
 
 TEST(InvalidFixture, UnknownTopKey) {
@@ -126,6 +127,35 @@ TEST(InvalidFixture, HardwareKeysOfTheGpioPca9685AndStepperFamilies) {
                   "12:16: error: devices.servos.frequency: frequency 2000 Hz at oscillator 25000000 Hz is out of range: "
                   "PRE_SCALE must be 3..255, which allows 24..1743 Hz",
                   "17:41: error: devices.needles.motors.vsi.preset: unknown value 'x27'; valid: x27.168 or x25.168"});
+}
+
+TEST(InvalidFixture, TheKeysOfTheHidModbusAndCanFamilies) {
+  expect_invalid("hid-modbus-can-keys",
+                 {"6:47: error: devices.stick.match: unknown key 'prodct'; valid keys: interface, path, pid, serial, "
+                  "usage, usage_page or vid",
+                  "11:31: error: devices.io.channels[0].table: unknown value 'holdings' (did you mean 'holding'?); "
+                  "valid: coil, discrete, input or holding",
+                  "16:71: error: devices.bus.signals[0].byte_order: unknown value 'big'; valid: intel or motorola"});
+}
+
+TEST(InvalidFixture, DecimalVid) {
+  expect_invalid("decimal-vid", {"5:38: error: devices.nano.match.vid: 2341 is a decimal number here (0x0925); ids are "
+                                 "hex as lsusb prints them: write vid: 0x2341 (or \"2341\"), or vid: 0x0925 if "
+                                 "decimal 2341 is meant"});
+}
+
+TEST(InvalidFixture, BlockNameTypo) {
+  expect_invalid("block-name-typo",
+                 {"7:48: error: animations.asi.block: unknown key 'nam' (did you mean 'name'?); valid keys: dataref, "
+                  "line, name or tris",
+                  "8:48: error: animations.clock.block: no block or object is named \"Clock face\" (did you mean "
+                  "\"Clock Face\"?); its blocks:\n"
+                  "  line 25 \"Airspeed Empty\": reads sim/cockpit2/gauges/indicators/airspeed_kts_pilot; rotation "
+                  "about [0, 1, 0]: -300 to 0 degrees over keys 0 to 200\n"
+                  "  line 41 \"Attitude Empty\": reads sim/cockpit2/gauges/indicators/roll_AHARS_deg_pilot, "
+                  "sim/cockpit2/gauges/indicators/pitch_AHARS_deg_pilot; rotation about [0, 0, 1]: -90 to 90 degrees "
+                  "over keys -90 to 90; rotation about [1, 0, 0]: -30 to 30 degrees over keys -30 to 30\n"
+                  "  line 54 \"Clock Face\": reads sim/time/local_time_sec; nothing moves"});
 }
 
 TEST(InvalidFixture, XplanePort) {

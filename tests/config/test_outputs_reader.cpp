@@ -37,8 +37,8 @@ TEST(OutputsReader, OutputOfAFailedAnimationIsNotReportedAgain) {
   EXPECT_EQ(test::load_lines(std::string(test::kDevices) +
                              "animations:\n  bad: { obj: missing.obj }\n"
                              "outputs:\n  - { from: bad.rotation, to: gauges/servo.0 }\n"),
-            Lines{"p.yaml:10:15: error: animations.bad.obj: cannot read 'missing.obj' (paths are relative to the "
-                  "panel file)"});
+            Lines{"p.yaml:10:15: error: animations.bad.obj: missing.obj: cannot open the .obj file: No such file or "
+                  "directory (paths are relative to the panel file)"});
 }
 
 TEST(OutputsReader, RotationOfABlockWithoutRotation) {

@@ -14,15 +14,23 @@ using test::load_lines;
 
 TEST(PanelLoader, YamlSyntaxErrorAtItsPosition) {
   bool ok = true;
-  EXPECT_EQ(load_lines("panel: x\n  devices: y\n", &ok), Lines{"p.yaml:2:10: error: YAML syntax: illegal map value"});
+  // yaml-cpp stops at 2:10 ("illegal map value") and 3:1 ("end of sequence flow not found"); the
+  // message names the slip itself (test_yaml_syntax.cpp has every kind).
+  EXPECT_EQ(load_lines("panel: x\n  devices: y\n", &ok),
+            Lines{"p.yaml:2:3: error: YAML syntax: inconsistent indentation: 2 spaces here; indent it 0 spaces, like "
+                  "'panel:' on line 1 (line 1 has its value already, so nothing can stand under it)"});
   EXPECT_FALSE(ok);
-  EXPECT_EQ(load_lines("panel: x\ndevices: [\n"), Lines{"p.yaml:3:1: error: YAML syntax: end of sequence flow not found"});
+  EXPECT_EQ(load_lines("panel: x\ndevices: [\n"),
+            Lines{"p.yaml:2:10: error: YAML syntax: this '[' is never closed; add the matching ']'"});
 }
 
 TEST(PanelLoader, NotAMapping) {
   const std::string msg = "a panel file is a mapping with keys panel, devices, inputs, animations, outputs";
   EXPECT_EQ(load_lines("- a\n"), Lines{"p.yaml:1:1: error: " + msg});
-  EXPECT_EQ(load_lines(""), Lines{"p.yaml:1:1: error: " + msg});
+  const Lines nothing{"p.yaml: error: the panel file has no YAML in it (only comments or blank lines); a panel file "
+                      "has at least panel: NAME and devices:, see config/examples/demo.yaml"};
+  EXPECT_EQ(load_lines(""), nothing);
+  EXPECT_EQ(load_lines("# a panel, one day\n\n"), nothing);
 }
 
 TEST(PanelLoader, MissingPanel) {
@@ -128,8 +136,8 @@ TEST(PanelLoader, EveryErrorOfTheFileInOneRun) {
 TEST(PanelLoader, MissingFile) {
   Diagnostics d;
   EXPECT_FALSE(load_panel("/nonexistent/panel.yaml", d));
-  EXPECT_EQ(test::lines_of(d), Lines{"/nonexistent/panel.yaml: error: cannot read the panel file (does it exist, and "
-                                     "may this user read it?)"});
+  EXPECT_EQ(test::lines_of(d),
+            Lines{"/nonexistent/panel.yaml: error: cannot open the panel file: No such file or directory"});
 }
 
 // The sample panel of the design, read into typed values.

@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """The panel file's JSON Schema (config/panel.schema.json) against real panel files.
 
-usage: check_schema.py SCHEMA EXAMPLES_DIR FIXTURES_DIR
+usage: check_schema.py SCHEMA EXAMPLES_DIR FIXTURES_DIR [PANELBRIDGE]
+
+The schema is generated from the readers' key tables (`panelbridge schema`); this runs the same
+panels through both the schema and the loader (`panelbridge check`, when PANELBRIDGE is given):
 
 - the schema is a valid draft-07 schema;
 - every example panel (EXAMPLES_DIR/*.yaml) and every valid fixture (FIXTURES_DIR/valid/*.yaml)
-  is accepted;
-- every invalid fixture whose first line is `# schema: invalid` is rejected (the others hold
-  mistakes only `panelbridge check` can see: channels, OBJ8 text, two writers).
+  is accepted by both;
+- every invalid fixture is rejected by `check`, and the ones whose first line is
+  `# schema: invalid` by the schema too (the others hold mistakes only `check` can see:
+  channels, OBJ8 text, two writers, a decimal USB id).
 
 Panel files are read as YAML 1.2 reads them (yaml-cpp, yaml-language-server): `on`/`off`/`yes`
 are text, not booleans (YAML 1.1, PyYAML's default, would turn the key `on:` into True).
@@ -17,6 +21,7 @@ import glob
 import json
 import os
 import re
+import subprocess
 import sys
 
 try:
@@ -53,11 +58,19 @@ def first_line(path):
         return f.readline().strip()
 
 
+def check(exe, path):
+    """The exit code of `panelbridge check PATH` (None without an executable)."""
+    if not exe:
+        return None
+    return subprocess.run([exe, "check", path], capture_output=True).returncode
+
+
 def main(argv):
-    if len(argv) != 4:
+    if len(argv) not in (4, 5):
         print(__doc__)
         return 1
-    schema_path, examples, fixtures = argv[1:]
+    schema_path, examples, fixtures = argv[1:4]
+    exe = argv[4] if len(argv) == 5 else None
     with open(schema_path, encoding="utf-8") as f:
         schema = json.load(f)
     jsonschema.Draft7Validator.check_schema(schema)
@@ -78,6 +91,14 @@ def main(argv):
                 print(f"    at {'/'.join(map(str, e.absolute_path)) or '(top)'}: {e.message[:300]}")
         else:
             print(f"ok:   {path}: accepted")
+        if check(exe, path) not in (None, 0):
+            failures += 1
+            print(f"FAIL: {path}: panelbridge check rejects a valid panel")
+
+    for path in sorted(glob.glob(os.path.join(fixtures, "invalid", "*.yaml"))):
+        if check(exe, path) not in (None, 2):
+            failures += 1
+            print(f"FAIL: {path}: panelbridge check does not reject it (exit 2)")
 
     rejected = [p for p in sorted(glob.glob(os.path.join(fixtures, "invalid", "*.yaml")))
                 if first_line(p) == "# schema: invalid"]
@@ -93,10 +114,16 @@ def main(argv):
             failures += 1
             print(f"FAIL: {path}: the schema accepts an invalid panel")
 
-    # Other driver families own their device keys (the schema describes driver: sim only).
+    # Every family's keys are in the schema: a key of another family is refused.
     inline = [
-        ("a non-sim device with its own keys", True,
+        ("a modbus device with keys it does not have", False,
          {"panel": "p", "devices": {"bus": {"driver": "modbus", "port": "/dev/ttyUSB0", "units": [1]}}}),
+        ("a modbus device", True,
+         {"panel": "p", "devices": {"bus": {"driver": "modbus", "rtu": {"port": "/dev/ttyUSB0"},
+                                             "channels": [{"name": "a", "table": "coil", "address": 1}]}}}),
+        ("an unknown driver", False, {"panel": "p", "devices": {"box": {"driver": "simm"}}}),
+        ("a hid id as lsusb prints it", True,
+         {"panel": "p", "devices": {"s": {"driver": "hid", "match": {"vid": "2341", "pid": "0x8037"}}}}),
         ("a sim device with an unknown key", False,
          {"panel": "p", "devices": {"box": {"driver": "sim", "chanels": {}}}}),
         ("a device without driver", False, {"panel": "p", "devices": {"box": {"channels": {}}}}),

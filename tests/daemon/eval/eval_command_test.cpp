@@ -113,6 +113,25 @@ TEST_F(EvalCommand, TableIsTheDefault) {
   EXPECT_NE(r.out.find("180 about (0 0 1)"), std::string::npos) << r.out;
 }
 
+// The table starts with the block list every block list shows (errors of `check` too): name,
+// line, datarefs read, moving axes with their ranges and key ranges.
+TEST_F(EvalCommand, TableStartsWithTheBlockList) {
+  auto f = write("named.obj", "I\n800\nOBJ\n# 1 Empty: Speed Needle\n" + std::string(kFile).substr(10));
+  Outcome r = run({"--set", "sim/a[1]=1", "--set", "sim/x=0", "--set", "sim/h=0", f.string()});
+  ASSERT_EQ(r.exit, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find("\n\n") + 2),
+            "2 blocks:\n"
+            "  line 5 \"Speed Needle\": reads sim/x, sim/a[1]; rotation about [0, 0, 1]: 0 to 90 degrees over keys 0 "
+            "to 1; translation along [1, 0, 0]: 0 to 2 metres over keys 0 to 1\n"
+            "  line 8: reads sim/h; rotation about [0, 0, 1]: 0 to 90 degrees over keys 0 to 1; translation along [1, 0, "
+            "0]: 0 to 2 metres over keys 0 to 1; shown or hidden\n\n");
+  Outcome j = run({"--json", f.string()});
+  ASSERT_EQ(j.exit, 0) << j.err;
+  const auto json = nlohmann::json::parse(j.out);
+  EXPECT_EQ(json["blocks"][0]["name"], "Speed Needle");
+  EXPECT_EQ(json["blocks"][1]["name"], "");
+}
+
 TEST_F(EvalCommand, R5_UnprovidedDatarefsWarnOnceEachAndExitZero) {
   auto f = write("a.obj", std::string(kFile) + "ANIM_begin\nANIM_show 0 1 sim/h\nANIM_end\n");
   Outcome r = run({"--set", "sim/x=1", f.string()});
