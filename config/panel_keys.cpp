@@ -54,6 +54,7 @@ const KeyTable& panel_keys() {
                          "additionalProperties": {"$ref": "#/definitions/animation"}})j"},
           {.name = "outputs", .type = KeyType::table_list, .doc = "block values or datarefs -> device channels",
            .sub = &output_keys()},
+          {.name = "web", .type = KeyType::table, .doc = "the web console (optional)", .sub = &web_keys()},
       }};
   return t;
 }
@@ -274,7 +275,7 @@ std::vector<const KeyTable*> panel_tables() {
   return {&panel_keys(),          &sim_keys(),          &axis_input_keys(),   &switch_input_keys(),
           &hysteresis_input_keys(), &multi_input_keys(), &encoder_input_keys(), &encoder_keys(),
           &command_input_keys(),  &anim_animation_keys(), &obj_animation_keys(), &block_keys(),
-          &output_keys()};
+          &output_keys(),         &web_keys()};
 }
 
 const std::vector<std::pair<std::string_view, std::string_view>>& shared_schema_definitions() {

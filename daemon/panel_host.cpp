@@ -11,6 +11,7 @@
 #include "daemon/check_warnings.hpp"
 #include "daemon/log.hpp"
 #include "daemon/source_texts.hpp"
+#include "daemon/web_console.hpp"
 
 namespace pb::daemon {
 
@@ -33,7 +34,7 @@ void log_diagnostics(const Diagnostics& diags) {
 
 PanelHost::PanelHost(Options options) : options_(std::move(options)) {}
 
-PanelHost::~PanelHost() = default;
+PanelHost::~PanelHost() { console_.reset(); }
 
 PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
@@ -50,6 +51,8 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
   if (out.runtime) add_check_warnings(*panel, *out.runtime, out.xplane.has_value(), diags);
+  // With the console, the channels the panel does not name are read too (learn).
+  if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
 }
 
@@ -86,6 +89,10 @@ int PanelHost::run() {
   }
   runtime_->start();
   connect_sim(loaded.xplane);
+  if (!start_console()) {
+    runtime_->stop();
+    return 1;
+  }
   log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
   notifier_.ready();
   wait_signals();
@@ -124,8 +131,10 @@ bool PanelHost::reload() {
     // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
     runtime_->start();
+    ++reloads_;
     log::notice("reloaded: " + runtime_->status().line());
   }
+  if (console_) console_->after_reload(ok);
   notifier_.ready();
   last_status_.clear();
   return ok;
@@ -136,6 +145,7 @@ void PanelHost::request_stop(const char* why) {
   stopping_ = true;
   log::notice(std::string("stopping: ") + why);
   notifier_.stopping();
+  if (console_) console_->stop();  // the pages see it go; tests end (the outputs slew to park next)
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
   signals_.cancel();
   auto finish = [this] {
@@ -193,6 +203,35 @@ void PanelHost::arm_view() {
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();
   });
+}
+
+bool PanelHost::start_console() {
+  // Off unless asked: no --web and no `web:` opens no socket.
+  const auto& spec = runtime_->panel().web;
+  if (!options_.console || (!options_.web && !spec)) return true;
+  WebConsole::Options o;
+  if (spec) {
+    o.host = spec->host;
+    o.port = spec->port;
+    o.token_file = spec->token_file;
+    o.read_only = spec->read_only;
+  }
+  if (options_.web) {
+    std::string why;
+    auto hp = config::parse_listen(*options_.web, &why);
+    if (!hp) {
+      log::error("--web " + why);
+      return false;
+    }
+    std::tie(o.host, o.port) = *hp;
+  }
+  console_ = std::make_unique<WebConsole>(*this, o);
+  if (auto err = console_->start()) {
+    // The panel runs on without its console: the cockpit matters more than the page.
+    log::error(*err + "; the panel runs without the web console");
+    console_.reset();
+  }
+  return true;
 }
 
 void PanelHost::arm_stall_hook() {

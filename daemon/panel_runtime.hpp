@@ -44,6 +44,8 @@
 
 namespace pb::daemon {
 
+struct ConsoleView;  // daemon/console_view.hpp
+
 // What the sim link does for the runtime (implemented over the X-Plane UDP link).
 class SimLink {
  public:
@@ -124,6 +126,9 @@ class PanelRuntime {
   // A value from the sim (its dataref must be in sim_datarefs()).
   void on_sim_value(DatarefId id, double value);
   void on_sim_value(std::string_view name, double value);
+  // The values of one X-Plane packet: applied, then evaluated and written once, at once (the
+  // latency is per packet, not per frame).
+  void on_sim_values(std::span<const std::pair<DatarefId, double>> values);
   void on_sim_state(bool live, std::string_view why);
   // Sends the value of every fresh local dataref to the sim (when the link becomes live, after
   // a resubscribe, an X-Plane restart, a reload). Unknown and stale ones are not sent.
@@ -138,6 +143,20 @@ class PanelRuntime {
   const DatarefTable& names() const { return *names_; }
   double now() const;
 
+  // The web console (daemon/runtime_console.cpp). bind_every_channel(), before start(): the
+  // input channels the panel does not name deliver samples too (raw only, for learn).
+  void bind_every_channel();
+  void console_view(ConsoleView& out) const;
+  // Output test mode: the output leaves its inputs and is driven in device units (clamped to
+  // its limits) until end_test(), which returns it to its live value by its slew (or to park
+  // while what it reads is not fresh). begin_stop() and handover() end every test first.
+  std::optional<std::string> test_output(std::size_t output, double device_value);
+  void end_test(std::size_t output);
+  void end_all_tests();
+  bool testing(std::size_t output) const;
+  // A lamp's device value when lit (its calibration of 1); nullopt for an output that is no lamp.
+  std::optional<double> lamp_on_value(std::size_t output) const;
+
   struct Device;
   struct Input;
   struct Output;
@@ -146,6 +165,14 @@ class PanelRuntime {
  private:
   PanelRuntime();
   void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
+  void on_samples(Device& d, std::span<const drivers::Sample> batch, drivers::Clock::time_point when);
+  // While a batch is applied, propagation waits for its end; then it runs once, at once.
+  struct Batch {
+    explicit Batch(PanelRuntime& rt) : rt(rt) { ++rt.batch_depth_; }
+    ~Batch() { rt.end_batch(); }
+    PanelRuntime& rt;
+  };
+  void end_batch();
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
   void publish(Input& in, double value);
@@ -161,6 +188,7 @@ class PanelRuntime {
   void propagate();
   void update_output(Output& out, double t);
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
+  void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
   void flush_writes();  // flush() every device written since the last call
   void arm_release(double at);
@@ -204,6 +232,8 @@ class PanelRuntime {
   double release_timer_at_ = 0;
   bool release_armed_ = false;
   bool propagate_posted_ = false;
+  int batch_depth_ = 0;             // inside on_samples() or on_sim_values()
+  bool propagate_wanted_ = false;   // something changed inside the batch
   bool tick_armed_ = false;
   bool started_ = false;
   bool adopted_ = false;   // adopt_positions() ran: a reload

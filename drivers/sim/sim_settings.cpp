@@ -14,8 +14,10 @@ const config::KeyTable& generator_keys() {
       .doc = "a simulated input channel: what it generates",
       .keys = {
           {.name = "generate", .type = KeyType::choice,
-           .doc = "the waveform; none: the channel reads 0 unless replayed",
-           .options = {"none", "constant", "steps", "ramp", "sine", "square", "noise"}, .default_text = "none"},
+           .doc = "the waveform; none: 0, or what is injected or replayed, reported at start and after a dropout as "
+                  "a device reports its state; silent: only what is injected or replayed (a joystick at rest sends "
+                  "nothing)",
+           .options = {"none", "silent", "constant", "steps", "ramp", "sine", "square", "noise"}, .default_text = "none"},
           {.name = "value", .type = KeyType::number, .doc = "constant: the value", .default_text = "0"},
           {.name = "min", .type = KeyType::number, .doc = "sine, square, noise: the low end", .default_text = "0"},
           {.name = "max", .type = KeyType::number, .doc = "sine, square, noise: the high end", .default_text = "1"},
@@ -70,6 +72,7 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   auto kind = r.choice("generate");
   const std::string k = kind.value_or("none");
   if (k == "none") g.kind = GeneratorKind::none;
+  if (k == "silent") g.kind = GeneratorKind::silent;
   if (k == "constant") g.kind = GeneratorKind::constant;
   if (k == "steps") g.kind = GeneratorKind::steps;
   if (k == "ramp") g.kind = GeneratorKind::ramp;
@@ -132,7 +135,7 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
   if (device.has("channels")) {
     auto ch = device.node("channels");
     if (!ch.IsMap()) {
-      device.error("channels", "expected a mapping of CHANNEL: { generate: sine|square|ramp|steps|noise|constant|none, ... }");
+      device.error("channels", "expected a mapping of CHANNEL: { generate: sine|square|ramp|steps|noise|constant|none|silent, ... }");
     } else {
       config::check_unique_keys(ch, device.file(), diags, device.key_path("channels"));
       for (const auto& kv : ch) {

@@ -63,7 +63,7 @@ TEST(InvalidFixture, SyntaxError) {
 
 TEST(InvalidFixture, UnknownTopKey) {
   expect_invalid("unknown-top-key", {"5:1: error: panel file: unknown key 'output' (did you mean 'outputs'?); valid "
-                                     "keys: animations, devices, inputs, outputs, panel, sim or stop_within"});
+                                     "keys: animations, devices, inputs, outputs, panel, sim, stop_within or web"});
 }
 
 TEST(InvalidFixture, UnknownInputKey) {
@@ -83,7 +83,7 @@ TEST(InvalidFixture, OutOfRange) {
 
 TEST(InvalidFixture, UnknownGenerator) {
   expect_invalid("unknown-generator", {"7:22: error: devices.box.channels.x.generate: unknown value 'sinewave'; valid: "
-                                       "none, constant, steps, ramp, sine, square or noise"});
+                                       "none, silent, constant, steps, ramp, sine, square or noise"});
 }
 
 TEST(InvalidFixture, UnknownSimChannel) {
