@@ -1,28 +1,34 @@
-// `panelbridge check [--strict] [--datarefs FILE] FILE...`: everything `run` would do before
-// opening a device, then the warnings (check_warnings.hpp) and, given X-Plane's DataRefs.txt,
-// the datarefs (check_datarefs.hpp). Every error and warning is printed with its source line
-// and a caret (the one-line form is what the daemon logs).
+// `panelbridge check [--strict] [--datarefs FILE] [--devices] FILE...`: everything `run` would
+// do before opening a device, then the warnings (check_warnings.hpp), given X-Plane's
+// DataRefs.txt the datarefs (check_datarefs.hpp), and with --devices the devices opened and
+// their channels checked (check_devices.hpp). Every error and warning is printed with its
+// source line and a caret (the one-line form is what the daemon logs).
 #include <algorithm>
 #include <boost/asio/io_context.hpp>
 #include <iostream>
+#include <sstream>
 #include <tuple>
 
 #include "config/yaml_reader.hpp"
 #include "daemon/check_datarefs.hpp"
+#include "daemon/check_devices.hpp"
 #include "daemon/check_warnings.hpp"
 #include "daemon/commands.hpp"
 #include "daemon/driver_registry.hpp"
+#include "daemon/log.hpp"
 #include "daemon/panel_runtime.hpp"
 #include "daemon/source_texts.hpp"
 #include "daemon/xplane_bridge.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
 namespace {
 
-// Everything `check` reports about one panel file; true if it is valid.
+// Everything `check` reports about one panel file; true if it is valid. `opened` gets a line
+// per device --devices opened.
 bool check_one(const std::string& file, const CheckArgs& args, Diagnostics& diags,
-               std::optional<config::PanelConfig>& panel) {
+               std::optional<config::PanelConfig>& panel, std::ostream& opened) {
   config::PanelConfig partial;
   panel = config::load_panel(file, diags, &partial);
   if (!panel) {
@@ -34,16 +40,20 @@ bool check_one(const std::string& file, const CheckArgs& args, Diagnostics& diag
   }
   bool sim_invalid = false;
   auto xplane = parse_sim_section(*panel, diags, &sim_invalid);
-  boost::asio::io_context loop;  // never run: nothing is opened
-  auto rt = PanelRuntime::build(*panel, loop, {}, diags);
-  if (!rt || sim_invalid) return false;
-  add_check_warnings(*panel, *rt, xplane.has_value(), diags);
+  {
+    boost::asio::io_context loop;  // never run: nothing is opened
+    auto rt = PanelRuntime::build(*panel, loop, {}, diags);
+    if (!rt || sim_invalid) return false;
+    add_check_warnings(*panel, *rt, xplane.has_value(), diags);
+  }  // its drivers were never started; --devices opens its own
   if (args.datarefs)
     check_datarefs(*panel, *args.datarefs, {*args.datarefs, 0, 0}, diags);
   else if (xplane && !xplane->datarefs.empty())
     check_datarefs(*panel, xplane->datarefs, config::pos_of((*panel->xplane)["datarefs"], panel->file), diags);
   if (args.strict) diags.warnings_to_errors();
-  return !diags.has_errors();
+  // --devices: only a valid file is opened (nothing is written to any device).
+  if (diags.has_errors()) return false;
+  return !args.devices || check_devices(*panel, diags, opened);
 }
 
 // By file (in the order each first appears), then line and column: the panel read top to
@@ -69,18 +79,18 @@ int run_check(const CheckArgs& args) {
   for (const auto& file : args.files) {
     Diagnostics diags;
     std::optional<config::PanelConfig> panel;
-    const bool ok = check_one(file, args, diags, panel);
+    std::ostringstream opened;
+    const bool ok = check_one(file, args, diags, panel, opened);
     sort_by_place(diags);
-    std::cerr << render_all(diags, texts);
+    std::cerr << render_all(diags, texts, log::colour_active());
     if (!ok) {
       all_ok = false;
-      std::cerr << file << ": invalid (" << diags.error_count() << " error" << (diags.error_count() == 1 ? "" : "s")
-                << ")\n";
+      std::cerr << file << ": invalid (" << count_of(diags.error_count(), "error") << ")\n";
       continue;
     }
-    std::cout << file << ": ok (panel " << panel->panel << ": " << panel->devices.size() << " devices, "
-              << panel->inputs.size() << " inputs, " << panel->animations.size() << " animations, "
-              << panel->outputs.size() << " outputs)\n";
+    std::cout << opened.str() << file << ": ok (panel " << panel->panel << ": " << count_of(panel->devices.size(), "device")
+              << ", " << count_of(panel->inputs.size(), "input") << ", " << count_of(panel->animations.size(), "animation")
+              << ", " << count_of(panel->outputs.size(), "output") << (args.devices ? ", devices opened" : "") << ")\n";
   }
   return all_ok ? 0 : 2;
 }

@@ -20,6 +20,7 @@ struct CheckArgs {
   std::vector<std::string> files;    // panel files
   bool strict = false;               // warnings are errors
   std::optional<std::string> datarefs;  // X-Plane's DataRefs.txt (wins over sim.xplane.datarefs)
+  bool devices = false;              // also open the devices and check the named channels
 };
 int run_check(const CheckArgs& args);
 

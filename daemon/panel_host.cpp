@@ -12,6 +12,7 @@
 #include "daemon/log.hpp"
 #include "daemon/source_texts.hpp"
 #include "daemon/web_console.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -19,12 +20,12 @@ namespace {
 drivers::Clock::duration seconds(double s) {
   return std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(s));
 }
-void log_diagnostics(const Diagnostics& diags) {
-  // On a terminal as `check` prints them (source line, caret, hint); the journal and a pipe
-  // get one line each.
-  if (::isatty(STDERR_FILENO) && !log::journal_active()) {
+// At start-up on a terminal, as `check` prints them (source line, caret, hint); the journal,
+// a pipe, and a reload (a live view may be drawn: lines go through the log) get one line each.
+void log_diagnostics(const Diagnostics& diags, bool at_start) {
+  if (at_start && ::isatty(STDERR_FILENO) && !log::journal_active()) {
     SourceTexts texts;
-    std::cerr << render_all(diags, texts) << std::flush;
+    std::cerr << render_all(diags, texts, log::colour_active()) << std::flush;
     return;
   }
   for (const auto& d : diags.items())
@@ -40,6 +41,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
   auto panel = config::load_panel(options_.config, diags);
   if (!panel) return out;
+  if (options_.transform) options_.transform(*panel);
   log::set_panel(panel->panel);
   bool invalid = false;
   out.xplane = parse_sim_section(*panel, diags, &invalid);
@@ -81,10 +83,9 @@ int PanelHost::run() {
   Diagnostics diags;
   auto loaded = load(diags);
   runtime_ = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, true);
   if (!runtime_) {
-    log::error(options_.config + ": invalid panel file, not started (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid panel file, not started (" + count_of(diags.error_count(), "error") + ")");
     return 2;
   }
   runtime_->start();
@@ -93,7 +94,7 @@ int PanelHost::run() {
     runtime_->stop();
     return 1;
   }
-  log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
+  log::notice("panel " + runtime_->panel().panel + " running: " + status_line());
   notifier_.ready();
   wait_signals();
   arm_status();
@@ -117,11 +118,11 @@ bool PanelHost::reload() {
   Diagnostics diags;
   auto loaded = load(diags);
   auto next = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, false);
   bool ok = next != nullptr;
   if (!ok) {
-    log::error(options_.config + ": invalid, keeping the running panel (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid, keeping the running panel (" + count_of(diags.error_count(), "error") +
+               ")");
   } else {
     if (xplane_) xplane_->detach();
     auto positions = runtime_->handover();
@@ -132,7 +133,7 @@ bool PanelHost::reload() {
     connect_sim(loaded.xplane);
     runtime_->start();
     ++reloads_;
-    log::notice("reloaded: " + runtime_->status().line());
+    log::notice("reloaded: " + status_line());
   }
   if (console_) console_->after_reload(ok);
   notifier_.ready();
@@ -172,9 +173,15 @@ void PanelHost::wait_signals() {
   });
 }
 
+std::string PanelHost::sim_link_text() const {
+  return xplane_ ? xplane_->state_text() : "none (the panel has no sim: section)";
+}
+
+std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text()); }
+
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
-  const auto line = runtime_->status().line();
+  const auto line = status_line();
   if (line != last_status_) {
     notifier_.status(line);
     last_status_ = line;
@@ -198,7 +205,7 @@ void PanelHost::arm_watchdog() {
 
 void PanelHost::arm_view() {
   if (!options_.on_view) return;
-  options_.on_view(*runtime_);
+  options_.on_view(*runtime_, sim_link_text());
   view_timer_.expires_after(seconds(options_.view_period));
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();

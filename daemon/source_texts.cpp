@@ -14,9 +14,10 @@ const std::string& SourceTexts::text(const std::string& file) {
   return texts_.emplace(file, t ? std::move(*t) : std::string()).first->second;
 }
 
-std::string render_all(const Diagnostics& diags, SourceTexts& texts) {
+std::string render_all(const Diagnostics& diags, SourceTexts& texts, bool colour) {
   std::string out;
-  for (const auto& d : diags.items()) out += render(d, d.where.line > 0 ? texts.text(d.where.file) : std::string());
+  for (const auto& d : diags.items())
+    out += render(d, d.where.line > 0 ? texts.text(d.where.file) : std::string(), colour);
   return out;
 }
 

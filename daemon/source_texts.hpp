@@ -17,7 +17,7 @@ class SourceTexts {
   std::map<std::string, std::string> texts_;
 };
 
-// Every diagnostic rendered (source line, caret, hint), in order.
-std::string render_all(const Diagnostics& diags, SourceTexts& texts);
+// Every diagnostic rendered (source line, caret, hint), in order; in colour for a terminal.
+std::string render_all(const Diagnostics& diags, SourceTexts& texts, bool colour = false);
 
 }  // namespace pb::daemon

@@ -72,10 +72,19 @@ void cut(std::string& text, std::size_t& at) {
 
 }  // namespace
 
-std::string render(const Diagnostic& d, std::string_view source) {
+std::string render(const Diagnostic& d, std::string_view source, bool colour) {
   Diagnostic head = d;
   head.hint.clear();
   std::string out = head.format() + '\n';
+  auto paint = [colour](const char* code, const std::string& text) {
+    return colour ? std::string("\x1b[") + code + "m" + text + "\x1b[0m" : text;
+  };
+  if (colour) {
+    const std::string word = d.severity == Severity::error ? "error:" : "warning:";
+    const auto at = out.find(" " + word + " ");
+    if (at != std::string::npos)
+      out.replace(at + 1, word.size(), paint(d.severity == Severity::error ? "1;31" : "1;35", word));
+  }
   std::string_view line;
   if (!source.empty() && line_of(source, d.where.line, &line)) {
     Shown s = expand(line);
@@ -86,9 +95,9 @@ std::string render(const Diagnostic& d, std::string_view source) {
     char gutter[32];
     std::snprintf(gutter, sizeof gutter, "%5d | ", d.where.line);
     out += gutter + shown + '\n';
-    if (d.where.column > 0) out += "      | " + std::string(at, ' ') + "^\n";
+    if (d.where.column > 0) out += "      | " + std::string(at, ' ') + paint("1;32", "^") + "\n";
   }
-  if (!d.hint.empty()) out += "hint: " + d.hint + '\n';
+  if (!d.hint.empty()) out += paint("1;36", "hint:") + " " + d.hint + '\n';
   return out;
 }
 

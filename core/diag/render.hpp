@@ -18,6 +18,8 @@ namespace pb {
 // message's further lines (alternatives, lists) follow its first line, then the source line
 // (tabs expanded to 8 columns, a long line cut around the column), the caret, the hint. Ends
 // with a newline.
-std::string render(const Diagnostic& d, std::string_view source);
+// `colour`: the ANSI colours gcc uses (error: bold red, warning: bold magenta, the caret bold
+// green, hint: bold cyan), for a terminal.
+std::string render(const Diagnostic& d, std::string_view source, bool colour = false);
 
 }  // namespace pb

@@ -36,6 +36,9 @@ const config::KeyTable& generator_keys() {
            .default_text = "1"},
           {.name = "rate_hz", .type = KeyType::number, .doc = "this channel's sample rate (default: the device's)",
            .min = 0.1, .max = 10000.0},
+          {.name = "resolution", .type = KeyType::number,
+           .doc = "values are rounded to this step (a sensor's counts); 0: not rounded", .min = 0.0,
+           .default_text = "0"},
       },
       .extra_schema = R"j({"if": {"type": "object", "properties": {"generate": {"const": "steps"}}, "required": ["generate"]},
                            "then": {"required": ["steps"]}})j",
@@ -90,6 +93,7 @@ std::optional<GeneratorSpec> read_generator(config::MapReader& r) {
   if (auto v = r.boolean("repeat")) g.repeat = *v;
   if (auto v = r.integer("seed")) g.seed = static_cast<unsigned>(*v);
   if (auto v = r.number("rate_hz")) g.rate_hz = *v;
+  if (auto v = r.number("resolution")) g.resolution = *v;
   if (auto p = r.pairs("steps", g.kind == GeneratorKind::steps ? config::Need::required : config::Need::optional)) {
     for (std::size_t i = 1; i < p->size(); ++i)
       if ((*p)[i].first <= (*p)[i - 1].first) {
