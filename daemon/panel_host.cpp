@@ -4,7 +4,13 @@
 #include <boost/asio/post.hpp>
 #include <thread>
 
+#include <unistd.h>
+
+#include <iostream>
+
+#include "daemon/check_warnings.hpp"
 #include "daemon/log.hpp"
+#include "daemon/source_texts.hpp"
 #include "daemon/web_console.hpp"
 #include "diag/plural.hpp"
 
@@ -14,7 +20,14 @@ namespace {
 drivers::Clock::duration seconds(double s) {
   return std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(s));
 }
-void log_diagnostics(const Diagnostics& diags) {
+// At start-up on a terminal, as `check` prints them (source line, caret, hint); the journal,
+// a pipe, and a reload (a live view may be drawn: lines go through the log) get one line each.
+void log_diagnostics(const Diagnostics& diags, bool at_start) {
+  if (at_start && ::isatty(STDERR_FILENO) && !log::journal_active()) {
+    SourceTexts texts;
+    std::cerr << render_all(diags, texts, log::colour_active()) << std::flush;
+    return;
+  }
   for (const auto& d : diags.items())
     log::write(d.severity == Severity::error ? log::Priority::err : log::Priority::warning, d.format());
 }
@@ -39,6 +52,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  if (out.runtime) add_check_warnings(*panel, *out.runtime, out.xplane.has_value(), diags);
   // With the console, the channels the panel does not name are read too (learn).
   if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
@@ -69,7 +83,7 @@ int PanelHost::run() {
   Diagnostics diags;
   auto loaded = load(diags);
   runtime_ = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, true);
   if (!runtime_) {
     log::error(options_.config + ": invalid panel file, not started (" + count_of(diags.error_count(), "error") + ")");
     return 2;
@@ -104,7 +118,7 @@ bool PanelHost::reload() {
   Diagnostics diags;
   auto loaded = load(diags);
   auto next = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, false);
   bool ok = next != nullptr;
   if (!ok) {
     log::error(options_.config + ": invalid, keeping the running panel (" + count_of(diags.error_count(), "error") +
