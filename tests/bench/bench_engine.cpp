@@ -1,6 +1,7 @@
-// The animation engine's costs (goals from issue 2):
+// The animation engine's costs (goals from issues 2 and 16):
 //   full evaluation          <= 20 ns per animation command (largest animated corpus file;
-//                               a synthetic panel of 10,000 blocks)
+//                               a synthetic panel of 10,000 blocks), and <= 2x the
+//                               interpolate-only loop below over the same model, in the same run
 //   incremental evaluation   >= 100x faster than full, one dataref changing among 1,000 that
 //                               each drive one block
 //   parsing                  >= 200 MB/s on a large file dominated by geometry
@@ -10,11 +11,17 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <fstream>
 #include <random>
+#include <span>
 #include <sstream>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "obj8/animation.hpp"
 
@@ -110,6 +117,14 @@ std::string one_block_per_ref(int refs) {
   return t;
 }
 
+// seconds per command, printed with an SI prefix ("12.3n" = 12.3 ns); CPU time
+void count_commands(benchmark::State& state, const AnimModel& m) {
+  double cmds = static_cast<double>(m.commands.size());
+  state.counters["commands"] = cmds;
+  state.counters["time_per_command"] =
+      benchmark::Counter(cmds, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void full_eval(benchmark::State& state, const Loaded& l) {
   Evaluator ev(l.model);
   auto v = random_values(l.names.size(), 1);
@@ -117,12 +132,60 @@ void full_eval(benchmark::State& state, const Loaded& l) {
     ev.evaluate_all(v);
     benchmark::ClobberMemory();
   }
-  double cmds = static_cast<double>(l.model.commands.size());
-  state.counters["commands"] = cmds;
-  // seconds per command, printed with an SI prefix ("12.3n" = 12.3 ns)
-  state.counters["time_per_command"] =
-      benchmark::Counter(cmds, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  count_commands(state, l.model);
 }
+
+// The baseline (issue 16): the least work any evaluator must do. A plain loop over the model's
+// commands that reads each one's dataref (R5) and interpolates its keys (R3: find the segment,
+// lerp; extrapolate along the end segments), or compares a show/hide range (R7), and keeps one
+// result per command. No loops (R4), no visibility flags, no change tracking. Written here, not
+// taken from the engine, so that changing the engine cannot move the baseline.
+[[gnu::noinline]] void interpolate_only(const AnimModel& m, std::span<const double> values, std::vector<Vec3>& out) {
+  for (std::size_t c = 0; c < m.commands.size(); ++c) {
+    const Command& k = m.commands[c];
+    double v = k.dataref < values.size() ? values[k.dataref] : 0.0;
+    if (k.kind == CommandKind::show || k.kind == CommandKind::hide) {
+      out[c] = {k.show_lo <= v && v <= k.show_hi ? 1.0 : 0.0, 0, 0};
+      continue;
+    }
+    const auto& keys = k.keys;
+    if (keys.size() == 1) {
+      out[c] = keys[0].output;
+      continue;
+    }
+    std::size_t i = 0;
+    while (i + 2 < keys.size() && v >= keys[i + 1].input) ++i;
+    const Key& a = keys[i];
+    const Key& b = keys[i + 1];
+    double t = (v - a.input) / (b.input - a.input);
+    out[c] = {a.output.x + (b.output.x - a.output.x) * t, a.output.y + (b.output.y - a.output.y) * t,
+              a.output.z + (b.output.z - a.output.z) * t};
+  }
+}
+
+void interpolate_only_bench(benchmark::State& state, const Loaded& l) {
+  std::vector<Vec3> out(l.model.commands.size());
+  auto v = random_values(l.names.size(), 1);
+  for (auto _ : state) {
+    interpolate_only(l.model, v, out);
+    benchmark::ClobberMemory();
+  }
+  count_commands(state, l.model);
+}
+
+const Loaded& synthetic_10000() {
+  static const Loaded l = load("synthetic", synthetic_panel(10000, 1000));
+  return l;
+}
+
+// Each model is measured twice, the baseline first, so that the pair runs in the same minute.
+void BM_InterpolateOnly_LargestAnimatedCorpusFile(benchmark::State& state) {
+  const Loaded* l = most_animated();
+  if (!l) return state.SkipWithError("no corpus under PB_SHARED_DIR/corpus/obj8");
+  state.SetLabel(l->name);
+  interpolate_only_bench(state, *l);
+}
+BENCHMARK(BM_InterpolateOnly_LargestAnimatedCorpusFile);
 
 void BM_FullEval_LargestAnimatedCorpusFile(benchmark::State& state) {
   const Loaded* l = most_animated();
@@ -132,10 +195,15 @@ void BM_FullEval_LargestAnimatedCorpusFile(benchmark::State& state) {
 }
 BENCHMARK(BM_FullEval_LargestAnimatedCorpusFile);
 
+void BM_InterpolateOnly_Synthetic10000Blocks(benchmark::State& state) {
+  state.SetLabel(std::to_string(synthetic_10000().model.blocks.size()) + " blocks");
+  interpolate_only_bench(state, synthetic_10000());
+}
+BENCHMARK(BM_InterpolateOnly_Synthetic10000Blocks);
+
 void BM_FullEval_Synthetic10000Blocks(benchmark::State& state) {
-  static const Loaded l = load("synthetic", synthetic_panel(10000, 1000));
-  state.SetLabel(std::to_string(l.model.blocks.size()) + " blocks");
-  full_eval(state, l);
+  state.SetLabel(std::to_string(synthetic_10000().model.blocks.size()) + " blocks");
+  full_eval(state, synthetic_10000());
 }
 BENCHMARK(BM_FullEval_Synthetic10000Blocks);
 
@@ -143,6 +211,9 @@ const Loaded& incremental_panel() {
   static const Loaded l = load("one-per-ref", one_block_per_ref(1000));
   return l;
 }
+
+void BM_InterpolateOnly_1000BlocksOneRefEach(benchmark::State& state) { interpolate_only_bench(state, incremental_panel()); }
+BENCHMARK(BM_InterpolateOnly_1000BlocksOneRefEach);
 
 void BM_FullEval_1000BlocksOneRefEach(benchmark::State& state) { full_eval(state, incremental_panel()); }
 BENCHMARK(BM_FullEval_1000BlocksOneRefEach);
@@ -211,6 +282,78 @@ void BM_Parse_64MBGeometryFile(benchmark::State& state) {
 }
 BENCHMARK(BM_Parse_64MBGeometryFile)->Unit(benchmark::kMillisecond);
 
+// The console output, then a table of the figures issue 16 asks for, from this same run: full
+// evaluation beside the interpolate-only baseline per model, and incremental beside full. CPU
+// time; with --benchmark_repetitions, the median of the repetitions.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  RatioReporter() : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular) {}
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+      const std::string& name = r.run_name.function_name;
+      if (auto it = r.counters.find("time_per_command"); it != r.counters.end())
+        per_command_[name].push_back(it->second.value * 1e9);
+      per_call_[name].push_back(r.GetAdjustedCPUTime() * to_ns(r.time_unit));
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    auto& out = GetOutputStream();
+    char line[200];
+    bool header = false;
+    for (const char* model : {"LargestAnimatedCorpusFile", "Synthetic10000Blocks", "1000BlocksOneRefEach"}) {
+      auto full = median(per_command_, std::string("BM_FullEval_") + model);
+      auto base = median(per_command_, std::string("BM_InterpolateOnly_") + model);
+      if (!full || !base) continue;
+      if (!header) {
+        out << "\nfull evaluation vs the interpolate-only loop (CPU ns per command; goal <= 2x)\n";
+        std::snprintf(line, sizeof line, "%-28s %10s %18s %7s\n", "model", "full", "interpolate-only", "ratio");
+        out << line;
+        header = true;
+      }
+      std::snprintf(line, sizeof line, "%-28s %10.2f %18.2f %6.2fx\n", model, *full, *base, *full / *base);
+      out << line;
+    }
+    auto full = median(per_call_, "BM_FullEval_1000BlocksOneRefEach");
+    auto inc = median(per_call_, "BM_Incremental_OneOf1000Refs");
+    if (full && inc) {
+      std::snprintf(line, sizeof line, "\nincremental, 1 of 1,000 datarefs: %.1f ns per call vs full %.0f ns: %.0fx (goal >= 100x)\n",
+                    *inc, *full, *full / *inc);
+      out << line;
+    }
+  }
+
+ private:
+  using Figures = std::map<std::string, std::vector<double>>;
+  static double to_ns(benchmark::TimeUnit u) {
+    switch (u) {
+      case benchmark::kNanosecond: return 1;
+      case benchmark::kMicrosecond: return 1e3;
+      case benchmark::kMillisecond: return 1e6;
+      case benchmark::kSecond: return 1e9;
+    }
+    return 1;
+  }
+  static std::optional<double> median(Figures& f, const std::string& name) {
+    auto it = f.find(name);
+    if (it == f.end() || it->second.empty()) return std::nullopt;
+    auto& v = it->second;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  }
+  Figures per_command_, per_call_;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;  // the console format only (--benchmark_out still writes its file)
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
