@@ -7,6 +7,7 @@
 // The evaluation path allocates nothing.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -96,6 +97,10 @@ struct BlockSelector {
 std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const DatarefTable& names,
                                                   const BlockSelector& selector);
 
+namespace detail {
+struct EvalTables;
+}
+
 class Evaluator {
  public:
   // The model must outlive the evaluator. Construction evaluates once with every dataref at 0,
@@ -129,23 +134,19 @@ class Evaluator {
   std::span<const BlockIndex> blocks_reading(DatarefId id) const;
 
  private:
-  // Flat, cache-friendly copy of what evaluation reads (the model stays the source of truth).
-  struct Cmd {
-    CommandKind kind;
-    DatarefId dataref;
-    std::uint32_t key_begin, key_count;  // into keys_
-    double loop, lo, hi;
-  };
-  Vec3 compute(std::uint32_t c, std::span<const double> values) const;
+  // Per command: which value it holds and which program computes it (obj8/eval_tables.hpp).
+  Vec3 value(std::uint32_t c) const;
   bool start_visible(BlockIndex b) const;
   void block_visibility(BlockIndex b);
   // R8: left-multiplies m by the transforms of commands [0, count) of block b, last first.
   void premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const;
 
   const AnimModel* model_;
-  std::vector<Cmd> cmds_;
-  std::vector<Key> keys_;
-  std::vector<Vec3> value_;                 // per command, current value
+  // What evaluation reads, laid out for it; never changes after construction, so copies share it.
+  std::shared_ptr<const detail::EvalTables> tables_;
+  std::vector<double> angle_;               // per rotation: degrees
+  std::vector<Vec3> offset_;                // per translation
+  std::vector<std::uint8_t> matched_;       // per show/hide: its range matches (R7)
   std::vector<std::uint8_t> vis_after_;     // per command: the block's flag after it (R7)
   std::vector<std::uint8_t> start_vis_;     // per block: flag at its ANIM_begin
   std::vector<std::uint8_t> vis_;           // per block: flag after its own commands (R9)

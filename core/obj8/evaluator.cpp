@@ -1,34 +1,39 @@
 // Evaluation (R3-R9): command values always (a key lookup and a lerp each), visibility per
 // block, frames never here (see evaluator_queries.cpp: only when someone asks).
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "obj8/animation.hpp"
-#include "obj8/key_table.hpp"
+#include "obj8/eval_tables.hpp"
 
 namespace pb::obj8 {
 
 namespace {
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 bool is_showhide(CommandKind k) { return k == CommandKind::show || k == CommandKind::hide; }
-bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+// Stores v in slot; true if that changed it (NaN always counts as a change).
+template <class Y>
+bool update(Y& slot, const Y& v) {
+  bool changed = !detail::same(slot, v);
+  slot = v;
+  return changed;
+}
 }  // namespace
 
-Evaluator::Evaluator(const AnimModel& model) : model_(&model) {
+Evaluator::Evaluator(const AnimModel& model) : model_(&model), tables_(std::make_shared<detail::EvalTables>(model)) {
   const auto& cmds = model.commands;
   const auto& blocks = model.blocks;
-  cmds_.reserve(cmds.size());
   DatarefId max_id = 0;
   bool any_ref = false;
-  for (const auto& c : cmds) {
-    cmds_.push_back({c.kind, c.dataref, static_cast<std::uint32_t>(keys_.size()),
-                     static_cast<std::uint32_t>(c.keys.size()), c.loop, c.show_lo, c.show_hi});
-    keys_.insert(keys_.end(), c.keys.begin(), c.keys.end());
+  for (const auto& c : cmds)
     if (c.dataref != kNoDataref) {
       max_id = std::max(max_id, c.dataref);
       any_ref = true;
     }
-  }
-  value_.assign(cmds.size(), Vec3{});
+  angle_.assign(tables_->n_angles, 0.0);
+  offset_.assign(tables_->n_offsets, Vec3{});
+  matched_.assign(tables_->ranges.size(), 0);
   vis_after_.assign(cmds.size(), 1);
   cum_changed_.assign(cmds.size(), 0);
 
@@ -76,12 +81,13 @@ Evaluator::Evaluator(const AnimModel& model) : model_(&model) {
   evaluate_all({});
 }
 
-Vec3 Evaluator::compute(std::uint32_t c, std::span<const double> values) const {
-  const Cmd& k = cmds_[c];
-  double v = k.dataref < values.size() ? values[k.dataref] : 0.0;  // R5 (kNoDataref is huge)
-  v = apply_loop(v, k.loop);                                         // R4
-  if (is_showhide(k.kind)) return {k.lo <= v && v <= k.hi ? 1.0 : 0.0, 0, 0};  // R7
-  return interpolate({keys_.data() + k.key_begin, k.key_count}, v);              // R3
+Vec3 Evaluator::value(std::uint32_t c) const {
+  const detail::CommandSlot& k = tables_->command[c];
+  switch (k.kind) {
+    case CommandKind::rotate: return {angle_[k.slot], 0, 0};
+    case CommandKind::translate: return offset_[k.slot];
+    default: return {matched_[k.slot] ? 1.0 : 0.0, 0, 0};
+  }
 }
 
 bool Evaluator::start_visible(BlockIndex b) const {
@@ -96,14 +102,17 @@ void Evaluator::block_visibility(BlockIndex b) {
   start_vis_[b] = vis;
   for (std::uint32_t i = showhide_begin_[b]; i < showhide_begin_[b + 1]; ++i) {
     std::uint32_t c = showhide_[i];
-    if (value_[c].x != 0) vis = cmds_[c].kind == CommandKind::show;  // later commands win
+    if (matched_[tables_->command[c].slot]) vis = tables_->ranges[tables_->command[c].slot].show;  // later commands win
     vis_after_[c] = vis;
   }
   vis_[b] = vis;
 }
 
 void Evaluator::evaluate_all(std::span<const double> values) {
-  for (std::uint32_t c = 0, n = static_cast<std::uint32_t>(cmds_.size()); c < n; ++c) value_[c] = compute(c, values);
+  const detail::EvalTables& t = *tables_;
+  t.angles.evaluate(values, angle_);
+  t.offsets.evaluate(values, offset_);
+  for (std::uint32_t i = 0, n = static_cast<std::uint32_t>(t.ranges.size()); i < n; ++i) matched_[i] = t.ranges[i].matches(values);
   for (BlockIndex b = 0, n = static_cast<BlockIndex>(vis_.size()); b < n; ++b) block_visibility(b);
 }
 
@@ -124,6 +133,7 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
   std::sort(seeds_.begin(), seeds_.end());
 
   const auto& blocks = model_->blocks;
+  const detail::EvalTables& t = *tables_;
   std::uint32_t covered = 0;  // subtrees are nested or disjoint: skip seeds inside one done
   for (BlockIndex s : seeds_) {
     if (s < covered) continue;
@@ -141,14 +151,20 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
       bool vis = start_visible(b);
       start_vis_[b] = vis;
       for (std::uint32_t c : blk.commands) {
-        Vec3 nv = compute(c, values);
-        if (is_showhide(cmds_[c].kind)) {
-          if (nv.x != 0) vis = cmds_[c].kind == CommandKind::show;
-          vis_after_[c] = vis;
-        } else if (!same(nv, value_[c])) {
-          frame_changed = true;
+        const detail::CommandSlot& k = t.command[c];
+        switch (k.kind) {
+          case CommandKind::rotate:
+            frame_changed |= update(angle_[k.slot], t.angles.compute(k.program, values));
+            break;
+          case CommandKind::translate:
+            frame_changed |= update(offset_[k.slot], t.offsets.compute(k.program, values));
+            break;
+          case CommandKind::show:
+          case CommandKind::hide:
+            if ((matched_[k.slot] = t.ranges[k.program].matches(values))) vis = k.kind == CommandKind::show;
+            vis_after_[c] = vis;
+            break;
         }
-        value_[c] = nv;
         cum_changed_[c] = frame_changed;
       }
       if (frame_changed || (vis ? 1 : 0) != vis_[b]) changed_.push_back(b);
@@ -163,6 +179,9 @@ std::span<const BlockIndex> Evaluator::blocks_reading(DatarefId id) const {
   return {readers_.data() + reader_begin_[id], readers_.data() + reader_begin_[id + 1]};
 }
 
-Vec3 Evaluator::command_value(std::uint32_t command) const { return value_.at(command); }
+Vec3 Evaluator::command_value(std::uint32_t command) const {
+  if (command >= tables_->command.size()) throw std::out_of_range("Evaluator::command_value: no command " + std::to_string(command));
+  return value(command);
+}
 
 }  // namespace pb::obj8

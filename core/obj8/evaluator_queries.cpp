@@ -2,6 +2,7 @@
 // they are built here on request, never during evaluate_*().
 #include "obj8/animation.hpp"
 #include "obj8/chain.hpp"
+#include "obj8/eval_tables.hpp"
 #include "obj8/mat4.hpp"
 #include "obj8/motion.hpp"
 
@@ -25,10 +26,11 @@ double Evaluator::rotation_about(BlockIndex b, Vec3 axis) const {
     const auto& own = model_->blocks[blk].commands;
     for (std::uint32_t i = 0; i < count; ++i) {
       std::uint32_t c = own[i];
-      if (cmds_[c].kind != CommandKind::rotate) continue;
+      const detail::CommandSlot& k = tables_->command[c];
+      if (k.kind != CommandKind::rotate) continue;
       double d = dot(model_->commands[c].axis, *a);
-      if (d >= kParallel) sum += value_[c].x;         // never wrapped: 720 is 720
-      else if (d <= -kParallel) sum -= value_[c].x;
+      if (d >= kParallel) sum += angle_[k.slot];         // never wrapped: 720 is 720
+      else if (d <= -kParallel) sum -= angle_[k.slot];
     }
     return true;
   });
@@ -45,10 +47,11 @@ void Evaluator::premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) cons
   const auto& own = model_->blocks[b].commands;
   for (std::uint32_t i = count; i > 0; --i) {
     std::uint32_t c = own[i - 1];
-    if (cmds_[c].kind == CommandKind::rotate)
-      m = multiply(rotation(model_->commands[c].axis, value_[c].x), m);
-    else if (cmds_[c].kind == CommandKind::translate)
-      m = multiply(translation(value_[c]), m);
+    const detail::CommandSlot& k = tables_->command[c];
+    if (k.kind == CommandKind::rotate)
+      m = multiply(rotation(model_->commands[c].axis, angle_[k.slot]), m);
+    else if (k.kind == CommandKind::translate)
+      m = multiply(translation(offset_[k.slot]), m);
   }
 }
 
