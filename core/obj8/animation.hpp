@@ -134,27 +134,21 @@ class Evaluator {
   std::span<const BlockIndex> blocks_reading(DatarefId id) const;
 
  private:
-  // Per command: which value it holds and which program computes it (obj8/eval_tables.hpp).
-  Vec3 value(std::uint32_t c) const;
-  bool start_visible(BlockIndex b) const;
-  void block_visibility(BlockIndex b);
+  Vec3 value(std::uint32_t c) const;  // what command_value() returns, unchecked
+  // R7: block b's flag from its start and its own show/hides, for these values.
+  void block_visibility(BlockIndex b, std::span<const double> values);
   // R8: left-multiplies m by the transforms of commands [0, count) of block b, last first.
   void premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const;
 
   const AnimModel* model_;
-  // What evaluation reads, laid out for it; never changes after construction, so copies share it.
+  // What evaluation reads, laid out for it (obj8/eval_tables.hpp); never changes after
+  // construction, so copies share it.
   std::shared_ptr<const detail::EvalTables> tables_;
   std::vector<double> angle_;               // per rotation: degrees
   std::vector<Vec3> offset_;                // per translation
   std::vector<std::uint8_t> matched_;       // per show/hide: its range matches (R7)
-  std::vector<std::uint8_t> vis_after_;     // per command: the block's flag after it (R7)
-  std::vector<std::uint8_t> start_vis_;     // per block: flag at its ANIM_begin
+  std::vector<std::uint8_t> flag_;          // visibility flags along the file (EvalTables::flags())
   std::vector<std::uint8_t> vis_;           // per block: flag after its own commands (R9)
-  std::vector<std::uint32_t> showhide_begin_, showhide_;  // per block: own show/hide commands
-  std::vector<std::uint32_t> vis_source_;   // per block: parent's last show/hide before it, or kNone
-  std::vector<std::uint32_t> subtree_end_;  // per block: one past its last descendant
-  std::vector<std::uint32_t> reader_begin_; // CSR: dataref id -> blocks whose own commands read it
-  std::vector<BlockIndex> readers_;
   // Scratch of evaluate_changed, sized at construction so that it never allocates.
   std::vector<BlockIndex> seeds_, changed_;
   std::vector<std::uint32_t> seed_epoch_;

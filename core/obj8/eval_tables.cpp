@@ -1,40 +1,130 @@
 #include "obj8/eval_tables.hpp"
 
+#include <algorithm>
+
 namespace pb::obj8::detail {
 
 namespace {
 
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+bool is_showhide(CommandKind k) { return k == CommandKind::show || k == CommandKind::hide; }
+
+double output_as(const Vec3& o, double*) { return o.x; }
+Vec3 output_as(const Vec3& o, Vec3*) { return o; }
+
 template <class Y>
-void add_table(Programs<Y>& p, const Command& c, std::uint32_t out, Y (*output)(const Vec3&)) {
-  p.tables.push_back({c.dataref, out, static_cast<std::uint32_t>(p.knots.size()), static_cast<std::uint32_t>(c.keys.size()), c.loop});
-  for (const Key& k : c.keys) p.knots.push_back({k.input, output(k.output)});
+Y output(const Key& k) {
+  return output_as(k.output, static_cast<Y*>(nullptr));
 }
 
-double angle_of(const Vec3& o) { return o.x; }
-Vec3 offset_of(const Vec3& o) { return o; }
+// The segment from key a to key b (b.input > a.input: keys are sorted and folded, R2).
+template <class Y>
+Segment<Y> segment(const Key& a, const Key& b) {
+  const double dx = b.input - a.input;
+  if constexpr (std::is_same_v<Y, double>) {
+    return {a.input, a.output.x, (b.output.x - a.output.x) / dx};
+  } else {
+    return {a.input, a.output, {(b.output.x - a.output.x) / dx, (b.output.y - a.output.y) / dx, (b.output.z - a.output.z) / dx}};
+  }
+}
+
+// Adds c's program to p in the form its table takes, and returns {form, program index}; the
+// value of a constant goes to start[slot] (and every value starts there).
+template <class Y>
+std::pair<Form, std::uint32_t> add(Programs<Y>& p, const Command& c, std::uint32_t slot, std::vector<Y>& start) {
+  const auto& k = c.keys;
+  start.push_back(output<Y>(k.front()));
+  if (k.size() == 1) return {Form::constant, 0};  // R3: its one output for every input
+  if (k.size() == 2 && !(c.loop > 0)) {
+    p.linear.push_back({c.dataref, slot, segment<Y>(k[0], k[1])});
+    return {Form::linear, static_cast<std::uint32_t>(p.linear.size() - 1)};
+  }
+  auto& list = c.loop > 0 ? p.looped : p.tables;
+  list.push_back({c.dataref, slot, static_cast<std::uint32_t>(p.segments.size()), static_cast<std::uint32_t>(k.size() - 1),
+                  c.loop > 0 ? c.loop : 0.0});
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) p.segments.push_back(segment<Y>(k[i], k[i + 1]));
+  return {c.loop > 0 ? Form::looped : Form::table, static_cast<std::uint32_t>(list.size() - 1)};
+}
 
 }  // namespace
 
 EvalTables::EvalTables(const AnimModel& model) {
-  command.reserve(model.commands.size());
-  for (const Command& c : model.commands) {
-    switch (c.kind) {
-      case CommandKind::rotate:
-        command.push_back({c.kind, static_cast<std::uint32_t>(angles.tables.size()), n_angles});
-        add_table(angles, c, n_angles++, angle_of);
-        break;
-      case CommandKind::translate:
-        command.push_back({c.kind, static_cast<std::uint32_t>(offsets.tables.size()), n_offsets});
-        add_table(offsets, c, n_offsets++, offset_of);
-        break;
-      case CommandKind::show:
-      case CommandKind::hide: {
-        auto slot = static_cast<std::uint32_t>(ranges.size());
-        command.push_back({c.kind, slot, slot});
-        ranges.push_back({c.dataref, c.kind == CommandKind::show, c.show_lo, c.show_hi, c.loop});
-        break;
-      }
+  const auto& cmds = model.commands;
+  command.resize(cmds.size());
+  for (std::size_t i = 0; i < cmds.size(); ++i) {
+    const Command& c = cmds[i];
+    if (c.kind == CommandKind::rotate) {
+      auto slot = static_cast<std::uint32_t>(angle_at_start.size());
+      auto [form, program] = add(angles, c, slot, angle_at_start);
+      command[i] = {c.kind, form, program, slot};
+    } else if (c.kind == CommandKind::translate) {
+      auto slot = static_cast<std::uint32_t>(offset_at_start.size());
+      auto [form, program] = add(offsets, c, slot, offset_at_start);
+      command[i] = {c.kind, form, program, slot};
+    } else {
+      command[i] = {c.kind, Form::constant, kNone, kNone};  // its range slot: below, by block
     }
+  }
+
+  // R7: each block's own show/hides get contiguous ranges; its flag starts from its parent's.
+  // A flag is dynamic when some show/hide before it on its chain reads a dataref.
+  const auto& bl = model.blocks;
+  blocks = static_cast<std::uint32_t>(bl.size());
+  vis.resize(bl.size());
+  std::vector<std::uint8_t> start_dynamic(bl.size(), 0), dynamic_after;  // per block, per range
+  for (std::size_t b = 0; b < bl.size(); ++b) {
+    VisBlock& v = vis[b];
+    v.start_from = kNone;  // top level: flag_shown(), set below once every range is known
+    if (BlockIndex p = bl[b].parent; p != kNoBlock) {
+      const auto& pc = bl[p].commands;
+      std::uint32_t src = kNone;  // the parent's last show/hide before this block began
+      for (std::uint32_t i = bl[b].parent_commands_before; i > 0 && src == kNone; --i)
+        if (is_showhide(cmds[pc[i - 1]].kind)) src = pc[i - 1];
+      v.start_from = src == kNone ? p : flag_after(command[src].slot);
+      start_dynamic[b] = src == kNone ? start_dynamic[p] : dynamic_after[command[src].slot];
+    }
+    bool dynamic = start_dynamic[b] != 0;
+    v.begin = static_cast<std::uint32_t>(ranges.size());
+    for (auto c : bl[b].commands) {
+      const Command& k = cmds[c];
+      if (!is_showhide(k.kind)) continue;
+      command[c].slot = command[c].program = static_cast<std::uint32_t>(ranges.size());
+      ranges.push_back({k.dataref, k.kind == CommandKind::show, k.show_lo, k.show_hi, k.loop});
+      dynamic = dynamic || k.dataref != kNoDataref;
+      dynamic_after.push_back(dynamic ? 1 : 0);
+    }
+    v.end = static_cast<std::uint32_t>(ranges.size());
+    v.dynamic = dynamic;
+    if (dynamic) vis_dynamic.push_back(static_cast<BlockIndex>(b));
+  }
+  for (std::size_t i = 0; i < cmds.size(); ++i)  // a show/hide in no block (the parser allows none): a slot all the same
+    if (is_showhide(cmds[i].kind) && command[i].slot == kNone) {
+      command[i].slot = command[i].program = static_cast<std::uint32_t>(ranges.size());
+      ranges.push_back({cmds[i].dataref, cmds[i].kind == CommandKind::show, cmds[i].show_lo, cmds[i].show_hi, cmds[i].loop});
+    }
+  for (VisBlock& v : vis)
+    if (v.start_from == kNone) v.start_from = flag_shown();
+
+  // Descendants follow their block in file order, so a subtree is one index range.
+  subtree_end.resize(bl.size());
+  for (std::size_t b = 0; b < bl.size(); ++b) subtree_end[b] = static_cast<std::uint32_t>(b + 1);
+  for (std::size_t b = bl.size(); b-- > 0;)
+    if (BlockIndex p = bl[b].parent; p != kNoBlock) subtree_end[p] = std::max(subtree_end[p], subtree_end[b]);
+
+  // dataref -> blocks whose own commands read it (each block once per dataref).
+  std::size_t ids = 0;
+  for (const auto& c : cmds)
+    if (c.dataref != kNoDataref) ids = std::max(ids, static_cast<std::size_t>(c.dataref) + 1);
+  std::vector<std::vector<BlockIndex>> by_id(ids);
+  for (std::size_t b = 0; b < bl.size(); ++b)
+    for (auto c : bl[b].commands)
+      if (DatarefId id = cmds[c].dataref; id != kNoDataref && (by_id[id].empty() || by_id[id].back() != b))
+        by_id[id].push_back(static_cast<BlockIndex>(b));
+  reader_begin.assign(ids + 1, 0);
+  for (std::size_t id = 0; id < ids; ++id) {
+    readers.insert(readers.end(), by_id[id].begin(), by_id[id].end());
+    reader_begin[id + 1] = static_cast<std::uint32_t>(readers.size());
   }
 }
 

@@ -3,9 +3,11 @@
 // evaluator.cpp (the model stays the source of truth). Internal to core/obj8.
 //
 // Values are stored per kind: a rotation's angle is one double, a translation's offset a Vec3,
-// a show/hide's match a byte. Each kind has its own programs, in file order, so each loop
-// reads one array front to back and has no branch on the kind.
+// a show/hide's match a byte. Each kind has its own programs, in file order, one array per
+// form of key table, so each loop reads one array front to back with no branch on the kind,
+// the number of keys or the loop.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "obj8/animation.hpp"
@@ -13,61 +15,91 @@
 
 namespace pb::obj8::detail {
 
-// y + d*s for an angle (double) or an offset (Vec3).
+// y + s*d for an angle (double) or an offset (Vec3).
 inline double madd(double y, double s, double d) { return y + s * d; }
 inline Vec3 madd(const Vec3& y, const Vec3& s, double d) { return {y.x + s.x * d, y.y + s.y * d, y.z + s.z * d}; }
 inline bool same(double a, double b) { return a == b; }
 inline bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
-// One key of a table whose outputs are Y.
-template <class Y>
-struct Knot {
-  double x;  // dataref value
-  Y y;       // output there
+// R5: ids past the span (and kNoDataref, which is huge) read 0.
+inline double read(std::span<const double> values, DatarefId ref) { return ref < values.size() ? values[ref] : 0.0; }
+
+// How a command's value is computed.
+enum class Form : std::uint8_t {
+  constant,  // one key (R3): computed at construction, never again
+  linear,    // two keys, no loop: one segment, extrapolated both ways (R3)
+  table,     // three keys or more, no loop
+  looped,    // a loop (R4), two keys or more
 };
 
-// A rotation (Y = double, degrees) or translation (Y = Vec3) as a key table (R1-R4).
+// R3 on one segment of a table: y + slope*(v - x), slope precomputed from the segment's keys.
+// Outputs are Y: double for a rotation (degrees), Vec3 for a translation.
+template <class Y>
+struct Segment {
+  double x;  // the segment's first key
+  Y y, slope;
+};
+
+// A two-key table with no loop: its one segment and where it reads and writes.
+template <class Y>
+struct Linear {
+  DatarefId ref;
+  std::uint32_t out;  // slot of its value
+  Segment<Y> s;
+};
+
+// A longer table, or one with a loop: segments [begin, begin + count), count >= 1.
 template <class Y>
 struct Table {
-  DatarefId ref;       // kNoDataref reads 0 (R5)
-  std::uint32_t out;   // its value's slot
-  std::uint32_t begin, count;  // knots
-  double loop;         // R4; 0 = none
+  DatarefId ref;
+  std::uint32_t out;
+  std::uint32_t begin, count;
+  double loop;  // R4: > 0 in `looped`, 0 in `tables`
 };
 
-// R3 over knots [k, k + n): the segment, then linear interpolation in it (extrapolation along
-// the end segments). n >= 1.
+// R3: the segment v falls in: the last whose first key is <= v, or the first below it (the end
+// segments extrapolate). Branch-free over short tables, whose input is anyone's guess.
 template <class Y>
-Y interpolate(const Knot<Y>* k, std::uint32_t n, double v) {
-  if (n == 1) return k[0].y;
+std::uint32_t segment_of(const Segment<Y>* s, std::uint32_t count, double v) {
   std::uint32_t i = 0;
-  while (i + 2 < n && v >= k[i + 1].x) ++i;
-  const Knot<Y>& a = k[i];
-  const Knot<Y>& b = k[i + 1];
-  double t = (v - a.x) / (b.x - a.x);
-  if constexpr (std::is_same_v<Y, double>) {
-    return a.y + (b.y - a.y) * t;
-  } else {
-    return {a.y.x + (b.y.x - a.y.x) * t, a.y.y + (b.y.y - a.y.y) * t, a.y.z + (b.y.z - a.y.z) * t};
+  if (count <= 16) {
+    for (std::uint32_t j = 1; j < count; ++j) i += v >= s[j].x ? 1u : 0u;
+    return i;
   }
-}
-
-// R5: ids past the span (and kNoDataref, which is huge) read 0.
-inline double read(std::span<const double> values, DatarefId ref) {
-  return ref < values.size() ? values[ref] : 0.0;
+  std::uint32_t lo = 1, hi = count;  // binary search for the first segment starting above v
+  while (lo < hi) {
+    std::uint32_t mid = lo + (hi - lo) / 2;
+    if (v >= s[mid].x) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo - 1;
 }
 
 template <class Y>
 struct Programs {
-  std::vector<Table<Y>> tables;
-  std::vector<Knot<Y>> knots;
+  std::vector<Linear<Y>> linear;
+  std::vector<Table<Y>> tables, looped;
+  std::vector<Segment<Y>> segments;
 
-  Y compute(std::uint32_t i, std::span<const double> values) const {
-    const Table<Y>& t = tables[i];
-    return interpolate(knots.data() + t.begin, t.count, apply_loop(read(values, t.ref), t.loop));
+  Y at(const Segment<Y>& s, double v) const { return madd(s.y, s.slope, v - s.x); }
+  Y at(const Table<Y>& t, double v) const {
+    const Segment<Y>* s = segments.data() + t.begin;
+    return at(s[segment_of(s, t.count, v)], v);
   }
+
+  // The value of program i of form f (not constant) for these values.
+  Y compute(Form f, std::uint32_t i, std::span<const double> values) const {
+    switch (f) {
+      case Form::linear: return at(linear[i].s, read(values, linear[i].ref));
+      case Form::table: return at(tables[i], read(values, tables[i].ref));
+      default: return at(looped[i], wrap(read(values, looped[i].ref), looped[i].loop));
+    }
+  }
+
   void evaluate(std::span<const double> values, std::vector<Y>& out) const {
-    for (std::uint32_t i = 0, n = static_cast<std::uint32_t>(tables.size()); i < n; ++i) out[tables[i].out] = compute(i, values);
+    for (const Linear<Y>& p : linear) out[p.out] = at(p.s, read(values, p.ref));
+    for (const Table<Y>& t : tables) out[t.out] = at(t, read(values, t.ref));
+    for (const Table<Y>& t : looped) out[t.out] = at(t, wrap(read(values, t.ref), t.loop));
   }
 };
 
@@ -85,16 +117,41 @@ struct Range {
 // Where a command's program and value live.
 struct CommandSlot {
   CommandKind kind;
-  std::uint32_t program;  // index into its kind's programs (angles, offsets, ranges)
-  std::uint32_t slot;     // index into its kind's values
+  Form form;              // rotate, translate; show/hide say constant (their block's visibility evaluates them)
+  std::uint32_t program;  // index into its kind's programs of its form
+  std::uint32_t slot;     // index into its kind's values (show/hide: into ranges)
+};
+
+// R7 for one block: its flag starts as flags[start_from], then each of its own show/hides in
+// file order sets it when matched (later commands win).
+struct VisBlock {
+  std::uint32_t start_from;   // the parent's start flag, the flag after the parent's last show/hide
+                              // before this block began, or the constant "shown" (top level)
+  std::uint32_t begin, end;   // own show/hides: ranges [begin, end)
+  bool dynamic;               // some show/hide on its chain reads a dataref: its flag can change
 };
 
 struct EvalTables {
   std::vector<CommandSlot> command;  // per command of the model
   Programs<double> angles;           // rotations
   Programs<Vec3> offsets;            // translations
-  std::vector<Range> ranges;         // show/hide, slot = index
-  std::uint32_t n_angles = 0, n_offsets = 0;
+  std::vector<double> angle_at_start;  // per rotation: its value at construction (the constants')
+  std::vector<Vec3> offset_at_start;
+
+  // Visibility. Flags: [0, blocks) each block's start flag, then the flag after each range,
+  // then a constant 1.
+  std::vector<Range> ranges;         // show/hide, grouped by block (a block's own are contiguous)
+  std::vector<VisBlock> vis;         // per block
+  std::vector<BlockIndex> vis_dynamic;  // the blocks whose flag can change, in file order
+  std::uint32_t blocks = 0;
+  std::uint32_t flag_after(std::uint32_t range) const { return blocks + range; }
+  std::uint32_t flag_shown() const { return blocks + static_cast<std::uint32_t>(ranges.size()); }
+  std::uint32_t flags() const { return flag_shown() + 1; }
+
+  // Incremental evaluation.
+  std::vector<std::uint32_t> subtree_end;   // per block: one past its last descendant
+  std::vector<std::uint32_t> reader_begin;  // CSR: dataref id -> blocks whose own commands read it
+  std::vector<BlockIndex> readers;
 
   explicit EvalTables(const AnimModel& model);
 };

@@ -14,12 +14,14 @@ void sort_and_fold(std::vector<Key>& keys);
 
 // Inline: these two are the whole per-command cost of evaluation (about a nanosecond).
 
-// R4: v - L*floor(v/L) for L > 0, which lies in [0, L); v itself for L == 0.
-inline double apply_loop(double v, double loop) {
-  if (!(loop > 0)) return v;
+// R4 for L > 0: v - L*floor(v/L), which lies in [0, L).
+inline double wrap(double v, double loop) {
   double r = v - loop * std::floor(v / loop);
   return r >= loop ? 0.0 : r;  // rounding can land on L for tiny negative v; [0, L) is the promise
 }
+
+// R4: wrap(v, L) for L > 0; v itself for L == 0.
+inline double apply_loop(double v, double loop) { return loop > 0 ? wrap(v, loop) : v; }
 
 // R3: linear interpolation inside, linear extrapolation along the end segments outside,
 // constant for one key. `keys` sorted and folded, not empty.
