@@ -135,8 +135,6 @@ class Evaluator {
 
  private:
   Vec3 value(std::uint32_t c) const;  // what command_value() returns, unchecked
-  // R7: block b's flag from its start and its own show/hides, for these values.
-  void block_visibility(BlockIndex b, std::span<const double> values);
   // R8: left-multiplies m by the transforms of commands [0, count) of block b, last first.
   void premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const;
 

@@ -29,13 +29,24 @@ Segment<Y> segment(const Key& a, const Key& b) {
   }
 }
 
-// Adds c's program to p in the form its table takes, and returns {form, program index}; the
-// value of a constant goes to start[slot] (and every value starts there).
+// R3 by the formula evaluation uses (Programs::at), for a constant's one value.
+template <class Y>
+Y value_at(const std::vector<Key>& k, double v) {
+  if (k.size() == 1) return output<Y>(k[0]);
+  std::size_t i = 0;
+  for (std::size_t j = 1; j + 1 < k.size(); ++j) i += v >= k[j].input ? 1 : 0;
+  Segment<Y> s = segment<Y>(k[i], k[i + 1]);
+  return madd(s.y, s.slope, v - s.x);
+}
+
+// Adds c's program to p in the form its table takes, and returns {form, program index}. Every
+// value starts in start[slot]; a constant's stays there: one key (R3: its one output for every
+// input) or no dataref (R5: it reads 0 for ever).
 template <class Y>
 std::pair<Form, std::uint32_t> add(Programs<Y>& p, const Command& c, std::uint32_t slot, std::vector<Y>& start) {
   const auto& k = c.keys;
-  start.push_back(output<Y>(k.front()));
-  if (k.size() == 1) return {Form::constant, 0};  // R3: its one output for every input
+  start.push_back(value_at<Y>(k, apply_loop(0.0, c.loop)));
+  if (k.size() == 1 || c.dataref == kNoDataref) return {Form::constant, 0};
   if (k.size() == 2 && !(c.loop > 0)) {
     p.linear.push_back({c.dataref, slot, segment<Y>(k[0], k[1])});
     return {Form::linear, static_cast<std::uint32_t>(p.linear.size() - 1)};

@@ -2,6 +2,7 @@
 // visibility for the blocks whose flag can change, frames never here (see
 // evaluator_queries.cpp: only when someone asks).
 #include <algorithm>
+#include <ranges>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,35 @@
 namespace pb::obj8 {
 
 namespace {
+
+// The evaluator's visibility state, as plain pointers: stores of bytes may alias anything, so
+// through members every one of them would reload every pointer.
+struct Flags {
+  std::uint8_t* flag;     // EvalTables::flags()
+  std::uint8_t* matched;  // per range
+  std::uint8_t* vis;      // per block
+};
+
+// R7 for each block of `blocks` (parents before children), for these values.
+template <class Blocks>
+void visibility(const detail::EvalTables& t, const Blocks& blocks, std::span<const double> values, Flags f) {
+  const detail::VisBlock* vb = t.vis.data();
+  const detail::Range* ranges = t.ranges.data();
+  const std::uint32_t after = t.flag_after(0);
+  for (BlockIndex b : blocks) {
+    const detail::VisBlock& v = vb[b];
+    std::uint8_t vis = f.flag[v.start_from];  // R7: the parent's flag as it stands at ANIM_begin
+    f.flag[b] = vis;
+    for (std::uint32_t i = v.begin; i < v.end; ++i) {
+      bool m = ranges[i].matches(values);
+      f.matched[i] = m;
+      if (m) vis = ranges[i].show;  // later commands win
+      f.flag[after + i] = vis;
+    }
+    f.vis[b] = vis;
+  }
+}
+
 // Stores v in slot; true if that changed it (NaN always counts as a change).
 template <class Y>
 bool update(Y& slot, const Y& v) {
@@ -35,7 +65,7 @@ Evaluator::Evaluator(const AnimModel& model) : model_(&model), tables_(std::make
   seed_epoch_.assign(nb, 0);
   // Every dataref at 0; every block's flag once (evaluate_all redoes only those that can change).
   evaluate_all({});
-  for (BlockIndex b = 0; b < nb; ++b) block_visibility(b, {});
+  visibility(t, std::views::iota(BlockIndex{0}, static_cast<BlockIndex>(nb)), {}, {flag_.data(), matched_.data(), vis_.data()});
 }
 
 Vec3 Evaluator::value(std::uint32_t c) const {
@@ -47,25 +77,11 @@ Vec3 Evaluator::value(std::uint32_t c) const {
   }
 }
 
-void Evaluator::block_visibility(BlockIndex b, std::span<const double> values) {
-  const detail::EvalTables& t = *tables_;
-  const detail::VisBlock& v = t.vis[b];
-  bool vis = flag_[v.start_from] != 0;  // R7: the parent's flag as it stands at ANIM_begin
-  flag_[b] = vis;
-  for (std::uint32_t i = v.begin; i < v.end; ++i) {
-    bool m = t.ranges[i].matches(values);
-    matched_[i] = m;
-    if (m) vis = t.ranges[i].show;  // later commands win
-    flag_[t.flag_after(i)] = vis;
-  }
-  vis_[b] = vis;
-}
-
 void Evaluator::evaluate_all(std::span<const double> values) {
   const detail::EvalTables& t = *tables_;
   t.angles.evaluate(values, angle_);
   t.offsets.evaluate(values, offset_);
-  for (BlockIndex b : t.vis_dynamic) block_visibility(b, values);
+  visibility(t, t.vis_dynamic, values, {flag_.data(), matched_.data(), vis_.data()});
 }
 
 std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefId> changed,
@@ -113,7 +129,7 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
       bool vis_changed = false;
       if (t.vis[b].dynamic) {
         std::uint8_t before = vis_[b];
-        block_visibility(b, values);
+        visibility(t, std::span<const BlockIndex>(&b, 1), values, {flag_.data(), matched_.data(), vis_.data()});
         vis_changed = vis_[b] != before;
       }
       if (frame_changed || vis_changed) changed_.push_back(b);
