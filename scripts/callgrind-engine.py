@@ -5,7 +5,9 @@ build machine has no hardware counters, and its times move with the other builde
 
 For each model it runs that model's two benchmarks under callgrind, collecting only inside the
 benchmark function, and divides the inclusive instructions of the measured function
-(Evaluator::evaluate_all, interpolate_only) by its calls and by the model's commands.
+(Evaluator::evaluate_all, interpolate_only) by its calls and by the model's commands; then the
+incremental pass's instructions per call (Evaluator::evaluate_changed, one dataref of 1,000)
+beside a full evaluation of that model.
 
     scripts/callgrind-engine.py [BUILD_DIR]      (default build-rel; needs valgrind)
 """
@@ -48,6 +50,7 @@ def main():
         sys.exit(f"no {bench}: build the bench_engine target first")
     if not shutil.which("valgrind"):
         sys.exit("valgrind is not installed (apt-get install valgrind)")
+    full_per_call = float("nan")
     print(f"{'model':28} {'measured':16} {'commands':>8} {'calls':>7} {'Ir/command':>11}")
     with tempfile.TemporaryDirectory() as tmp:
         for model in MODELS:
@@ -70,6 +73,16 @@ def main():
                 print(f"{model:28} {kind:16} {commands:8} {calls:7} {per[kind]:11.1f}")
             if len(per) == 2:
                 print(f"{model:28} {'ratio':16} {'':8} {'':7} {per['FullEval'] / per['InterpolateOnly']:10.2f}x")
+            if model == "1000BlocksOneRefEach" and "FullEval" in per:
+                full_per_call = per["FullEval"] * commands
+        name = "BM_Incremental_OneOf1000Refs"
+        profile = Path(tmp) / f"{name}.cg"
+        subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={profile}", f"--toggle-collect=*{name}*",
+                        str(bench), f"--benchmark_filter=^{name}$", "--benchmark_min_time=0.02"],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        calls, ir = calls_and_ir(profile, "Evaluator::evaluate_changed(")
+        print(f"\nincremental, 1 of 1,000 datarefs: {ir / calls:.0f} Ir per call vs full {full_per_call:.0f}: "
+              f"{full_per_call / (ir / calls):.0f}x")
 
 
 if __name__ == "__main__":

@@ -148,11 +148,10 @@ class Evaluator {
   std::vector<std::uint8_t> flag_;          // visibility flags along the file (EvalTables::flags())
   std::vector<std::uint8_t> vis_;           // per block: flag after its own commands (R9)
   // Scratch of evaluate_changed, sized at construction so that it never allocates.
-  std::vector<BlockIndex> seeds_, changed_;
+  std::vector<BlockIndex> seeds_, changed_;  // one slot per block; the first n are used
   std::vector<std::uint32_t> seed_epoch_;
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint8_t> cum_changed_;   // per command: it or an earlier own one (or the start) changed
-  std::vector<std::uint8_t> start_changed_; // per block
+  std::vector<std::uint8_t> mark_;           // change marks (EvalTables::marks())
 };
 
 }  // namespace pb::obj8

@@ -123,6 +123,17 @@ EvalTables::EvalTables(const AnimModel& model) {
   for (std::size_t b = bl.size(); b-- > 0;)
     if (BlockIndex p = bl[b].parent; p != kNoBlock) subtree_end[p] = std::max(subtree_end[p], subtree_end[b]);
 
+  own_begin.assign(bl.size() + 1, 0);
+  frame_from.assign(bl.size(), kNone);
+  for (std::size_t b = 0; b < bl.size(); ++b) {
+    own.insert(own.end(), bl[b].commands.begin(), bl[b].commands.end());
+    own_begin[b + 1] = static_cast<std::uint32_t>(own.size());
+    if (BlockIndex p = bl[b].parent; p != kNoBlock) {
+      std::uint32_t k = bl[b].parent_commands_before;
+      frame_from[b] = k == 0 ? start_mark(p) : bl[p].commands[k - 1];
+    }
+  }
+
   // dataref -> blocks whose own commands read it (each block once per dataref).
   std::size_t ids = 0;
   for (const auto& c : cmds)

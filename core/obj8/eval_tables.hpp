@@ -148,10 +148,18 @@ struct EvalTables {
   std::uint32_t flag_shown() const { return blocks + static_cast<std::uint32_t>(ranges.size()); }
   std::uint32_t flags() const { return flag_shown() + 1; }
 
-  // Incremental evaluation.
+  // Incremental evaluation. Change marks: [0, commands) "this command or an earlier own one
+  // (or the block's start) changed the frame", then [commands, commands + blocks) "the block's
+  // start frame changed".
   std::vector<std::uint32_t> subtree_end;   // per block: one past its last descendant
   std::vector<std::uint32_t> reader_begin;  // CSR: dataref id -> blocks whose own commands read it
   std::vector<BlockIndex> readers;
+  std::vector<std::uint32_t> own_begin;     // CSR: block -> its own commands, in file order
+  std::vector<std::uint32_t> own;
+  std::vector<std::uint32_t> frame_from;    // per block: the mark its start frame follows (R8:
+                                            // its parent's at the point it began); top level: unused
+  std::uint32_t start_mark(BlockIndex b) const { return static_cast<std::uint32_t>(command.size()) + b; }
+  std::uint32_t marks() const { return start_mark(blocks); }
 
   explicit EvalTables(const AnimModel& model);
 };

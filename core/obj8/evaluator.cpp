@@ -58,10 +58,9 @@ Evaluator::Evaluator(const AnimModel& model) : model_(&model), tables_(std::make
   matched_.assign(t.ranges.size(), 0);
   flag_.assign(t.flags(), 1);
   vis_.assign(nb, 1);
-  cum_changed_.assign(model.commands.size(), 0);
-  start_changed_.assign(nb, 0);
-  seeds_.reserve(nb);
-  changed_.reserve(nb);
+  mark_.assign(t.marks(), 0);
+  seeds_.assign(nb, 0);
+  changed_.assign(nb, 0);
   seed_epoch_.assign(nb, 0);
   // Every dataref at 0; every block's flag once (evaluate_all redoes only those that can change).
   evaluate_all({});
@@ -86,56 +85,68 @@ void Evaluator::evaluate_all(std::span<const double> values) {
 
 std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefId> changed,
                                                         std::span<const double> values) {
+  const detail::EvalTables& t = *tables_;
   if (++epoch_ == 0) {  // wrapped: old stamps could collide
     std::fill(seed_epoch_.begin(), seed_epoch_.end(), 0);
     epoch_ = 1;
   }
-  seeds_.clear();
-  changed_.clear();
+  // The blocks whose own commands read a changed dataref, once each, in file order.
+  BlockIndex* seeds = seeds_.data();
+  std::uint32_t* stamp = seed_epoch_.data();
+  const std::uint32_t epoch = epoch_;
+  std::size_t n_seeds = 0;
   for (DatarefId id : changed)
     for (BlockIndex b : blocks_reading(id))
-      if (seed_epoch_[b] != epoch_) {
-        seed_epoch_[b] = epoch_;
-        seeds_.push_back(b);
+      if (stamp[b] != epoch) {
+        stamp[b] = epoch;
+        seeds[n_seeds++] = b;
       }
-  std::sort(seeds_.begin(), seeds_.end());
+  if (n_seeds > 1) std::sort(seeds, seeds + n_seeds);
 
-  const auto& blocks = model_->blocks;
-  const detail::EvalTables& t = *tables_;
+  // Plain pointers: the byte stores below may alias anything, members would be reloaded.
+  const detail::CommandSlot* cmd = t.command.data();
+  const std::uint32_t* own = t.own.data();
+  const std::uint32_t* own_begin = t.own_begin.data();
+  const std::uint32_t* frame_from = t.frame_from.data();
+  const std::uint32_t start_mark = t.start_mark(0);
+  std::uint8_t* mark = mark_.data();
+  double* angle = angle_.data();
+  Vec3* offset = offset_.data();
+  BlockIndex* out = changed_.data();
+  std::size_t n_out = 0;
+  const Flags flags{flag_.data(), matched_.data(), vis_.data()};
+
   std::uint32_t covered = 0;  // subtrees are nested or disjoint: skip seeds inside one done
-  for (BlockIndex s : seeds_) {
+  for (std::size_t i = 0; i < n_seeds; ++i) {
+    const BlockIndex s = seeds[i];
     if (s < covered) continue;
     covered = t.subtree_end[s];
     for (BlockIndex b = s; b < covered; ++b) {
-      const Block& blk = blocks[b];
       // A block's frame depends on its parent's commands before its ANIM_begin (R8); inside
       // the subtree the parent was recomputed just before, so its marks are current.
-      bool frame_changed = false;
-      if (b != s) {
-        std::uint32_t k = blk.parent_commands_before;
-        frame_changed = k == 0 ? start_changed_[blk.parent] != 0 : cum_changed_[blocks[blk.parent].commands[k - 1]] != 0;
-      }
-      start_changed_[b] = frame_changed;
-      for (std::uint32_t c : blk.commands) {
-        const detail::CommandSlot& k = t.command[c];
+      bool frame_changed = b != s && mark[frame_from[b]] != 0;
+      mark[start_mark + b] = frame_changed;
+      for (std::uint32_t j = own_begin[b]; j < own_begin[b + 1]; ++j) {
+        const std::uint32_t c = own[j];
+        const detail::CommandSlot& k = cmd[c];
         if (k.form != detail::Form::constant) {
           if (k.kind == CommandKind::rotate)
-            frame_changed |= update(angle_[k.slot], t.angles.compute(k.form, k.program, values));
+            frame_changed |= update(angle[k.slot], t.angles.compute(k.form, k.program, values));
           else
-            frame_changed |= update(offset_[k.slot], t.offsets.compute(k.form, k.program, values));
+            frame_changed |= update(offset[k.slot], t.offsets.compute(k.form, k.program, values));
         }
-        cum_changed_[c] = frame_changed;
+        mark[c] = frame_changed;
       }
       bool vis_changed = false;
       if (t.vis[b].dynamic) {
-        std::uint8_t before = vis_[b];
-        visibility(t, std::span<const BlockIndex>(&b, 1), values, {flag_.data(), matched_.data(), vis_.data()});
-        vis_changed = vis_[b] != before;
+        const std::uint8_t before = flags.vis[b];
+        visibility(t, std::span<const BlockIndex>(&b, 1), values, flags);
+        vis_changed = flags.vis[b] != before;
       }
-      if (frame_changed || vis_changed) changed_.push_back(b);
+      if (frame_changed || vis_changed) out[n_out++] = b;
     }
   }
-  return changed_;
+  return {out, n_out};
 }
 
 std::span<const BlockIndex> Evaluator::blocks_reading(DatarefId id) const {
