@@ -135,7 +135,6 @@ EvalTables::EvalTables(const AnimModel& model) {
   }
 
   // dataref -> blocks whose own commands read it (each block once per dataref).
-  std::size_t ids = 0;
   for (const auto& c : cmds)
     if (c.dataref != kNoDataref) ids = std::max(ids, static_cast<std::size_t>(c.dataref) + 1);
   std::vector<std::vector<BlockIndex>> by_id(ids);

@@ -96,10 +96,14 @@ struct Programs {
     }
   }
 
+  // Every program, into out[slot]. Covered: `values` holds every id a program reads, so no
+  // read needs the R5 check (programs never read kNoDataref: those are constants).
+  template <bool Covered>
   void evaluate(std::span<const double> values, std::vector<Y>& out) const {
-    for (const Linear<Y>& p : linear) out[p.out] = at(p.s, read(values, p.ref));
-    for (const Table<Y>& t : tables) out[t.out] = at(t, read(values, t.ref));
-    for (const Table<Y>& t : looped) out[t.out] = at(t, wrap(read(values, t.ref), t.loop));
+    auto get = [values](DatarefId ref) { return Covered ? values[ref] : read(values, ref); };
+    for (const Linear<Y>& p : linear) out[p.out] = at(p.s, get(p.ref));
+    for (const Table<Y>& t : tables) out[t.out] = at(t, get(t.ref));
+    for (const Table<Y>& t : looped) out[t.out] = at(t, wrap(get(t.ref), t.loop));
   }
 };
 
@@ -154,6 +158,7 @@ struct EvalTables {
   std::vector<std::uint32_t> subtree_end;   // per block: one past its last descendant
   std::vector<std::uint32_t> reader_begin;  // CSR: dataref id -> blocks whose own commands read it
   std::vector<BlockIndex> readers;
+  std::size_t ids = 0;                      // one past the largest dataref id any command reads
   std::vector<std::uint32_t> own_begin;     // CSR: block -> its own commands, in file order
   std::vector<std::uint32_t> own;
   std::vector<std::uint32_t> frame_from;    // per block: the mark its start frame follows (R8:

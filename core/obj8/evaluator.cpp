@@ -78,8 +78,13 @@ Vec3 Evaluator::value(std::uint32_t c) const {
 
 void Evaluator::evaluate_all(std::span<const double> values) {
   const detail::EvalTables& t = *tables_;
-  t.angles.evaluate(values, angle_);
-  t.offsets.evaluate(values, offset_);
+  if (values.size() >= t.ids) {
+    t.angles.evaluate<true>(values, angle_);
+    t.offsets.evaluate<true>(values, offset_);
+  } else {
+    t.angles.evaluate<false>(values, angle_);
+    t.offsets.evaluate<false>(values, offset_);
+  }
   visibility(t, t.vis_dynamic, values, {flag_.data(), matched_.data(), vis_.data()});
 }
 
