@@ -10,35 +10,6 @@ constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
 bool is_showhide(CommandKind k) { return k == CommandKind::show || k == CommandKind::hide; }
 
-double output_as(const Vec3& o, double*) { return o.x; }
-Vec3 output_as(const Vec3& o, Vec3*) { return o; }
-
-template <class Y>
-Y output(const Key& k) {
-  return output_as(k.output, static_cast<Y*>(nullptr));
-}
-
-// The segment from key a to key b (b.input > a.input: keys are sorted and folded, R2).
-template <class Y>
-Segment<Y> segment(const Key& a, const Key& b) {
-  const double dx = b.input - a.input;
-  if constexpr (std::is_same_v<Y, double>) {
-    return {a.input, a.output.x, (b.output.x - a.output.x) / dx};
-  } else {
-    return {a.input, a.output, {(b.output.x - a.output.x) / dx, (b.output.y - a.output.y) / dx, (b.output.z - a.output.z) / dx}};
-  }
-}
-
-// R3 by the formula evaluation uses (Programs::at), for a constant's one value.
-template <class Y>
-Y value_at(const std::vector<Key>& k, double v) {
-  if (k.size() == 1) return output<Y>(k[0]);
-  std::size_t i = 0;
-  for (std::size_t j = 1; j + 1 < k.size(); ++j) i += v >= k[j].input ? 1 : 0;
-  Segment<Y> s = segment<Y>(k[i], k[i + 1]);
-  return madd(s.y, s.slope, v - s.x);
-}
-
 // Adds c's program to p in the form its table takes, and returns {form, program index}. Every
 // value starts in start[slot]; a constant's stays there: one key (R3: its one output for every
 // input) or no dataref (R5: it reads 0 for ever).
@@ -48,13 +19,13 @@ std::pair<Form, std::uint32_t> add(Programs<Y>& p, const Command& c, std::uint32
   start.push_back(value_at<Y>(k, apply_loop(0.0, c.loop)));
   if (k.size() == 1 || c.dataref == kNoDataref) return {Form::constant, 0};
   if (k.size() == 2 && !(c.loop > 0)) {
-    p.linear.push_back({c.dataref, slot, segment<Y>(k[0], k[1])});
+    p.linear.push_back({c.dataref, slot, segment_between<Y>(k[0], k[1])});
     return {Form::linear, static_cast<std::uint32_t>(p.linear.size() - 1)};
   }
   auto& list = c.loop > 0 ? p.looped : p.tables;
   list.push_back({c.dataref, slot, static_cast<std::uint32_t>(p.segments.size()), static_cast<std::uint32_t>(k.size() - 1),
                   c.loop > 0 ? c.loop : 0.0});
-  for (std::size_t i = 0; i + 1 < k.size(); ++i) p.segments.push_back(segment<Y>(k[i], k[i + 1]));
+  for (std::size_t i = 0; i + 1 < k.size(); ++i) p.segments.push_back(segment_between<Y>(k[i], k[i + 1]));
   return {c.loop > 0 ? Form::looped : Form::table, static_cast<std::uint32_t>(list.size() - 1)};
 }
 

@@ -15,9 +15,6 @@
 
 namespace pb::obj8::detail {
 
-// y + s*d for an angle (double) or an offset (Vec3).
-inline double madd(double y, double s, double d) { return y + s * d; }
-inline Vec3 madd(const Vec3& y, const Vec3& s, double d) { return {y.x + s.x * d, y.y + s.y * d, y.z + s.z * d}; }
 inline bool same(double a, double b) { return a == b; }
 inline bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
@@ -26,18 +23,10 @@ inline double read(std::span<const double> values, DatarefId ref) { return ref <
 
 // How a command's value is computed.
 enum class Form : std::uint8_t {
-  constant,  // one key (R3): computed at construction, never again
+  constant,  // one key (R3) or no dataref (R5): computed at construction, never again
   linear,    // two keys, no loop: one segment, extrapolated both ways (R3)
   table,     // three keys or more, no loop
   looped,    // a loop (R4), two keys or more
-};
-
-// R3 on one segment of a table: y + slope*(v - x), slope precomputed from the segment's keys.
-// Outputs are Y: double for a rotation (degrees), Vec3 for a translation.
-template <class Y>
-struct Segment {
-  double x;  // the segment's first key
-  Y y, slope;
 };
 
 // A two-key table with no loop: its one segment and where it reads and writes.
@@ -57,34 +46,16 @@ struct Table {
   double loop;  // R4: > 0 in `looped`, 0 in `tables`
 };
 
-// R3: the segment v falls in: the last whose first key is <= v, or the first below it (the end
-// segments extrapolate). Branch-free over short tables, whose input is anyone's guess.
-template <class Y>
-std::uint32_t segment_of(const Segment<Y>* s, std::uint32_t count, double v) {
-  std::uint32_t i = 0;
-  if (count <= 16) {
-    for (std::uint32_t j = 1; j < count; ++j) i += v >= s[j].x ? 1u : 0u;
-    return i;
-  }
-  std::uint32_t lo = 1, hi = count;  // binary search for the first segment starting above v
-  while (lo < hi) {
-    std::uint32_t mid = lo + (hi - lo) / 2;
-    if (v >= s[mid].x) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo - 1;
-}
-
 template <class Y>
 struct Programs {
   std::vector<Linear<Y>> linear;
   std::vector<Table<Y>> tables, looped;
   std::vector<Segment<Y>> segments;
 
-  Y at(const Segment<Y>& s, double v) const { return madd(s.y, s.slope, v - s.x); }
+  Y at(const Segment<Y>& s, double v) const { return value_on(s, v); }
   Y at(const Table<Y>& t, double v) const {
     const Segment<Y>* s = segments.data() + t.begin;
-    return at(s[segment_of(s, t.count, v)], v);
+    return value_on(s[segment_of(s, t.count, v)], v);
   }
 
   // The value of program i of form f (not constant) for these values.

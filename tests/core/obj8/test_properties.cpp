@@ -1,6 +1,9 @@
 // Properties over randomly generated files: R2 (shuffled keys == sorted), incremental == full
-// after every change of a random sequence, R1 (a static or two-key rotate == its key-table twin).
+// after every change of a random sequence, full == the rules read literally (R3-R7),
+// R1 (a static or two-key rotate == its key-table twin).
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -70,7 +73,7 @@ class Gen {
   std::string table() {
     bool rot = integer(0, 1);
     std::string out = rot ? "ANIM_rotate_begin " + axis() + " " + ref() + "\n" : "ANIM_trans_begin " + ref() + "\n";
-    int keys = integer(1, 6);
+    int keys = integer(1, max_keys);
     for (int k = 0; k < keys; ++k)
       out += rot ? "ANIM_rotate_key " + n(real(-3, 3)) + " " + n(real(-400, 400)) + "\n"
                  : "ANIM_trans_key " + n(real(-3, 3)) + " " + n(real(-1, 1)) + " " + n(real(-1, 1)) + " " + n(real(-1, 1)) + "\n";
@@ -79,6 +82,7 @@ class Gen {
   }
 
   std::mt19937& rng() { return rng_; }
+  int max_keys = 6;  // per key table
 
  private:
   std::mt19937 rng_;
@@ -128,6 +132,93 @@ TEST(Obj8Properties, IncrementalEqualsFullAfterEveryChange) {
       if (HasFatalFailure()) return;
     }
   }
+}
+
+// The rules read literally, from the model, with nothing precomputed: what the evaluator's
+// tables must agree with.
+class Literal {
+ public:
+  Literal(const AnimModel& m, std::span<const double> values) : m_(m), values_(values) {}
+
+  // R5, R4, then R3 by finding the segment and interpolating (or R7's range test, as 0/1).
+  Vec3 value(std::uint32_t c) const {
+    const Command& k = m_.commands[c];
+    double v = k.dataref < values_.size() ? values_[k.dataref] : 0.0;
+    if (k.loop > 0) v -= k.loop * std::floor(v / k.loop), v = v >= k.loop ? 0.0 : v;
+    if (k.kind == CommandKind::show || k.kind == CommandKind::hide) return {k.show_lo <= v && v <= k.show_hi ? 1.0 : 0.0, 0, 0};
+    const auto& keys = k.keys;
+    if (keys.size() == 1) return keys[0].output;
+    std::size_t i = 0;
+    while (i + 2 < keys.size() && v >= keys[i + 1].input) ++i;
+    const Key &a = keys[i], &b = keys[i + 1];
+    double t = (v - a.input) / (b.input - a.input);
+    Vec3 out{a.output.x + (b.output.x - a.output.x) * t, a.output.y + (b.output.y - a.output.y) * t,
+             a.output.z + (b.output.z - a.output.z) * t};
+    return k.kind == CommandKind::rotate ? Vec3{out.x, 0, 0} : out;
+  }
+
+  // R7: the flag after the first `count` own commands of block b, from the flag it started with.
+  bool flag(BlockIndex b, std::size_t count) const {
+    const Block& blk = m_.blocks[b];
+    bool vis = blk.parent == kNoBlock || flag(blk.parent, blk.parent_commands_before);
+    for (std::size_t i = 0; i < count; ++i) {
+      const Command& k = m_.commands[blk.commands[i]];
+      if ((k.kind == CommandKind::show || k.kind == CommandKind::hide) && value(blk.commands[i]).x != 0)
+        vis = k.kind == CommandKind::show;
+    }
+    return vis;
+  }
+  bool visible(BlockIndex b) const { return flag(b, m_.blocks[b].commands.size()); }
+
+ private:
+  const AnimModel& m_;
+  std::span<const double> values_;
+};
+
+// R6: within 1e-6 relative; infinities and NaN where the rules give them.
+bool close(double got, double want) {
+  if (std::isnan(want) || std::isinf(want)) return std::isnan(want) ? std::isnan(got) : got == want;
+  return static_cast<bool>(Near(got, want));
+}
+
+TEST(Obj8Properties, FullEqualsTheRulesReadLiterally) {
+  Gen g(16);
+  g.max_keys = 24;  // long tables too (their segment is found by bisection)
+  const double odd[] = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::quiet_NaN(), 0.0, 1e300};
+  for (int file = 0; file < 200; ++file) {
+    std::string text = g.file();
+    Scene s(text);
+    ASSERT_TRUE(s.ok()) << s.messages() << text;
+    Evaluator ev(*s.model);
+    for (int round = 0; round < 8; ++round) {
+      std::vector<double> v(s.names.size());
+      for (double& x : v) x = g.integer(0, 15) == 0 ? odd[g.integer(0, 4)] : g.real(-4, 4);
+      // Sometimes fewer values than datarefs: the rest read 0 (R5), on the checked path.
+      std::span<const double> given(v.data(), round % 3 == 2 ? v.size() / 2 : v.size());
+      ev.evaluate_all(given);
+      Literal rules(*s.model, given);
+      for (std::uint32_t c = 0; c < s.model->commands.size(); ++c) {
+        Vec3 got = ev.command_value(c), want = rules.value(c);
+        ASSERT_TRUE(close(got.x, want.x) && close(got.y, want.y) && close(got.z, want.z))
+            << "command line " << s.model->commands[c].line << " got " << got.x << " " << got.y << " " << got.z << " want "
+            << want.x << " " << want.y << " " << want.z << "\n" << text;
+      }
+      for (BlockIndex b = 0; b < s.model->blocks.size(); ++b)
+        ASSERT_EQ(ev.visible(b), rules.visible(b)) << "block line " << s.model->blocks[b].line << "\n" << text;
+    }
+  }
+}
+
+TEST(Obj8Properties, CopiesShareTablesNotState) {
+  Scene s(block("ANIM_rotate 0 0 1 0 90 0 1 t\nANIM_hide 0.5 1 t"));
+  Evaluator a = s.evaluate({{"t", 0.25}});
+  Evaluator b = a;
+  b.evaluate_all(s.values({{"t", 0.75}}));
+  EXPECT_TRUE(Near(a.rotation_about(0, {0, 0, 1}), 22.5));
+  EXPECT_TRUE(a.visible(0));
+  EXPECT_TRUE(Near(b.rotation_about(0, {0, 0, 1}), 67.5));
+  EXPECT_FALSE(b.visible(0));
 }
 
 TEST(Obj8Properties, R2_ShuffledKeysEqualSorted) {
