@@ -56,6 +56,7 @@ TEST(Obj8NoAllocation, EvaluateAllAndChangedAllocateNothing) {
   for (int round = 0; round < 50; ++round) {
     for (auto& x : v) x += 0.1;
     ev.evaluate_all(v);
+    ev.evaluate_all(std::span<const double>(v).first(v.size() / 2));  // the rest read 0 (R5): the checked path
     for (auto& x : v) x -= 0.07;
     reported += ev.evaluate_changed(all, v).size();
     DatarefId one[] = {static_cast<DatarefId>(round % all.size()), 12345, kNoDataref};
