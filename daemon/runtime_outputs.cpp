@@ -31,6 +31,7 @@ double PanelRuntime::source_value(const Output& out) const {
 }
 
 void PanelRuntime::update_output(Output& out, double t) {
+  if (out.under_test) return;  // the console drives it until end_test()
   // Rest first, then the target: a target computed from values that are not all fresh is
   // recorded by a resting chain, never shown.
   rest_or_track(out, t);
@@ -43,6 +44,10 @@ void PanelRuntime::update_output(Output& out, double t) {
 void PanelRuntime::rest_or_track(Output& out, double t) {
   out.waiting = stopping_ || !fresh_.all_fresh(out.deps);
   if (!out.waiting) return;  // unparked in update_output(), once the fresh target is set
+  rest(out, t);
+}
+
+void PanelRuntime::rest(Output& out, double t) {
   if (stopping_) return out.chain.park(t);
   // Just reloaded, and its values are only not measured yet (none went stale): it stays where
   // the previous panel left it while the new drivers deliver their first samples.
@@ -54,6 +59,7 @@ void PanelRuntime::rest_or_track(Output& out, double t) {
 }
 
 void PanelRuntime::drive(Output& out, double t) {
+  if (out.under_test) return;
   auto v = out.chain.advance(t);
   Device& d = *devices_[out.device];
   // A device that is not there still gets the latest value: it sends it when it is back (and
@@ -172,6 +178,7 @@ void PanelRuntime::begin_stop(double budget, std::function<void()> done) {
   if (!started_ || stopping_) return;
   // Park values are written last: the device rests where a stopped panel belongs, reached at
   // each output's own slew (a needle does not jump at stop), within the budget.
+  end_all_tests();
   const double t = now();
   stopping_ = true;
   stop_phase_ = StopPhase::slewing;
@@ -246,6 +253,7 @@ void PanelRuntime::finish_stop() {
 }
 
 std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
+  end_all_tests();
   std::map<std::string, Position> positions;
   for (const auto& out : outputs_)
     if (out->chain.position_known()) positions[out->spec->to.text()] = {out->chain.position(), out->chain.device_value()};
