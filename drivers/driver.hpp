@@ -19,6 +19,12 @@
 // release(channel) asks an output to stop driving (servo pulse off, stepper coils off) where it
 // is; the next write() drives it again. The daemon calls it after a park value was written to
 // an output whose panel entry says `off_when_parked: true`.
+// set_zero(channel) makes where the output is now its zero: the device's own idea of its
+// position is set, nothing moves (the web console's "set zero", for a gauge stepper whose
+// needle rests a little off the dial's zero after homing, or one with no end stop). Only a
+// family that keeps a position (the stepper) does anything; everywhere else it is a no-op that
+// returns false. The position is the driver's own (a stepper keeps it in DriverMemory), so it
+// holds across a reload; a restart homes again.
 // Samples and state changes are delivered to DriverEvents on the loop thread. A driver that
 // reads several channels at one moment (a HID report, a CAN read burst, a Modbus reply, a sim
 // tick) delivers them as one batch (on_samples): the daemon applies them all, then evaluates
@@ -115,6 +121,7 @@ class Driver {
   virtual void write(ChannelId channel, double value) = 0;
   virtual void flush() {}
   virtual void release(ChannelId /*channel*/) {}
+  virtual bool set_zero(ChannelId /*channel*/) { return false; }
   virtual void stop() = 0;
 
   virtual DeviceState state() const = 0;

@@ -343,6 +343,23 @@ void StepperDriver::release(ChannelId channel) {
   i.wake.notify_all();
 }
 
+bool StepperDriver::set_zero(ChannelId channel) {
+  auto& i = *impl_;
+  std::lock_guard g(i.mutex);
+  if (channel >= i.motors.size()) return false;
+  auto& m = i.motors[channel];
+  // Where the gear sits in its backlash stays as it is: only the count is renamed.
+  const int slack = m.motion.slack();
+  m.motion.set_position(0, slack);
+  if (i.memory) {
+    i.memory->put(i.key(m), 0);
+    i.memory->put(i.key(m) + "/slack", slack);
+  }
+  i.changed = true;
+  i.wake.notify_all();
+  return true;
+}
+
 void StepperDriver::stop() {
   auto& i = *impl_;
   if (!i.started || i.stopped) return;

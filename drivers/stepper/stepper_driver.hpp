@@ -11,6 +11,9 @@
 //   write()    the latest target per motor wins (under the device's mutex); the worker re-plans
 //              at its next step (within one step interval) or at once when at rest.
 //   release()  coils off (enable inactive) as soon as the motor is at rest; position kept.
+//   set_zero() the step position where the motor is becomes 0 (the needle does not move; a
+//              move under way stops where it is), the target too; remembered at once
+//              (DriverMemory), so a reload keeps it, a restart homes against the stop again.
 //   stop()     lets the motors finish their moves (up to 5 s, the park values were written just
 //              before), stops and joins the worker, turns the coils off, then remembers the
 //              exact step position of every motor that is homed and at rest; a motor stopped
@@ -49,6 +52,7 @@ class StepperDriver final : public drivers::Driver {
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double degrees) override;
   void release(drivers::ChannelId channel) override;
+  bool set_zero(drivers::ChannelId channel) override;
   void stop() override;
 
   drivers::DeviceState state() const override;

@@ -109,6 +109,59 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
   EXPECT_EQ(memory->get("steppers/asi"), 30.0);
 }
 
+TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloadKeepsIt) {
+  auto lines = bench.lines("asi");
+  {
+    auto a = make(settings());
+    a->bind_output("asi");
+    a->start(loop, events);
+    ASSERT_TRUE(settled(*a));
+    a->write(0, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
+    ASSERT_TRUE(until([&] { return a->status("asi")->position == 6 && a->status("asi")->at_rest; }));
+    const long net = lines->net;
+    EXPECT_TRUE(a->set_zero(0));
+    EXPECT_FALSE(a->set_zero(7));  // no such motor
+    auto s = a->status("asi");
+    EXPECT_EQ(s->position, 0);
+    EXPECT_EQ(s->target, 0);
+    EXPECT_TRUE(s->homed);
+    EXPECT_EQ(memory->get("steppers/asi"), 0.0);  // remembered at once
+    EXPECT_EQ(lines->net, net);                    // nothing moved
+    a->write(0, 10.0);  // 30 steps up from the new zero
+    ASSERT_TRUE(until([&] { return a->status("asi")->position == 30 && a->status("asi")->at_rest; }));
+    EXPECT_EQ(lines->net, net + 30);
+    a->write(0, 0.0);
+    a->stop();
+    EXPECT_EQ(memory->get("steppers/asi"), 0.0);
+    EXPECT_EQ(lines->net, net);  // back on the mark, not on the stop
+  }
+  // The next driver (a reload) starts from the new zero: no homing, 0 is the mark.
+  const long down_before = lines->down;
+  auto b = make(settings());
+  b->bind_output("asi");
+  b->start(loop, events);
+  EXPECT_EQ(b->status("asi")->position, 0);
+  b->write(0, 1.0);
+  ASSERT_TRUE(until([&] { return b->status("asi")->position == 3 && b->status("asi")->at_rest; }));
+  EXPECT_EQ(lines->down, down_before);
+  b->stop();
+}
+
+TEST(StepperContract, OtherFamiliesHaveNoZeroToSet) {
+  // The default of the contract: a no-op that says so.
+  struct Plain : drivers::Driver {
+    drivers::BindResult bind_input(std::string_view) override { return "none"; }
+    drivers::BindResult bind_output(std::string_view) override { return drivers::ChannelId(0); }
+    void start(boost::asio::io_context&, drivers::DriverEvents&) override {}
+    void write(drivers::ChannelId, double) override {}
+    void stop() override {}
+    drivers::DeviceState state() const override { return drivers::DeviceState::online; }
+    drivers::Counters counters() const override { return {}; }
+    std::vector<drivers::ChannelInfo> channels() const override { return {}; }
+  } plain;
+  EXPECT_FALSE(plain.set_zero(0));
+}
+
 TEST_F(StepperDriverTest, BacklashSlackIsRememberedToo) {
   auto lines = bench.lines("asi");
   {
