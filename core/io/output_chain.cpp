@@ -26,6 +26,8 @@ OutputChain::OutputChain(OutputParams p) : p_(std::move(p)) {
   if (p_.limits && (*p_.limits)[0] > (*p_.limits)[1]) std::swap((*p_.limits)[0], (*p_.limits)[1]);
   if (p_.park && !std::isfinite(*p_.park)) p_.park.reset();
   if (p_.calibrate.invertible()) inverse_ = p_.calibrate.inverse();
+  device_rate_ = max_device_rate();
+  if (device_rate_ && *device_rate_ <= 0) device_rate_.reset();  // a flat table: nothing to slew
   if (p_.park) {
     // The device rests where the last stop parked it.
     position_ = *p_.park;
@@ -60,6 +62,17 @@ void OutputChain::move_to(double t) {
     time_known_ = true;
   }
   if (!known_) return;
+  if (excess_ != 0) {
+    // First the way the table cannot express, at the device rate; what is left of dt moves
+    // the position (so the device never moves faster than max_device_rate()).
+    const double step = *device_rate_ * dt;
+    if (std::fabs(excess_) > step) {
+      excess_ -= std::copysign(step, excess_);
+      return;
+    }
+    dt -= std::fabs(excess_) / *device_rate_;
+    excess_ = 0;
+  }
   const double g = goal();
   if (p_.slew <= 0) {
     position_ = g;
@@ -119,6 +132,7 @@ void OutputChain::unpark(double t) {
 
 void OutputChain::arrive(double t) {
   move_to(t);
+  excess_ = 0;
   if (known_) position_ = goal();
 }
 
@@ -126,6 +140,7 @@ void OutputChain::set_position(double from_units) {
   if (!std::isfinite(from_units)) return;
   position_ = from_units;
   known_ = true;
+  excess_ = 0;
   if (rest_ != Rest::tracking) hold_ = from_units;
   // The device may have lost its command (reconnect): the next advance() writes the value of
   // where it is, and slews on from there.
@@ -134,8 +149,23 @@ void OutputChain::set_position(double from_units) {
 
 bool OutputChain::set_device_position(double device_units) {
   if (!inverse_ || !std::isfinite(device_units)) return false;
-  set_position(inverse_->eval(device_units));
+  if (p_.limits) device_units = std::clamp(device_units, (*p_.limits)[0], (*p_.limits)[1]);
+  set_position(inverse_->eval(device_units));  // the inverse is clamped to the table's ends
+  take_back(device_units);
   return true;
+}
+
+void OutputChain::resume_from_device(double device_units) {
+  if (!std::isfinite(device_units) || set_device_position(device_units) || !known_) return;
+  if (p_.limits) device_units = std::clamp(device_units, (*p_.limits)[0], (*p_.limits)[1]);
+  set_position(position_);
+  take_back(device_units);
+}
+
+void OutputChain::take_back(double device_units) {
+  excess_ = device_units - to_device(position_);
+  // Without a slew nothing slews: the device goes where the position says at once.
+  if (!device_rate_ || std::fabs(excess_) <= 1e-9 * std::max(1.0, std::fabs(device_units))) excess_ = 0;
 }
 
 std::optional<double> OutputChain::park_device_value() const {
@@ -154,12 +184,12 @@ std::optional<double> OutputChain::max_device_rate() const {
   return p_.slew * slope;
 }
 
-bool OutputChain::settling() const { return known_ && position_ != goal(); }
+bool OutputChain::settling() const { return known_ && (position_ != goal() || excess_ != 0); }
 
 std::optional<double> OutputChain::advance(double t) {
   move_to(t);
   if (!known_) return std::nullopt;
-  device_ = to_device(position_);
+  device_ = to_device(position_) + excess_;
   if (ever_written_ && device_ == written_) return std::nullopt;
   if (last_clamped_) ++clamps_;
   ever_written_ = true;

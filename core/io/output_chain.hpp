@@ -36,6 +36,11 @@
 // (or set_device_position() when the driver reports device units) so the device never jumps;
 // set_position() also makes the next advance() write the device value of that position (the
 // device may have lost its command while disconnected).
+// A device value the calibration cannot reach (beyond the ends of its table: the web
+// console's test mode drives a servo past a guessed table, or a reload brings a narrower
+// one) is not jumped from either: the position goes to the nearest end of the table and the
+// rest of the way (device units) is taken back first, at max_device_rate(), before the
+// position slews on. So the device moves at most max_device_rate() all along.
 //
 // Driving it: the runtime calls advance(t) after every set_target()/park()/unpark() and from a
 // timer while settling(); advance() returns the device value to write when it changed.
@@ -74,9 +79,14 @@ class OutputChain {
 
   // Where the device is now, in `from` units: the chain slews from here; nothing is written.
   void set_position(double from_units);
-  // The same in device units (through the inverse of calibrate). False when calibrate is not
-  // invertible (then nothing changes).
+  // The same in device units (through the inverse of calibrate, clamped to its table; what
+  // the table cannot reach is slewed back in device units, see above). False when calibrate
+  // is not invertible (then nothing changes).
   bool set_device_position(double device_units);
+  // The device was driven from outside the chain and is at `device_units` now: as
+  // set_device_position() where calibrate is invertible, else the position stays where it is
+  // and the difference is slewed back in device units. Nothing when no position is known.
+  void resume_from_device(double device_units);
 
   // Moves the position on to time t; returns the device value to write when it differs from
   // the last one returned (always, the first time a position is known).
@@ -86,6 +96,8 @@ class OutputChain {
   double target() const { return goal(); }  // where the position is heading (from units)
   double position() const { return position_; }  // in from units
   double device_value() const { return device_; }  // device units, after limits
+  // Device units still to take back before the position moves (see set_device_position()).
+  double device_excess() const { return excess_; }
   bool position_known() const { return known_; }
 
   // For the recording and its checker: the park value in device units (none without one), and
@@ -104,6 +116,7 @@ class OutputChain {
   double goal() const;  // where the position is heading now
   double to_device(double from_units);
   void move_to(double t);
+  void take_back(double device_units);  // the excess of `device_units` over the position's value
 
   OutputParams p_;
   std::optional<PiecewiseLinear> inverse_;
@@ -112,6 +125,8 @@ class OutputChain {
   double position_ = 0.0;     // from units
   double device_ = 0.0;       // device value of position_ (after limits)
   double written_ = 0.0;      // last device value returned by advance()
+  double excess_ = 0.0;       // device units beyond the position's value, taken back first
+  std::optional<double> device_rate_;  // max_device_rate(), once
   double last_t_ = 0.0;
   bool time_known_ = false;
   bool known_ = false;        // position known

@@ -213,6 +213,78 @@ TEST(OutputChain, SetDevicePositionFailsWithoutAnInverse) {
   EXPECT_FALSE(out.position_known());
 }
 
+TEST(OutputChain, ADeviceValueBeyondTheTableIsSlewedBackInDeviceUnitsFirst) {
+  // The console's test mode left a servo at 2100 us, past the table's 2000 us end: the chain
+  // does not jump to 2000, it comes back at its device rate (100 units/s x 10 us/unit =
+  // 1000 us/s), then slews on in from units toward its target.
+  OutputParams p;
+  p.slew = 100;
+  p.calibrate = table({{0, 1000}, {100, 2000}});
+  p.limits = {{900, 2100}};
+  auto out = make(p);
+  out.set_target(50, 0);
+  out.advance(0);
+  ASSERT_TRUE(out.set_device_position(2100));
+  EXPECT_DOUBLE_EQ(out.position(), 100);  // the nearest end of the table
+  EXPECT_DOUBLE_EQ(out.device_excess(), 100);
+  EXPECT_TRUE(out.settling());
+  EXPECT_DOUBLE_EQ(*out.advance(0), 2100);  // no jump
+  EXPECT_DOUBLE_EQ(*out.advance(0.05), 2050);
+  EXPECT_DOUBLE_EQ(out.position(), 100);  // the position waits for the excess
+  // 0.1 s in: the excess is gone; the remaining 0.05 s moved the position 5 units.
+  EXPECT_DOUBLE_EQ(*out.advance(0.15), 1950);
+  EXPECT_DOUBLE_EQ(out.position(), 95);
+  EXPECT_DOUBLE_EQ(out.device_excess(), 0);
+  double last = 1950, t = 0.15;
+  while (out.settling()) {
+    t += 0.004;
+    auto v = out.advance(t);
+    ASSERT_TRUE(v);
+    EXPECT_LE(std::fabs(*v - last), 1000 * 0.004 + 1e-9);
+    last = *v;
+  }
+  EXPECT_DOUBLE_EQ(last, 1500);
+}
+
+TEST(OutputChain, ABeyondTheTableValueIsHeldWithinTheLimitsAndWithoutASlewJumps) {
+  OutputParams p;
+  p.calibrate = table({{0, 1000}, {100, 2000}});
+  p.limits = {{900, 2100}};
+  auto fast = make(p);  // no slew: the device goes where the position says at once
+  ASSERT_TRUE(fast.set_device_position(2500));
+  EXPECT_DOUBLE_EQ(fast.device_excess(), 0);
+  EXPECT_DOUBLE_EQ(*fast.advance(0), 2000);
+  p.slew = 100;
+  auto slewed = make(p);
+  ASSERT_TRUE(slewed.set_device_position(2500));  // past the limits: from the limit
+  EXPECT_DOUBLE_EQ(*slewed.advance(0), 2100);
+  slewed.arrive(0);  // a stop out of time: at the goal at once, nothing left to take back
+  EXPECT_DOUBLE_EQ(slewed.device_excess(), 0);
+}
+
+TEST(OutputChain, ResumeFromDeviceSlewsBackWhereTheTableHasNoInverse) {
+  OutputParams p;
+  p.slew = 10;
+  p.calibrate = table({{0, 1000}, {50, 1500}, {100, 1000}});
+  auto out = make(p);
+  out.set_target(50, 0);
+  out.advance(0);  // at 1500
+  out.resume_from_device(1300);  // the device was driven to 1300 from outside
+  EXPECT_DOUBLE_EQ(out.position(), 50);
+  EXPECT_DOUBLE_EQ(*out.advance(0), 1300);
+  EXPECT_DOUBLE_EQ(*out.advance(0.5), 1350);  // 10 units/s x 10 us/unit
+  EXPECT_DOUBLE_EQ(*out.advance(2), 1500);
+  EXPECT_FALSE(out.settling());
+  OutputParams q;
+  q.calibrate = table({{0, 1000}, {100, 1000}});  // flat: no device rate
+  q.slew = 10;
+  auto flat = make(q);
+  flat.set_target(10, 0);
+  flat.advance(0);
+  flat.resume_from_device(1200);
+  EXPECT_DOUBLE_EQ(flat.device_excess(), 0);
+}
+
 TEST(OutputChain, TimeGoingBackwardsMovesNothing) {
   OutputParams p;
   p.slew = 10;
