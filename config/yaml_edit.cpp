@@ -308,6 +308,61 @@ std::optional<std::string> YamlEditor::append(const YamlPath& path,
   return std::nullopt;
 }
 
+std::optional<std::string> YamlEditor::insert(const YamlPath& path, std::size_t index,
+                                              const std::vector<std::pair<std::string, std::string>>& entry) {
+  if (entry.empty()) return "insert: an empty entry";
+  Impl im{text_, bom_};
+  const auto where = path_text(path) + "[" + std::to_string(index) + "]";
+  try {
+    const YAML::Node root = YAML::Load(text_);
+    const auto found = walk(root, path, path.size());
+    if (!found || found->IsNull() || (found->IsSequence() && index == found->size())) return append(path, entry);
+    const YAML::Node& seq = *found;
+    if (!seq.IsSequence()) return "insert " + where + ": " + path_text(path) + " is not a list";
+    if (index > seq.size())
+      return "insert " + where + ": the list has " + std::to_string(seq.size()) + " entries (insert at 0.." +
+             std::to_string(seq.size()) + ")";
+    const YAML::Node item = seq[index];
+    if (item.IsNull()) return "insert " + where + ": an empty item has no place to insert before";
+    const std::size_t s = im.start(item);
+    if (flow_parent(seq)) {
+      std::string flow = "{ ";
+      for (std::size_t i = 0; i < entry.size(); ++i) flow += (i ? ", " : "") + entry[i].first + ": " + entry[i].second;
+      edits_.push_back({s, 0, flow + " }, "});
+      return std::nullopt;
+    }
+    // The item's dash, alone on the start of its line (after the indentation).
+    std::size_t dash = s;
+    while (dash > 0 && is_space(text_[dash - 1])) --dash;
+    if (dash == 0 || text_[dash - 1] != '-') return "insert " + where + ": the item does not start with '- '";
+    --dash;
+    std::size_t line = dash;
+    while (line > 0 && text_[line - 1] != '\n') --line;
+    for (std::size_t i = line; i < dash; ++i)
+      if (!is_space(text_[i])) return "insert " + where + ": the item does not start its own line";
+    const std::size_t column = dash - line;
+    // Comment lines right above it, at the dashes' column, describe it: the entry goes above them.
+    while (line > 0) {
+      std::size_t prev = line - 1;
+      while (prev > 0 && text_[prev - 1] != '\n') --prev;
+      std::size_t j = prev;
+      while (j < line - 1 && is_space(text_[j])) ++j;
+      if (j - prev != column || text_[j] != '#') break;
+      line = prev;
+    }
+    const std::string indent(column, ' ');
+    std::string lines;
+    for (std::size_t i = 0; i < entry.size(); ++i)
+      lines += indent + (i ? "  " : "- ") + entry[i].first + ": " + entry[i].second + "\n";
+    edits_.push_back({line, 0, lines});
+  } catch (const Failure& f) {
+    return "insert " + where + ": " + f.why;
+  } catch (const YAML::Exception& ex) {
+    return "insert " + where + ": " + ex.msg;
+  }
+  return std::nullopt;
+}
+
 std::string YamlEditor::result() const {
   auto sorted = edits_;
   std::stable_sort(sorted.begin(), sorted.end(), [](const Edit& a, const Edit& b) { return a.pos < b.pos; });

@@ -1,6 +1,6 @@
 #pragma once
 // In-place edits of a YAML text: a value replaced, a key added to a mapping, an entry appended
-// to a sequence, and every other byte of the file kept as it was (comments, order, layout,
+// to a sequence or inserted into it, and every other byte of the file kept as it was (comments, order, layout,
 // quoting). The web console saves calibrations with it; a re-dump would lose the user's file.
 //
 // How: the text is parsed with yaml-cpp, whose marks give where each node starts; where it
@@ -42,6 +42,12 @@ class YamlEditor {
   // Appends a mapping entry (key, flow value pairs, in order) to the sequence at `path`; an
   // absent top-level key gets a new block sequence at the end of the file.
   std::optional<std::string> append(const YamlPath& path, const std::vector<std::pair<std::string, std::string>>& entry);
+  // Inserts a mapping entry into the sequence at `path` before its item `index` (the size of
+  // the sequence, or an absent or empty one: appends). In a block list the entry's lines go
+  // before that item, and before the comment lines right above it at the dashes' column
+  // (they describe that item); in a flow list it goes before the item.
+  std::optional<std::string> insert(const YamlPath& path, std::size_t index,
+                                    const std::vector<std::pair<std::string, std::string>>& entry);
 
   const std::string& original() const { return text_; }
   const std::vector<Edit>& edits() const { return edits_; }

@@ -171,6 +171,47 @@ TEST(YamlEdit, AppendsAnEntryToABlockOrFlowListOrANewOne) {
   EXPECT_EQ(null_list.result(), "inputs: [{ from: q/axis.Y }]\npanel: p\n");
 }
 
+TEST(YamlEdit, InsertsAnEntryBeforeAChosenItemAndItsComments) {
+  const std::pair<std::string, std::string> from{"from", "q/button.3"}, to{"to", "sim/b"};
+  const std::string text =
+      "inputs:\n"
+      "  # the lever\n"
+      "  # (left)\n"
+      "  - from: q/axis.Z   # lever\n"
+      "    to: sim/a\n"
+      "    # calibrate it later\n"
+      "  - { from: q/axis.Y, to: sim/y }\n"
+      "\n"
+      "outputs: []\n";
+  auto first = editor(text);
+  ASSERT_FALSE(first.insert({"inputs"}, 0, {from, to}));
+  // Above the comments that describe item 0.
+  EXPECT_EQ(first.result(), "inputs:\n  - from: q/button.3\n    to: sim/b\n" + text.substr(8));
+  auto second = editor(text);
+  ASSERT_FALSE(second.insert({"inputs"}, 1, {from, to}));
+  // A comment deeper than the dashes belongs to the item above it: it stays there.
+  std::string expected = text;
+  expected.insert(expected.find("  - { from: q/axis.Y"), "  - from: q/button.3\n    to: sim/b\n");
+  EXPECT_EQ(second.result(), expected);
+  auto last = editor(text);
+  ASSERT_FALSE(last.insert({"inputs"}, 2, {from, to}));  // the size: appended
+  auto appended = editor(text);
+  ASSERT_FALSE(appended.append({"inputs"}, {from, to}));
+  EXPECT_EQ(last.result(), appended.result());
+  EXPECT_NE(editor(text).insert({"inputs"}, 3, {from}).value_or("").find("has 2 entries (insert at 0..2)"), std::string::npos);
+
+  auto flow = editor("inputs: [{ from: q/axis.Z, to: sim/a }, { from: q/x, to: sim/x }]  # flow\n");
+  ASSERT_FALSE(flow.insert({"inputs"}, 1, {from, to}));
+  EXPECT_EQ(flow.result(), "inputs: [{ from: q/axis.Z, to: sim/a }, { from: q/button.3, to: sim/b }, { from: q/x, to: sim/x }]  # flow\n");
+  auto unindented = editor("inputs:\n# first\n- from: q/a\n  to: sim/a\n");
+  ASSERT_FALSE(unindented.insert({"inputs"}, 0, {from, to}));
+  EXPECT_EQ(unindented.result(), "inputs:\n- from: q/button.3\n  to: sim/b\n# first\n- from: q/a\n  to: sim/a\n");
+  auto none = editor("panel: p\n");
+  ASSERT_FALSE(none.insert({"inputs"}, 0, {from}));
+  EXPECT_EQ(none.result(), "panel: p\ninputs:\n  - from: q/button.3\n");
+  EXPECT_NE(editor("inputs: 3\n").insert({"inputs"}, 0, {from}).value_or("").find("not a list"), std::string::npos);
+}
+
 TEST(YamlEdit, SettingOnePlaceTwiceKeepsTheLastValue) {
   auto e = editor("a: 1\nb: { c: 2 }\n");
   ASSERT_FALSE(e.set({"a"}, "5"));
@@ -208,7 +249,7 @@ TEST(FlowText, QuotesOnlyWhatAPlainScalarWouldNotReadBack) {
 }
 
 // Every example panel and valid fixture: each input and output gets a new calibrate (replaced
-// or added), a new input is appended; the result parses to the same document except exactly
+// or added), a new input is appended and another inserted first; the result parses to the same document except exactly
 // those values, and no byte outside them moved.
 std::vector<fs::path> panels() {
   std::vector<fs::path> out;
@@ -239,6 +280,7 @@ TEST_P(EveryPanel, RoundTripChangesOnlyTheEditedValues) {
   }
   if (before["inputs"] && before["inputs"].IsSequence()) {
     ASSERT_FALSE(e.append({"inputs"}, {{"from", "added/axis.X"}, {"to", "\"sim/added[3]\""}}));
+    ASSERT_FALSE(e.insert({"inputs"}, 0, {{"from", "first/button.1"}, {"to", "sim/first"}}));
   }
   const std::string after = e.result();
   expect_only_edits_changed(e, after);
@@ -256,8 +298,13 @@ TEST_P(EveryPanel, RoundTripChangesOnlyTheEditedValues) {
       if (list[i].IsMap() && list[i]["from"]) list[i]["calibrate"] = YAML::Load("[[1, 2], [3, " + std::to_string(i) + "]]");
     }
   }
-  if (expected["inputs"] && expected["inputs"].IsSequence())
+  if (expected["inputs"] && expected["inputs"].IsSequence()) {
     expected["inputs"].push_back(YAML::Load("{ from: added/axis.X, to: \"sim/added[3]\" }"));
+    YAML::Node inputs(YAML::NodeType::Sequence);
+    inputs.push_back(YAML::Load("{ from: first/button.1, to: sim/first }"));
+    for (const auto& item : expected["inputs"]) inputs.push_back(item);
+    expected["inputs"] = inputs;
+  }
   const YAML::Node got = YAML::Load(after);
   EXPECT_TRUE(same(got, expected)) << GetParam() << " (" << edits << " edits):\n" << after;
 }
