@@ -14,6 +14,9 @@
 //              interval) or at once when at rest. Targets written while the lines are gone are
 //              kept (the latest) and driven once they are back (after homing if steps were lost).
 //   release()  coils off (enable inactive) as soon as the motor is at rest; position kept.
+//   set_zero() the step position where the motor is becomes 0 (the needle does not move; a
+//              move under way stops where it is), the target too; remembered at once
+//              (DriverMemory), so a reload keeps it, a restart homes against the stop again.
 //   stop()     lets the motors finish their moves (up to 5 s, the park values were written just
 //              before), stops and joins the worker, turns the coils off, then remembers the
 //              exact step position of every motor that is homed and at rest; a motor stopped
@@ -53,6 +56,7 @@ class StepperDriver final : public drivers::Driver {
   void write(drivers::ChannelId channel, double degrees) override;
   void flush() override;
   void release(drivers::ChannelId channel) override;
+  bool set_zero(drivers::ChannelId channel) override;
   void stop() override;
 
   drivers::DeviceState state() const override;
