@@ -8,6 +8,8 @@
 #include "drivers/hid/hid_settings.hpp"
 #include "drivers/maestro/maestro_driver.hpp"
 #include "drivers/maestro/maestro_settings.hpp"
+#include "drivers/mobiflight/mobiflight_driver.hpp"
+#include "drivers/mobiflight/mobiflight_settings.hpp"
 #include "drivers/i2c/pca9685_driver.hpp"
 #include "drivers/i2c/pca9685_settings.hpp"
 #include "drivers/modbus/modbus_driver.hpp"
@@ -84,6 +86,14 @@ const std::vector<DriverFamily>& driver_families() {
        },
        [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
          return stepper::make_stepper_driver(device, std::any_cast<const stepper::StepperSettings&>(settings), ctx.memory);
+       }},
+      {"mobiflight", "Arduino board running the MobiFlight firmware (USB serial, CmdMessenger): buttons, encoders, analog, LEDs, servos, steppers, 7-segment modules, LCDs",
+       [](config::MapReader& r) -> std::optional<std::any> {
+         if (auto s = mobiflight::parse_mobiflight_settings(r)) return std::any(std::move(*s));
+         return std::nullopt;
+       },
+       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
+         return mobiflight::make_mobiflight_driver(device, std::any_cast<const mobiflight::MobiFlightSettings&>(settings), ctx.memory);
        }},
   };
   return families;

@@ -362,7 +362,7 @@ std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
   for (const auto& out : outputs_)
     if (out->chain.position_known())
       positions[out->spec->to.text()] = {out->chain.position(), out->chain.device_value()};
-  for (auto& d : devices_) d->driver->stop();
+  for (auto& d : devices_) d->driver->hand_over();  // a device may stay open for the next runtime
   if (tick_timer_) tick_timer_->cancel();
   if (release_timer_) release_timer_->cancel();
   started_ = false;

@@ -14,6 +14,10 @@
 // release(channel) asks an output to stop driving (servo pulse off, stepper coils off) where it
 // is; the next write() drives it again. The daemon calls it after a park value was written to
 // an output whose panel entry says `off_when_parked: true`.
+// Text outputs (a MobiFlight board's 7-segment modules and LCDs; a sim device records them):
+// bind_text_output() and write_text(), ids of their own; the latest text per channel wins.
+// hand_over() replaces stop() on a reload: a driver may leave its device open for the next
+// runtime's driver of the same device (a board that resets whenever its port is opened).
 // Samples and state changes are delivered to DriverEvents on the loop thread.
 #include <chrono>
 #include <cstdint>
@@ -94,6 +98,12 @@ class Driver {
   virtual void write(ChannelId channel, double value) = 0;
   virtual void release(ChannelId /*channel*/) {}
   virtual void stop() = 0;
+  virtual BindResult bind_text_output(std::string_view channel) {
+    return "has no text channel '" + std::string(channel) +
+           "' (text goes to a mobiflight board's segment.NAME or lcd.NAME, or to a sim device)";
+  }
+  virtual void write_text(ChannelId /*channel*/, std::string_view /*text*/) {}
+  virtual void hand_over() { stop(); }
 
   virtual DeviceState state() const = 0;
   virtual Counters counters() const = 0;

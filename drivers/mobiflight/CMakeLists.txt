@@ -1,0 +1,20 @@
+# mobiflight: Arduino boards running the MobiFlight firmware, over their USB serial port.
+# The framing, the command set and the config text are pure (pb_mobiflight_protocol: no I/O,
+# no Asio, no YAML) so their tests and the fuzz target link only them.
+add_library(pb_mobiflight_protocol STATIC cmd_messenger.cpp protocol.cpp board_config.cpp)
+target_include_directories(pb_mobiflight_protocol PUBLIC ${CMAKE_SOURCE_DIR})
+
+# The YAML settings (config::MapReader), the channel names and the output commands; still no I/O.
+add_library(pb_mobiflight_settings STATIC mobiflight_settings.cpp board_channels.cpp output_commands.cpp)
+target_link_libraries(pb_mobiflight_settings PUBLIC pb_mobiflight_protocol pb_config pb_core)
+
+# The driver family: the serial port and the handshake in the Asio loop.
+pb_driver_family(NAME mobiflight
+  SOURCES serial_port.cpp board_session.cpp session_pool.cpp mobiflight_driver.cpp board_probe.cpp
+  LIBS pb_mobiflight_settings)
+
+# The sim twin: a board in process, on a pty's master side, speaking the firmware's protocol
+# (tests and benchmarks; not linked into the daemon).
+add_library(pb_mobiflight_twin STATIC twin/board_twin.cpp)
+target_link_libraries(pb_mobiflight_twin PUBLIC pb_mobiflight_protocol util)
+target_include_directories(pb_mobiflight_twin PUBLIC ${CMAKE_SOURCE_DIR})

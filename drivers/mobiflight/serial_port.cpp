@@ -1,0 +1,175 @@
+#include "drivers/mobiflight/serial_port.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <cerrno>
+#include <cstring>
+#include <optional>
+#include <thread>
+
+namespace pb::mobiflight {
+
+namespace asio = boost::asio;
+
+struct SerialPort::State : std::enable_shared_from_this<State> {
+  asio::io_context& loop;
+  std::string path;
+  std::optional<asio::posix::stream_descriptor> stream;
+  std::string outbox;  // bytes the tty did not take yet
+  bool write_waiting = false;
+  SerialPort* owner = nullptr;
+
+  State(asio::io_context& l, std::string p) : loop(l), path(std::move(p)) {}
+
+  bool open(std::string* why) {
+    auto fail = [&](const std::string& w) {
+      if (why) *why = "port " + path + ": " + w;
+      return false;
+    };
+    const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return fail(std::strerror(errno));
+    // One user of a board at a time: another panelbridge (or `devices`) holding it keeps it.
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd);
+      return fail(e == EWOULDBLOCK ? "in use by another program (it holds the port's lock)" : std::strerror(e));
+    }
+    termios t{};
+    if (::tcgetattr(fd, &t) != 0) {
+      const int e = errno;
+      ::close(fd);
+      return fail(std::string("not a serial port: ") + std::strerror(e));
+    }
+    // Raw bytes both ways, 8N1, no flow control; HUPCL drops DTR on close (no reset: the
+    // Arduino resets on DTR rising, i.e. when a port is opened).
+    ::cfmakeraw(&t);
+    t.c_cflag |= CLOCAL | CREAD | HUPCL;
+    t.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS);
+    // VMIN 1: with O_NONBLOCK an empty tty reads EAGAIN and 0 means hangup.
+    t.c_cc[VMIN] = 1;
+    t.c_cc[VTIME] = 0;
+    ::cfsetispeed(&t, B115200);
+    ::cfsetospeed(&t, B115200);
+    if (::tcsetattr(fd, TCSANOW, &t) != 0) {
+      const int e = errno;
+      ::close(fd);
+      return fail(std::string("cannot set raw mode: ") + std::strerror(e));
+    }
+    ::tcflush(fd, TCIOFLUSH);  // what the board said to nobody is no answer to us
+    stream.emplace(loop, fd);
+    outbox.clear();
+    write_waiting = false;
+    arm_read();
+    return true;
+  }
+
+  // Gives queued bytes a moment to leave (the park values written just before a stop), then
+  // closes: first what is still in our outbox, then what the tty holds.
+  void close(std::chrono::milliseconds limit) {
+    if (!stream) return;
+    const int fd = stream->native_handle();
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (!outbox.empty() && std::chrono::steady_clock::now() < end) {
+      const ssize_t n = ::write(fd, outbox.data(), outbox.size());
+      if (n > 0) outbox.erase(0, static_cast<std::size_t>(n));
+      else if (n < 0 && errno != EAGAIN && errno != EINTR) break;
+      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    for (int pending = 1; std::chrono::steady_clock::now() < end;) {
+      if (::ioctl(fd, TIOCOUTQ, &pending) != 0 || pending <= 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    boost::system::error_code ignored;
+    stream->close(ignored);
+    stream.reset();
+    outbox.clear();
+    write_waiting = false;
+  }
+
+  void lost(const std::string& why) {
+    close(std::chrono::milliseconds(0));
+    if (owner && owner->on_lost) owner->on_lost("port " + path + ": " + why);
+  }
+
+  void drain() {
+    if (!stream || write_waiting) return;
+    while (!outbox.empty()) {
+      const ssize_t n = ::write(stream->native_handle(), outbox.data(), outbox.size());
+      if (n > 0) {
+        outbox.erase(0, static_cast<std::size_t>(n));
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+        write_waiting = true;
+        stream->async_wait(asio::posix::descriptor_base::wait_write,
+                           [w = weak_from_this()](const boost::system::error_code& ec) {
+                             auto self = w.lock();
+                             if (!self || ec == asio::error::operation_aborted || !self->stream) return;
+                             self->write_waiting = false;
+                             if (ec) return self->lost("wait: " + ec.message());
+                             self->drain();
+                           });
+        return;
+      }
+      return lost(std::string("write: ") + (n < 0 ? std::strerror(errno) : "nothing written"));
+    }
+  }
+
+  void arm_read() {
+    stream->async_wait(asio::posix::descriptor_base::wait_read, [w = weak_from_this()](const boost::system::error_code& ec) {
+      auto self = w.lock();
+      if (!self || ec == asio::error::operation_aborted || !self->stream) return;
+      if (ec) return self->lost("wait: " + ec.message());
+      self->on_readable();
+    });
+  }
+
+  void on_readable() {
+    std::uint8_t buf[512];
+    for (;;) {
+      const ssize_t n = ::read(stream->native_handle(), buf, sizeof buf);
+      if (n > 0) {
+        // The handler may close the port (or destroy the owner): hold ourselves, check after.
+        auto keep = shared_from_this();
+        if (owner && owner->on_bytes) owner->on_bytes(std::span<const std::uint8_t>(buf, static_cast<std::size_t>(n)));
+        if (!stream) return;
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+      // 0: hung up (the USB device went away); EIO: the same on some ttys, or a pty's master closed.
+      return lost(n == 0 ? "hung up (device gone)" : std::string("read: ") + std::strerror(errno));
+    }
+    arm_read();
+  }
+};
+
+SerialPort::SerialPort(asio::io_context& loop, std::string path)
+    : state_(std::make_shared<State>(loop, std::move(path))) {
+  state_->owner = this;
+}
+
+SerialPort::~SerialPort() {
+  state_->owner = nullptr;
+  state_->close(std::chrono::milliseconds(0));
+}
+
+bool SerialPort::open(std::string* why) { return state_->open(why); }
+void SerialPort::close(std::chrono::milliseconds drain_limit) { state_->close(drain_limit); }
+bool SerialPort::is_open() const { return state_->stream.has_value(); }
+const std::string& SerialPort::path() const { return state_->path; }
+std::size_t SerialPort::queued() const { return state_->outbox.size(); }
+
+void SerialPort::write(std::string_view bytes) {
+  if (!state_->stream) return;
+  state_->outbox.append(bytes);
+  state_->drain();
+}
+
+}  // namespace pb::mobiflight
