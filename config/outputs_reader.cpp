@@ -198,8 +198,13 @@ void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags) {
     return;
   }
   const auto declared = declared_animations(top);
-  for (std::size_t i = 0; i < list.size(); ++i)
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].IsMap() && list[i]["format"]) {  // a text output (text_outputs_reader.cpp)
+      if (auto text = read_text_output(list[i], i, cfg, diags)) cfg.text_outputs.push_back(std::move(*text));
+      continue;
+    }
     if (auto spec = read_output(list[i], i, cfg, declared, diags)) cfg.outputs.push_back(std::move(*spec));
+  }
 }
 
 }  // namespace pb::config

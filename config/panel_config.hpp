@@ -15,6 +15,7 @@
 
 #include "dataref/dataref_table.hpp"
 #include "diag/diagnostic.hpp"
+#include "io/text_format.hpp"
 #include "obj8/animation.hpp"
 
 namespace pb::config {
@@ -112,6 +113,19 @@ struct OutputSpec {
 // covers it plus the longest off_delay (10 s) with room to spare.
 inline constexpr double kMaxStopWithin = 30.0;
 
+// A text output: datarefs shown as text on a display channel (a 7-segment module, an LCD line),
+// an `outputs:` entry with `format:`. Either `from: DATAREF` and a printf format ("%07.3f"),
+// or a template of `{DATAREF:FORMAT}` fields (a list of them: one line each). While a value it
+// reads is unknown or stale its field shows dashes (or the whole text is `park:`).
+struct TextOutputSpec {
+  SourcePos pos;
+  std::string label;         // "format -> device/channel", for the view and messages
+  ChannelRef to;
+  TextTemplate text;         // `from:` + format is a template of one field
+  Points calibrate;          // `from:` only: its value -> the number shown
+  std::optional<std::string> park;
+};
+
 struct PanelConfig {
   std::string file;
   std::string panel;
@@ -123,6 +137,7 @@ struct PanelConfig {
   std::vector<InputSpec> inputs;
   std::vector<AnimationSpec> animations;
   std::vector<OutputSpec> outputs;
+  std::vector<TextOutputSpec> text_outputs;  // the outputs with `format:`
   std::shared_ptr<DatarefTable> datarefs;   // every name the panel mentions, interned
 
   const DeviceSpec* device(std::string_view name) const;

@@ -9,6 +9,9 @@ void read_inputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 // yaml_text: the file's text, to place OBJ8 diagnostics of `anim:` snippets.
 void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
 void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
+// An `outputs:` entry with `format:` (text_outputs_reader.cpp).
+std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
+                                               Diagnostics& diags);
 
 // "device/channel" with the device resolved against cfg.devices.
 std::optional<ChannelRef> read_channel_ref(const YAML::Node& n, const PanelConfig& cfg, Diagnostics& diags,

@@ -73,6 +73,9 @@ void PanelRuntime::start() {
   }
   for (auto o : touched_) touched_flag_[o] = 0;  // what start-up freshened: covered above
   touched_.clear();
+  if (adopted_) text_->hold_until(t + kReloadGrace);
+  text_->touch_all();
+  text_->update(t);
   arm_tick();
 }
 
@@ -148,6 +151,9 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
   // A device that comes back is rewritten from where its outputs are (no jump, no lost state).
   if (s != drivers::DeviceState::offline && before == drivers::DeviceState::offline) {
     const double t = now();
+    for (std::uint32_t i = 0; i < devices_.size(); ++i)
+      if (devices_[i].get() == &d) text_->touch_device(i);
+    schedule_propagate();
     for (std::uint32_t o = 0; o < outputs_.size(); ++o) {
       Output& out = *outputs_[o];
       if (devices_[out.device].get() != &d || !out.chain.position_known()) continue;
@@ -197,12 +203,14 @@ void PanelRuntime::send_local_state() {
 
 void PanelRuntime::freshened(DatarefId id) {
   record_freshness(id);
+  text_->touch(id);
   for (auto o : outputs_of_dataref_[id]) touch(o);
   schedule_propagate();
 }
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
+  text_->touch(id);
   for (auto o : outputs_of_dataref_[id]) touch(o);
   schedule_propagate();
 }
@@ -267,6 +275,8 @@ void PanelRuntime::schedule_propagate() {
 void PanelRuntime::propagate() {
   propagate_posted_ = false;
   const auto changed = bus_.changed();
+  for (auto id : changed) text_->touch(id);
+  text_->update(now());
   if (changed.empty() && touched_.empty()) return;
   const double t = now();
   if (!changed.empty()) {

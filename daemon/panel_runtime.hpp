@@ -36,6 +36,7 @@
 #include "bus/freshness.hpp"
 #include "config/panel_config.hpp"
 #include "daemon/driver_registry.hpp"
+#include "daemon/text_output.hpp"
 #include "io/axis_input.hpp"
 #include "io/encoder_input.hpp"
 #include "io/output_chain.hpp"
@@ -190,6 +191,7 @@ class PanelRuntime {
   std::unique_ptr<obj8::AnimModel> model_;
   std::unique_ptr<obj8::Evaluator> evaluator_;
   std::vector<std::unique_ptr<Output>> outputs_;
+  std::unique_ptr<TextOutputs> text_;  // the outputs with `format:` (daemon/text_output.hpp)
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
   std::vector<std::uint32_t> follower_;       // per dataref id: the input that follows the sim, or kNone
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_

@@ -277,6 +277,20 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
       rt->bus_.subscribe(out->dataref, index);
     rt->outputs_.push_back(std::move(out));
   }
+  // Text outputs: bound like the others; what they read and no input writes comes from the sim.
+  TextOutputs::Devices text_devices{
+      [&device_index](const std::string& n) -> std::optional<std::uint32_t> {
+        auto it = device_index.find(n);
+        return it == device_index.end() ? std::nullopt : std::optional<std::uint32_t>(it->second);
+      },
+      [r = rt.get()](std::uint32_t d) { return r->devices_[d]->driver.get(); },
+      [r = rt.get()](std::uint32_t d) { return r->devices_[d]->state != drivers::DeviceState::offline; }};
+  rt->text_ = TextOutputs::build(cfg, *rt->names_, rt->bus_, rt->fresh_, text_devices, diags);
+  for (auto id : rt->text_->datarefs())
+    if (!local.count(id)) {
+      if (id >= rt->sim_sourced_.size()) rt->sim_sourced_.resize(id + 1, 0);
+      rt->sim_sourced_[id] = 1;
+    }
   rt->bus_.resize(rt->names_->size());
   rt->sim_sourced_.resize(rt->names_->size(), 0);
   rt->touched_flag_.assign(rt->outputs_.size(), 0);

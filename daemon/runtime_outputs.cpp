@@ -112,6 +112,7 @@ void PanelRuntime::arm_grace(double at) {
     // The grace is over: what is still not measured parks like any output.
     for (std::uint32_t o = 0; o < outputs_.size(); ++o)
       if (outputs_[o]->waiting) touch(o);
+    text_->touch_all();
     propagate();
   });
 }
@@ -173,6 +174,7 @@ void PanelRuntime::begin_stop(double budget, std::function<void()> done) {
     update_output(*out, t);
     drive(*out, t);
   }
+  text_->park_all();  // displays show dashes, not the last number, once the panel stops
   stop_progress(t);
 }
 

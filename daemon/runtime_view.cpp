@@ -57,6 +57,7 @@ RuntimeView PanelRuntime::view() const {
   }
   for (const auto& out : outputs_)
     v.outputs.push_back({out->label, out->from_value, out->chain.device_value(), out->chain.parked() ? "parked" : ""});
+  for (const auto& r : text_->rows()) v.outputs.push_back({r.label, 0, 0, "\"" + r.text + "\"" + (r.waiting ? " (waiting)" : "")});
   for (const auto& d : devices_) v.devices.push_back({d->name, 0, 0, drivers::to_string(d->state)});
   return v;
 }

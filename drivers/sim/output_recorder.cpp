@@ -56,7 +56,7 @@ void OutputRecorder::write_line(const std::string& line) {
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
   std::lock_guard lock(mutex_);
   if (observer_) observer_(t, device, channel, value);
-  if (keep_) records_.push_back({t, device, channel, value, false});
+  if (keep_) records_.push_back({t, device, channel, value, false, std::nullopt});
   if (!file_ && !keep_) return;
   char buf[40];
   std::snprintf(buf, sizeof buf, ",\"value\":%.15g}", value);
@@ -65,9 +65,18 @@ void OutputRecorder::record(double t, const std::string& device, const std::stri
 
 void OutputRecorder::record_release(double t, const std::string& device, const std::string& channel) {
   std::lock_guard lock(mutex_);
-  if (keep_) records_.push_back({t, device, channel, std::nan(""), true});
+  if (keep_) records_.push_back({t, device, channel, std::nan(""), true, std::nullopt});
   if (!file_ && !keep_) return;
   write_line(head(t, device, channel) + ",\"released\":true}");
+}
+
+void OutputRecorder::record_text(double t, const std::string& device, const std::string& channel, const std::string& text) {
+  std::lock_guard lock(mutex_);
+  if (keep_) records_.push_back({t, device, channel, std::nan(""), false, text});
+  if (!file_ && !keep_) return;
+  std::string line = head(t, device, channel) + ",\"text\":";
+  append_json_string(line, text);
+  write_line(line + "}");
 }
 
 void OutputRecorder::record_note(double t, const std::string& fields) {

@@ -1,7 +1,8 @@
 #pragma once
 // Records output writes of sim devices: in memory (tests read it) and, when a path is given,
 // to a file of JSON lines {"t":SECONDS,"device":"gauges","channel":"servo.0","value":1500.0};
-// a release (Driver::release) is {"t":...,"device":...,"channel":...,"released":true}.
+// a release (Driver::release) is {"t":...,"device":...,"channel":...,"released":true}, a text
+// (Driver::write_text: a display's text) {"t":...,"device":...,"channel":...,"text":"118.250"}.
 // The runtime adds lines of its own (record_note): each output's header at start and reload
 // {"t","output":"DEVICE/CHANNEL","park":DEVICE_UNITS|null,"rate":DEVICE_UNITS_PER_S|null,
 // "deps":[...]}, every freshness change {"t","dataref":NAME,"freshness":"fresh"|"stale"|"unknown"},
@@ -22,6 +23,7 @@ struct Record {
   std::string device, channel;
   double value = 0;      // NaN for a release
   bool released = false;  // the device was told to stop driving the channel (off_when_parked)
+  std::optional<std::string> text;  // a text write (value is NaN)
 };
 
 class OutputRecorder {
@@ -35,6 +37,7 @@ class OutputRecorder {
 
   void record(double t, const std::string& device, const std::string& channel, double value);
   void record_release(double t, const std::string& device, const std::string& channel);
+  void record_text(double t, const std::string& device, const std::string& channel, const std::string& text);
   // `fields` is a JSON object ("{...}", not empty); it is written with "t" first.
   void record_note(double t, const std::string& fields);
   void flush();

@@ -81,6 +81,37 @@ BindResult SimDriver::bind_output(std::string_view channel) {
   return static_cast<ChannelId>(outputs_.size() - 1);
 }
 
+BindResult SimDriver::bind_text_output(std::string_view channel) {
+  if (!settings_.outputs.empty() &&
+      std::find(settings_.outputs.begin(), settings_.outputs.end(), channel) == settings_.outputs.end()) {
+    std::string known;
+    for (const auto& n : settings_.outputs) known += (known.empty() ? "" : ", ") + n;
+    return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
+  }
+  for (ChannelId i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return i;
+  text_outputs_.emplace_back(channel);
+  texts_.emplace_back();
+  return static_cast<ChannelId>(text_outputs_.size() - 1);
+}
+
+void SimDriver::write_text(ChannelId channel, std::string_view text) {
+  if (channel >= text_outputs_.size()) return;
+  if (state_ != DeviceState::online) {
+    ++counters_.errors;  // lost, as a write to a device that is not there
+    return;
+  }
+  ++counters_.writes_out;
+  texts_[channel] = std::string(text);
+  if (context_.recorder) context_.recorder->record_text(now(), name_, text_outputs_[channel], texts_[channel]);
+}
+
+std::string SimDriver::last_text(std::string_view channel) const {
+  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return texts_[i];
+  return "";
+}
+
 double SimDriver::now() const {
   return std::chrono::duration<double>(drivers::Clock::now() - context_.epoch).count();
 }

@@ -33,6 +33,10 @@ class SimDriver final : public drivers::Driver {
 
   drivers::BindResult bind_input(std::string_view channel) override;
   drivers::BindResult bind_output(std::string_view channel) override;
+  // Any channel (or one of `outputs:` when the device lists them) takes text; recorded.
+  drivers::BindResult bind_text_output(std::string_view channel) override;
+  void write_text(drivers::ChannelId channel, std::string_view text) override;
+  std::string last_text(std::string_view channel) const;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
   void release(drivers::ChannelId channel) override;  // recorded as {"released":true}
@@ -69,6 +73,7 @@ class SimDriver final : public drivers::Driver {
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
   std::map<std::string, std::size_t, std::less<>> input_index_;
   std::vector<std::string> outputs_;        // bound outputs, by ChannelId
+  std::vector<std::string> text_outputs_, texts_;  // bound text outputs and their last text
   std::vector<double> output_values_;
   std::vector<ReplayLine> replay_;
   std::size_t replay_next_ = 0;

@@ -1,7 +1,8 @@
 # tests/config: the panel file (config/) and what `panelbridge check` adds to it (device
 # settings, channel binding), the named fixtures in fixtures/, the example panels, and the
 # JSON Schema (config/panel.schema.json) against all of them.
-set(_pb_config_units test_yaml_reader test_panel_loader test_inputs_reader test_animations_reader test_outputs_reader)
+set(_pb_config_units test_yaml_reader test_panel_loader test_inputs_reader test_animations_reader test_outputs_reader
+    test_text_outputs_reader)
 foreach(unit IN LISTS _pb_config_units)
   pb_test(NAME ${unit} SOURCES ${unit}.cpp LIBS pb_config)
 endforeach()

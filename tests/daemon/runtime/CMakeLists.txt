@@ -1,1 +1,2 @@
 pb_test(NAME test_panel_runtime SOURCES test_panel_runtime.cpp LIBS pb_daemon)
+pb_test(NAME test_text_outputs SOURCES test_text_outputs.cpp LIBS pb_daemon)

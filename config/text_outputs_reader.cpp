@@ -1,0 +1,94 @@
+// The `outputs:` entries with `format:`: datarefs as text on a display channel.
+//
+//   - from: sim/cockpit2/radios/actuators/com1_frequency_hz_833   # one dataref and a printf format
+//     to: mega/segment.Com1
+//     format: "%07.3f"
+//     calibrate: [[0, 0], [1000, 1]]     # optional: the dataref's value -> the number shown
+//     park: "----"                       # optional: shown while the value is unknown or stale
+//   - to: mega/lcd.Lcd1                  # or a template; a list is one line per entry
+//     format: ["COM1 {sim/cockpit2/radios/actuators/com1_frequency_hz_833*0.001:%07.3f}", "NAV1 {sim/x:%6.2f}"]
+#include "config/panel_sections.hpp"
+
+namespace pb::config {
+
+namespace {
+
+// The format's text: a string, or a list of strings (lines, joined with '\n').
+std::optional<std::string> format_text(MapReader& r, const PanelConfig& cfg, Diagnostics& diags) {
+  auto n = r.node("format", Need::required);
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsSequence() && n.size() > 0) {
+    std::string out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      auto line = to_string(n[i], cfg.file, diags, r.key_path("format") + "[" + std::to_string(i) + "]");
+      if (!line) return std::nullopt;
+      if (i) out += '\n';
+      out += *line;
+    }
+    return out;
+  }
+  r.error("format", "expected a format such as \"%07.3f\" (with from:), a template such as \"COM1 {sim/x:%07.3f}\", or a list of template lines");
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
+                                               Diagnostics& diags) {
+  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]");
+  if (!r.valid()) return std::nullopt;
+  const auto errors = diags.error_count();
+  TextOutputSpec out;
+  out.pos = r.where();
+  if (auto to = r.node("to", Need::required); to.IsDefined() && !to.IsNull())
+    if (auto ref = read_channel_ref(to, cfg, diags, r.key_path("to"))) out.to = *ref;
+  std::optional<std::string> from;
+  if (auto n = r.node("from"); n.IsDefined() && !n.IsNull()) {
+    from = read_dataref(n, cfg, diags, r.key_path("from"));
+    if (!from && diags.error_count() == errors)
+      r.error("from", "a text output shows datarefs (or has no from: and a template format)");
+  }
+  auto text = format_text(r, cfg, diags);
+  if (text && r.has("format")) {
+    std::string why;
+    if (from) {
+      // One dataref through a printf format: a template of one field.
+      auto f = parse_number_format(*text, &why);
+      if (!f) r.error("format", why);
+      else out.text = TextTemplate{{{"", std::size_t{0}}}, {{*from, 1.0, *f}}};
+    } else {
+      std::size_t where = 0;
+      auto t = parse_template(*text, &why, &where);
+      if (!t) {
+        r.error("format", why + " (at character " + std::to_string(where + 1) + " of the format)");
+      } else {
+        for (const auto& field : t->fields) {
+          std::string dwhy;
+          if (!parse_dataref_name(field.dataref, &dwhy)) r.error("format", "'" + field.dataref + "' is not a dataref name: " + dwhy);
+          else cfg.datarefs->intern(field.dataref);
+        }
+        out.text = std::move(*t);
+      }
+    }
+    out.label = *text + " -> " + out.to.text();
+  }
+  if (auto p = r.pairs("calibrate", Need::optional, 2)) {
+    bool ok = true;
+    for (std::size_t i = 1; i < p->size(); ++i)
+      if ((*p)[i].first <= (*p)[i - 1].first) ok = false;
+    if (!ok) r.error("calibrate", "the first numbers of the points must increase from point to point");
+    else if (!from) r.error("calibrate", "calibrate goes with from: (a template scales a field with {DATAREF*FACTOR:FORMAT})");
+    else out.calibrate = *p;
+  }
+  out.park = r.string("park");
+  // A text is never held while its value is stale: the keys of numeric outputs do not apply.
+  for (const char* key : {"on_stale", "slew", "deadband", "limits", "threshold", "off_when_parked"})
+    if (r.has(key) && r.node(key).IsDefined())  // node(): known, so finish() does not call it unknown too
+      r.error(key, std::string(key) + " is for numeric outputs; a text output (format:) takes from, to, format, calibrate and park "
+                                      "(and shows dashes while a value is unknown or stale, never an old number)");
+  r.finish();
+  if (diags.error_count() > errors) return std::nullopt;
+  return out;
+}
+
+}  // namespace pb::config
