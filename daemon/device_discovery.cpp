@@ -53,6 +53,10 @@ std::string by_id_link(const DiscoveryRoots& roots, const std::string& tty) {
 
 }  // namespace
 
+bool mobiflight_vendor(std::string_view vid) {
+  return vid == "2341" || vid == "2a03" || vid == "1a86" || vid == "1b4f" || vid == "2e8a";
+}
+
 std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
   std::vector<FoundDevice> out;
   for (const auto& dir : entries(fs::path(roots.sys) / "class" / "tty")) {
@@ -73,13 +77,17 @@ std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
       d.description = "USB " + vid + ":" + pid + " " + (maker.empty() ? "" : maker + " ") + product +
                       (serial.empty() ? "" : " (serial " + serial + ")");
       // Pololu (0x1ffb): the Maestro's first ACM port is its command port.
-      d.suggestion = vid == "1ffb" ? "driver: maestro, port: " + port : "driver: modbus, port: " + port;
+      d.suggestion = vid == "1ffb" ? "driver: maestro, port: " + port
+                     : mobiflight_vendor(vid) ? "driver: mobiflight, port: " + port
+                                              : "driver: modbus, port: " + port;
+      d.usb_vendor = vid;
     } else {
       std::error_code ec;
       const auto driver = fs::canonical(dir / "device" / "driver", ec).filename().string();
       d.description = driver.empty() ? "serial port" : "serial port (" + driver + ")";
       d.suggestion = "driver: modbus, port: " + port;
     }
+    d.port = port;
     out.push_back(std::move(d));
   }
   return out;

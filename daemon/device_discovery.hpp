@@ -13,7 +13,13 @@ struct FoundDevice {
   std::string path;         // /dev/ttyACM0, /dev/i2c-1, can0, /dev/gpiochip0
   std::string description;  // what the kernel says it is
   std::string suggestion;   // panel file keys, e.g. "driver: maestro, port: /dev/serial/by-id/..."
+  std::string port;         // serial ports: the /dev/serial/by-id link when there is one, else path
+  std::string usb_vendor;   // serial ports on USB: idVendor ("2341")
 };
+
+// USB vendors of the boards the MobiFlight firmware runs on (Arduino, QinHeng CH340 clones,
+// SparkFun Pro Micro, Raspberry Pi Pico): the serial ports `devices` asks for a MobiFlight board.
+bool mobiflight_vendor(std::string_view vid);
 
 struct DiscoveryRoots {
   std::string sys = "/sys";

@@ -5,6 +5,7 @@
 #include "daemon/commands.hpp"
 #include "daemon/device_discovery.hpp"
 #include "daemon/driver_registry.hpp"
+#include "daemon/mobiflight_listing.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
 
 namespace pb::daemon {
@@ -39,7 +40,9 @@ int run_devices(const DevicesArgs& args) {
       std::cout << "    " << d.channels.size() << " channels (--channels lists them)\n";
   }
   if (hid.empty()) std::cout << "  none found (are /dev/hidraw* readable by this user?)\n";
-  print_found("Serial ports", discover_serial_ports(), "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
+  const auto serial = discover_serial_ports();
+  print_found("Serial ports", serial, "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
+  std::cout << list_mobiflight_boards(serial, args.channels);
   print_found("I2C buses", discover_i2c_buses(), "none found (load i2c-dev: modprobe i2c-dev; on a Raspberry Pi enable I2C)");
   print_found("CAN interfaces", discover_can_interfaces(), "none found (ip link shows them; bring one up with ip link set can0 up type can bitrate 500000)");
   print_found("GPIO chips", discover_gpio_chips(), "none found");

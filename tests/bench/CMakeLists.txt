@@ -26,3 +26,9 @@ set_target_properties(bench_runtime PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 add_executable(bench_xplane_panel bench_xplane_panel.cpp)
 target_link_libraries(bench_xplane_panel PRIVATE pb_daemon pb_fake_xplane)
 set_target_properties(bench_xplane_panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The mobiflight family's serial path against a bare loop on the same pty (table-printing
+# program). build-rel/bin/bench_mobiflight [seconds]
+add_executable(bench_mobiflight bench_mobiflight.cpp)
+target_link_libraries(bench_mobiflight PRIVATE pb_daemon util)
+set_target_properties(bench_mobiflight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -21,6 +21,7 @@ endfunction()
 pb_fuzz_target(NAME obj8_parser SOURCES fuzz_obj8_parser.cpp LIBS pb_core)
 pb_fuzz_target(NAME hid_descriptor SOURCES fuzz_hid_descriptor.cpp LIBS pb_hid_descriptor)
 pb_fuzz_target(NAME maestro_answers SOURCES fuzz_maestro_answers.cpp LIBS pb_maestro_protocol)
+pb_fuzz_target(NAME mobiflight_lines SOURCES fuzz_mobiflight_lines.cpp LIBS pb_mobiflight_protocol)
 
 # `cmake --build build-fuzz --target pb_fuzzers` builds every target above (and only those).
 get_property(_pb_fuzz_targets GLOBAL PROPERTY PB_FUZZ_TARGETS)

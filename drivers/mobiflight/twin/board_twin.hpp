@@ -22,6 +22,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -111,8 +112,9 @@ class BoardTwin {
   std::vector<std::string> received_;
   std::map<int, std::string> lcds_;
   std::map<std::pair<int, int>, std::string> segments_;
-  int boots_ = 0, opens_ = 0;
-  std::uint64_t bytes_in_ = 0;
+  // Read by tests while the twin's loop may run in another thread.
+  std::atomic<int> boots_ = 0, opens_ = 0;
+  std::atomic<std::uint64_t> bytes_in_ = 0;
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
 };
 

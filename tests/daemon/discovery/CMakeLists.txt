@@ -1,1 +1,2 @@
 pb_test(NAME test_device_discovery SOURCES test_device_discovery.cpp LIBS pb_daemon)
+pb_test(NAME test_mobiflight_listing SOURCES test_mobiflight_listing.cpp LIBS pb_daemon pb_mobiflight_twin)
