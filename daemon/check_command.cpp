@@ -28,7 +28,9 @@ int run_check(const CheckArgs& args) {
     }
     std::cout << file << ": ok (panel " << panel->panel << ": " << panel->devices.size() << " devices, "
               << panel->inputs.size() << " inputs, " << panel->animations.size() << " animations, "
-              << panel->outputs.size() << " outputs)\n";
+              << panel->outputs.size() << " outputs"
+              << (panel->text_outputs.empty() ? "" : ", " + std::to_string(panel->text_outputs.size()) + " text outputs")
+              << ")\n";
   }
   return all_ok ? 0 : 2;
 }

@@ -101,7 +101,7 @@ std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots) {
     auto adapter = read_line(dir / "name");
     if (adapter.empty()) adapter = read_line(dir / "device" / "name");
     out.push_back({(fs::path(roots.dev) / name).string(), adapter.empty() ? "I2C bus" : adapter,
-                   "driver: pca9685, bus: " + (fs::path(roots.dev) / name).string() + ", address: 0x40"});
+                   "driver: pca9685, bus: " + (fs::path(roots.dev) / name).string() + ", address: 0x40", "", ""});
   }
   return out;
 }
@@ -112,7 +112,7 @@ std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots) {
     if (read_line(dir / "type") != "280") continue;  // ARPHRD_CAN
     const std::string name = dir.filename().string();
     const auto state = read_line(dir / "operstate");
-    out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"), "driver: can, interface: " + name});
+    out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"), "driver: can, interface: " + name, "", ""});
   }
   return out;
 }
@@ -122,7 +122,7 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
   for (const auto& p : entries(fs::path(roots.dev))) {
     const std::string name = p.filename().string();
     if (!starts_with(name, "gpiochip")) continue;
-    FoundDevice d{p.string(), "GPIO chip", "driver: gpio, chip: " + name};
+    FoundDevice d{p.string(), "GPIO chip", "driver: gpio, chip: " + name, "", ""};
     try {
       const auto chip = gpio::GpioChip::open(p.string());
       d.description = chip.label() + ", " + std::to_string(chip.num_lines()) + " lines";

@@ -150,6 +150,7 @@ void PanelHost::wait_signals() {
 
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
+  recorder_->flush();  // a --record file follows the run (readable while it goes on)
   const auto line = runtime_->status().line();
   if (line != last_status_) {
     notifier_.status(line);

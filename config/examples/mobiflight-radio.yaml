@@ -31,12 +31,8 @@ devices:
 inputs:
   - { from: radio/button.Flip, command: sim/radios/com1_standy_flip }
   # 25 kHz a detent (the encoder's up/down pulses), within the COM band.
-  - encoder: { up: radio/encoder.Tune.up, down: radio/encoder.Tune.down }
+  - encoder: { up: radio/encoder.Tune.up, down: radio/encoder.Tune.down, step: 25, accel: [[0, 1], [10, 4]], min: 118000, max: 137000 }
     to: sim/cockpit2/radios/actuators/com1_standby_frequency_hz_833
-    step: 25
-    accel: [[0, 1], [10, 4]]
-    min: 118000
-    max: 137000
   - { from: radio/analog.Lights, to: "sim/cockpit2/switches/instrument_brightness_ratio[0]", calibrate: [[0, 0], [1023, 1]], smooth: 0.1 }
 
 outputs:

@@ -238,7 +238,8 @@ void BoardSession::handle_ready_event(const Event& e) {
   }
   if (auto* s = std::get_if<StatusEvent>(&e)) {
     // "na" is the firmware's answer to a command it does not know; the rest are its complaints.
-    if (phase_ == Phase::ready && listener_) listener_->on_status(s->text == "na" ? "the board did not know a command (n/a)" : s->text);
+    if (phase_ == Phase::ready && listener_)
+      listener_->on_status(s->text == "na" ? "the board did not know a command (n/a)" : "the board says: " + s->text);
     return;
   }
   if (std::holds_alternative<InfoEvent>(e) || std::holds_alternative<DebugEvent>(e) ||

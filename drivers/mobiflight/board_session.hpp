@@ -63,7 +63,8 @@ class BoardSession {
     // The handshake cannot finish (the desired config does not fit the board, the board refused
     // it): the session stays open and idle; a new plan (resume) may try again.
     virtual void on_trouble(const std::string& why) = 0;
-    // The board complained while running (kStatus text, e.g. "DeviceBuffer Overflow!").
+    // Trouble while running: the board complained ("the board says: DeviceBuffer Overflow!")
+    // or missed a keepalive.
     virtual void on_status(const std::string& /*text*/) {}
   };
 

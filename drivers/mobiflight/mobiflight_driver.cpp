@@ -49,6 +49,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   DeviceState state = DeviceState::offline;
   std::string state_reason;
   std::string problems;  // bound channels the board does not have
+  std::string ready_reason;  // what on_ready() said: the board, its port, the problems
   drivers::Counters counters;
 
   Impl(std::string n, MobiFlightSettings s, std::shared_ptr<drivers::DriverMemory> m)
@@ -246,8 +247,8 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     flush();
     const std::string what = "board " + info.serial + " (" + info.type + " '" + info.name + "', firmware " + info.firmware +
                              ") on " + session->port() + (uploaded ? ", config uploaded" : ", config as it was");
-    if (problems.empty()) set_state(DeviceState::online, what);
-    else set_state(DeviceState::degraded, what + "; " + problems);
+    ready_reason = problems.empty() ? what : what + "; " + problems;
+    set_state(problems.empty() ? DeviceState::online : DeviceState::degraded, ready_reason);
   }
 
   void on_reset(const std::string& why) override {
@@ -276,7 +277,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
 
   void on_status(const std::string& text) override {
     if (state == DeviceState::offline) return;
-    set_state(DeviceState::degraded, state_reason.substr(0, state_reason.find("; the board says")) + "; the board says: " + text);
+    set_state(DeviceState::degraded, ready_reason + "; " + text);
   }
 
   // ---- writing ----

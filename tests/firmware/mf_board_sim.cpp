@@ -22,7 +22,7 @@
 //   idle MS               answers when the stepper made no step for MS ms (at most 60 s)
 //   pwm                   "ok DUTY HIGH_US PERIOD_US": the PWM pin's last period
 //   level P               "ok 0|1": an output pin's level
-//   max7219 M             "ok D7 D6 ... D0 INTENSITY SHUTDOWN": module M's digit registers (hex)
+//   max7219 M             "ok D7 D6 ... D0 INTENSITY SHUTDOWN": module M's digit registers (decimal)
 //   lcd                   "ok |LINE|LINE|...": the HD44780's DDRAM rows, decoded from the I2C
 //                         bytes the firmware writes to the PCF8574
 //   reset                 the reset button (the AVR restarts; EEPROM kept)
@@ -35,6 +35,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -283,16 +284,44 @@ void on_twi(avr_irq_t*, uint32_t value, void*) {
 }
 
 // ---- the board ----
+// A port's input pins idle high (pull-ups, open switches) but where the test drives one low. The
+// level is the port's "external" value too, so it holds when the firmware (re)configures the pin
+// (pinMode INPUT_PULLUP after the level was set: a home switch closed at boot).
+void set_external(char port) {
+  avr_ioport_external_t e{};
+  e.name = static_cast<unsigned long>(port);
+  e.mask = 0xFF;
+  e.value = 0xFF;
+  for (auto [pin, level] : g.driven)
+    if (kMegaPins[pin].port == port && level == 0) e.value &= static_cast<unsigned long>(~(1u << kMegaPins[pin].bit) & 0xFF);
+  avr_ioctl(g.avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &e);
+}
+
+void drive(int pin, int level) {
+  g.driven[pin] = level;
+  set_external(kMegaPins[pin].port);
+  avr_raise_irq(g.pin_irq(pin), static_cast<uint32_t>(level));
+}
+
+bool watched(int pin) {
+  if (pin == g.max_din || pin == g.max_clk || pin == g.max_cs || pin == g.servo_pin || pin == g.pwm_pin) return true;
+  for (int p : g.stepper)
+    if (p == pin) return true;
+  return false;
+}
+
+// Every input pin at its level. simavr filters an IRQ raised with the value it already has, and a
+// reset clears the PIN registers but not the IRQs' values: after a reset each input pin is
+// raised low then to its level, so its PIN bit is set again (the README's trap).
 void drive_inputs() {
-  // Every port idles high (pull-ups, open switches) unless a test drives a pin.
-  for (char port = 'A'; port <= 'L'; ++port) {
-    avr_ioport_external_t e{};
-    e.name = static_cast<unsigned long>(port);
-    e.mask = 0xFF;
-    e.value = 0xFF;
-    avr_ioctl(g.avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &e);
+  for (char port = 'A'; port <= 'L'; ++port) set_external(port);
+  for (int pin = 2; pin < 70; ++pin) {  // 0 and 1 are USART0's
+    if (watched(pin)) continue;
+    auto it = g.driven.find(pin);
+    const uint32_t level = it == g.driven.end() ? 1u : static_cast<uint32_t>(it->second);
+    avr_raise_irq(g.pin_irq(pin), level ^ 1u);
+    avr_raise_irq(g.pin_irq(pin), level);
   }
-  for (auto [pin, level] : g.driven) avr_raise_irq(g.pin_irq(pin), static_cast<uint32_t>(level));
   for (auto [ch, mv] : g.adc_mv) avr_raise_irq(avr_io_getirq(g.avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + ch), static_cast<uint32_t>(mv));
 }
 
@@ -319,6 +348,11 @@ bool open_pty() {
   int slave = -1;
   char name[128];
   if (::openpty(&g.master, &slave, name, nullptr, nullptr) != 0) return false;
+  // Raw, no echo, like the Mega's USB serial port (the settings stay while the master is open).
+  termios t{};
+  ::tcgetattr(slave, &t);
+  ::cfmakeraw(&t);
+  ::tcsetattr(slave, TCSANOW, &t);
   ::close(slave);
   ::fcntl(g.master, F_SETFL, O_NONBLOCK);
   std::error_code ec;
@@ -355,12 +389,6 @@ double ms() { return static_cast<double>(g.avr->cycle) / kCyclesPerMs; }
 // A command that takes simulated time: checked every millisecond.
 std::function<bool()> pending;  // returns true when done (it answered)
 
-std::string hex2(int v) {
-  char b[4];
-  std::snprintf(b, sizeof b, "%02x", v & 0xFF);
-  return b;
-}
-
 void command(const std::string& line) {
   char word[32] = {0};
   std::sscanf(line.c_str(), "%31s", word);
@@ -373,8 +401,7 @@ void command(const std::string& line) {
   };
   if (cmd == "pin") {
     if (!need(2) || args[0] < 0 || args[0] >= 70) return say("err pin 0..69");
-    g.driven[args[0]] = args[1] ? 1 : 0;
-    avr_raise_irq(g.pin_irq(args[0]), static_cast<uint32_t>(args[1] ? 1 : 0));
+    drive(args[0], args[1] ? 1 : 0);
     return say("ok");
   }
   if (cmd == "adc") {
@@ -407,8 +434,7 @@ void command(const std::string& line) {
         const int s = *step % 4;  // 0: lead low, 1: lag low, 2: lead high, 3: lag high
         const int pin = (s == 0 || s == 2) ? lead : lag;
         const int level = s < 2 ? 0 : 1;
-        g.driven[pin] = level;
-        avr_raise_irq(g.pin_irq(pin), static_cast<uint32_t>(level));
+        drive(pin, level);
         ++*step;
         *next += phase;
       }
@@ -443,8 +469,8 @@ void command(const std::string& line) {
     const int m = args.empty() ? 0 : args[0];
     const auto& r = g.max_regs[m];
     std::string s = "ok";
-    for (int d = 7; d >= 0; --d) s += " " + hex2(r[static_cast<std::size_t>(d + 1)]);
-    return say(s + " " + hex2(r[10]) + " " + hex2(r[12]));
+    for (int d = 7; d >= 0; --d) s += " " + std::to_string(r[static_cast<std::size_t>(d + 1)]);
+    return say(s + " " + std::to_string(r[10]) + " " + std::to_string(r[12]));
   }
   if (cmd == "lcd") {
     const int offsets[4] = {0x00, 0x40, g.lcd_cols, 0x40 + g.lcd_cols};

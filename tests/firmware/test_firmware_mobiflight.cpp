@@ -283,13 +283,19 @@ TEST_F(FirmwareTest, DatarefsShowOnTheOutputPins) {
   // The servo at 90 degrees: the Servo library's 544..2400 us, measured on pin 9.
   ASSERT_TRUE(wait_until([&] { return std::abs(board->numbers("servo").at(0) - (544 + (2400 - 544) * 90 / 180.0)) < 4; }))
       << board->cmd("servo");
-  // The stepper: 200 steps from home.
-  const double before = board->numbers("steps").at(0);
-  xp->set_value("test/stepper", 200);
+  // The stepper: 100 steps from home (AccelStepper's zeroing mid-sequence may cost the first
+  // move a step or two: a real motor's too), then 200 more: exactly 200 steps on the coils.
+  xp->set_value("test/stepper", 100);
+  ASSERT_TRUE(wait_until([&] { return board->numbers("steps").at(0) > 90; })) << board->cmd("steps");
+  const double before = board->numbers("idle 300").at(0);
+  xp->set_value("test/stepper", 300);
   ASSERT_TRUE(wait_until([&] { return board->numbers("steps").at(0) != before; }));
   EXPECT_EQ(board->numbers("idle 300").at(0) - before, 200);
+  xp->set_value("test/stepper", 50);
+  ASSERT_TRUE(wait_until([&] { return board->numbers("steps").at(0) < before + 200; }));
+  EXPECT_EQ(board->numbers("idle 300").at(0) - before, -50);
   // The frequency on the 7-segment module and the LCD.
-  ASSERT_TRUE(wait_until([&] { return segment() == "  118.250"; })) << segment();
+  ASSERT_TRUE(wait_until([&] { return segment() == "  118.250"; })) << segment() << board->cmd("max7219 0");
   ASSERT_TRUE(wait_until([&] { return lcd() == "|COM1 118.250    |A,B;C/D 0.5     |"; })) << lcd();
   xp->set_value("test/com1", 121525);
   ASSERT_TRUE(wait_until([&] { return segment() == "  121.525"; })) << segment();
@@ -343,7 +349,7 @@ TEST_F(FirmwareTest, UnplugReplugAndAResetParkThenResume) {
   ASSERT_TRUE(wait_until([&] { return lamp().back() == -1.0; }));  // what the board fed parks
   board->cmd("replug");  // a new port behind the same by-id name; the board powers up
   ASSERT_TRUE(wait_until([&] { return online_times(2); })) << log();
-  ASSERT_TRUE(wait_until([&] { return lamp().back() == 0.0; }));  // its button read again
+  ASSERT_TRUE(wait_until([&] { return lamp().back() == 0.0; })) << log() << ::testing::PrintToString(lamp());  // its button read again
   ASSERT_TRUE(wait_until([&] { return segment() == "  118.250" && std::abs(duty() - 128.0 / 255.0) < 0.01; }))
       << segment() << " " << board->cmd("pwm");
 
@@ -371,7 +377,10 @@ TEST_F(FirmwareTest, GarbageAnOverlongLineAndABoardThatStopsAnswering) {
 
   board->cmd("mute 1");  // the board stops answering (its keepalive too)
   ASSERT_TRUE(wait_until([&] { return count_in_log("stopped answering") >= 1; })) << log();
-  ASSERT_TRUE(wait_until([&] { return count_in_log("no answer to kGetInfo") >= 1; })) << log();  // reopened: silent still
+  // Reopened (a DTR reset each time), still silent: asked three times, then again later.
+  const auto opens = board->numbers("stats").at(0);
+  ASSERT_TRUE(wait_until([&] { return board->numbers("stats").at(0) >= opens + 2; }, 120s)) << log();
+  EXPECT_EQ(count_in_log("device mega online"), 1) << log();
   board->cmd("mute 0");
   ASSERT_TRUE(wait_until([&] { return online_times(2); }, 120s)) << log();
   ASSERT_TRUE(wait_until([&] { return segment() == "  118.250"; })) << segment();

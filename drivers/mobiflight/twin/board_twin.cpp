@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -63,6 +64,12 @@ void BoardTwin::open_pty() {
   int slave = -1;
   char name[128];
   if (::openpty(&master_, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+  // Raw, no echo, like a board's USB serial port: the settings stay with the pty while its master
+  // is open, whoever opens the slave later.
+  termios t{};
+  ::tcgetattr(slave, &t);
+  ::cfmakeraw(&t);
+  ::tcsetattr(slave, TCSANOW, &t);
   ::close(slave);  // the driver opens it by name; nobody has it open now (POLLHUP)
   slave_ = name;
   ::fcntl(master_, F_SETFL, O_NONBLOCK);
@@ -134,9 +141,10 @@ void BoardTwin::boot() {
   std::string why;
   active_ = parse_board_config(eeprom_, &why);
   activated_ = true;
+  const int boot = boots_;  // a boot message of an earlier boot (already due) is not sent
   boot_timer_.expires_after(options_.boot_delay);
-  boot_timer_.async_wait([this, alive = alive_](const boost::system::error_code& ec) {
-    if (!ec && *alive) reply("17,OK");  // loadConfig() -> _activateConfig()
+  boot_timer_.async_wait([this, alive = alive_, boot](const boost::system::error_code& ec) {
+    if (!ec && *alive && boot == boots_) reply("17,OK");  // loadConfig() -> _activateConfig()
   });
 }
 
