@@ -6,6 +6,7 @@
 
 #include "daemon/commands.hpp"
 #include "daemon/panel_host.hpp"
+#include "drivers/mobiflight/mobiflight_driver.hpp"
 
 namespace pb::daemon {
 
@@ -26,10 +27,16 @@ std::string render_monitor(const RuntimeView& v, const MonitorArgs& args) {
   }
   if (args.device) {
     s += "DEVICE " + *args.device + "                                        raw   calibrated\n";
+    for (const auto& r : v.devices)
+      if (r.label == *args.device) s += "  state: " + r.state + "\n";
     for (const auto& r : v.inputs)
       if (r.label.rfind(*args.device + "/", 0) == 0) s += row(r.label, r.a, r.b, true);
-    for (const auto& r : v.outputs)
-      if (r.label.find("-> " + *args.device + "/") != std::string::npos) s += row(r.label, r.a, r.b, true);
+    for (const auto& r : v.outputs) {
+      if (r.label.find("-> " + *args.device + "/") == std::string::npos) continue;
+      // A text output: what the display shows.
+      if (!r.state.empty() && r.state.front() == '"') s += "  " + r.label + "  " + r.state + "\n";
+      else s += row(r.label, r.a, r.b, true);
+    }
   }
   return s;
 }
@@ -43,7 +50,12 @@ int run_monitor(const MonitorArgs& args) {
                     if (!tty && last >= 0 && t - last < 1.0) return;
                     last = t;
                     if (tty) std::fputs("\x1b[H\x1b[J", stdout);
-                    std::fputs(render_monitor(rt.view(), args).c_str(), stdout);
+                    std::string text = render_monitor(rt.view(), args);
+                    // A MobiFlight board: who it is, what it holds.
+                    if (args.device)
+                      if (auto* mf = dynamic_cast<const mobiflight::MobiFlightDriver*>(rt.device(*args.device)))
+                        text += "  board: " + (mf->board_summary().empty() ? std::string("(not answered yet)") : mf->board_summary()) + "\n";
+                    std::fputs(text.c_str(), stdout);
                     std::fflush(stdout);
                   },
                   0.1});

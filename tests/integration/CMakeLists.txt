@@ -2,3 +2,6 @@ pb_test(NAME test_run_e2e SOURCES test_run_e2e.cpp LIBS nlohmann_json::nlohmann_
 target_include_directories(test_run_e2e PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_dependencies(test_run_e2e panelbridge)
 add_subdirectory(xplane)
+# A MobiFlight board (its sim twin on a pty) under `panelbridge run` and `panelbridge monitor`.
+pb_test(NAME test_mobiflight_panel SOURCES test_mobiflight_panel.cpp LIBS pb_mobiflight_twin LABELS integration TIMEOUT 180)
+add_dependencies(test_mobiflight_panel panelbridge)
