@@ -11,6 +11,7 @@
 #include "drivers/hid/hid_settings.hpp"
 #include "drivers/i2c/pca9685_settings.hpp"
 #include "drivers/maestro/maestro_settings.hpp"
+#include "drivers/mobiflight/mobiflight_settings.hpp"
 #include "drivers/modbus/settings.hpp"
 #include "drivers/stepper/stepper_settings.hpp"
 
@@ -83,6 +84,15 @@ std::string udev_rules_for(const config::PanelConfig& panel, const std::vector<P
         std::string rule = "SUBSYSTEM==\"usb\", ENV{DEVTYPE}==\"usb_device\", ATTR{idVendor}==\"1ffb\"";
         if (m.serial && udev_safe(*m.serial)) rule += ", ATTR{serial}==\"" + *m.serial + "\"";
         out += head + rule + grant;
+      }
+    } else if (d.family->name == "mobiflight") {
+      const auto& m = std::any_cast<const mobiflight::MobiFlightSettings&>(d.settings);
+      if (m.port) {
+        out += head + tty_rule(*m.port) + grant;
+      } else {  // match: { serial }: the board is found among the USB serial ports of its vendors
+        out += head + "# match: the board may be behind any Arduino, CH340, Pro Micro or Pico serial port\n";
+        for (const char* vid : {"2341", "2a03", "1a86", "1b4f", "2e8a"})
+          out += std::string("SUBSYSTEM==\"tty\", ATTRS{idVendor}==\"") + vid + "\"" + grant;
       }
     } else {
       out += head + "# no device node (simulated)\n";

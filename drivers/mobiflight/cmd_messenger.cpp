@@ -89,7 +89,11 @@ void Decoder::end_message(const OnMessage& on_message, const OnDrop& on_drop) {
   bad_byte_ = false;
 }
 
-CommandBuilder::CommandBuilder(std::string& out, int id) : out_(out) { out_ += std::to_string(id); }
+CommandBuilder::CommandBuilder(std::string& out, int id) : out_(out) {
+  char buf[12];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, id);
+  out_.append(buf, end);
+}
 
 CommandBuilder& CommandBuilder::num(long long v) {
   out_ += kFieldSeparator;

@@ -35,6 +35,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   OutputCommands outputs;
   std::map<std::string, long> encoder_counts;
   bool flush_posted = false;
+  std::string out_bytes;
 
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
@@ -292,9 +293,9 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   void flush() {
     flush_posted = false;
     if (!session || session->phase() != BoardSession::Phase::ready) return;  // sent on ready
-    std::string bytes;
-    counters.writes_out += outputs.take_commands(bytes);
-    if (!bytes.empty()) session->send(bytes);
+    out_bytes.clear();  // reused: the hot path allocates nothing once warm
+    counters.writes_out += outputs.take_commands(out_bytes);
+    if (!out_bytes.empty()) session->send(out_bytes);
   }
 
   void write(ChannelId ch, double v) {

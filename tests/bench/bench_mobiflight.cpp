@@ -9,8 +9,9 @@
 //      through the driver and a PanelRuntime until the dataref reaches the sim link
 //      (SimLink::write_dataref), against a loop that poll()s the tty, frames the line and
 //      parses it. p50 and p99 from the peer's write() to that moment.
-// usage: bench_mobiflight [seconds per measurement = 3]
+// usage: bench_mobiflight [seconds per measurement = 3] [driver-rate: only 1a, for a profiler]
 #include <fcntl.h>
+#include <time.h>
 #include <poll.h>
 #include <pty.h>
 #include <termios.h>
@@ -37,8 +38,25 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kOutputs = 16;
-const char* kConfig = "1.22.Btn1:3.2.L0:3.3.L1:3.4.L2:3.5.L3:3.6.L4:3.7.L5:3.8.L6:3.9.L7:3.10.L8:3.11.L9:3.12.L10:3.13.L11:3.14.L12:3.15.L13:3.16.L14:3.17.L15:";
+constexpr int kMaxOutputs = 64;
+
+// The peer's config: a button and 64 outputs (L0..L63).
+std::string config_text() {
+  std::string s = "1.22.Btn1:";
+  for (int i = 0; i < kMaxOutputs; ++i) s += "3." + std::to_string(i % 50 + 2) + ".L" + std::to_string(i) + ":";
+  return s;
+}
+
+double thread_cpu() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+struct Rate {
+  double per_second = 0;   // commands the board received, per second
+  double cpu_us = 0;       // sender thread CPU per command received
+};
 
 double pct(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -78,16 +96,18 @@ struct Peer {
   void reply(const std::string& s) { [[maybe_unused]] ssize_t n = ::write(master, s.data(), s.size()); }
   void loop() {
     mobiflight::Decoder d;
-    bool pressed = false;
+    bool pressed = false, sending = false;
     auto next = Clock::now();
     while (run) {
+      if (send_events && !sending) next = Clock::now();  // the first event now, then every 2 ms
+      sending = send_events;
       pollfd p{master, POLLIN, 0};
       ::poll(&p, 1, 1);
       std::uint8_t buf[4096];
       for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;)
         d.feed(std::span(buf, static_cast<std::size_t>(n)), [&](const mobiflight::Message& m) {
           if (m.id == 9) reply("10,MobiFlight Mega,Bench,SN-BEN-001,3.1.1,3.1.1;\r\n");
-          else if (m.id == 12) reply(std::string("10,") + kConfig + ";\r\n");
+          else if (m.id == 12) reply("10," + config_text() + ";\r\n");
           else if (m.id == 23) reply("7,Btn1,1;\r\n34;\r\n");
           else commands.fetch_add(1, std::memory_order_relaxed);
         });
@@ -115,8 +135,8 @@ std::string panel(const std::string& port) {
   return s;
 }
 
-// 1a. commands per second through the driver.
-double driver_rate(double seconds) {
+// 1a. commands per second through the driver: `k` outputs changed per loop turn.
+Rate driver_rate(double seconds, int k) {
   Peer peer;
   boost::asio::io_context loop;
   mobiflight::MobiFlightSettings s;
@@ -124,7 +144,7 @@ double driver_rate(double seconds) {
   s.keepalive = std::chrono::hours(1);
   mobiflight::MobiFlightDriver drv("mega", s);
   std::vector<drivers::ChannelId> ch;
-  for (int i = 0; i < kOutputs; ++i) ch.push_back(std::get<drivers::ChannelId>(drv.bind_output("output.L" + std::to_string(i))));
+  for (int i = 0; i < k; ++i) ch.push_back(std::get<drivers::ChannelId>(drv.bind_output("output.L" + std::to_string(i))));
   struct : drivers::DriverEvents {
     void on_sample(drivers::ChannelId, double, drivers::Clock::time_point) override {}
     void on_state(drivers::DeviceState, std::string_view) override {}
@@ -132,22 +152,24 @@ double driver_rate(double seconds) {
   drv.start(loop, events);
   while (drv.state() != drivers::DeviceState::online) loop.run_one_for(std::chrono::milliseconds(10));
   const auto c0 = peer.commands.load();
+  const double cpu0 = thread_cpu();
   const auto t0 = Clock::now(), end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
-  int k = 0;
+  int turn = 0;
   while (Clock::now() < end) {
-    ++k;
-    for (int i = 0; i < kOutputs; ++i) drv.write(ch[static_cast<std::size_t>(i)], (k + i) % 2 ? 1.0 : 0.0);
+    ++turn;
+    for (int i = 0; i < k; ++i) drv.write(ch[static_cast<std::size_t>(i)], (turn + i) % 2 ? 1.0 : 0.0);
     loop.poll();  // one loop turn: the flush
   }
-  // What the tty still holds arrives at the peer: count it in.
   const auto t1 = Clock::now();
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const double cpu = thread_cpu() - cpu0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // what the tty still holds arrives
+  const double n = static_cast<double>(peer.commands.load() - c0);
   drv.stop();
-  return static_cast<double>(peer.commands.load() - c0) / std::chrono::duration<double>(t1 - t0).count();
+  return {n / std::chrono::duration<double>(t1 - t0).count(), cpu * 1e6 / n};
 }
 
-// 1b. the same commands from a bare write() loop.
-double bare_rate(double seconds) {
+// 1b. the same commands from a bare write() loop, `k` per write().
+Rate bare_rate(double seconds, int k) {
   Peer peer;
   const int fd = ::open(peer.slave.c_str(), O_RDWR | O_NOCTTY);
   termios t{};
@@ -155,19 +177,22 @@ double bare_rate(double seconds) {
   ::cfmakeraw(&t);
   ::tcsetattr(fd, TCSANOW, &t);
   const auto c0 = peer.commands.load();
+  const double cpu0 = thread_cpu();
   const auto t0 = Clock::now(), end = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::string batch;
-  int k = 0;
+  int turn = 0;
   while (Clock::now() < end) {
-    ++k;
+    ++turn;
     batch.clear();
-    for (int i = 0; i < kOutputs; ++i) batch += "2," + std::to_string(i) + "," + ((k + i) % 2 ? "255" : "0") + ";";
+    for (int i = 0; i < k; ++i) batch += "2," + std::to_string(i) + "," + ((turn + i) % 2 ? "255" : "0") + ";";
     [[maybe_unused]] ssize_t n = ::write(fd, batch.data(), batch.size());
   }
   const auto t1 = Clock::now();
+  const double cpu = thread_cpu() - cpu0;
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::close(fd);
-  return static_cast<double>(peer.commands.load() - c0) / std::chrono::duration<double>(t1 - t0).count();
+  const double n = static_cast<double>(peer.commands.load() - c0);
+  return {n / std::chrono::duration<double>(t1 - t0).count(), cpu * 1e6 / n};
 }
 
 std::vector<double> latencies(Peer& peer, const std::vector<Clock::time_point>& got) {
@@ -245,10 +270,25 @@ std::vector<double> bare_latency(double seconds) {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
-  const double bare = bare_rate(seconds), driver = driver_rate(seconds);
-  const auto bl = bare_latency(seconds), dl = driver_latency(seconds);
+  if (argc > 2 && std::string(argv[2]) == "driver-rate") {  // for a profiler
+    std::printf("%.0f commands/s\n", driver_rate(seconds, 16).per_second);
+    return 0;
+  }
   std::printf("%-44s %14s %14s %8s\n", "what", "bare loop", "panelbridge", "ratio");
-  std::printf("%-44s %14.0f %14.0f %8.2f\n", "commands per second to one board", bare, driver, driver / bare);
+  for (int k : {1, 16, 64}) {
+    // Alternated twice, the better of each kept: the machine's other load hits both alike.
+    Rate bare, driver;
+    for (int round = 0; round < 2; ++round) {
+      const Rate b = bare_rate(seconds, k), d = driver_rate(seconds, k);
+      if (b.per_second > bare.per_second) bare = b;
+      if (d.per_second > driver.per_second) driver = d;
+    }
+    const std::string what = "commands/s to one board, " + std::to_string(k) + " per turn";
+    std::printf("%-44s %14.0f %14.0f %8.2f\n", what.c_str(), bare.per_second, driver.per_second, driver.per_second / bare.per_second);
+    const std::string cpu = "  sender CPU per command (us), " + std::to_string(k) + " per turn";
+    std::printf("%-44s %14.2f %14.2f %8.2f\n", cpu.c_str(), bare.cpu_us, driver.cpu_us, driver.cpu_us / bare.cpu_us);
+  }
+  const auto bl = bare_latency(seconds), dl = driver_latency(seconds);
   std::printf("%-44s %14.1f %14.1f %8.2f\n", "event -> dataref p50 (us)", pct(bl, 0.5), pct(dl, 0.5), pct(dl, 0.5) / pct(bl, 0.5));
   std::printf("%-44s %14.1f %14.1f %8.2f\n", "event -> dataref p99 (us)", pct(bl, 0.99), pct(dl, 0.99), pct(dl, 0.99) / pct(bl, 0.99));
   std::printf("%-44s %14zu %14zu\n", "events measured", bl.size(), dl.size());

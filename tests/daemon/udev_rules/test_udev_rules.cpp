@@ -75,3 +75,25 @@ TEST(UdevRules, GpioChipsI2cBusesAndMaestrosOverSerialOrUsb) {
 
 }  // namespace
 }  // namespace pb::daemon
+
+namespace pb::daemon {
+namespace {
+
+TEST(UdevRules, MobiFlightBoardsByTheirPortOrEveryPortOfTheirVendors) {
+  auto r = rules_for(
+      "panel: p\ndevices:\n"
+      "  mega: { driver: mobiflight, port: /dev/serial/by-id/usb-Arduino__www.arduino.cc__0042_8573-if00 }\n"
+      "  uno: { driver: mobiflight, match: { serial: SN-CB1-568 } }\n");
+  EXPECT_NE(r.find("# device mega (mobiflight)\nSUBSYSTEM==\"tty\", SYMLINK==\"serial/by-id/usb-Arduino__www.arduino.cc__0042_8573-if00\", "
+                   "GROUP=\"panelbridge\", MODE=\"0660\"\n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("# device uno (mobiflight)\n# match: the board may be behind any Arduino, CH340, Pro Micro or Pico serial port\n"
+                   "SUBSYSTEM==\"tty\", ATTRS{idVendor}==\"2341\", GROUP=\"panelbridge\", MODE=\"0660\"\n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("ATTRS{idVendor}==\"1a86\""), std::string::npos) << r;
+}
+
+}  // namespace
+}  // namespace pb::daemon
