@@ -71,11 +71,12 @@ void PanelRuntime::start() {
     update_output(*out, t);
     drive(*out, t);
   }
-  for (auto o : touched_) touched_flag_[o] = 0;  // what start-up freshened: covered above
-  touched_.clear();
   if (adopted_) text_->hold_until(t + kReloadGrace);
   text_->touch_all();
   text_->update(t);
+  flush_writes();
+  for (auto o : touched_) touched_flag_[o] = 0;  // what start-up freshened: covered above
+  touched_.clear();
   arm_tick();
 }
 
@@ -160,6 +161,7 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
       out.chain.set_position(out.chain.position());
       drive(out, t);
     }
+    flush_writes();
     arm_tick();
   }
 }
@@ -211,7 +213,13 @@ void PanelRuntime::freshened(DatarefId id) {
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
   text_->touch(id);
-  for (auto o : outputs_of_dataref_[id]) touch(o);
+  // Parked now, not at the next propagation: a slew tick in between must not take another
+  // step with a value that is no longer true.
+  const double t = started_ ? now() : 0;
+  for (auto o : outputs_of_dataref_[id]) {
+    if (started_) rest_or_track(*outputs_[o], t);
+    touch(o);
+  }
   schedule_propagate();
 }
 
@@ -277,7 +285,7 @@ void PanelRuntime::propagate() {
   const auto changed = bus_.changed();
   for (auto id : changed) text_->touch(id);
   text_->update(now());
-  if (changed.empty() && touched_.empty()) return;
+  if (changed.empty() && touched_.empty()) return flush_writes();  // what the texts wrote
   const double t = now();
   if (!changed.empty()) {
     for (auto b : evaluator_->evaluate_changed(changed, bus_.values()))
@@ -294,6 +302,7 @@ void PanelRuntime::propagate() {
     settling = settling || outputs_[o]->chain.settling();
   }
   touched_.clear();
+  flush_writes();
   if (settling) request_tick();
 }
 

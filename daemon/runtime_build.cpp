@@ -284,7 +284,11 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
         return it == device_index.end() ? std::nullopt : std::optional<std::uint32_t>(it->second);
       },
       [r = rt.get()](std::uint32_t d) { return r->devices_[d]->driver.get(); },
-      [r = rt.get()](std::uint32_t d) { return r->devices_[d]->state != drivers::DeviceState::offline; }};
+      [r = rt.get()](std::uint32_t d) {
+        if (r->devices_[d]->written) return;
+        r->devices_[d]->written = true;
+        r->written_devices_.push_back(d);
+      }};
   rt->text_ = TextOutputs::build(cfg, *rt->names_, rt->bus_, rt->fresh_, text_devices, diags);
   for (auto id : rt->text_->datarefs())
     if (!local.count(id)) {
@@ -298,6 +302,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   for (std::uint32_t i = 0; i < rt->inputs_.size(); ++i)
     if (rt->inputs_[i]->follows_sim) rt->follower_[rt->inputs_[i]->dataref] = i;
   rt->touched_.reserve(rt->outputs_.size());
+  rt->written_devices_.reserve(rt->devices_.size());
   rt->wire_freshness();
   if (diags.error_count() > errors) return nullptr;
   return rt;

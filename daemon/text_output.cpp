@@ -81,12 +81,9 @@ std::string TextOutputs::render(Output& o, bool park) const {
 }
 
 void TextOutputs::write(Output& o, const std::string& text) {
-  if (!devices_.writable(o.device)) {
-    o.force = true;  // offline: written when it is back
-    return;
-  }
   if (o.written == text && !o.force) return;
   devices_.driver(o.device)->write_text(o.channel, text);
+  devices_.written(o.device);
   o.written = text;
   o.force = false;
   ++writes_;

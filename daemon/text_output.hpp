@@ -8,8 +8,10 @@
 // never shows a number nobody measured. After a reload (hold_until) a display keeps what it
 // shows while its values are still unknown, until they come or the grace ends (no flash of
 // dashes on every reload). At stop every text output shows its park text (dashes).
-// A device that is offline is not written; when it comes back (touch_device) it is written
-// again. Writes go out only when the text changes. All calls on the loop thread.
+// As every output: a device that is offline still gets the latest text (its driver sends it when
+// it is back), and it is written again when it comes back (touch_device). Writes go out only
+// when the text changes; each written device is told (Devices::written) so the runtime flushes
+// it once per turn. All calls on the loop thread.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -31,7 +33,7 @@ class TextOutputs {
     // The runtime's index of a device by name (nullopt: it failed to build, reported there).
     std::function<std::optional<std::uint32_t>(const std::string&)> index;
     std::function<drivers::Driver*(std::uint32_t)> driver;
-    std::function<bool(std::uint32_t)> writable;  // not offline
+    std::function<void(std::uint32_t)> written;  // a write went to it this turn: flush() is due
   };
 
   // Binds every text output's channel; errors (a channel that shows no text) into diags.

@@ -352,6 +352,7 @@ void MobiFlightDriver::start(asio::io_context& loop, drivers::DriverEvents& even
 
 void MobiFlightDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
 void MobiFlightDriver::write_text(ChannelId channel, std::string_view text) { impl_->write_text(channel, text); }
+void MobiFlightDriver::flush() { impl_->flush(); }
 void MobiFlightDriver::stop() { impl_->stop(false); }
 void MobiFlightDriver::hand_over() { impl_->stop(true); }
 DeviceState MobiFlightDriver::state() const { return impl_->state; }

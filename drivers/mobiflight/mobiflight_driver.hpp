@@ -36,6 +36,7 @@ class MobiFlightDriver final : public drivers::Driver {
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
   void write_text(drivers::ChannelId channel, std::string_view text) override;
+  void flush() override;  // sends what changed now (else at the end of the loop turn)
   void stop() override;
   void hand_over() override;
 

@@ -30,7 +30,10 @@ if(NOT EXISTS "${_fw_src}/firmware/src/mobiflight.cpp")
 endif()
 list(JOIN _fw_missing ", " _fw_missing_text)
 
-set(_fw_dir "${CMAKE_BINARY_DIR}/firmware")
+# Where the ELF is built; two build trees (the normal and the ASan one) may share one folder,
+# so CI builds the firmware once (build_firmware.sh rebuilds only what changed).
+set(PB_FIRMWARE_DIR "${CMAKE_BINARY_DIR}/firmware" CACHE PATH "Where tests/firmware builds the MobiFlight firmware")
+set(_fw_dir "${PB_FIRMWARE_DIR}")
 set(_fw_elf "${_fw_dir}/mobiflight_mega.elf")
 if(_fw_missing_text STREQUAL "")
   file(GLOB_RECURSE _fw_sources CONFIGURE_DEPENDS "${_fw_src}/*.cpp" "${_fw_src}/*.c" "${_fw_src}/*.h")

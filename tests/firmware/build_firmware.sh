@@ -18,6 +18,8 @@ done
 [ -d "$core/cores/arduino" ] || { echo "build_firmware.sh: $core missing (apt-get install arduino-core-avr)" >&2; exit 3; }
 [ -d "$src/firmware/src" ] || { echo "build_firmware.sh: no firmware source at $src" >&2; exit 3; }
 
+# Objects of an earlier version of this script (other flags) are not reused.
+[ "$out/stamp" -nt "$0" ] || rm -rf "$out/obj" "$out/mobiflight_mega.elf"
 mkdir -p "$out/obj"
 # The two defines with a space in their value, as a forced include (no shell quoting games).
 printf '#define MOBIFLIGHT_TYPE "MobiFlight Mega"\n#define MOBIFLIGHT_NAME "MobiFlight Mega"\n' > "$out/names.h"
@@ -63,7 +65,11 @@ xargs -P 2 -n 1 sh -c '
     *.S)   avr-gcc -mmcu=atmega2560 -x assembler-with-cpp $defs $incs -c "$f" -o "$o" ;;
   esac' sh < "$list"
 objs=$(sed "s|/|_|g; s|^|$out/obj/|; s|$|.o|" "$list")
-# shellcheck disable=SC2086
-avr-gcc -mmcu=atmega2560 -Os -flto -fuse-linker-plugin -Wl,--gc-sections $objs -lm -o "$out/mobiflight_mega.elf.tmp"
-mv "$out/mobiflight_mega.elf.tmp" "$out/mobiflight_mega.elf"
+# Linked again only when an object is newer than the ELF (a second build tree reuses it).
+if [ ! -f "$out/mobiflight_mega.elf" ] || [ -n "$(find "$out/obj" -newer "$out/mobiflight_mega.elf" -name '*.o' | head -n 1)" ]; then
+  # shellcheck disable=SC2086
+  avr-gcc -mmcu=atmega2560 -Os -flto -fuse-linker-plugin -Wl,--gc-sections $objs -lm -o "$out/mobiflight_mega.elf.tmp"
+  mv "$out/mobiflight_mega.elf.tmp" "$out/mobiflight_mega.elf"
+fi
+touch "$out/stamp"
 avr-size "$out/mobiflight_mega.elf" | tail -1
