@@ -10,6 +10,9 @@ void read_inputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
 void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 void read_web(MapReader& top, PanelConfig& cfg);  // web_reader.cpp
+// An `outputs:` entry with `format:` (text_outputs_reader.cpp).
+std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
+                                               Diagnostics& diags);
 
 // "device/channel" with the device resolved against cfg.devices.
 std::optional<ChannelRef> read_channel_ref(const YAML::Node& n, const PanelConfig& cfg, Diagnostics& diags,

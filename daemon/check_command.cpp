@@ -90,7 +90,9 @@ int run_check(const CheckArgs& args) {
     }
     std::cout << opened.str() << file << ": ok (panel " << panel->panel << ": " << count_of(panel->devices.size(), "device")
               << ", " << count_of(panel->inputs.size(), "input") << ", " << count_of(panel->animations.size(), "animation")
-              << ", " << count_of(panel->outputs.size(), "output") << (args.devices ? ", devices opened" : "") << ")\n";
+              << ", " << count_of(panel->outputs.size(), "output")
+              << (panel->text_outputs.empty() ? "" : ", " + count_of(panel->text_outputs.size(), "text output"))
+              << (args.devices ? ", devices opened" : "") << ")\n";
   }
   return all_ok ? 0 : 2;
 }

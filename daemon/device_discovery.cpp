@@ -76,6 +76,8 @@ std::string yaml_quoted(const std::string& s) {
     out += c;
   }
   return out + "\"";
+bool mobiflight_vendor(std::string_view vid) {
+  return vid == "2341" || vid == "2a03" || vid == "1a86" || vid == "1b4f" || vid == "2e8a";
 }
 
 std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
@@ -98,13 +100,17 @@ std::vector<FoundDevice> discover_serial_ports(const DiscoveryRoots& roots) {
       d.description = "USB " + vid + ":" + pid + " " + (maker.empty() ? "" : maker + " ") + product +
                       (serial.empty() ? "" : " (serial " + serial + ")");
       // Pololu (0x1ffb): the Maestro's first ACM port is its command port.
-      d.suggestion = vid == "1ffb" ? maestro_snippet(port) : modbus_snippet(port);
+      d.suggestion = vid == "1ffb"                ? maestro_snippet(port)
+                     : mobiflight_vendor(vid) ? "{ driver: mobiflight, port: " + yaml_quoted(port) + " }"
+                                              : modbus_snippet(port);
+      d.usb_vendor = vid;
     } else {
       std::error_code ec;
       const auto driver = fs::canonical(dir / "device" / "driver", ec).filename().string();
       d.description = driver.empty() ? "serial port" : "serial port (" + driver + ")";
       d.suggestion = modbus_snippet(port);
     }
+    d.port = port;
     out.push_back(std::move(d));
   }
   return out;

@@ -18,6 +18,8 @@ struct FoundDevice {
   // after a name: "{ driver: maestro, port: \"/dev/serial/by-id/...\" }". Where the family
   // needs a channel to be valid (Modbus, GPIO), one placeholder channel to rename.
   std::string suggestion;
+  std::string port;         // serial ports: the /dev/serial/by-id link when there is one, else path
+  std::string usb_vendor;   // serial ports on USB: idVendor ("2341")
 };
 
 // `{ driver: hid, match: { vid: 0x2341, pid: 0x8037, serial: "...", interface: 2 } }`: ids in
@@ -26,6 +28,10 @@ std::string hid_snippet(const hid::HidDeviceInfo& d);
 
 // A path or name as a YAML double-quoted scalar (safe inside { }, whatever it holds).
 std::string yaml_quoted(const std::string& s);
+
+// USB vendors of the boards the MobiFlight firmware runs on (Arduino, QinHeng CH340 clones,
+// SparkFun Pro Micro, Raspberry Pi Pico): the serial ports `devices` asks for a MobiFlight board.
+bool mobiflight_vendor(std::string_view vid);
 
 struct DiscoveryRoots {
   std::string sys = "/sys";

@@ -6,6 +6,7 @@
 #include "daemon/device_discovery.hpp"
 #include "daemon/driver_registry.hpp"
 #include "diag/plural.hpp"
+#include "daemon/mobiflight_listing.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
 
 namespace pb::daemon {
@@ -38,8 +39,10 @@ int run_devices(const DevicesArgs& args) {
       std::cout << "    " << count_of(d.channels.size(), "channel") << " (--channels lists them)\n";
   }
   if (hid.empty()) std::cout << "  none found (are /dev/hidraw* readable by this user?)\n";
-  print_found("Serial ports", "serial", discover_serial_ports(),
+  const auto serial = discover_serial_ports();
+  print_found("Serial ports", "serial", serial,
               "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
+  std::cout << list_mobiflight_boards(serial, args.channels);
   print_found("I2C buses", "i2c", discover_i2c_buses(),
               "none found (load i2c-dev: modprobe i2c-dev; on a Raspberry Pi enable I2C)");
   print_found("CAN interfaces", "can", discover_can_interfaces(),

@@ -14,6 +14,7 @@
 #include "daemon/screen_log.hpp"
 #include "daemon/text_table.hpp"
 #include "diag/plural.hpp"
+#include "drivers/mobiflight/mobiflight_driver.hpp"
 
 namespace pb::daemon {
 
@@ -38,6 +39,7 @@ void keep_only_device(config::PanelConfig& panel, const std::string& device) {
   std::erase_if(panel.devices, [&](const config::DeviceSpec& d) { return d.name != device; });
   std::erase_if(panel.inputs, [&](const config::InputSpec& in) { return !reads_only(in, device); });
   panel.outputs.clear();
+  panel.text_outputs.clear();
   panel.xplane.reset();
 }
 
@@ -63,6 +65,8 @@ std::string render_monitor_device(const RuntimeView& v, const config::PanelConfi
   std::vector<std::string> outs;
   for (const auto& o : full.outputs)
     if (o.to.device == device) outs.push_back(o.to.channel + " <- " + o.from_text);
+  for (const auto& o : full.text_outputs)
+    if (o.to.device == device) outs.push_back(o.to.channel + " <- text " + o.label.substr(0, o.label.rfind(" -> ")));
   if (!outs.empty()) {
     s += "\nOUTPUTS (written by `run`, not by monitor: " + count_of(outs.size(), "output") + ")\n";
     for (const auto& o : outs) s += "  " + o + "\n";
@@ -101,7 +105,11 @@ int run_monitor(const MonitorArgs& args) {
                     if (!tty && last >= 0 && t - last < 1.0) return;
                     last = t;
                     if (tty) std::fputs("\x1b[H\x1b[J", stdout);
-                    std::fputs(frame(rt).c_str(), stdout);
+                    std::string text = frame(rt);
+                    // A MobiFlight board: who it is, what it holds.
+                    if (auto* mf = dynamic_cast<const mobiflight::MobiFlightDriver*>(rt.device(device)))
+                      text += "  board: " + (mf->board_summary().empty() ? std::string("(not answered yet)") : mf->board_summary()) + "\n";
+                    std::fputs(text.c_str(), stdout);
                     std::fflush(stdout);
                   },
                   0.1, std::nullopt, false, [&](config::PanelConfig& p) { keep_only_device(p, device); }});

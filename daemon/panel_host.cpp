@@ -181,6 +181,7 @@ std::string PanelHost::status_line() const { return runtime_->status().line(sim_
 
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
+  recorder_->flush();  // a --record file follows the run (readable while it goes on)
   const auto line = status_line();
   if (line != last_status_) {
     notifier_.status(line);

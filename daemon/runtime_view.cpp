@@ -77,6 +77,7 @@ RuntimeView PanelRuntime::view() const {
     }
     v.outputs.push_back(std::move(r));
   }
+  for (const auto& r : text_->rows()) v.outputs.push_back({r.label, 0, 0, "\"" + r.text + "\"" + (r.waiting ? " (waiting)" : "")});
   for (const auto& d : devices_) v.devices.push_back({d->name, 0, 0, drivers::to_string(d->state)});
   return v;
 }

@@ -29,6 +29,11 @@
 // reads several channels at one moment (a HID report, a CAN read burst, a Modbus reply, a sim
 // tick) delivers them as one batch (on_samples): the daemon applies them all, then evaluates
 // and writes once, so the work per batch is paid once, not per channel.
+// Text outputs (a MobiFlight board's 7-segment modules and LCDs; a sim device records them):
+// bind_text_output() and write_text(), ids of their own; the latest text per channel wins.
+// hand_over() replaces stop() on a reload: a driver may leave its device open for the next
+// runtime's driver of the same device (a board that resets whenever its port is opened).
+// Samples and state changes are delivered to DriverEvents on the loop thread.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -139,6 +144,12 @@ class Driver {
   virtual void release(ChannelId /*channel*/) {}
   virtual bool set_zero(ChannelId /*channel*/) { return false; }
   virtual void stop() = 0;
+  virtual BindResult bind_text_output(std::string_view channel) {
+    return "has no text channel '" + std::string(channel) +
+           "' (text goes to a mobiflight board's segment.NAME or lcd.NAME, or to a sim device)";
+  }
+  virtual void write_text(ChannelId /*channel*/, std::string_view /*text*/) {}
+  virtual void hand_over() { stop(); }
 
   virtual DeviceState state() const = 0;
   virtual Counters counters() const = 0;

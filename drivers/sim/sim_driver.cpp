@@ -80,6 +80,37 @@ BindResult SimDriver::bind_output(std::string_view channel) {
   return static_cast<ChannelId>(outputs_.size() - 1);
 }
 
+BindResult SimDriver::bind_text_output(std::string_view channel) {
+  if (!settings_.outputs.empty() &&
+      std::find(settings_.outputs.begin(), settings_.outputs.end(), channel) == settings_.outputs.end()) {
+    std::string known;
+    for (const auto& n : settings_.outputs) known += (known.empty() ? "" : ", ") + n;
+    return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
+  }
+  for (ChannelId i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return i;
+  text_outputs_.emplace_back(channel);
+  texts_.emplace_back();
+  text_pending_.push_back(false);
+  return static_cast<ChannelId>(text_outputs_.size() - 1);
+}
+
+void SimDriver::write_text(ChannelId channel, std::string_view text) {
+  if (channel >= text_outputs_.size()) return;
+  texts_[channel] = std::string(text);
+  // As write(): a device that is not there keeps the latest text and shows it when back.
+  text_pending_[channel] = state_ != DeviceState::online;
+  if (text_pending_[channel]) return;
+  ++counters_.writes_out;
+  if (context_.recorder) context_.recorder->record_text(now(), name_, text_outputs_[channel], texts_[channel]);
+}
+
+std::string SimDriver::last_text(std::string_view channel) const {
+  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return texts_[i];
+  return "";
+}
+
 double SimDriver::now() const {
   return std::chrono::duration<double>(drivers::Clock::now() - context_.epoch).count();
 }
@@ -135,6 +166,11 @@ void SimDriver::come_back(double t) {
     if (out.pending) {
       out.pending = false;
       if (context_.recorder) context_.recorder->record(t, name_, out.name, out.value);
+    }
+  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
+    if (text_pending_[i]) {
+      text_pending_[i] = false;
+      if (context_.recorder) context_.recorder->record_text(t, name_, text_outputs_[i], texts_[i]);
     }
   // Every input reports its state once, changed or not: the value it holds now (a replayed
   // or `generate: none` channel: the latest given while away; a generator: computed by

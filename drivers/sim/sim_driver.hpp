@@ -34,6 +34,10 @@ class SimDriver final : public drivers::Driver {
 
   drivers::BindResult bind_input(std::string_view channel) override;
   drivers::BindResult bind_output(std::string_view channel) override;
+  // Any channel (or one of `outputs:` when the device lists them) takes text; recorded.
+  drivers::BindResult bind_text_output(std::string_view channel) override;
+  void write_text(drivers::ChannelId channel, std::string_view text) override;
+  std::string last_text(std::string_view channel) const;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
   // Recorded at once while online. Offline, the latest value per channel is kept and recorded
@@ -93,6 +97,8 @@ class SimDriver final : public drivers::Driver {
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
   std::map<std::string, std::size_t, std::less<>> input_index_;
   std::vector<Output> outputs_;             // bound outputs, by ChannelId
+  std::vector<std::string> text_outputs_, texts_;  // bound text outputs and their last text
+  std::vector<bool> text_pending_;                 // written while offline: recorded on return
   std::vector<ReplayLine> replay_;
   std::size_t replay_next_ = 0;
   std::map<std::string, double> stuck_at_;  // channel -> value held by a stuck fault

@@ -41,3 +41,8 @@ add_dependencies(bench_web_console panelbridge)
 add_executable(bench_home_cockpit bench_home_cockpit.cpp)
 target_link_libraries(bench_home_cockpit PRIVATE pb_daemon pb_fake_xplane)
 set_target_properties(bench_home_cockpit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The mobiflight family's serial path against a bare loop on the same pty (table-printing
+# program). build-rel/bin/bench_mobiflight [seconds]
+add_executable(bench_mobiflight bench_mobiflight.cpp)
+target_link_libraries(bench_mobiflight PRIVATE pb_daemon util)
+set_target_properties(bench_mobiflight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -7,3 +7,6 @@ pb_test(NAME test_run_boundaries SOURCES test_run_boundaries.cpp
   LIBS nlohmann_json::nlohmann_json pb_recording_check pb_modbus_test_support LABELS integration TIMEOUT 240)
 add_dependencies(test_run_boundaries panelbridge)
 add_subdirectory(xplane)
+# A MobiFlight board (its sim twin on a pty) under `panelbridge run` and `panelbridge monitor`.
+pb_test(NAME test_mobiflight_panel SOURCES test_mobiflight_panel.cpp LIBS pb_mobiflight_twin LABELS integration TIMEOUT 180)
+add_dependencies(test_mobiflight_panel panelbridge)
