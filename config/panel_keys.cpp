@@ -52,8 +52,10 @@ const KeyTable& panel_keys() {
            .doc = "NAME: { anim: SNIPPET } or NAME: { obj: FILE, block: {...} }",
            .schema = R"j({"type": "object", "propertyNames": {"pattern": "^[^./ ]+$"},
                          "additionalProperties": {"$ref": "#/definitions/animation"}})j"},
-          {.name = "outputs", .type = KeyType::table_list, .doc = "block values or datarefs -> device channels",
-           .sub = &output_keys()},
+          {.name = "outputs", .type = KeyType::custom,
+           .doc = "block values or datarefs -> device channels; with format: datarefs as text on a display",
+           .schema = R"j({"type": "array", "items": {"anyOf": [{"$ref": "#/definitions/output"},
+                                                             {"$ref": "#/definitions/text_output"}]}})j"},
           {.name = "web", .type = KeyType::table, .doc = "the web console (optional)", .sub = &web_keys()},
       }};
   return t;
@@ -271,11 +273,32 @@ const KeyTable& output_keys() {
   return t;
 }
 
+const KeyTable& text_output_keys() {
+  static const KeyTable t{
+      .id = "text_output",
+      .doc = "datarefs as text on a display channel (a 7-segment module, an LCD line)",
+      .keys = {
+          {.name = "from", .type = KeyType::custom, .doc = "one dataref, shown through the printf format",
+           .schema = R"j({"type": "string", "pattern": "^[^\\s\\[\\]]*/[^\\s\\[\\]]*(\\[[0-9]+\\])?$"})j"},
+          {.name = "to", .type = KeyType::custom, .doc = "DEVICE/CHANNEL", .required = true, .schema = kChannel},
+          {.name = "format", .type = KeyType::custom,
+           .doc = "with from: a printf format (\"%07.3f\"); without: a template of {DATAREF:FORMAT} fields, or a "
+                  "list of template lines",
+           .required = true,
+           .schema = R"j({"anyOf": [{"type": "string"}, {"type": "array", "items": {"type": "string"}, "minItems": 1}]})j"},
+          {.name = "calibrate", .type = KeyType::points,
+           .doc = "with from: [[dataref value, number shown], ...], first numbers increasing", .min_points = 2},
+          {.name = "park", .type = KeyType::string,
+           .doc = "the text shown while a value is unknown or stale and at stop (\"\" blanks); absent: dashes"},
+      }};
+  return t;
+}
+
 std::vector<const KeyTable*> panel_tables() {
   return {&panel_keys(),          &sim_keys(),          &axis_input_keys(),   &switch_input_keys(),
           &hysteresis_input_keys(), &multi_input_keys(), &encoder_input_keys(), &encoder_keys(),
           &command_input_keys(),  &anim_animation_keys(), &obj_animation_keys(), &block_keys(),
-          &output_keys(),         &web_keys()};
+          &output_keys(),         &text_output_keys(),  &web_keys()};
 }
 
 const std::vector<std::pair<std::string_view, std::string_view>>& shared_schema_definitions() {

@@ -29,6 +29,7 @@ const KeyTable& obj_animation_keys();
 const KeyTable& block_keys();             // block: { ... }
 
 const KeyTable& output_keys();            // outputs[]
+const KeyTable& text_output_keys();       // outputs[] with format:
 const KeyTable& web_keys();               // web: { ... } (web_reader.cpp)
 
 // Every table above (the schema writes each as a definition).

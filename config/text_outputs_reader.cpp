@@ -7,6 +7,7 @@
 //     park: "----"                       # optional: shown while the value is unknown or stale
 //   - to: mega/lcd.Lcd1                  # or a template; a list is one line per entry
 //     format: ["COM1 {sim/cockpit2/radios/actuators/com1_frequency_hz_833*0.001:%07.3f}", "NAV1 {sim/x:%6.2f}"]
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
 
 namespace pb::config {
@@ -35,7 +36,7 @@ std::optional<std::string> format_text(MapReader& r, const PanelConfig& cfg, Dia
 
 std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size_t index, PanelConfig& cfg,
                                                Diagnostics& diags) {
-  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]");
+  MapReader r(node, cfg.file, diags, "outputs[" + std::to_string(index) + "]", &text_output_keys());
   if (!r.valid()) return std::nullopt;
   const auto errors = diags.error_count();
   TextOutputSpec out;
@@ -82,11 +83,16 @@ std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size
   }
   out.park = r.string("park");
   // A text is never held while its value is stale: the keys of numeric outputs do not apply.
+  // Said with what a text output takes instead (rather than as unknown keys).
+  bool numeric_key = false;
   for (const char* key : {"on_stale", "slew", "deadband", "limits", "threshold", "off_when_parked"})
-    if (r.has(key) && r.node(key).IsDefined())  // node(): known, so finish() does not call it unknown too
-      r.error(key, std::string(key) + " is for numeric outputs; a text output (format:) takes from, to, format, calibrate and park "
-                                      "(and shows dashes while a value is unknown or stale, never an old number)");
-  r.finish();
+    if (node[key]) {
+      numeric_key = true;
+      r.error_at(node[key], r.key_path(key) + ": " + key +
+                                " is for numeric outputs; a text output (format:) takes from, to, format, calibrate and park "
+                                "(and shows dashes while a value is unknown or stale, never an old number)");
+    }
+  if (!numeric_key) r.finish();
   if (diags.error_count() > errors) return std::nullopt;
   return out;
 }

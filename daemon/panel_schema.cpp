@@ -147,6 +147,8 @@ std::vector<PlacedTable> every_key_table() {
       {&config::command_input_keys(), "inputs[] (a command button)"},
       {&config::anim_animation_keys(), "animations.NAME (a snippet: anim)"},
       {&config::obj_animation_keys(), "animations.NAME (a block of an .obj file: obj)"},
+      {&config::output_keys(), "outputs[]"},
+      {&config::text_output_keys(), "outputs[] (a text: format)"},
   };
   for (const auto& [t, path] : kinds) place(*t, path, out, seen);
   for (const auto& f : driver_families())

@@ -82,7 +82,7 @@ TEST(ChannelBinding, UnknownKeyInASimChannelSuggests) {
   EXPECT_EQ(check_lines("panel: t\ndevices:\n  q:\n    driver: sim\n    channels:\n"
                         "      axis.Z: { generate: sine, perod: 4 }\n"),
             Lines{"p.yaml:6:33: error: devices.q.channels.axis.Z: unknown key 'perod' (did you mean 'period'?); valid "
-                  "keys: duration, from, generate, max, min, period, phase, rate_hz, repeat, seed, steps, to or value"});
+                  "keys: duration, from, generate, max, min, period, phase, rate_hz, repeat, resolution, seed, steps, to or value"});
 }
 
 TEST(ChannelBinding, SimGeneratorErrors) {

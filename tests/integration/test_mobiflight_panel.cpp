@@ -77,14 +77,15 @@ TEST_F(TwinBoard, MonitorShowsTheBoardLive) {
   ChildProcess mon({panelbridge_binary(), "monitor", "--config", panel().string(), "mega", "--duration", "3"});
   ASSERT_EQ(mon.wait(60s), 0) << mon.err();
   const std::string out = mon.out();
-  EXPECT_NE(out.find("DEVICE mega"), std::string::npos) << out;
-  EXPECT_NE(out.find("  state: online"), std::string::npos) << out;
+  EXPECT_NE(out.find("DEVICE  mega: online"), std::string::npos) << out;
   EXPECT_NE(out.find("board: MobiFlight Mega 'MobiFlight Mega' serial SN-TWN-001, firmware 3.1.1 on " + twin->link() +
                      "; holds: button Btn1, segment Com1, lcd Lcd1"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("mega/button.Btn1"), std::string::npos) << out;
-  EXPECT_NE(out.find("%07.3f -> mega/segment.Com1  \"118.250\""), std::string::npos) << out;
+  // monitor writes no output: the displays are listed as what `run` writes to them.
+  EXPECT_NE(out.find("  segment.Com1 <- text %07.3f\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("  lcd.Lcd1.1 <- text COM1 {test/com1*0.001:%07.3f}\n"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ TEST(Commands, DemoOfAnotherPanelNamesObjBlocksByFileAndLineAndLampsByTheirLevel
   const std::string dir = std::string(PB_SOURCE_DIR) + "/config/examples";
   ChildProcess obj({panelbridge_binary(), "demo", "--config", dir + "/six-pack.yaml", "--duration", "0.3"});
   ASSERT_EQ(obj.wait(), 0) << obj.err();
-  EXPECT_NE(obj.out().find("\n  alt100 (six-pack.obj line 22)  "), std::string::npos) << obj.out();
+  EXPECT_NE(obj.out().find("\n  alt100 (six-pack.obj line 27)  "), std::string::npos) << obj.out();
   const std::string panel = write_panel(
       "panel: lamp\ndevices:\n"
       "  engine: { driver: sim, channels: { rpm: { generate: constant, value: 800 } } }\n"

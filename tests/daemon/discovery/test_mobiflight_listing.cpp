@@ -57,7 +57,8 @@ TEST_F(Listing, AMegaIsShownWithTheKeysToPasteAndOtherVendorsAreNotAsked) {
   usb_tty("1-3", "ttyUSB0", "0403", "usb-FTDI_FT232R-if00-port0");
   const auto ports = discover_serial_ports(roots);
   ASSERT_EQ(ports.size(), 3u);
-  EXPECT_EQ(ports[0].suggestion, "driver: mobiflight, port: " + (root / "dev/serial/by-id/usb-Arduino__www.arduino.cc__0042_8573-if00").string());
+  EXPECT_EQ(ports[0].suggestion,
+            "{ driver: mobiflight, port: \"" + (root / "dev/serial/by-id/usb-Arduino__www.arduino.cc__0042_8573-if00").string() + "\" }");
   std::thread t([&] {
     auto work = boost::asio::make_work_guard(loop);
     loop.run();

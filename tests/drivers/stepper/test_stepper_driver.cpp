@@ -136,6 +136,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
     a->write(0, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
+    a->flush();
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 6 && a->status("asi")->at_rest; }));
     const long net = lines->net;
     EXPECT_TRUE(a->set_zero(0));
@@ -147,9 +148,11 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);  // remembered at once
     EXPECT_EQ(lines->net, net);                    // nothing moved
     a->write(0, 10.0);  // 30 steps up from the new zero
+    a->flush();
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 30 && a->status("asi")->at_rest; }));
     EXPECT_EQ(lines->net, net + 30);
     a->write(0, 0.0);
+    a->flush();
     a->stop();
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);
     EXPECT_EQ(lines->net, net);  // back on the mark, not on the stop
@@ -161,6 +164,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
   b->start(loop, events);
   EXPECT_EQ(b->status("asi")->position, 0);
   b->write(0, 1.0);
+  b->flush();
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 3 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->down, down_before);
   b->stop();
