@@ -251,6 +251,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
                              ? obj8::moving_translation_axis(*rt->model_, out->block)
                              : rt->evaluator_->default_axis(out->block))
         out->axis = *ax;
+      out->rotation = rt->evaluator_->rotation_query(out->block, out->axis);
       out->deps = output_deps(*rt->model_, spec, out->block, out->axis);
     }
     // Bind the device channel.

@@ -82,6 +82,7 @@ struct PanelRuntime::Output {
   std::uint32_t animation = kNone;
   obj8::BlockIndex block = obj8::kNoBlock;  // in the combined model
   obj8::Vec3 axis;
+  obj8::RotationQuery rotation;  // rotation_about(block, axis), resolved at wiring (the hot path)
   DatarefId dataref = kNoDataref;
   std::uint32_t device = kNone;
   drivers::ChannelId channel = 0;

@@ -122,6 +122,17 @@ namespace detail {
 struct EvalTables;
 }
 
+// rotation_about() of one block and axis, resolved once: the angle slots that count and their
+// signs. An output reads it every time its block changes, so the chain walk and the axis
+// tests are paid at wiring, not per sample. Valid for the evaluator that made it and its copies.
+struct RotationQuery {
+  struct Term {
+    std::uint32_t slot;  // the rotation's angle slot
+    bool minus;          // antiparallel to the axis
+  };
+  std::vector<Term> terms;  // chain order, as rotation_about() sums them
+};
+
 class Evaluator {
  public:
   // The model must outlive the evaluator. Construction evaluates once with every dataref at 0,
@@ -140,6 +151,9 @@ class Evaluator {
   bool visible(BlockIndex b) const;
   // R10: sum of rotations on the block's chain about axis (parallel +, antiparallel -).
   double rotation_about(BlockIndex b, Vec3 axis) const;
+  RotationQuery rotation_query(BlockIndex b, Vec3 axis) const;
+  // Equal to rotation_about(b, axis) for the query's b and axis (summed in the same order).
+  double rotation_of(const RotationQuery& q) const;
   // The axis of the rotation that moves on the block's chain (obj8/motion.hpp: constant
   // rotations belong to the frame); nullopt when none moves or several axes move.
   std::optional<Vec3> default_axis(BlockIndex b) const;

@@ -37,6 +37,34 @@ double Evaluator::rotation_about(BlockIndex b, Vec3 axis) const {
   return sum;
 }
 
+RotationQuery Evaluator::rotation_query(BlockIndex b, Vec3 axis) const {
+  RotationQuery q;
+  auto a = normalised(axis);
+  if (!a || b >= vis_.size()) return q;
+  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
+    const auto& own = model_->blocks[blk].commands;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      std::uint32_t c = own[i];
+      const detail::CommandSlot& k = tables_->command[c];
+      if (k.kind != CommandKind::rotate) continue;
+      double d = dot(model_->commands[c].axis, *a);
+      if (d >= kParallel) q.terms.push_back({k.slot, false});
+      else if (d <= -kParallel) q.terms.push_back({k.slot, true});
+    }
+    return true;
+  });
+  return q;
+}
+
+double Evaluator::rotation_of(const RotationQuery& q) const {
+  double sum = 0;
+  for (const auto& t : q.terms) {
+    if (t.minus) sum -= angle_[t.slot];
+    else sum += angle_[t.slot];
+  }
+  return sum;
+}
+
 std::optional<Vec3> Evaluator::default_axis(BlockIndex b) const {
   // The rotation that moves: a constant one (a gauge face's tilt) belongs to the frame.
   if (b >= vis_.size()) return std::nullopt;

@@ -68,6 +68,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   };
   std::vector<OutFrame> out_frames;
   std::vector<Binding> bindings;
+  std::vector<drivers::Sample> pending;  // the current read burst's samples (capacity kept)
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> exact_frames;  // full-mask frames
   std::vector<std::size_t> masked_frames;
   std::unordered_map<std::uint32_t, ChannelId> cas_inputs;
@@ -249,14 +250,23 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
       if (n < 0) {
         if (errno == EAGAIN || errno == EWOULDBLOCK) break;
         if (errno == EINTR) continue;
-        return lost(std::string("read: ") + std::strerror(errno));  // ENETDOWN when the link goes down
+        const int err = errno;
+        flush_pending(now);
+        if (!stream) return;
+        return lost(std::string("read: ") + std::strerror(err));  // ENETDOWN when the link goes down
       }
       if (n == 0) return lost("socket closed");
       for (int i = 0; i < n; ++i) {
-        if (msgs[i].msg_len == 0) return lost("socket closed");  // the peer of a socketpair went away
+        if (msgs[i].msg_len == 0) {
+          flush_pending(now);
+          if (!stream) return;
+          return lost("socket closed");  // the peer of a socketpair went away
+        }
         handle(frames[i], msgs[i].msg_len, now);
         if (!stream) return;  // an event handler stopped us
       }
+      flush_pending(now);
+      if (!stream) return;  // an event handler stopped us
       if (static_cast<unsigned>(n) < kBatch) break;
     }
     arm_read();
@@ -267,7 +277,11 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
       ++counters.dropped;
       return;
     }
-    if (f.can_id & CAN_ERR_FLAG) return error_frame(f);
+    if (f.can_id & CAN_ERR_FLAG) {
+      flush_pending(now);  // the samples before it come first
+      if (!stream) return;
+      return error_frame(f);
+    }
     if (f.can_id & CAN_RTR_FLAG) {
       ++counters.dropped;
       return;
@@ -318,7 +332,15 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     if (!b.deliver_next && b.last == v) return;
     b.last = v;
     b.deliver_next = false;
-    events->on_sample(ch, v, now);
+    pending.push_back({ch, v});  // delivered with the rest of the burst (flush_pending)
+  }
+
+  // A read burst is one batch (one propagation in the daemon); said before anything that is
+  // not a sample (a state change, a lost link), so the order of events is kept.
+  void flush_pending(Clock::time_point now) {
+    if (pending.empty()) return;
+    events->on_samples(pending, now);
+    pending.clear();
   }
 
   void error_frame(const canfd_frame& f) {

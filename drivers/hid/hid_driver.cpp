@@ -241,6 +241,8 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   void deliver(std::span<const std::uint32_t> decoded, drivers::Clock::time_point t) {
     // The decoder only decodes bound channels (set_wanted), so each one maps to a binding.
+    // One report is one batch: the daemon applies its channels together, then evaluates once.
+    batch.clear();
     for (std::uint32_t c : decoded) {
       int i = binding_of[c];
       if (i < 0 || !decoder->present(c)) continue;
@@ -249,8 +251,9 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
       if (b.delivered && v == b.value) continue;
       b.value = v;
       b.delivered = true;
-      events->on_sample(ChannelId(std::size_t(i)), v, t);
+      batch.push_back({ChannelId(std::size_t(i)), v});
     }
+    if (!batch.empty()) events->on_samples(batch, t);
   }
 
   void go_offline(const std::string& reason) {
@@ -345,6 +348,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   boost::asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
+  std::vector<drivers::Sample> batch;  // one report's changed channels (capacity kept)
   // Member order: the stream and timer go before the monitor is reset in stop(); all of them
   // need the loop alive when destroyed, which the contract guarantees (drivers die first).
   std::optional<boost::asio::posix::stream_descriptor> stream;

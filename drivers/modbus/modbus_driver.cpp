@@ -29,6 +29,7 @@ struct ModbusDriver::Relay {
 
   boost::asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
+  std::vector<drivers::Sample> samples;  // drain()'s current batch (loop thread; capacity kept)
   std::atomic<bool> alive{true};  // false after stop(): handlers still queued then do nothing
   mutable std::mutex mutex;       // guards everything below
   drivers::DeviceState state = drivers::DeviceState::offline;
@@ -58,14 +59,25 @@ struct ModbusDriver::Relay {
       batch.swap(queue);
       posted = false;
     }
-    for (const auto& e : batch) {
-      if (!alive) return;
+    // The samples of one reply (same time stamp, in a row) are one batch: one propagation.
+    for (std::size_t i = 0; i < batch.size() && alive;) {
+      const auto& e = batch[i];
+      if (e.kind == Event::sample) {
+        samples.clear();
+        std::size_t j = i;
+        for (; j < batch.size() && batch[j].kind == Event::sample && batch[j].t == e.t; ++j)
+          samples.push_back({drivers::ChannelId(batch[j].channel), batch[j].value});
+        events->on_samples(samples, e.t);
+        i = j;
+        continue;
+      }
       switch (e.kind) {
-        case Event::sample: events->on_sample(drivers::ChannelId(e.channel), e.value, e.t); break;
+        case Event::sample: break;
         case Event::stale: events->on_stale(drivers::ChannelId(e.channel)); break;
         case Event::state: events->on_state(e.device_state, e.reason); break;
         case Event::fault: events->on_fault(e.reason); break;
       }
+      ++i;
     }
   }
 };

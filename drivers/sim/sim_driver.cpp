@@ -285,7 +285,8 @@ void SimDriver::write(ChannelId channel, double value) {
   out.pending = state_ != DeviceState::online;
   if (out.pending) return;
   ++counters_.writes_out;
-  if (context_.recorder) context_.recorder->record(now(), name_, out.name, value);
+  // now() is a clock read: only when something records (a bench or a panel without --record pays nothing).
+  if (context_.recorder && context_.recorder->active()) context_.recorder->record(now(), name_, out.name, value);
 }
 
 void SimDriver::release(ChannelId channel) {

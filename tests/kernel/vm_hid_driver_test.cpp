@@ -34,7 +34,12 @@ struct Recorder : drivers::DriverEvents {
   std::vector<Sample> samples;
   std::vector<std::pair<DeviceState, std::string>> states;
   std::vector<std::string> faults;
+  std::vector<std::size_t> batches;  // the size of each on_samples() delivery
   void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.push_back({c, v}); }
+  void on_samples(std::span<const drivers::Sample> batch, drivers::Clock::time_point t) override {
+    batches.push_back(batch.size());
+    DriverEvents::on_samples(batch, t);
+  }
   void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
   void on_fault(std::string_view text) override { faults.emplace_back(text); }
   std::optional<double> last(ChannelId c) const {
@@ -117,6 +122,12 @@ TEST(HidDriverInKernel, FindsJoystickByIdsAndReadsAxesButtonsHat) {
   EXPECT_EQ(rec.last(hat), -1.0);  // released
   EXPECT_EQ(rec.count(x), 1u);
   EXPECT_EQ(drv.counters().samples_in, 2u);
+  // One report is one batch: every sample came in one, the last report's 2 changes together.
+  std::size_t batched = 0;
+  for (auto n : rec.batches) batched += n;
+  EXPECT_EQ(batched, rec.samples.size());
+  ASSERT_FALSE(rec.batches.empty());
+  EXPECT_EQ(rec.batches.back(), 2u);
   drv.stop();
 }
 

@@ -450,7 +450,10 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) 
   EXPECT_EQ(count_of(d.log(), "GET_REPORT"), 0u) << "the uhid joystick answers GET_REPORT";
 
   // The checker, on the recording and on what the devices received.
-  EXPECT_EQ(recording::describe(recording::check_recording_file(rec)), "");
+  // The recording's stamps are read by the sim device when it takes each write; a TCG guest on
+  // a busy host is preempted mid-turn, so two stamps can be closer than their turns by tens
+  // of ms: 20 ms of slack (40 us of a 2000 us/s slew, against a jump to park of hundreds).
+  EXPECT_EQ(recording::describe(recording::check_recording_file(rec, 0.02)), "");
   auto s = [&](Steady::time_point t) { return std::chrono::duration<double>(t - t0).count(); };
   const std::vector<recording::Span> thr_spans = {{0, s(plugged)}, {s(unplugged), s(replugged)}, {s(term), 1e9}};
   EXPECT_EQ(recording::describe(recording::check_writes("bus/thr", can.thr.writes(t0), thr_spans,
@@ -463,7 +466,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadAndStop) 
   // a sampler thread) writes the daemon made 4 ms apart arrive bunched: the slew is judged with
   // 100 ms worth of slack (41 counts, 800 quarter-us), far below the jump to park it is there
   // to catch (123 counts, 2400). The recording's copy of the same output (rec/servo) is judged
-  // exactly, by the daemon's own times.
+  // more closely, by the times the daemon's sim device read (above).
   EXPECT_EQ(recording::describe(recording::check_writes("servos/servo.0", pca.off0.writes(t0), thr_spans,
                                                         {double(counts(1000)), 410.0, false, 41.0, 0.3})),
             "");

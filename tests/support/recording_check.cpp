@@ -14,7 +14,8 @@ namespace {
 // moved to (the loop's own latency, rounding to 6 decimals): two stamps may be up to this much
 // closer than the moments they belong to. Far below any jump the check is there to catch (a
 // jump of the size of one 250 Hz tick is 2 times this).
-constexpr double kTimeRounding = 2e-3;
+// (The default of check_recording's time_slack; kTimeRounding below.)
+constexpr double kTimeRounding = kDefaultTimeSlack;
 
 std::string num(double v) {
   char buf[32];
@@ -27,12 +28,13 @@ struct Judge {
   std::string name;
   OutputRule rule;
   std::optional<Write> last;
+  double time_slack = kTimeRounding;
 
   // stopping: a stop parks every output, `on_stale: hold` ones too.
   void write(const Write& w, bool not_fresh, bool stopping, std::vector<std::string>& problems) {
     if (last && rule.rate) {
       const double dt = std::max(0.0, w.t - last->t);
-      const double allowed = *rule.rate * (dt + kTimeRounding) + rule.tolerance;
+      const double allowed = *rule.rate * (dt + time_slack) + rule.tolerance;
       if (std::fabs(w.value - last->value) > allowed)
         problems.push_back(name + ": at t=" + num(w.t) + " a step of " + num(w.value - last->value) + " (from " +
                            num(last->value) + " to " + num(w.value) + " in " + num(dt) + " s), more than the slew allows (" +
@@ -77,7 +79,7 @@ std::vector<std::string> check_writes(const std::string& output, const std::vect
   return problems;
 }
 
-std::vector<std::string> check_recording(const std::vector<std::string>& lines) {
+std::vector<std::string> check_recording(const std::vector<std::string>& lines, double time_slack) {
   struct Output {
     Judge judge;
     std::vector<std::string> deps;
@@ -104,6 +106,7 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
       }
       Output& o = outputs[j["output"].get<std::string>()];
       o.judge.name = j["output"].get<std::string>();
+      o.judge.time_slack = time_slack;
       o.judge.rule.park = j["park"].is_number() ? std::optional<double>(j["park"].get<double>()) : std::nullopt;
       o.judge.rule.rate = j["rate"].is_number() ? std::optional<double>(j["rate"].get<double>()) : std::nullopt;
       o.judge.rule.hold = j.value("on_stale", std::string("park")) == "hold";
@@ -127,13 +130,13 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
   return problems;
 }
 
-std::vector<std::string> check_recording_file(const std::string& path) {
+std::vector<std::string> check_recording_file(const std::string& path, double time_slack) {
   std::ifstream in(path);
   if (!in) return {"cannot read the recording " + path};
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) lines.push_back(line);
-  return check_recording(lines);
+  return check_recording(lines, time_slack);
 }
 
 std::string describe(const std::vector<std::string>& problems) {

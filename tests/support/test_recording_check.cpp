@@ -37,6 +37,15 @@ TEST(RecordingCheck, AStepBeyondTheSlewIsCaught) {
   EXPECT_NE(p[0].find("more than the slew allows"), std::string::npos) << p[0];
 }
 
+TEST(RecordingCheck, TimeSlackForgivesStampsBunchedByTheLoopButNotAJump) {
+  // 10 units in 0.05 s at 100/s: 5 allowed, 5.2 with the default 2 ms; 7 with 20 ms of slack.
+  std::vector<std::string> bunched = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1000), write(0.25, 1006)};
+  EXPECT_EQ(check_recording(bunched).size(), 1u);
+  EXPECT_EQ(describe(check_recording(bunched, 0.02)), "");
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1000), write(0.25, 1050)};
+  EXPECT_EQ(check_recording(jump, 0.02).size(), 1u);
+}
+
 TEST(RecordingCheck, MovingAwayFromParkWhileStaleIsCaught) {
   std::vector<std::string> lines = {kHeader, write(0, 1000), fresh(0.1), write(1, 1050), fresh(1.1, "stale"),
                                     write(1.2, 1060)};

@@ -16,6 +16,7 @@ pb_test(NAME test_obj8
     test_corpus.cpp
     test_model_append.cpp
     test_motion.cpp
+    test_rotation_query.cpp
   LIBS pb_core)
 
 # Replaces the global operator new, so it is a program of its own.

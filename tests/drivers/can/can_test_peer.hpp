@@ -29,11 +29,21 @@ struct Recorder : drivers::DriverEvents {
     double value;
   };
   std::vector<Sample> samples;
+  std::vector<std::size_t> batches;  // the size of each on_samples() delivery, in order
+  std::vector<std::string> order;    // "samples N" / "state S", as delivered
   std::vector<drivers::ChannelId> stale;
   std::vector<std::pair<drivers::DeviceState, std::string>> states;
   void on_sample(drivers::ChannelId c, double v, drivers::Clock::time_point) override { samples.push_back({c, v}); }
+  void on_samples(std::span<const drivers::Sample> batch, drivers::Clock::time_point t) override {
+    batches.push_back(batch.size());
+    order.push_back("samples " + std::to_string(batch.size()));
+    DriverEvents::on_samples(batch, t);
+  }
   void on_stale(drivers::ChannelId c) override { stale.push_back(c); }
-  void on_state(drivers::DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
+  void on_state(drivers::DeviceState s, std::string_view why) override {
+    states.emplace_back(s, std::string(why));
+    order.push_back("state " + std::string(drivers::to_string(s)));
+  }
 };
 
 // Each open() makes a new pair; `peer` is the test's end of the latest one (-1 once closed).

@@ -119,6 +119,26 @@ TEST(CanDriver, OutputsAreSentByteExactOnChange) {
   EXPECT_EQ(rig.driver.counters().writes_out, 3u);
 }
 
+TEST(CanDriver, AReadBurstIsOneBatchAndAnErrorFrameKeepsItsPlace) {
+  Rig rig;
+  const auto flaps = rig.in("flaps"), gear = rig.in("gear");
+  rig.driver.start(rig.loop, rig.events);
+  const std::size_t states_before = rig.events.order.size();
+  // Queued before the loop runs: one readable wake-up drains them all.
+  send_frame(rig.peer(), 0x120, {0x96, 0x10, 0, 0, 0, 0, 0, 0});  // flaps 15.0, gear 1
+  send_frame(rig.peer(), 0x120, {0x97, 0x10, 0, 0, 0, 0, 0, 0});  // flaps 15.1
+  send_frame(rig.peer(), CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0});
+  send_frame(rig.peer(), 0x120, {0x98, 0x00, 0, 0, 0, 0, 0, 0});  // flaps 15.2, gear 0
+  ASSERT_TRUE(run_until(rig.loop, [&] { return rig.events.samples.size() >= 5; }));
+  const std::vector<std::string> after(rig.events.order.begin() + std::ptrdiff_t(states_before), rig.events.order.end());
+  EXPECT_EQ(after, (std::vector<std::string>{"samples 3", "state degraded", "samples 2"}));
+  ASSERT_EQ(rig.events.samples.size(), 5u);
+  EXPECT_EQ(rig.events.samples[2].channel, flaps);
+  EXPECT_DOUBLE_EQ(rig.events.samples[2].value, 15.1);
+  EXPECT_EQ(rig.events.samples[4].channel, gear);
+  EXPECT_DOUBLE_EQ(rig.events.samples[4].value, 0.0);
+}
+
 TEST(CanDriver, ErrorFramesAreTheDeviceState) {
   Rig rig;
   rig.in("flaps");

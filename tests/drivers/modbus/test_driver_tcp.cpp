@@ -121,6 +121,30 @@ TEST_F(TcpDriver, NeighbouringInputsAreReadInMergedRequests) {
   EXPECT_EQ(server->read_shapes(), expected);
 }
 
+TEST_F(TcpDriver, TheInputsOfOneReplyArriveAsOneBatch) {
+  for (int a = 0; a < 6; ++a) {
+    server->set_holding(a, {std::uint16_t(100 + a)});
+    settings.channels.push_back(input("r" + std::to_string(a), 1, Table::holding, a));
+  }
+  auto& d = make();
+  std::vector<drivers::ChannelId> ids;
+  for (const auto& c : settings.channels) ids.push_back(bound(d.bind_input(c.name)));
+  start();
+  ASSERT_EQ(d.planned_reads(), 1u);
+  ASSERT_TRUE(rec.wait_value(ids[5], 105));
+  // The first reply delivers all six together (one propagation in the daemon), not one by one.
+  EXPECT_EQ(rec.locked([&] { return rec.batches.front(); }), 6u);
+  server->set_holding(2, {7});
+  server->set_holding(4, {9});
+  ASSERT_TRUE(rec.wait([&] { return rec.last[ids[2]] == 7 && rec.last[ids[4]] == 9; }));
+  // Later replies: only the changes, still together (the two registers change in one reply
+  // unless the poll fell between the two set_holding calls: then two batches of one).
+  const auto sizes = rec.locked([&] { return rec.batches; });
+  std::size_t after_first = 0;
+  for (std::size_t i = 1; i < sizes.size(); ++i) after_first += sizes[i];
+  EXPECT_EQ(after_first, 2u);
+}
+
 TEST_F(TcpDriver, OutputsAreWrittenOnChangeOnly) {
   settings.channels = {output("a", 1, Table::holding, 10), output("lamp", 1, Table::coil, 2)};
   auto& d = make();

@@ -26,6 +26,14 @@ class EventRecorder : public drivers::DriverEvents {
     history[c].push_back(v);
     cv_.notify_all();
   }
+  // Each batch's size; the samples themselves go through on_sample() as the default does.
+  void on_samples(std::span<const drivers::Sample> batch, drivers::Clock::time_point t) override {
+    {
+      std::lock_guard lk(m_);
+      batches.push_back(batch.size());
+    }
+    DriverEvents::on_samples(batch, t);
+  }
   void on_stale(drivers::ChannelId c) override {
     std::lock_guard lk(m_);
     ++stale[c];
@@ -67,6 +75,7 @@ class EventRecorder : public drivers::DriverEvents {
     return f();
   }
 
+  std::vector<std::size_t> batches;
   std::map<drivers::ChannelId, double> last;
   std::map<drivers::ChannelId, int> samples;
   std::map<drivers::ChannelId, std::vector<double>> history;
