@@ -191,19 +191,30 @@ web::HttpReply WebConsole::save(std::string_view body) {
       auto v = change.contains("value") ? flow_of(change["value"], &why) : std::nullopt;
       if (!p || !v) return error_reply(400, "save: " + (why.empty() ? std::string("set needs a value") : why));
       if (auto err = editor->set(*p, *v)) return error_reply(422, *err);
-    } else if (change.contains("append")) {
-      auto p = path_of(change["append"], &why);
+    } else if (change.contains("append") || change.contains("insert")) {
+      // {"append": PATH, "entry": {...}}, or {"insert": [...PATH, INDEX], "entry": {...}}: before item INDEX.
+      const bool append = change.contains("append");
+      auto p = path_of(change[append ? "append" : "insert"], &why);
       if (!p || !change.contains("entry") || !change["entry"].is_object())
-        return error_reply(400, "save: append needs a path and an \"entry\" object");
+        return error_reply(400, std::string("save: ") + (append ? "append" : "insert") + " needs a path and an \"entry\" object");
       std::vector<std::pair<std::string, std::string>> entry;
       for (auto it = change["entry"].begin(); it != change["entry"].end(); ++it) {
         auto v = flow_of(it.value(), &why);
         if (!v) return error_reply(400, "save: " + why);
         entry.emplace_back(config::flow_scalar(it.key()), *v);
       }
-      if (auto err = editor->append(*p, entry)) return error_reply(422, *err);
+      if (append) {
+        if (auto err = editor->append(*p, entry)) return error_reply(422, *err);
+      } else {
+        const auto* index = std::get_if<std::size_t>(&p->back());
+        if (!index || p->size() < 2) return error_reply(400, "save: insert's path ends with the index to insert before");
+        const std::size_t at = *index;
+        p->pop_back();
+        if (auto err = editor->insert(*p, at, entry)) return error_reply(422, *err);
+      }
     } else {
-      return error_reply(400, "save: a change is {\"set\": PATH, \"value\": V} or {\"append\": PATH, \"entry\": {...}}");
+      return error_reply(400, "save: a change is {\"set\": PATH, \"value\": V}, {\"append\": PATH, \"entry\": {...}} "
+                              "or {\"insert\": [...PATH, INDEX], \"entry\": {...}}");
     }
   }
   const std::string next = editor->result();

@@ -18,8 +18,13 @@ struct ConsoleView {
     std::string name;
     bool input = true;
     bool mapped = false;  // the panel names it (else bound for the console only: learn)
+    bool bound = false;   // it delivers samples (every input channel the driver lists, with the console)
     std::string detail;
     double raw = 0;       // inputs: the last sample
+    // Every sample counts, not only what a push shows (a short press between two pushes):
+    std::uint64_t changes = 0;        // since start
+    std::uint64_t learn_changes = 0;  // since the learn's Start (PanelRuntime::learn_mark)
+    double lo = 0, hi = 0;            // extremes since the learn's Start
   };
   struct Device {
     std::string name, driver, state, reason;
@@ -46,6 +51,7 @@ struct ConsoleView {
   };
   struct Output {
     std::string label, from, to;
+    std::string driver;  // of its device (steppers can set zero)
     std::string kind;   // dial (rotation), bar (translation, dataref), lamp (visible, threshold)
     std::string units;  // of `from`
     double from_value = 0;  // the engine's value (what the needle of the page shows)

@@ -120,7 +120,7 @@ bool PanelHost::reload() {
     ++reloads_;
     log::notice("reloaded: " + runtime_->status().line());
   }
-  if (console_) console_->after_reload(ok);
+  reconsider_console(ok);
   notifier_.ready();
   last_status_.clear();
   return ok;
@@ -191,11 +191,12 @@ void PanelHost::arm_view() {
   });
 }
 
-bool PanelHost::start_console() {
+bool PanelHost::console_wanted(std::optional<WebConsoleOptions>& out) const {
+  out.reset();
   // Off unless asked: no --web and no `web:` opens no socket.
   const auto& spec = runtime_->panel().web;
   if (!options_.console || (!options_.web && !spec)) return true;
-  WebConsole::Options o;
+  WebConsoleOptions o;
   if (spec) {
     o.host = spec->host;
     o.port = spec->port;
@@ -211,13 +212,42 @@ bool PanelHost::start_console() {
     }
     std::tie(o.host, o.port) = *hp;
   }
-  console_ = std::make_unique<WebConsole>(*this, o);
+  out = o;
+  return true;
+}
+
+bool PanelHost::start_console() {
+  std::optional<WebConsoleOptions> o;
+  if (!console_wanted(o)) return false;
+  if (!o) return true;
+  console_ = std::make_unique<WebConsole>(*this, *o);
   if (auto err = console_->start()) {
     // The panel runs on without its console: the cockpit matters more than the page.
     log::error(*err + "; the panel runs without the web console");
     console_.reset();
   }
   return true;
+}
+
+void PanelHost::reconsider_console(bool reloaded) {
+  std::optional<WebConsoleOptions> want;
+  if (reloaded && !console_wanted(want)) return;  // --web does not change; never here
+  const bool same = !reloaded || (console_ ? want && *want == console_->options() : !want);
+  if (same) {
+    if (console_) console_->after_reload(reloaded);
+    return;
+  }
+  // Posted: this reload may come from the console's own save, still on its stack.
+  boost::asio::post(loop_, [this, off = !want] {
+    if (stopping_) return;
+    if (console_) {
+      log::notice("web console: the panel's web: settings changed, restarting the console");
+      console_->stop();
+      console_.reset();
+    }
+    if (off) return log::notice("web console: off (the panel has no web: section and no --web was given)");
+    start_console();
+  });
 }
 
 void PanelHost::arm_stall_hook() {

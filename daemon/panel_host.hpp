@@ -17,6 +17,7 @@
 namespace pb::daemon {
 
 class WebConsole;
+struct WebConsoleOptions;
 
 class PanelHost {
  public:
@@ -59,7 +60,13 @@ class PanelHost {
   void arm_watchdog();
   void arm_view();
   void arm_stall_hook();
+  // The console the running panel asks for (its `web:` section, `--web` winning over its
+  // listen:), nullopt for none; false when --web itself is malformed.
+  bool console_wanted(std::optional<WebConsoleOptions>& out) const;
   bool start_console();
+  // After a reload: a changed `web:` section restarts the console on the same loop (posted:
+  // the save that reloaded is still inside the old console), an unchanged one keeps it.
+  void reconsider_console(bool reloaded);
 
   Options options_;
   boost::asio::io_context loop_;

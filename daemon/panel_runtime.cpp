@@ -79,7 +79,7 @@ void PanelRuntime::start() {
 
 void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when) {
   if (ch >= d.routes.size()) return;
-  d.raw[ch] = value;
+  d.set_raw(ch, value);
   // The device's own time stamp: filters see when the value was measured, and the hot path
   // reads no clock.
   const double t = std::chrono::duration<double>(when - options_.epoch).count();
@@ -161,6 +161,7 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
     log::warning(last_error_);
   } else {
     log::info("device " + d.name + " " + drivers::to_string(s) + ": " + d.reason);
+    if (bind_all_) bind_channels_of(d);  // the console: what a device lists once it is online
   }
   if (s == drivers::DeviceState::offline && before != drivers::DeviceState::offline)
     for (auto i : d.inputs) input_outage(*inputs_[i]);

@@ -144,8 +144,12 @@ class PanelRuntime {
   double now() const;
 
   // The web console (daemon/runtime_console.cpp). bind_every_channel(), before start(): the
-  // input channels the panel does not name deliver samples too (raw only, for learn).
+  // input channels the panel does not name deliver samples too (raw only, for learn), and so
+  // do those a device lists only once it is online (a HID device plugged in later). Each
+  // channel's changes and extremes are counted from then on (every sample, not only what a
+  // push shows); learn_mark() starts the extremes again (a learn's Start).
   void bind_every_channel();
+  void learn_mark();
   void console_view(ConsoleView& out) const;
   // Output test mode: the output leaves its inputs and is driven in device units (clamped to
   // its limits) until end_test(), which returns it to its live value by its slew (or to park
@@ -156,6 +160,9 @@ class PanelRuntime {
   bool testing(std::size_t output) const;
   // A lamp's device value when lit (its calibration of 1); nullopt for an output that is no lamp.
   std::optional<double> lamp_on_value(std::size_t output) const;
+  // In the test mode: where the output's device is now becomes its zero (a stepper, through
+  // Driver::set_zero); the test value is 0 from then on. Error text for any other output.
+  std::optional<std::string> set_zero(std::size_t output);
 
   struct Device;
   struct Input;
@@ -191,6 +198,7 @@ class PanelRuntime {
   void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
   void flush_writes();  // flush() every device written since the last call
+  void bind_channels_of(Device& d);  // the console: every input channel it lists (runtime_console.cpp)
   void arm_release(double at);
   void release_due(double t);
   void arm_grace(double at);
@@ -238,6 +246,7 @@ class PanelRuntime {
   bool started_ = false;
   bool adopted_ = false;   // adopt_positions() ran: a reload
   bool stopping_ = false;  // between begin_stop() and finish_stop()
+  bool bind_all_ = false;  // bind_every_channel() ran: the console reads every channel
   enum class StopPhase : std::uint8_t { slewing, releasing, done } stop_phase_ = StopPhase::slewing;
   double stop_budget_ = 0, stop_deadline_ = 0;
   std::function<void()> stop_done_;

@@ -13,21 +13,36 @@
 namespace pb::daemon {
 
 void PanelRuntime::bind_every_channel() {
-  for (auto& d : devices_) {
-    for (const auto& info : d->driver->channels()) {
-      if (info.direction != drivers::Direction::input) continue;
-      if (std::find(d->input_names.begin(), d->input_names.end(), info.name) != d->input_names.end()) continue;
-      auto r = d->driver->bind_input(info.name);
-      const auto* ch = std::get_if<drivers::ChannelId>(&r);
-      if (!ch) continue;
-      if (d->routes.size() <= *ch) {
-        d->routes.resize(*ch + 1);
-        d->input_names.resize(*ch + 1);
-        d->raw.resize(*ch + 1);
-      }
-      d->input_names[*ch] = info.name;  // no route: its samples only set raw
+  bind_all_ = true;
+  for (auto& d : devices_) bind_channels_of(*d);
+}
+
+void PanelRuntime::bind_channels_of(Device& d) {
+  // A driver lists what it knows: a HID device that is not plugged in lists nothing yet, so
+  // this runs again whenever a device comes online (on_device_state).
+  for (const auto& info : d.driver->channels()) {
+    if (info.direction != drivers::Direction::input) continue;
+    if (std::find(d.input_names.begin(), d.input_names.end(), info.name) != d.input_names.end()) continue;
+    auto r = d.driver->bind_input(info.name);
+    const auto* ch = std::get_if<drivers::ChannelId>(&r);
+    if (!ch) continue;
+    if (d.routes.size() <= *ch) {
+      d.routes.resize(*ch + 1);
+      d.input_names.resize(*ch + 1);
+      d.raw.resize(*ch + 1);
     }
+    d.input_names[*ch] = info.name;  // no route: its samples only set raw
   }
+  d.stats.resize(d.routes.size());
+}
+
+void PanelRuntime::learn_mark() {
+  for (auto& d : devices_)
+    for (std::size_t ch = 0; ch < d->stats.size(); ++ch) {
+      auto& st = d->stats[ch];
+      st.mark = st.changes;
+      if (st.seen) st.lo = st.hi = d->raw[ch];
+    }
 }
 
 namespace {
@@ -58,12 +73,23 @@ void PanelRuntime::console_view(ConsoleView& v) const {
     ConsoleView::Device dv{d.name, "", drivers::to_string(d.state), d.reason, d.driver->counters(), {}};
     if (const auto* spec = panel_->device(d.name)) dv.driver = spec->driver;
     for (const auto& info : d.driver->channels()) {
-      ConsoleView::Channel c{info.name, info.direction == drivers::Direction::input, false, info.detail, 0};
+      ConsoleView::Channel c;
+      c.name = info.name;
+      c.input = info.direction == drivers::Direction::input;
+      c.detail = info.detail;
       if (c.input) {
         for (std::size_t ch = 0; ch < d.input_names.size(); ++ch) {
           if (d.input_names[ch] != info.name) continue;
           c.raw = d.raw[ch];
           c.mapped = !d.routes[ch].empty();
+          c.bound = true;
+          if (ch < d.stats.size()) {
+            const auto& st = d.stats[ch];
+            c.changes = st.changes;
+            c.learn_changes = st.changes - st.mark;
+            c.lo = st.seen ? st.lo : c.raw;
+            c.hi = st.seen ? st.hi : c.raw;
+          }
         }
       } else {
         for (const auto& out : outputs_) c.mapped = c.mapped || (out->device == di && out->spec->to.channel == info.name);
@@ -101,6 +127,7 @@ void PanelRuntime::console_view(ConsoleView& v) const {
     ov.label = out->label;
     ov.from = s.from_text;
     ov.to = s.to.text();
+    if (const auto* spec = panel_->device(devices_[out->device]->name)) ov.driver = spec->driver;
     ov.kind = output_kind(s);
     ov.units = output_units(s);
     ov.from_value = out->from_value;
@@ -151,8 +178,10 @@ void PanelRuntime::end_test(std::size_t o) {
   // The chain starts from where the user left the device: back to the live value (or to park)
   // by its own slew, as after a reload. Its clock first moves to now (what it returns is not
   // written), so the slew counts from the end of the test, not from before it.
+  // A test value the calibration cannot reach (past the ends of a guessed table) is taken
+  // back in device units at the output's device rate first (OutputChain::resume_from_device).
   (void)out.chain.advance(t);
-  if (!out.chain.set_device_position(out.test_value)) out.chain.set_position(out.chain.position());
+  out.chain.resume_from_device(out.test_value);
   log::notice("console: output " + out.label + " back from the test mode");
   if (options_.recorder) options_.recorder->record_note(t, nlohmann::json{{"test", out.spec->to.text()}, {"on", false}}.dump());
   update_output(out, t);
@@ -163,6 +192,24 @@ void PanelRuntime::end_test(std::size_t o) {
 
 void PanelRuntime::end_all_tests() {
   for (std::size_t o = 0; o < outputs_.size(); ++o) end_test(o);
+}
+
+std::optional<std::string> PanelRuntime::set_zero(std::size_t o) {
+  if (o >= outputs_.size()) return "no output " + std::to_string(o);
+  Output& out = *outputs_[o];
+  if (!out.under_test)
+    return "set zero is part of the test mode: put output " + out.label +
+           " in test mode, move its needle onto the dial's zero, then set zero";
+  Device& d = *devices_[out.device];
+  if (!d.driver->set_zero(out.channel)) {
+    const auto* spec = panel_->device(d.name);
+    return "output " + out.label + ": device " + d.name + " (driver " + (spec ? spec->driver : std::string("?")) +
+           ") keeps no position of its own, only steppers have a zero to set; calibrate: moves the others";
+  }
+  // The needle has not moved: where it is is called 0 now.
+  out.test_value = 0;
+  log::notice("console: output " + out.label + ": zero set where the needle is");
+  return std::nullopt;
 }
 
 bool PanelRuntime::testing(std::size_t o) const { return o < outputs_.size() && outputs_[o]->under_test; }

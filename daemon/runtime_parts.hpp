@@ -10,6 +10,25 @@ namespace pb::daemon {
 
 inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
+// What the web console's learn sees of one bound input channel: how often it changed, and
+// its extremes since the last learn_mark() (runtime_console.cpp). Kept only with the console.
+struct ChannelStats {
+  std::uint64_t changes = 0;  // since start
+  std::uint64_t mark = 0;     // `changes` at the last learn_mark()
+  double lo = 0, hi = 0;      // since the last learn_mark() (or its first sample)
+  bool seen = false;
+  void note(double before, double value) {
+    if (!seen) {
+      seen = true;
+      lo = hi = value;
+      return;
+    }
+    changes += value != before;
+    lo = value < lo ? value : lo;
+    hi = value > hi ? value : hi;
+  }
+};
+
 struct PanelRuntime::Device final : drivers::DriverEvents {
   struct Route {
     std::uint32_t input = kNone;  // index into inputs_
@@ -25,10 +44,16 @@ struct PanelRuntime::Device final : drivers::DriverEvents {
   std::vector<std::vector<Route>> routes;  // per bound input channel
   std::vector<std::string> input_names;    // per bound input channel
   std::vector<double> raw;                 // last raw value per bound input channel
+  std::vector<ChannelStats> stats;         // per bound input channel, with the console only
   std::vector<std::uint32_t> inputs;       // every input fed by this device, once each
 
   std::vector<char> foldable;              // per bound input channel: only axes read it
   std::vector<std::uint32_t> last_in_batch;  // scratch of on_samples: a channel's last index
+
+  void set_raw(drivers::ChannelId ch, double value) {
+    if (!stats.empty()) stats[ch].note(raw[ch], value);  // every change, even between two pushes
+    raw[ch] = value;
+  }
 
   void on_sample(drivers::ChannelId ch, double value, drivers::Clock::time_point t) override {
     runtime->on_sample(*this, ch, value, t);

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "daemon/console_learn.hpp"
 #include "daemon/console_view.hpp"
 #include "daemon/log.hpp"
 #include "daemon/panel_host.hpp"
@@ -112,7 +113,13 @@ std::string WebConsole::state_json() {
   for (const auto& d : v.devices) {
     json chans = json::array();
     for (const auto& c : d.channels)
-      chans.push_back({{"name", c.name}, {"input", c.input}, {"mapped", c.mapped}, {"detail", c.detail}, {"raw", c.raw}});
+      chans.push_back({{"name", c.name},
+                       {"input", c.input},
+                       {"mapped", c.mapped},
+                       {"bound", c.bound},
+                       {"detail", c.detail},
+                       {"raw", c.raw},
+                       {"changes", c.changes}});
     devices.push_back({{"name", d.name},
                        {"driver", d.driver},
                        {"state", d.state},
@@ -152,6 +159,7 @@ std::string WebConsole::state_json() {
     outputs.push_back({{"label", o.label},
                        {"from", o.from},
                        {"to", o.to},
+                       {"driver", o.driver},
                        {"kind", o.kind},
                        {"units", o.units},
                        {"from_value", o.from_value},
@@ -188,11 +196,38 @@ web::HttpReply WebConsole::post(std::string_view target, std::string_view body) 
   return {404, json{{"error", "no such API: " + std::string(path)}}.dump()};
 }
 
-std::string WebConsole::reply(std::string_view op, const std::string& error, const std::string& extra) const {
+std::string WebConsole::reply(std::string_view op, const std::string& error, const json& extra) const {
   json j{{"type", "reply"}, {"op", op}, {"ok", error.empty()}};
   if (!error.empty()) j["error"] = error;
-  if (!extra.empty()) j["note"] = extra;
+  if (extra.is_object())
+    for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   return j.dump();
+}
+
+std::string WebConsole::learn(std::string_view op) {
+  auto* rt = host_.runtime();
+  if (!rt) return reply(op, "no panel");
+  if (op == "learn_start") {
+    // One learn at a time: a Start from any page starts the extremes again.
+    rt->learn_mark();
+    learn_reloads_ = host_.reloads();
+    return reply(op, "");
+  }
+  if (!learn_reloads_) return reply(op, "press Start first, then move the control");
+  if (*learn_reloads_ != host_.reloads()) return reply(op, "the panel reloaded since Start: press Start again");
+  ConsoleView v;
+  rt->console_view(v);
+  const auto pick = pick_learned(v);
+  if (!pick) return reply(op, "nothing moved since Start: move the control, then Pick");
+  return reply(op, "",
+               json{{"pick",
+                     {{"device", pick->device},
+                      {"channel", pick->channel},
+                      {"key", pick->key()},
+                      {"min", pick->lo},
+                      {"max", pick->hi},
+                      {"changes", pick->changes},
+                      {"switch", pick->is_switch}}}});
 }
 
 std::optional<std::string> WebConsole::test(std::uint64_t client, std::size_t output, double value) {
@@ -212,6 +247,7 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
     return reply("?", "a message is a JSON object with \"op\"");
   const std::string op = m["op"];
   if (op == "ping") return "";
+  if (op == "learn_start" || op == "learn_pick") return learn(op);  // changes nothing: read-only too
   if (options_.read_only) return reply(op, "this console is read-only (web: { read_only: true })");
   auto* rt = host_.runtime();
   if (!rt) return reply(op, "no panel");
@@ -223,6 +259,17 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
     auto o = index();
     if (!o || !m.contains("value") || !m["value"].is_number()) return reply(op, "test needs \"output\" and \"value\"");
     if (auto err = test(client, *o, m["value"].get<double>())) return reply(op, *err);
+    return reply(op, "");
+  }
+  if (op == "set_zero") {
+    auto o = index();
+    if (!o) return reply(op, "set_zero needs \"output\"");
+    auto it = tests_.find(*o);
+    if (it == tests_.end() || it->second.client != client)
+      return reply(op, "set zero is part of the test mode: put the output in test mode from this page first");
+    if (auto err = rt->set_zero(*o)) return reply(op, *err);
+    it->second.last_move = std::chrono::steady_clock::now();
+    if (server_) server_->push_now();
     return reply(op, "");
   }
   if (op == "test_end") {
@@ -257,7 +304,7 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
     }
     return reply(op, error);
   }
-  return reply(op, "unknown op '" + op + "' (test, test_end, test_end_all, lamps, ping)");
+  return reply(op, "unknown op '" + op + "' (test, test_end, test_end_all, set_zero, lamps, learn_start, learn_pick, ping)");
 }
 
 void WebConsole::end_tests_of(std::uint64_t client) {

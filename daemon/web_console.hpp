@@ -5,6 +5,7 @@
 // move), lamp tests, and saving edits of the panel file in place (console_save.cpp) followed
 // by the same reload as SIGHUP.
 #include <boost/asio/steady_timer.hpp>
+#include <nlohmann/json.hpp>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,16 +17,20 @@ namespace pb::daemon {
 
 class PanelHost;
 
+// Where the console listens and what it allows (the panel's `web:` section and `--web`).
+struct WebConsoleOptions {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = 8088;
+  std::optional<std::string> token_file;
+  bool read_only = false;
+  bool operator==(const WebConsoleOptions&) const = default;
+};
+
 class WebConsole final : public web::ConsoleBackend {
  public:
   static constexpr double kIdleSeconds = 60;  // a test with no move this long ends by itself
 
-  struct Options {
-    std::string host = "127.0.0.1";
-    std::uint16_t port = 8088;
-    std::optional<std::string> token_file;
-    bool read_only = false;
-  };
+  using Options = WebConsoleOptions;
   WebConsole(PanelHost& host, Options options);
   ~WebConsole() override;
 
@@ -35,6 +40,7 @@ class WebConsole final : public web::ConsoleBackend {
   // ended them), the pages get the new state at once.
   void after_reload(bool ok);
   std::uint16_t port() const;
+  const Options& options() const { return options_; }
 
   // web::ConsoleBackend
   std::string state_json() override;
@@ -48,7 +54,8 @@ class WebConsole final : public web::ConsoleBackend {
     std::uint64_t client = 0;
     std::chrono::steady_clock::time_point last_move;
   };
-  std::string reply(std::string_view op, const std::string& error, const std::string& extra = "") const;
+  std::string reply(std::string_view op, const std::string& error, const nlohmann::json& extra = {}) const;
+  std::string learn(std::string_view op);  // learn_start, learn_pick
   std::optional<std::string> test(std::uint64_t client, std::size_t output, double value);
   void end_tests_of(std::uint64_t client);
   void arm_idle();
@@ -62,6 +69,7 @@ class WebConsole final : public web::ConsoleBackend {
   std::map<std::size_t, Test> tests_;  // by output index
   std::unique_ptr<boost::asio::steady_timer> idle_timer_;
   double idle_seconds_ = kIdleSeconds;
+  std::optional<std::uint64_t> learn_reloads_;  // the host's reload count at the learn's Start
   bool token_required_ = false;
   std::string token_path_;
 };

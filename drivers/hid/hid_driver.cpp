@@ -53,7 +53,22 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     b.name = std::string(channel);
     b.input = input;
     bindings.push_back(std::move(b));
+    if (decoder) take_binding(bindings.size() - 1);
     return ChannelId(bindings.size() - 1);
+  }
+
+  // A binding made while the device is open (the console binds the channels a device lists
+  // once it is online): it is decoded from the next report on, which delivers it.
+  void take_binding(std::size_t i) {
+    Binding& b = bindings[i];
+    b.device_channel = find_channel(chans, b.name, b.input);
+    b.delivered = false;
+    if (!b.input || b.device_channel < 0) return;
+    binding_of[std::size_t(b.device_channel)] = int(i);
+    std::vector<std::uint32_t> wanted;
+    for (const auto& other : bindings)
+      if (other.input && other.device_channel >= 0) wanted.push_back(std::uint32_t(other.device_channel));
+    decoder->set_wanted(wanted);
   }
 
   // Before start(): read the descriptor of a matching device, if one is plugged in, so that

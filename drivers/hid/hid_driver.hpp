@@ -14,6 +14,8 @@
 // after that only changes are delivered. Output reports are re-sent on reconnect.
 // Bindings made while no device is present are accepted when the name has the form of a HID
 // channel name (see channel_table.hpp) and checked when the device appears.
+// Bindings made while the device is open are decoded from the next report on (the web
+// console binds every channel the device lists once it is online, for learn).
 #include <memory>
 #include <string>
 

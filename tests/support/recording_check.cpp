@@ -81,6 +81,7 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
   struct Output {
     Judge judge;
     std::vector<std::string> deps;
+    bool testing = false;  // the console's test mode drives it
   };
   std::vector<std::string> problems;
   std::map<std::string, Output> outputs;           // by "device/channel"
@@ -112,10 +113,17 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
       freshness[j["dataref"].get<std::string>()] = j["freshness"].get<std::string>();
     } else if (j.contains("stop")) {
       stopping = true;
+    } else if (j.contains("test") && j["test"].is_string()) {
+      if (auto it = outputs.find(j["test"].get<std::string>()); it != outputs.end()) it->second.testing = j.value("on", false);
     } else if (j.contains("device") && j.contains("value")) {
       const std::string name = j["device"].get<std::string>() + "/" + j["channel"].get<std::string>();
       auto it = outputs.find(name);
       if (it == outputs.end()) continue;  // a device write no output header names (a driver test)
+      if (it->second.testing) {
+        // The user's own moves: not judged, but the return from the last one is.
+        it->second.judge.last = Write{t, j["value"].get<double>()};
+        continue;
+      }
       bool not_fresh = stopping;
       for (const auto& d : it->second.deps) {
         auto f = freshness.find(d);

@@ -85,6 +85,22 @@ TEST(RecordingCheck, ExternalSpansWithAGraceForTheDaemonToNotice) {
   EXPECT_EQ(check_writes("modbus/hr.10", writes, spans, rule).size(), 1u);
 }
 
+std::string test_mode(double t, bool on) {
+  return R"({"t":)" + std::to_string(t) + R"(,"test":"g/servo.0","on":)" + (on ? "true" : "false") + "}";
+}
+
+TEST(RecordingCheck, TheTestModesMovesAreTheUsersButItsReturnMustSlew) {
+  std::vector<std::string> ok = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1010), test_mode(0.3, true),
+                                 write(0.3, 1500), write(0.4, 1200), test_mode(0.5, false), write(0.6, 1190),
+                                 write(0.7, 1180)};
+  EXPECT_EQ(describe(check_recording(ok)), "");
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), test_mode(0.3, true), write(0.3, 1500),
+                                   test_mode(0.5, false), write(0.6, 1010)};  // straight back
+  auto p = check_recording(jump);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("from 1500 to 1010"), std::string::npos) << p[0];
+}
+
 TEST(RecordingCheck, ABrokenLineIsReported) {
   auto p = check_recording({"{not json"});
   ASSERT_EQ(p.size(), 1u);

@@ -7,10 +7,10 @@ const $ = id => document.getElementById(id);
 let state = null;
 let ws = null;
 let fileVersion = null;
-let lastRaw = new Map();   // channel key -> raw, to highlight the one that moved last
+let lastRaw = new Map();   // channel key -> [raw, changes], to highlight the one that moved last
 let movedKey = null;
-let learn = null;          // { min: Map, max: Map } while learning
-let learned = null;        // { device, channel, min, max }
+let learning = false;      // between Start and Pick (the daemon counts every sample meanwhile)
+let learned = null;        // the daemon's pick: { key, min, max, changes, switch }
 let calPoints = [];        // [[raw, value], ...] for the input being calibrated
 let outPairs = [];         // [[mark, device], ...] for the output being calibrated
 let outTesting = null;     // index of the output in test mode from this page
@@ -33,6 +33,7 @@ function connect() {
   ws.onmessage = ev => {
     const m = JSON.parse(ev.data);
     if (m.type === 'state') render(m);
+    else if (m.type === 'reply' && m.op === 'learn_pick') learnPicked(m);
     else if (m.type === 'reply' && !m.ok) message(`${m.op}: ${m.error}`, true);
   };
 }
@@ -94,23 +95,22 @@ function render(s) {
   }));
 
   const rows = [];
-  // The channel that moved last (by the largest relative change in this update).
-  let moved = 0;
+  // The channel that moved last: of those the daemon counted a change of since the last
+  // update (a press released before this push counts too), the largest relative change.
+  let moved = -1;
   for (const d of s.devices) for (const ch of d.channels) {
     if (!ch.input) continue;
     const key = `${d.name}/${ch.name}`;
     const prev = lastRaw.get(key);
-    const change = prev === undefined ? 0 : Math.abs(ch.raw - prev) / Math.max(1, Math.abs(prev), Math.abs(ch.raw));
-    if (change > moved) { moved = change; movedKey = key; }
-    lastRaw.set(key, ch.raw);
+    if (prev !== undefined && ch.changes > prev[1]) {
+      const change = Math.abs(ch.raw - prev[0]) / Math.max(1, Math.abs(prev[0]), Math.abs(ch.raw));
+      if (change > moved) { moved = change; movedKey = key; }
+    }
+    lastRaw.set(key, [ch.raw, ch.changes]);
   }
   for (const d of s.devices) for (const ch of d.channels) {
     if (!ch.input) continue;
     const key = `${d.name}/${ch.name}`;
-    if (learn) {
-      learn.min.set(key, Math.min(learn.min.get(key) ?? ch.raw, ch.raw));
-      learn.max.set(key, Math.max(learn.max.get(key) ?? ch.raw, ch.raw));
-    }
     const tr = document.createElement('tr');
     tr.dataset.channel = key;
     if (key === movedKey) tr.className = 'moved';
@@ -147,7 +147,7 @@ function render(s) {
       `DREF out ${x.drefs_out}, CMND out ${x.cmnds_out}, dropped ${x.dropped}, send errors ${x.send_errors}, resubscribes ${x.resubscribes}`;
   }
 
-  const key = s.outputs.map(o => o.kind + o.to).join('|') + s.reloads;
+  const key = s.outputs.map(o => o.kind + o.to).join('|') + s.inputs.map(i => i.from.join(',') + i.to).join('|') + s.reloads;
   const gauges = $('gauges');
   if (key !== gaugesKey) {
     gaugesKey = key;
@@ -162,43 +162,41 @@ function render(s) {
 }
 
 function fillSelects() {
-  const ins = $('cal-input'), outs = $('out-select');
+  const ins = $('cal-input'), outs = $('out-select'), at = $('learn-at');
   const keepIn = ins.value, keepOut = outs.value;
-  ins.replaceChildren(...state.inputs.map((inp, i) => new Option(`${i}: ${inp.from.join(', ')} → ${inp.to}`, i)).filter((_, i) => state.inputs[i].kind === 'axis'));
+  const inputText = (inp, i) => `${i}: ${inp.from.join(', ')} → ${inp.to}`;
+  ins.replaceChildren(...state.inputs.map((inp, i) => new Option(inputText(inp, i), i)).filter((_, i) => state.inputs[i].kind === 'axis'));
   outs.replaceChildren(...state.outputs.map((o, i) => new Option(`${i}: ${o.from} → ${o.to}`, i)));
+  at.replaceChildren(new Option('at the end of inputs:', 'end'), ...state.inputs.map((inp, i) => new Option(`before ${inputText(inp, i)}`, i)));
   if (keepIn !== '' && [...ins.options].some(o => o.value === keepIn)) ins.value = keepIn;
   if (keepOut !== '' && [...outs.options].some(o => o.value === keepOut)) outs.value = keepOut;
   outTesting = null;
 }
 
 // ---- learn ----
+// The daemon counts every sample of every channel between Start and Pick (so a short press
+// between two pushes is not missed) and picks the channel that moved most.
 $('learn-start').onclick = () => {
-  learn = { min: new Map(), max: new Map() };
+  send({ op: 'learn_start' });
+  learning = true;
   learned = null;
   $('learn-result').textContent = 'move the control...';
   $('learn-stop').disabled = false;
   $('learn-insert').disabled = true;
 };
-$('learn-stop').onclick = () => {
-  if (!learn) return;
-  let best = null, bestScore = 0;
-  for (const [key, lo] of learn.min) {
-    const hi = learn.max.get(key);
-    const score = (hi - lo) / Math.max(1, Math.abs(lo), Math.abs(hi));
-    if (score > bestScore) { best = { key, min: lo, max: hi }; bestScore = score; }
-  }
-  learn = null;
+$('learn-stop').onclick = () => { if (learning) send({ op: 'learn_pick' }); };
+function learnPicked(m) {
+  learning = false;
   $('learn-stop').disabled = true;
-  if (!best) { $('learn-result').textContent = 'nothing moved'; return; }
-  learned = best;
+  if (!m.ok) { $('learn-result').textContent = m.error; return; }
+  learned = m.pick;
   $('learn-result').textContent = learnEntryText();
   $('learn-insert').disabled = !state.can_save;
-};
-function isSwitch(l) { return l.min >= 0 && l.max <= 1 && (l.min === 0 || l.max === 1) && Number.isInteger(l.min) && Number.isInteger(l.max); }
+}
 function learnEntry() {
   const to = $('learn-to').value.trim() || 'sim/CHANGE/ME';
   const e = { from: learned.key, to };
-  if (!isSwitch(learned)) e.calibrate = [[learned.min, 0], [learned.max, 1]];
+  if (!learned.switch) e.calibrate = [[learned.min, 0], [learned.max, 1]];
   return e;
 }
 function learnEntryText() {
@@ -211,7 +209,9 @@ $('learn-to').oninput = () => { if (learned) $('learn-result').textContent = lea
 $('learn-insert').onclick = async () => {
   if (!learned) return;
   if (!$('learn-to').value.trim()) { message('Learn: type the dataref the control writes first', true); return; }
-  await save([{ append: ['inputs'], entry: learnEntry() }], 'Learn');
+  const at = $('learn-at').value;
+  const change = at === 'end' ? { append: ['inputs'], entry: learnEntry() } : { insert: ['inputs', Number(at)], entry: learnEntry() };
+  if (await save([change], 'Learn')) { learned = null; $('learn-insert').disabled = true; }
 };
 
 // ---- input calibration ----
@@ -287,6 +287,7 @@ function driveTo(v) {
 $('out-select').onchange = () => { if (outTesting !== null) send({ op: 'test_end', output: outTesting }); outTesting = null; outPairs = []; renderOutputCal(); };
 $('out-test').onclick = () => { const c = currentOutput(); if (c) driveTo(c[1].device_value); };
 $('out-leave').onclick = () => { if (outTesting !== null) send({ op: 'test_end', output: outTesting }); outTesting = null; };
+$('out-zero').onclick = () => { const c = currentOutput(); if (c && outTesting === c[0]) send({ op: 'set_zero', output: c[0] }); };
 $('out-slider').oninput = () => driveTo(parseFloat($('out-slider').value));
 $('out-minus').onclick = () => { const c = currentOutput(); if (c && outTesting === c[0]) driveTo(c[1].device_value - parseFloat($('out-step').value)); };
 $('out-plus').onclick = () => { const c = currentOutput(); if (c && outTesting === c[0]) driveTo(c[1].device_value + parseFloat($('out-step').value)); };
@@ -325,6 +326,8 @@ function renderOutputCal() {
   slider.disabled = !mine;
   if (!mine) slider.value = o.device_value;
   $('out-leave').disabled = !mine;
+  $('out-zero').hidden = o.driver !== 'stepper';
+  $('out-zero').disabled = !mine;
   $('out-capture').disabled = !mine;
   $('out-device').textContent = fmt(o.device_value) + (o.testing ? ' (test mode)' : '');
   $('out-units').textContent = o.units;

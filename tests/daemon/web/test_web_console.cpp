@@ -2,8 +2,8 @@
 // 127.0.0.1: the snapshot and the pushes carry the runtime's values, the token and Origin
 // rules hold on a console beyond loopback, bad clients (a malformed request, a 1 MB header, a
 // WebSocket flood, a client that never reads) are refused or dropped while the loop goes on
-// (the recording keeps the output guarantee), the test mode drives an output and gives it back
-// by its slew, and a save edits the file in place, keeps FILE.bak and reloads the panel.
+// (the recording keeps the output guarantee), and a save edits the file in place, keeps
+// FILE.bak and reloads the panel. The test mode: test_web_test_mode.cpp.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -14,10 +14,6 @@ namespace pb::test {
 namespace {
 
 using nlohmann::json;
-
-bool settled(const json& s) {
-  return s.contains("outputs") && s["outputs"].size() == 2 && s["outputs"][0]["device_value"] == 1500.0;
-}
 
 TEST(WebConsole, OffUnlessAskedOpensNoSocket) {
   // The same panel without --web: no "web console" line, nothing listening from the daemon.
@@ -191,70 +187,6 @@ TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
   EXPECT_EQ(d.stop(), 0);
   // The outputs kept the guarantee and their slew throughout (the recording's checker).
   EXPECT_EQ(recording::describe(recording::check_recording_file(d.record())), "");
-}
-
-TEST(WebConsole, TestModeDrivesAnOutputAndGivesItBackByItsSlew) {
-  WebDaemon d(kWebPanel, {}, {"PB_TEST_CONSOLE_IDLE=1"});
-  ASSERT_NE(d.port(), 0) << d.log();
-  ASSERT_TRUE(settled(d.wait_for(settled)));
-  WsClient ws;
-  std::string err;
-  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  ws.send(R"({"op":"test","output":0,"value":5000})");  // clamped to the limits
-  auto s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 2100.0);
-  ws.send(R"({"op":"test","output":0,"value":1200})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1200.0; });
-  ASSERT_EQ(s["outputs"][0]["device_value"], 1200.0);
-  // A second console cannot take it.
-  WsClient other;
-  ASSERT_TRUE(other.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  other.send(R"({"op":"test","output":0,"value":1300})");
-  bool refused = false;
-  for (int i = 0; i < 50 && !refused; ++i) {
-    auto m = other.read(5);
-    if (!m) break;
-    auto j = json::parse(*m);
-    refused = j["type"] == "reply" && j["ok"] == false;
-  }
-  EXPECT_TRUE(refused);
-  ws.send(R"({"op":"test_end","output":0})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  // Closing the page ends its tests; so does the idle time (1 s here, 60 s in service).
-  ws.send(R"({"op":"test","output":0,"value":1000})");
-  d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1000.0; });
-  ws.close();
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  other.send(R"({"op":"test","output":0,"value":1100})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  EXPECT_NE(d.log().find("idle"), std::string::npos);
-  // Lamps: all lit, then given back.
-  WsClient lamps;
-  ASSERT_TRUE(lamps.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  lamps.send(R"({"op":"lamps","on":true})");
-  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == true; });
-  EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
-  lamps.send(R"({"op":"lamps","on":false})");
-  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == false; });
-  EXPECT_EQ(d.stop(), 0);
-  // Every return from the test mode moved by the output's slew: 400 degrees/s = 1481 us/s.
-  const auto writes = recorded_writes(d.record(), "gauges", "servo.0");
-  std::vector<recording::Write> after_1200;
-  bool seen = false;
-  for (const auto& [t, v] : writes) {
-    if (v == 1200.0) seen = true;
-    if (seen && v != 1000.0 && v != 1100.0) after_1200.push_back({t, v});
-    if (seen && v == 1500.0) break;
-  }
-  ASSERT_GE(after_1200.size(), 3u);
-  recording::OutputRule rule;
-  rule.park = 1000;
-  rule.rate = 400.0 * 1000.0 / 270.0;
-  EXPECT_EQ(recording::describe(recording::check_writes("gauges/servo.0", after_1200, {}, rule)), "");
 }
 
 TEST(WebConsole, SaveEditsTheFileInPlaceKeepsABackupAndReloads) {

@@ -59,10 +59,15 @@ class WebDaemon {
     panel_ = (dir_ / "panel.yaml").string();
     std::ofstream(panel_, std::ios::binary) << panel_text;
     record_ = (dir_ / "record.jsonl").string();
-    std::vector<std::string> args{panelbridge_binary(), "run", "--config", panel_, "--web", listen, "--record", record_};
+    // listen "": no --web (the panel's own web: section decides).
+    std::vector<std::string> args{panelbridge_binary(), "run", "--config", panel_, "--record", record_};
+    if (!listen.empty()) {
+      args.push_back("--web");
+      args.push_back(listen);
+    }
     for (auto& a : extra_args) args.push_back(a);
     child_ = std::make_unique<ChildProcess>(args, env);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     static const std::regex re("web console on http://[^:]+:([0-9]+)/");
     while (std::chrono::steady_clock::now() < until && port_ == 0) {
       std::smatch m;
@@ -89,22 +94,45 @@ class WebDaemon {
   std::filesystem::path dir() const { return dir_; }
   std::string log() const { return child_->err(); }
   pid_t pid() const { return child_->pid(); }
+  void signal(int sig) { child_->signal(sig); }
+  // Writes a new panel file (as an editor would) and reloads it (SIGHUP).
+  void rewrite_and_reload(const std::string& text) {
+    std::ofstream(panel_, std::ios::binary | std::ios::trunc) << text;
+    signal(SIGHUP);
+  }
+  // How many times the log says `what`.
+  std::size_t count_in_log(const std::string& what) const {
+    const auto text = log();
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+    return n;
+  }
 
-  nlohmann::json snapshot() const {
-    auto r = http(port_, "GET", "/api/snapshot");
+  nlohmann::json snapshot(std::uint16_t port = 0) const {
+    auto r = http(port ? port : port_, "GET", "/api/snapshot");
     return r.status == 200 ? nlohmann::json::parse(r.body) : nlohmann::json();
   }
-  // Polls the snapshot until `pred` holds (or 20 s pass); the last snapshot.
+  // Polls the snapshot (of the console on `port`, by default the first) until `pred` holds
+  // (or the limit passes); the last snapshot.
   template <class Pred>
-  nlohmann::json wait_for(Pred pred) const {
+  nlohmann::json wait_for(Pred pred, std::uint16_t port = 0, std::chrono::seconds limit = std::chrono::seconds(30)) const {
     nlohmann::json s;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    const auto until = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < until) {
-      s = snapshot();
+      s = snapshot(port);
       if (!s.is_null() && pred(s)) return s;
       std::this_thread::sleep_for(std::chrono::milliseconds(30));
     }
     return s;
+  }
+  // Waits until the log says `what` at least `times` times (or the limit passes).
+  bool wait_for_log(const std::string& what, std::size_t times = 1, std::chrono::seconds limit = std::chrono::seconds(30)) const {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (count_in_log(what) < times) {
+      if (std::chrono::steady_clock::now() > until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    }
+    return true;
   }
 
  private:
@@ -121,6 +149,22 @@ class WebDaemon {
 };
 
 inline std::string slurp_file(const std::string& path) { return ChildProcess::slurp(path); }
+
+// kWebPanel running and measured: the servo at 1500 us.
+inline bool settled(const nlohmann::json& s) {
+  return s.contains("outputs") && s["outputs"].size() == 2 && s["outputs"][0]["device_value"] == 1500.0;
+}
+
+// Reads the WebSocket until a reply to `op` comes (states in between are skipped); null if none.
+inline nlohmann::json reply_to(WsClient& ws, const std::string& op) {
+  for (int i = 0; i < 2000; ++i) {
+    auto m = ws.read(30);
+    if (!m) return nullptr;
+    auto j = nlohmann::json::parse(*m, nullptr, false);
+    if (j.is_object() && j.value("type", "") == "reply" && j.value("op", "") == op) return j;
+  }
+  return nullptr;
+}
 
 // The recorded writes of one device channel: {t, value}.
 inline std::vector<std::pair<double, double>> recorded_writes(const std::string& record, const std::string& device,
