@@ -3,6 +3,7 @@
 
 #include <charconv>
 
+#include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
 
 namespace pb::config {
@@ -36,8 +37,25 @@ std::optional<std::pair<std::string, std::uint16_t>> parse_listen(std::string_vi
   return std::pair{host, static_cast<std::uint16_t>(port)};
 }
 
+const KeyTable& web_keys() {
+  static const KeyTable t{
+      .id = "web",
+      .doc = "the web console (panelbridge run --web): live view, learn, calibration, output test mode; off without "
+             "this section",
+      .keys = {
+          {.name = "listen", .type = KeyType::custom,
+           .doc = "[ADDR:]PORT; an address other than loopback needs the token", .default_text = "127.0.0.1:8088",
+           .schema = R"j({"type": ["string", "integer"]})j"},
+          {.name = "token_file", .type = KeyType::string,
+           .doc = "the console's token (generated at first start, mode 0600); default: the service's state directory"},
+          {.name = "read_only", .type = KeyType::boolean, .doc = "look, never change: no test mode, no save",
+           .default_text = "false"},
+      },
+      .short_form = R"j({"type": "null"})j"};
+  return t;
+}
+
 void read_web(MapReader& top, PanelConfig& cfg) {
-  top.allow({"web"});
   if (!top.has("web")) return;  // absent, or `web:` with nothing: no console
   WebSpec spec;
   spec.pos = top.where("web");

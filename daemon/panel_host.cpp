@@ -4,8 +4,15 @@
 #include <boost/asio/post.hpp>
 #include <thread>
 
+#include <unistd.h>
+
+#include <iostream>
+
+#include "daemon/check_warnings.hpp"
 #include "daemon/log.hpp"
+#include "daemon/source_texts.hpp"
 #include "daemon/web_console.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -13,7 +20,14 @@ namespace {
 drivers::Clock::duration seconds(double s) {
   return std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(s));
 }
-void log_diagnostics(const Diagnostics& diags) {
+// At start-up on a terminal, as `check` prints them (source line, caret, hint); the journal,
+// a pipe, and a reload (a live view may be drawn: lines go through the log) get one line each.
+void log_diagnostics(const Diagnostics& diags, bool at_start) {
+  if (at_start && ::isatty(STDERR_FILENO) && !log::journal_active()) {
+    SourceTexts texts;
+    std::cerr << render_all(diags, texts, log::colour_active()) << std::flush;
+    return;
+  }
   for (const auto& d : diags.items())
     log::write(d.severity == Severity::error ? log::Priority::err : log::Priority::warning, d.format());
 }
@@ -27,6 +41,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   Loaded out;
   auto panel = config::load_panel(options_.config, diags);
   if (!panel) return out;
+  if (options_.transform) options_.transform(*panel);
   log::set_panel(panel->panel);
   bool invalid = false;
   out.xplane = parse_sim_section(*panel, diags, &invalid);
@@ -37,6 +52,7 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   ro.memory = memory_;
   ro.sim_link = out.xplane.has_value();
   out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
+  if (out.runtime) add_check_warnings(*panel, *out.runtime, out.xplane.has_value(), diags);
   // With the console, the channels the panel does not name are read too (learn).
   if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
@@ -67,10 +83,9 @@ int PanelHost::run() {
   Diagnostics diags;
   auto loaded = load(diags);
   runtime_ = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, true);
   if (!runtime_) {
-    log::error(options_.config + ": invalid panel file, not started (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid panel file, not started (" + count_of(diags.error_count(), "error") + ")");
     return 2;
   }
   runtime_->start();
@@ -79,7 +94,7 @@ int PanelHost::run() {
     runtime_->stop();
     return 1;
   }
-  log::notice("panel " + runtime_->panel().panel + " running: " + runtime_->status().line());
+  log::notice("panel " + runtime_->panel().panel + " running: " + status_line());
   notifier_.ready();
   wait_signals();
   arm_status();
@@ -103,11 +118,11 @@ bool PanelHost::reload() {
   Diagnostics diags;
   auto loaded = load(diags);
   auto next = std::move(loaded.runtime);
-  log_diagnostics(diags);
+  log_diagnostics(diags, false);
   bool ok = next != nullptr;
   if (!ok) {
-    log::error(options_.config + ": invalid, keeping the running panel (" + std::to_string(diags.error_count()) +
-               " errors)");
+    log::error(options_.config + ": invalid, keeping the running panel (" + count_of(diags.error_count(), "error") +
+               ")");
   } else {
     if (xplane_) xplane_->detach();
     auto positions = runtime_->handover();
@@ -118,7 +133,7 @@ bool PanelHost::reload() {
     connect_sim(loaded.xplane);
     runtime_->start();
     ++reloads_;
-    log::notice("reloaded: " + runtime_->status().line());
+    log::notice("reloaded: " + status_line());
   }
   reconsider_console(ok);
   notifier_.ready();
@@ -158,9 +173,16 @@ void PanelHost::wait_signals() {
   });
 }
 
+std::string PanelHost::sim_link_text() const {
+  return xplane_ ? xplane_->state_text() : "none (the panel has no sim: section)";
+}
+
+std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text()); }
+
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
-  const auto line = runtime_->status().line();
+  recorder_->flush();  // a --record file follows the run (readable while it goes on)
+  const auto line = status_line();
   if (line != last_status_) {
     notifier_.status(line);
     last_status_ = line;
@@ -184,7 +206,7 @@ void PanelHost::arm_watchdog() {
 
 void PanelHost::arm_view() {
   if (!options_.on_view) return;
-  options_.on_view(*runtime_);
+  options_.on_view(*runtime_, sim_link_text());
   view_timer_.expires_after(seconds(options_.view_period));
   view_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !stopping_) arm_view();

@@ -8,6 +8,7 @@
 
 #include "daemon/log.hpp"
 #include "daemon/runtime_parts.hpp"
+#include "diag/plural.hpp"
 
 namespace pb::daemon {
 
@@ -19,10 +20,11 @@ double PanelRuntime::now() const {
   return std::chrono::duration<double>(drivers::Clock::now() - options_.epoch).count();
 }
 
-std::string RuntimeStatus::line() const {
+std::string RuntimeStatus::line(std::string_view sim_link) const {
   std::string s = "devices " + std::to_string(devices_online) + "/" + std::to_string(devices_total) + " online, " +
-                  std::to_string(datarefs) + " datarefs";
-  if (!sim_live) s += ", sim stale";
+                  count_of(datarefs, "dataref");
+  if (!sim_link.empty()) s += ", X-Plane " + std::string(sim_link);
+  else if (!sim_live) s += ", sim stale";
   s += ", last error: " + (last_error.empty() ? std::string("none") : last_error);
   return s;
 }
@@ -71,6 +73,9 @@ void PanelRuntime::start() {
     update_output(*out, t);
     drive(*out, t);
   }
+  if (adopted_) text_->hold_until(t + kReloadGrace);
+  text_->touch_all();
+  text_->update(t);
   flush_writes();
   for (auto o : touched_) touched_flag_[o] = 0;  // what start-up freshened: covered above
   touched_.clear();
@@ -169,6 +174,9 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
   // A device that comes back is rewritten from where its outputs are (no jump, no lost state).
   if (s != drivers::DeviceState::offline && before == drivers::DeviceState::offline) {
     const double t = now();
+    for (std::uint32_t i = 0; i < devices_.size(); ++i)
+      if (devices_[i].get() == &d) text_->touch_device(i);
+    schedule_propagate();
     for (std::uint32_t o = 0; o < outputs_.size(); ++o) {
       Output& out = *outputs_[o];
       if (devices_[out.device].get() != &d || !out.chain.position_known()) continue;
@@ -178,6 +186,13 @@ void PanelRuntime::on_device_state(Device& d, drivers::DeviceState s, std::strin
     flush_writes();
     arm_tick();
   }
+}
+
+void PanelRuntime::on_device_fault(Device& d, std::string_view what) {
+  // The driver rate-limits each kind of fault; every one it reports is news (the state alone
+  // would not say it: a device already degraded stays degraded).
+  last_error_ = "device " + d.name + ": " + std::string(what);
+  log::warning(last_error_);
 }
 
 void PanelRuntime::input_outage(Input& in) {
@@ -219,12 +234,14 @@ void PanelRuntime::send_local_state() {
 
 void PanelRuntime::freshened(DatarefId id) {
   record_freshness(id);
+  text_->touch(id);
   for (auto o : outputs_of_dataref_[id]) touch(o);
   schedule_propagate();
 }
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
+  text_->touch(id);
   // Parked now, not at the next propagation: a slew tick in between must not take another
   // step with a value that is no longer true.
   const double t = started_ ? now() : 0;
@@ -304,7 +321,9 @@ void PanelRuntime::schedule_propagate() {
 void PanelRuntime::propagate() {
   propagate_posted_ = false;
   const auto changed = bus_.changed();
-  if (changed.empty() && touched_.empty()) return;
+  for (auto id : changed) text_->touch(id);
+  text_->update(now());
+  if (changed.empty() && touched_.empty()) return flush_writes();  // what the texts wrote
   const double t = now();
   if (!changed.empty()) {
     for (auto b : evaluator_->evaluate_changed(changed, bus_.values()))

@@ -27,6 +27,8 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <functional>
+#include <limits>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -36,6 +38,7 @@
 #include "bus/freshness.hpp"
 #include "config/panel_config.hpp"
 #include "daemon/driver_registry.hpp"
+#include "daemon/text_output.hpp"
 #include "io/axis_input.hpp"
 #include "io/encoder_input.hpp"
 #include "io/output_chain.hpp"
@@ -62,7 +65,8 @@ struct RuntimeStatus {
   std::size_t devices_online = 0, devices_total = 0, datarefs = 0;
   bool sim_live = true;
   std::string last_error;
-  std::string line() const;  // one-line summary for STATUS= and the demo view
+  // One-line summary for STATUS=; `sim_link` (the link's state in words) replaces "sim stale".
+  std::string line(std::string_view sim_link = {}) const;
 };
 
 // A snapshot for the live view and tests.
@@ -70,9 +74,15 @@ struct RuntimeView {
   struct Row {
     std::string label;
     double a = 0, b = 0;  // inputs: raw, value; datarefs: value; blocks: angle, visible; outputs: from, device
+    // inputs and datarefs: unknown/fresh/stale (an input: its dataref's); devices: online...;
+    // outputs: "parked", and "lit"/"dark" for a threshold lamp (then `a` is the value compared).
+    // blocks: `a` is NaN when nothing rotates.
     std::string state;
   };
   std::vector<Row> inputs, datarefs, blocks, outputs, devices;
+  // Per block row: where the moving translation has put the block's origin (metres, x y z);
+  // none when nothing translates.
+  std::vector<std::optional<obj8::Vec3>> block_offsets;
 };
 
 class PanelRuntime {
@@ -182,6 +192,7 @@ class PanelRuntime {
   void end_batch();
   void on_stale(Device& d, drivers::ChannelId ch);
   void on_device_state(Device& d, drivers::DeviceState s, std::string_view why);
+  void on_device_fault(Device& d, std::string_view what);  // logged, and the status's last error
   void publish(Input& in, double value);
   void measured(Input& in);       // its dataref is measured now (sent to the sim when it freshens)
   void input_outage(Input& in);   // its device or channel lost it
@@ -227,6 +238,7 @@ class PanelRuntime {
   std::unique_ptr<obj8::AnimModel> model_;
   std::unique_ptr<obj8::Evaluator> evaluator_;
   std::vector<std::unique_ptr<Output>> outputs_;
+  std::unique_ptr<TextOutputs> text_;  // the outputs with `format:` (daemon/text_output.hpp)
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
   std::vector<std::uint32_t> follower_;       // per dataref id: the input that follows the sim, or kNone
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_

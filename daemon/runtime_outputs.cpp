@@ -131,6 +131,7 @@ void PanelRuntime::arm_grace(double at) {
     // The grace is over: what is still not measured parks like any output.
     for (std::uint32_t o = 0; o < outputs_.size(); ++o)
       if (outputs_[o]->waiting) touch(o);
+    text_->touch_all();
     propagate();
   });
 }
@@ -194,6 +195,7 @@ void PanelRuntime::begin_stop(double budget, std::function<void()> done) {
     update_output(*out, t);
     drive(*out, t);
   }
+  text_->park_all();  // displays show dashes, not the last number, once the panel stops
   flush_writes();
   stop_progress(t);
 }
@@ -257,7 +259,7 @@ std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
   std::map<std::string, Position> positions;
   for (const auto& out : outputs_)
     if (out->chain.position_known()) positions[out->spec->to.text()] = {out->chain.position(), out->chain.device_value()};
-  for (auto& d : devices_) d->driver->stop();
+  for (auto& d : devices_) d->driver->hand_over();  // a device may stay open for the next runtime's driver
   for (auto* timer : {tick_timer_.get(), release_timer_.get(), grace_timer_.get(), stop_timer_.get()})
     if (timer) timer->cancel();
   started_ = false;

@@ -13,7 +13,7 @@ std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig&
   *invalid = false;
   if (!panel.xplane) return std::nullopt;
   const auto errors = diags.error_count();
-  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane");
+  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane", &xplane::xplane_keys());
   auto cfg = xplane::parse_xplane_config(reader);
   if (!cfg || diags.error_count() > errors) {
     *invalid = true;
@@ -23,11 +23,19 @@ std::optional<xplane::XPlaneConfig> parse_sim_section(const config::PanelConfig&
 }
 
 XPlaneBridge::XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config)
-    : config_(std::move(config)), link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)) {}
+    : config_(std::move(config)),
+      link_(std::make_unique<xplane::XPlaneLink>(loop, config_, *this)),
+      reporter_(loop, config_) {}
 
 XPlaneBridge::~XPlaneBridge() = default;
 
-std::optional<std::string> XPlaneBridge::start() { return link_->start(); }
+std::optional<std::string> XPlaneBridge::start() {
+  auto err = link_->start();
+  reporter_.start();
+  return err;
+}
+
+std::string XPlaneBridge::state_text() const { return reporter_.text(); }
 
 void XPlaneBridge::attach(PanelRuntime& runtime) {
   runtime_ = &runtime;
@@ -65,6 +73,7 @@ void XPlaneBridge::detach() {
 
 void XPlaneBridge::stop() {
   detach();
+  reporter_.stop();
   link_->stop();
 }
 
@@ -85,8 +94,7 @@ void XPlaneBridge::on_values_done() {
 }
 
 void XPlaneBridge::on_link_state(bool live, std::string_view why) {
-  if (live) log::notice("X-Plane link live: " + std::string(why));
-  else log::warning("X-Plane link stale: " + std::string(why));
+  reporter_.on_link_state(live, why, *link_);
   if (!runtime_) return;
   runtime_->on_sim_state(live, why);
   // X-Plane (perhaps a restarted one) learns where every lever and switch of the panel is.

@@ -29,6 +29,11 @@
 // reads several channels at one moment (a HID report, a CAN read burst, a Modbus reply, a sim
 // tick) delivers them as one batch (on_samples): the daemon applies them all, then evaluates
 // and writes once, so the work per batch is paid once, not per channel.
+// Text outputs (a MobiFlight board's 7-segment modules and LCDs; a sim device records them):
+// bind_text_output() and write_text(), ids of their own; the latest text per channel wins.
+// hand_over() replaces stop() on a reload: a driver may leave its device open for the next
+// runtime's driver of the same device (a board that resets whenever its port is opened).
+// Samples and state changes are delivered to DriverEvents on the loop thread.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -61,6 +66,17 @@ struct ChannelInfo {
   std::string detail;     // free text: range, type, units
 };
 
+// What a channel can do, as far as its driver knows from its settings alone (nothing opened):
+// `check` warns from it (a switch on an analog axis, output limits past what the device can
+// take, an output bound to an input). Unknown is always a valid answer.
+struct ChannelTraits {
+  enum class Kind : std::uint8_t { unknown, binary, analog };
+  Kind kind = Kind::unknown;          // an input's values: a button's 0/1, or an axis's range
+  std::optional<double> min, max;     // an output's device units the device can take
+  std::string range_note;             // why those, e.g. "a PCA9685 period at 50 Hz is 20000 us"
+  bool input_only = false;            // an input the driver would accept as an output by its name
+};
+
 // One channel's new value in a batch (DriverEvents::on_samples).
 struct Sample {
   ChannelId channel = 0;
@@ -89,6 +105,11 @@ class DriverEvents {
   // A bound input channel has no fresh value (device timeout, signal timeout).
   virtual void on_stale(ChannelId /*channel*/) {}
   virtual void on_state(DeviceState state, std::string_view reason) = 0;
+  // A new fault that leaves the state as it is (an address refused while the device is
+  // degraded already, a short report): the daemon logs it as "device NAME: TEXT" and shows it
+  // as the last error. The text says what went wrong and where (unit, address, channel); the
+  // driver limits how often each kind of fault is reported (drivers/fault_limiter.hpp).
+  virtual void on_fault(std::string_view /*text*/) {}
 };
 
 // What a driver must remember across a reload of its panel (a reload recreates every driver):
@@ -123,10 +144,18 @@ class Driver {
   virtual void release(ChannelId /*channel*/) {}
   virtual bool set_zero(ChannelId /*channel*/) { return false; }
   virtual void stop() = 0;
+  virtual BindResult bind_text_output(std::string_view channel) {
+    return "has no text channel '" + std::string(channel) +
+           "' (text goes to a mobiflight board's segment.NAME or lcd.NAME, or to a sim device)";
+  }
+  virtual void write_text(ChannelId /*channel*/, std::string_view /*text*/) {}
+  virtual void hand_over() { stop(); }
 
   virtual DeviceState state() const = 0;
   virtual Counters counters() const = 0;
   virtual std::vector<ChannelInfo> channels() const = 0;
+  // The traits of a channel by name (bound or not); {} when the driver cannot tell.
+  virtual ChannelTraits traits(std::string_view /*channel*/) const { return {}; }
 };
 
 }  // namespace pb::drivers

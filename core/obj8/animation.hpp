@@ -7,6 +7,7 @@
 // The evaluation path allocates nothing.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -55,6 +56,12 @@ struct TrisRange {
 
 struct Block {
   int line = 0;                    // line of its ANIM_begin
+  int end_line = 0;                // line of its ANIM_end
+  // The name an exporter wrote before its ANIM_begin (XPlane2Blender: "# 1 Empty: Airspeed
+  // Empty"), "" if none; and the names of the objects it draws ("# 2 Object: Airspeed Needle"
+  // before a TRIS of this block).
+  std::string name;
+  std::vector<std::string> objects;
   BlockIndex parent = kNoBlock;
   std::uint32_t depth = 0;         // 0 for a top-level block
   // Its own commands, in file order, as indices into AnimModel::commands.
@@ -91,10 +98,29 @@ struct BlockSelector {
   std::optional<int> line{};               // line of the block's ANIM_begin
   std::optional<long long> tris_offset{};  // a TRIS offset drawn in the block
   std::optional<std::string> dataref{};    // a dataref the block's own commands read
+  std::optional<std::string> name{};       // the block's name, or of an object it draws
 };
-// The block, or a message naming what matched (none, or several with their lines).
+// The block, or a message naming what matched (none, or several), with the file's blocks
+// listed (block_list) and "did you mean" for a misspelt name or dataref. A line inside a
+// block (not its ANIM_begin) is an error that names the block it is in.
 std::variant<BlockIndex, std::string> select_block(const AnimModel& model, const DatarefTable& names,
                                                   const BlockSelector& selector);
+
+// One block as lists show it: its line, name, the datarefs its own commands read, and each
+// moving axis with its range and key range, e.g.
+//   line 23 "Airspeed Empty": reads sim/cockpit2/gauges/indicators/airspeed_kts_pilot;
+//   rotation about [0, 1, 0]: -300 to 0 degrees over keys 0 to 200
+std::string describe_block(const AnimModel& model, const DatarefTable& names, BlockIndex b);
+// The blocks, one per line, each line "\n  " + describe_block(); after `max` of them
+// "\n  and N more".
+std::string block_list(const AnimModel& model, const DatarefTable& names, const std::vector<BlockIndex>& blocks,
+                       std::size_t max = 20);
+// Adds `delta` to every line number of the model (a snippet's lines -> its panel file's).
+void shift_lines(AnimModel& model, int delta);
+
+namespace detail {
+struct EvalTables;
+}
 
 class Evaluator {
  public:
@@ -129,37 +155,24 @@ class Evaluator {
   std::span<const BlockIndex> blocks_reading(DatarefId id) const;
 
  private:
-  // Flat, cache-friendly copy of what evaluation reads (the model stays the source of truth).
-  struct Cmd {
-    CommandKind kind;
-    DatarefId dataref;
-    std::uint32_t key_begin, key_count;  // into keys_
-    double loop, lo, hi;
-  };
-  Vec3 compute(std::uint32_t c, std::span<const double> values) const;
-  bool start_visible(BlockIndex b) const;
-  void block_visibility(BlockIndex b);
+  Vec3 value(std::uint32_t c) const;  // what command_value() returns, unchecked
   // R8: left-multiplies m by the transforms of commands [0, count) of block b, last first.
   void premultiply_own(BlockIndex b, std::uint32_t count, Mat4& m) const;
 
   const AnimModel* model_;
-  std::vector<Cmd> cmds_;
-  std::vector<Key> keys_;
-  std::vector<Vec3> value_;                 // per command, current value
-  std::vector<std::uint8_t> vis_after_;     // per command: the block's flag after it (R7)
-  std::vector<std::uint8_t> start_vis_;     // per block: flag at its ANIM_begin
+  // What evaluation reads, laid out for it (obj8/eval_tables.hpp); never changes after
+  // construction, so copies share it.
+  std::shared_ptr<const detail::EvalTables> tables_;
+  std::vector<double> angle_;               // per rotation: degrees
+  std::vector<Vec3> offset_;                // per translation
+  std::vector<std::uint8_t> matched_;       // per show/hide: its range matches (R7)
+  std::vector<std::uint8_t> flag_;          // visibility flags along the file (EvalTables::flags())
   std::vector<std::uint8_t> vis_;           // per block: flag after its own commands (R9)
-  std::vector<std::uint32_t> showhide_begin_, showhide_;  // per block: own show/hide commands
-  std::vector<std::uint32_t> vis_source_;   // per block: parent's last show/hide before it, or kNone
-  std::vector<std::uint32_t> subtree_end_;  // per block: one past its last descendant
-  std::vector<std::uint32_t> reader_begin_; // CSR: dataref id -> blocks whose own commands read it
-  std::vector<BlockIndex> readers_;
   // Scratch of evaluate_changed, sized at construction so that it never allocates.
-  std::vector<BlockIndex> seeds_, changed_;
+  std::vector<BlockIndex> seeds_, changed_;  // one slot per block; the first n are used
   std::vector<std::uint32_t> seed_epoch_;
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint8_t> cum_changed_;   // per command: it or an earlier own one (or the start) changed
-  std::vector<std::uint8_t> start_changed_; // per block
+  std::vector<std::uint8_t> mark_;           // change marks (EvalTables::marks())
 };
 
 }  // namespace pb::obj8

@@ -1,168 +1,168 @@
-// Evaluation (R3-R9): command values always (a key lookup and a lerp each), visibility per
-// block, frames never here (see evaluator_queries.cpp: only when someone asks).
+// Evaluation (R3-R9): command values always (one segment each, obj8/eval_tables.hpp),
+// visibility for the blocks whose flag can change, frames never here (see
+// evaluator_queries.cpp: only when someone asks).
 #include <algorithm>
+#include <ranges>
+#include <stdexcept>
+#include <string>
 
 #include "obj8/animation.hpp"
-#include "obj8/key_table.hpp"
+#include "obj8/eval_tables.hpp"
 
 namespace pb::obj8 {
 
 namespace {
-constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-bool is_showhide(CommandKind k) { return k == CommandKind::show || k == CommandKind::hide; }
-bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+// The evaluator's visibility state, as plain pointers: stores of bytes may alias anything, so
+// through members every one of them would reload every pointer.
+struct Flags {
+  std::uint8_t* flag;     // EvalTables::flags()
+  std::uint8_t* matched;  // per range
+  std::uint8_t* vis;      // per block
+};
+
+// R7 for each block of `blocks` (parents before children), for these values.
+template <class Blocks>
+void visibility(const detail::EvalTables& t, const Blocks& blocks, std::span<const double> values, Flags f) {
+  const detail::VisBlock* vb = t.vis.data();
+  const detail::Range* ranges = t.ranges.data();
+  const std::uint32_t after = t.flag_after(0);
+  for (BlockIndex b : blocks) {
+    const detail::VisBlock& v = vb[b];
+    std::uint8_t vis = f.flag[v.start_from];  // R7: the parent's flag as it stands at ANIM_begin
+    f.flag[b] = vis;
+    for (std::uint32_t i = v.begin; i < v.end; ++i) {
+      bool m = ranges[i].matches(values);
+      f.matched[i] = m;
+      if (m) vis = ranges[i].show;  // later commands win
+      f.flag[after + i] = vis;
+    }
+    f.vis[b] = vis;
+  }
+}
+
+// Stores v in slot; true if that changed it (NaN always counts as a change).
+template <class Y>
+bool update(Y& slot, const Y& v) {
+  bool changed = !detail::same(slot, v);
+  slot = v;
+  return changed;
+}
 }  // namespace
 
-Evaluator::Evaluator(const AnimModel& model) : model_(&model) {
-  const auto& cmds = model.commands;
-  const auto& blocks = model.blocks;
-  cmds_.reserve(cmds.size());
-  DatarefId max_id = 0;
-  bool any_ref = false;
-  for (const auto& c : cmds) {
-    cmds_.push_back({c.kind, c.dataref, static_cast<std::uint32_t>(keys_.size()),
-                     static_cast<std::uint32_t>(c.keys.size()), c.loop, c.show_lo, c.show_hi});
-    keys_.insert(keys_.end(), c.keys.begin(), c.keys.end());
-    if (c.dataref != kNoDataref) {
-      max_id = std::max(max_id, c.dataref);
-      any_ref = true;
-    }
-  }
-  value_.assign(cmds.size(), Vec3{});
-  vis_after_.assign(cmds.size(), 1);
-  cum_changed_.assign(cmds.size(), 0);
-
-  std::size_t nb = blocks.size();
-  start_vis_.assign(nb, 1);
+Evaluator::Evaluator(const AnimModel& model) : model_(&model), tables_(std::make_shared<detail::EvalTables>(model)) {
+  const detail::EvalTables& t = *tables_;
+  std::size_t nb = model.blocks.size();
+  angle_ = t.angle_at_start;
+  offset_ = t.offset_at_start;
+  matched_.assign(t.ranges.size(), 0);
+  flag_.assign(t.flags(), 1);
   vis_.assign(nb, 1);
-  start_changed_.assign(nb, 0);
-  vis_source_.assign(nb, kNone);
-  subtree_end_.resize(nb);
-  showhide_begin_.assign(nb + 1, 0);
-  for (std::size_t b = 0; b < nb; ++b) {
-    subtree_end_[b] = static_cast<std::uint32_t>(b + 1);
-    for (auto c : blocks[b].commands)
-      if (is_showhide(cmds[c].kind)) showhide_.push_back(c);
-    showhide_begin_[b + 1] = static_cast<std::uint32_t>(showhide_.size());
-    if (BlockIndex p = blocks[b].parent; p != kNoBlock) {
-      const auto& pc = blocks[p].commands;
-      for (std::uint32_t i = blocks[b].parent_commands_before; i > 0; --i)
-        if (is_showhide(cmds[pc[i - 1]].kind)) {
-          vis_source_[b] = pc[i - 1];
-          break;
-        }
-    }
-  }
-  // Descendants follow their block in file order, so a subtree is one index range.
-  for (std::size_t b = nb; b-- > 0;)
-    if (BlockIndex p = blocks[b].parent; p != kNoBlock) subtree_end_[p] = std::max(subtree_end_[p], subtree_end_[b]);
-
-  // dataref -> blocks whose own commands read it (each block once per dataref).
-  std::size_t nids = any_ref ? static_cast<std::size_t>(max_id) + 1 : 0;
-  std::vector<std::vector<BlockIndex>> by_id(nids);
-  for (std::size_t b = 0; b < nb; ++b)
-    for (auto c : blocks[b].commands)
-      if (DatarefId id = cmds[c].dataref; id != kNoDataref && (by_id[id].empty() || by_id[id].back() != b))
-        by_id[id].push_back(static_cast<BlockIndex>(b));
-  reader_begin_.assign(nids + 1, 0);
-  for (std::size_t id = 0; id < nids; ++id) {
-    readers_.insert(readers_.end(), by_id[id].begin(), by_id[id].end());
-    reader_begin_[id + 1] = static_cast<std::uint32_t>(readers_.size());
-  }
-
-  seeds_.reserve(nb);
-  changed_.reserve(nb);
+  mark_.assign(t.marks(), 0);
+  seeds_.assign(nb, 0);
+  changed_.assign(nb, 0);
   seed_epoch_.assign(nb, 0);
+  // Every dataref at 0; every block's flag once (evaluate_all redoes only those that can change).
   evaluate_all({});
+  visibility(t, std::views::iota(BlockIndex{0}, static_cast<BlockIndex>(nb)), {}, {flag_.data(), matched_.data(), vis_.data()});
 }
 
-Vec3 Evaluator::compute(std::uint32_t c, std::span<const double> values) const {
-  const Cmd& k = cmds_[c];
-  double v = k.dataref < values.size() ? values[k.dataref] : 0.0;  // R5 (kNoDataref is huge)
-  v = apply_loop(v, k.loop);                                         // R4
-  if (is_showhide(k.kind)) return {k.lo <= v && v <= k.hi ? 1.0 : 0.0, 0, 0};  // R7
-  return interpolate({keys_.data() + k.key_begin, k.key_count}, v);              // R3
-}
-
-bool Evaluator::start_visible(BlockIndex b) const {
-  BlockIndex p = model_->blocks[b].parent;
-  if (p == kNoBlock) return true;
-  std::uint32_t src = vis_source_[b];
-  return src == kNone ? start_vis_[p] != 0 : vis_after_[src] != 0;
-}
-
-void Evaluator::block_visibility(BlockIndex b) {
-  bool vis = start_visible(b);  // R7: the parent's flag as it stands at ANIM_begin
-  start_vis_[b] = vis;
-  for (std::uint32_t i = showhide_begin_[b]; i < showhide_begin_[b + 1]; ++i) {
-    std::uint32_t c = showhide_[i];
-    if (value_[c].x != 0) vis = cmds_[c].kind == CommandKind::show;  // later commands win
-    vis_after_[c] = vis;
+Vec3 Evaluator::value(std::uint32_t c) const {
+  const detail::CommandSlot& k = tables_->command[c];
+  switch (k.kind) {
+    case CommandKind::rotate: return {angle_[k.slot], 0, 0};
+    case CommandKind::translate: return offset_[k.slot];
+    default: return {matched_[k.slot] ? 1.0 : 0.0, 0, 0};
   }
-  vis_[b] = vis;
 }
 
 void Evaluator::evaluate_all(std::span<const double> values) {
-  for (std::uint32_t c = 0, n = static_cast<std::uint32_t>(cmds_.size()); c < n; ++c) value_[c] = compute(c, values);
-  for (BlockIndex b = 0, n = static_cast<BlockIndex>(vis_.size()); b < n; ++b) block_visibility(b);
+  const detail::EvalTables& t = *tables_;
+  if (values.size() >= t.ids) {
+    t.angles.evaluate<true>(values, angle_);
+    t.offsets.evaluate<true>(values, offset_);
+  } else {
+    t.angles.evaluate<false>(values, angle_);
+    t.offsets.evaluate<false>(values, offset_);
+  }
+  visibility(t, t.vis_dynamic, values, {flag_.data(), matched_.data(), vis_.data()});
 }
 
 std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefId> changed,
                                                         std::span<const double> values) {
+  const detail::EvalTables& t = *tables_;
   if (++epoch_ == 0) {  // wrapped: old stamps could collide
     std::fill(seed_epoch_.begin(), seed_epoch_.end(), 0);
     epoch_ = 1;
   }
-  seeds_.clear();
-  changed_.clear();
+  // The blocks whose own commands read a changed dataref, once each, in file order.
+  BlockIndex* seeds = seeds_.data();
+  std::uint32_t* stamp = seed_epoch_.data();
+  const std::uint32_t epoch = epoch_;
+  std::size_t n_seeds = 0;
   for (DatarefId id : changed)
     for (BlockIndex b : blocks_reading(id))
-      if (seed_epoch_[b] != epoch_) {
-        seed_epoch_[b] = epoch_;
-        seeds_.push_back(b);
+      if (stamp[b] != epoch) {
+        stamp[b] = epoch;
+        seeds[n_seeds++] = b;
       }
-  std::sort(seeds_.begin(), seeds_.end());
+  if (n_seeds > 1) std::sort(seeds, seeds + n_seeds);
 
-  const auto& blocks = model_->blocks;
+  // Plain pointers: the byte stores below may alias anything, members would be reloaded.
+  const detail::CommandSlot* cmd = t.command.data();
+  const std::uint32_t* own = t.own.data();
+  const std::uint32_t* own_begin = t.own_begin.data();
+  const std::uint32_t* frame_from = t.frame_from.data();
+  const std::uint32_t start_mark = t.start_mark(0);
+  std::uint8_t* mark = mark_.data();
+  double* angle = angle_.data();
+  Vec3* offset = offset_.data();
+  BlockIndex* out = changed_.data();
+  std::size_t n_out = 0;
+  const Flags flags{flag_.data(), matched_.data(), vis_.data()};
+
   std::uint32_t covered = 0;  // subtrees are nested or disjoint: skip seeds inside one done
-  for (BlockIndex s : seeds_) {
+  for (std::size_t i = 0; i < n_seeds; ++i) {
+    const BlockIndex s = seeds[i];
     if (s < covered) continue;
-    covered = subtree_end_[s];
+    covered = t.subtree_end[s];
     for (BlockIndex b = s; b < covered; ++b) {
-      const Block& blk = blocks[b];
       // A block's frame depends on its parent's commands before its ANIM_begin (R8); inside
       // the subtree the parent was recomputed just before, so its marks are current.
-      bool frame_changed = false;
-      if (b != s) {
-        std::uint32_t k = blk.parent_commands_before;
-        frame_changed = k == 0 ? start_changed_[blk.parent] != 0 : cum_changed_[blocks[blk.parent].commands[k - 1]] != 0;
-      }
-      start_changed_[b] = frame_changed;
-      bool vis = start_visible(b);
-      start_vis_[b] = vis;
-      for (std::uint32_t c : blk.commands) {
-        Vec3 nv = compute(c, values);
-        if (is_showhide(cmds_[c].kind)) {
-          if (nv.x != 0) vis = cmds_[c].kind == CommandKind::show;
-          vis_after_[c] = vis;
-        } else if (!same(nv, value_[c])) {
-          frame_changed = true;
+      bool frame_changed = b != s && mark[frame_from[b]] != 0;
+      mark[start_mark + b] = frame_changed;
+      for (std::uint32_t j = own_begin[b]; j < own_begin[b + 1]; ++j) {
+        const std::uint32_t c = own[j];
+        const detail::CommandSlot& k = cmd[c];
+        if (k.form != detail::Form::constant) {
+          if (k.kind == CommandKind::rotate)
+            frame_changed |= update(angle[k.slot], t.angles.compute(k.form, k.program, values));
+          else
+            frame_changed |= update(offset[k.slot], t.offsets.compute(k.form, k.program, values));
         }
-        value_[c] = nv;
-        cum_changed_[c] = frame_changed;
+        mark[c] = frame_changed;
       }
-      if (frame_changed || (vis ? 1 : 0) != vis_[b]) changed_.push_back(b);
-      vis_[b] = vis;
+      bool vis_changed = false;
+      if (t.vis[b].dynamic) {
+        const std::uint8_t before = flags.vis[b];
+        visibility(t, std::span<const BlockIndex>(&b, 1), values, flags);
+        vis_changed = flags.vis[b] != before;
+      }
+      if (frame_changed || vis_changed) out[n_out++] = b;
     }
   }
-  return changed_;
+  return {out, n_out};
 }
 
 std::span<const BlockIndex> Evaluator::blocks_reading(DatarefId id) const {
-  if (static_cast<std::size_t>(id) + 1 >= reader_begin_.size()) return {};
-  return {readers_.data() + reader_begin_[id], readers_.data() + reader_begin_[id + 1]};
+  const auto& t = *tables_;
+  if (static_cast<std::size_t>(id) + 1 >= t.reader_begin.size()) return {};
+  return {t.readers.data() + t.reader_begin[id], t.readers.data() + t.reader_begin[id + 1]};
 }
 
-Vec3 Evaluator::command_value(std::uint32_t command) const { return value_.at(command); }
+Vec3 Evaluator::command_value(std::uint32_t command) const {
+  if (command >= tables_->command.size()) throw std::out_of_range("Evaluator::command_value: no command " + std::to_string(command));
+  return value(command);
+}
 
 }  // namespace pb::obj8

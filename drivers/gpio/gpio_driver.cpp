@@ -53,7 +53,10 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   std::string name;
   GpioSettings settings;
   GpioChannels table;
+  std::shared_ptr<drivers::DriverMemory> memory;
   std::vector<bool> bound;
+
+  std::string memory_key(std::size_t output) const { return name + "/" + settings.outputs[output].channel; }
 
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
@@ -62,6 +65,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   GpioChip chip;
   OutputLines outputs;
   std::vector<std::optional<bool>> output_values;  // latest written, re-driven on reopen
+  bool outputs_dirty = false;                      // written since the last flush()
   std::vector<Input> inputs;
   std::vector<Matrix> matrices;
   std::optional<asio::steady_timer> retry_timer, debounce_timer, presence_timer;
@@ -74,9 +78,14 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   std::string last_reason;
   drivers::Counters counters;
 
-  Impl(std::string n, GpioSettings s) : name(std::move(n)), settings(std::move(s)), table(name, settings) {
+  Impl(std::string n, GpioSettings s, std::shared_ptr<drivers::DriverMemory> m)
+      : name(std::move(n)), settings(std::move(s)), table(name, settings), memory(std::move(m)) {
     bound.assign(table.all().size(), false);
     output_values.assign(settings.outputs.size(), std::nullopt);
+    // What the previous panel left on the lines (a reload): kept until this one writes.
+    if (memory)
+      for (std::size_t o = 0; o < settings.outputs.size(); ++o)
+        if (auto v = memory->get(memory_key(o))) output_values[o] = *v >= 0.5;
     for (const auto& in : settings.inputs) inputs.push_back({{}, std::nullopt, Debouncer(in.debounce)});
     for (const auto& m : settings.matrices) {
       Matrix mx{{}, {}, MatrixScan(m.rows.size(), m.columns.size(), m.debounce), std::nullopt, {}, {}};
@@ -191,6 +200,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
       return;
     }
     open_now = true;
+    outputs_dirty = false;  // requested with the latest values
     if (opened_once) ++counters.reconnects;
     opened_once = true;
     backoff = settings.reconnect_initial;
@@ -374,27 +384,41 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   void write(ChannelId ch, double v) {
     if (ch >= table.all().size() || table.all()[ch].kind != GpioChannel::Kind::output) return;
     const auto o = table.all()[ch].index;
-    const bool on = v >= 0.5;
-    output_values[o] = on;
-    if (!open_now || !outputs) return;  // offline: driven on reopen
+    output_values[o] = v >= 0.5;
+    outputs_dirty = true;  // driven by flush(); offline: on reopen (requested with these values)
+  }
+
+  // One change set: every output line set at once, in one ioctl, so lamps that change together
+  // change together.
+  void flush() {
+    if (!outputs_dirty || !open_now || !outputs) return;
+    outputs_dirty = false;
+    std::vector<bool> on = outputs.values();
+    for (std::size_t o = 0; o < output_values.size(); ++o)
+      if (output_values[o]) on[o] = *output_values[o];
+    if (on == outputs.values()) return;
     try {
-      outputs.set(o, on);
+      outputs.set_values(on);
       ++counters.writes_out;
     } catch (const std::exception& e) {
-      lost("output '" + settings.outputs[o].channel + "': " + e.what());
+      lost(std::string("outputs: ") + e.what());
     }
   }
 
   void stop() {
     stopped = true;
     if (retry_timer) retry_timer->cancel();
+    flush();  // the last change set the daemon wrote
+    if (memory)
+      for (std::size_t o = 0; o < output_values.size(); ++o)
+        if (output_values[o]) memory->put(memory_key(o), *output_values[o] ? 1.0 : 0.0);
     close();
     set_state(DeviceState::offline, "stopped");
   }
 };
 
-GpioDriver::GpioDriver(std::string name, GpioSettings settings)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings))) {}
+GpioDriver::GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory))) {}
 
 GpioDriver::~GpioDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
@@ -414,11 +438,18 @@ void GpioDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
 }
 
 void GpioDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
+void GpioDriver::flush() { impl_->flush(); }
 // A lamp or LED has nothing to stop: it keeps the level last written (write 0 to turn it off).
 void GpioDriver::release(ChannelId) {}
 void GpioDriver::stop() { impl_->stop(); }
 DeviceState GpioDriver::state() const { return impl_->state; }
 drivers::Counters GpioDriver::counters() const { return impl_->counters; }
+
+drivers::ChannelTraits GpioDriver::traits(std::string_view) const {
+  drivers::ChannelTraits t;
+  t.kind = drivers::ChannelTraits::Kind::binary;  // every GPIO channel is a line: 0 or 1
+  return t;
+}
 
 std::vector<drivers::ChannelInfo> GpioDriver::channels() const {
   std::vector<drivers::ChannelInfo> out;
@@ -426,8 +457,9 @@ std::vector<drivers::ChannelInfo> GpioDriver::channels() const {
   return out;
 }
 
-std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings) {
-  return std::make_unique<GpioDriver>(std::move(name), settings);
+std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,
+                                                  std::shared_ptr<drivers::DriverMemory> memory) {
+  return std::make_unique<GpioDriver>(std::move(name), settings, std::move(memory));
 }
 
 }  // namespace pb::gpio

@@ -18,8 +18,13 @@
 //   one column cannot short a driven row to an idle one and no current flows through idle
 //   rows. `idle_rows: driven` drives idle rows inactive (push-pull; for matrices with a diode
 //   per key, and for gpio-sim, which cannot show a released line).
-// Outputs: write() sets the line at once; release() does nothing (a lamp stays as written;
-//   write 0 to turn it off). The latest values are driven again after a reopen.
+// Outputs: write() keeps the latest value per line, flush() (once per loop turn, by the daemon)
+//   sets every output line at once in one ioctl (lamps of one change set change together);
+//   release() does nothing (a lamp stays as written; write 0 to turn it off). While the chip
+//   is away the latest values are kept; on reopen the lines are requested with them. A line is
+//   driven inactive (lamp off) from the moment it is requested until its first value, except
+//   after a reload: stop() leaves each output's level in the DriverMemory ("<device>/<output>")
+//   and the next driver requests the line with it, so a lit lamp does not blink.
 // States:
 //   offline  the chip is missing or vanished, or a line is unknown or busy (the reason names
 //            the chip and the line, with the chip's line names); reopened with backoff
@@ -36,25 +41,30 @@ namespace pb::gpio {
 
 class GpioDriver final : public drivers::Driver {
  public:
-  GpioDriver(std::string name, GpioSettings settings);
+  // `memory`: output levels kept across a reload (a lamp lit before it stays lit while the new
+  // panel starts, instead of being requested off until its first write).
+  GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory = {});
   ~GpioDriver() override;
 
   drivers::BindResult bind_input(std::string_view channel) override;
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   void stop() override;
 
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
  private:
   struct Impl;
   std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
-std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings);
+std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,
+                                                  std::shared_ptr<drivers::DriverMemory> memory = {});
 
 }  // namespace pb::gpio

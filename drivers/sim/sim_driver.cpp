@@ -50,7 +50,7 @@ SimDriver::~SimDriver() { *alive_ = false; }
 BindResult SimDriver::bind_input(std::string_view channel) {
   for (ChannelId i = 0; i < inputs_.size(); ++i)
     if (inputs_[i].name == channel) return i;
-  Input in{std::string(channel), std::nullopt, 0, false};
+  Input in{std::string(channel), std::nullopt, 0, false, std::nullopt};
   if (auto it = settings_.inputs.find(in.name); it != settings_.inputs.end()) {
     in.generator = it->second;
   } else {
@@ -75,10 +75,40 @@ BindResult SimDriver::bind_output(std::string_view channel) {
     return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
   }
   for (ChannelId i = 0; i < outputs_.size(); ++i)
-    if (outputs_[i] == channel) return i;
-  outputs_.emplace_back(channel);
-  output_values_.push_back(std::nan(""));
+    if (outputs_[i].name == channel) return i;
+  outputs_.push_back({std::string(channel)});
   return static_cast<ChannelId>(outputs_.size() - 1);
+}
+
+BindResult SimDriver::bind_text_output(std::string_view channel) {
+  if (!settings_.outputs.empty() &&
+      std::find(settings_.outputs.begin(), settings_.outputs.end(), channel) == settings_.outputs.end()) {
+    std::string known;
+    for (const auto& n : settings_.outputs) known += (known.empty() ? "" : ", ") + n;
+    return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
+  }
+  for (ChannelId i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return i;
+  text_outputs_.emplace_back(channel);
+  texts_.emplace_back();
+  text_pending_.push_back(false);
+  return static_cast<ChannelId>(text_outputs_.size() - 1);
+}
+
+void SimDriver::write_text(ChannelId channel, std::string_view text) {
+  if (channel >= text_outputs_.size()) return;
+  texts_[channel] = std::string(text);
+  // As write(): a device that is not there keeps the latest text and shows it when back.
+  text_pending_[channel] = state_ != DeviceState::online;
+  if (text_pending_[channel]) return;
+  ++counters_.writes_out;
+  if (context_.recorder) context_.recorder->record_text(now(), name_, text_outputs_[channel], texts_[channel]);
+}
+
+std::string SimDriver::last_text(std::string_view channel) const {
+  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
+    if (text_outputs_[i] == channel) return texts_[i];
+  return "";
 }
 
 double SimDriver::now() const {
@@ -122,9 +152,32 @@ void SimDriver::update_dropout(double t) {
     events_->on_state(state_, "fault injection: dropout");
     for (ChannelId i = 0; i < inputs_.size(); ++i) events_->on_stale(i);
   } else if (!down && state_ == DeviceState::offline) {
-    state_ = DeviceState::online;
-    events_->on_state(state_, "back after dropout");
-    for (auto& in : inputs_) in.sent = false;  // a device that comes back reports its state
+    come_back(t);
+  }
+}
+
+void SimDriver::come_back(double t) {
+  state_ = DeviceState::online;
+  for (auto& in : inputs_) in.sent = false;  // a device that comes back reports its state
+  events_->on_state(state_, "back after dropout");
+  // The runtime has rewritten what it drives (recorded above, clearing `pending`); what it
+  // did not rewrite is the latest value written while away.
+  for (auto& out : outputs_)
+    if (out.pending) {
+      out.pending = false;
+      if (context_.recorder) context_.recorder->record(t, name_, out.name, out.value);
+    }
+  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
+    if (text_pending_[i]) {
+      text_pending_[i] = false;
+      if (context_.recorder) context_.recorder->record_text(t, name_, text_outputs_[i], texts_[i]);
+    }
+  // Every input reports its state once, changed or not: the value it holds now (a replayed
+  // or `generate: none` channel: the latest given while away; a generator: computed by
+  // tick()). A `silent` channel reports only what is injected after.
+  for (auto& in : inputs_) {
+    const bool reports = !in.generator || in.generator->kind == GeneratorKind::none;
+    if (reports && in.state) emit(in, *in.state, t);
   }
 }
 
@@ -149,6 +202,7 @@ drivers::Clock::time_point SimDriver::at(double t) const {
 }
 
 void SimDriver::emit(Input& in, double value, double t) {
+  in.state = value;
   if (state_ != DeviceState::online) return;
   const auto id = static_cast<ChannelId>(&in - inputs_.data());
   if (settings_.faults.empty()) {  // the common case, without the fault bookkeeping
@@ -189,7 +243,7 @@ void SimDriver::tick() {
     // a dropout, otherwise only what is given.
     if (!in.generator || in.generator->kind == GeneratorKind::silent) continue;
     else if (in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
-    else if (!in.sent) emit(in, in.last, t);  // start, or back after a dropout
+    else if (!in.sent) emit(in, in.state.value_or(in.last), t);  // start: its state
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
     for (auto& in : inputs_)
@@ -225,18 +279,18 @@ void SimDriver::arm() {
 
 void SimDriver::write(ChannelId channel, double value) {
   if (channel >= outputs_.size()) return;
-  if (state_ != DeviceState::online) {
-    ++counters_.errors;  // a device that is not there loses the write, like real hardware
-    return;
-  }
+  auto& out = outputs_[channel];
+  out.value = value;
+  // A device that is not there keeps the latest value and shows it when it is back.
+  out.pending = state_ != DeviceState::online;
+  if (out.pending) return;
   ++counters_.writes_out;
-  output_values_[channel] = value;
-  if (context_.recorder) context_.recorder->record(now(), name_, outputs_[channel], value);
+  if (context_.recorder) context_.recorder->record(now(), name_, out.name, value);
 }
 
 void SimDriver::release(ChannelId channel) {
   if (channel >= outputs_.size() || state_ != DeviceState::online) return;
-  if (context_.recorder) context_.recorder->record_release(now(), name_, outputs_[channel]);
+  if (context_.recorder) context_.recorder->record_release(now(), name_, outputs_[channel].name);
 }
 
 void SimDriver::stop() {
@@ -244,6 +298,22 @@ void SimDriver::stop() {
   timer_.reset();
   if (context_.recorder) context_.recorder->flush();
   state_ = DeviceState::offline;
+}
+
+drivers::ChannelTraits SimDriver::traits(std::string_view channel) const {
+  drivers::ChannelTraits t;
+  const auto it = settings_.inputs.find(std::string(channel));
+  if (it == settings_.inputs.end()) return t;
+  switch (it->second.kind) {
+    case GeneratorKind::square: t.kind = drivers::ChannelTraits::Kind::binary; break;
+    case GeneratorKind::sine:
+    case GeneratorKind::ramp:
+    case GeneratorKind::noise: t.kind = drivers::ChannelTraits::Kind::analog; break;
+    default: break;  // constant, steps, none: as given
+  }
+  // With no `outputs:` list any name is an output; a declared input is not one.
+  t.input_only = std::find(settings_.outputs.begin(), settings_.outputs.end(), channel) == settings_.outputs.end();
+  return t;
 }
 
 std::vector<drivers::ChannelInfo> SimDriver::channels() const {
@@ -278,8 +348,8 @@ void SimDriver::report_stale(std::string_view channel) {
 }
 
 double SimDriver::last_output(std::string_view channel) const {
-  for (std::size_t i = 0; i < outputs_.size(); ++i)
-    if (outputs_[i] == channel) return output_values_[i];
+  for (const auto& out : outputs_)
+    if (out.name == channel) return out.value;
   return std::nan("");
 }
 

@@ -4,6 +4,7 @@
 // Event-driven: one timer, armed for the next moment anything can change (a generator sample,
 // a replay line, a fault boundary); with only static channels it never fires.
 #include <boost/asio/steady_timer.hpp>
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -33,13 +34,20 @@ class SimDriver final : public drivers::Driver {
 
   drivers::BindResult bind_input(std::string_view channel) override;
   drivers::BindResult bind_output(std::string_view channel) override;
+  // Any channel (or one of `outputs:` when the device lists them) takes text; recorded.
+  drivers::BindResult bind_text_output(std::string_view channel) override;
+  void write_text(drivers::ChannelId channel, std::string_view text) override;
+  std::string last_text(std::string_view channel) const;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double value) override;
+  // Recorded at once while online. Offline, the latest value per channel is kept and recorded
+  // when the device is back (after the runtime's own rewrite, so an older one never lands).
   void release(drivers::ChannelId channel) override;  // recorded as {"released":true}
   void stop() override;
   drivers::DeviceState state() const override { return state_; }
   drivers::Counters counters() const override { return counters_; }
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // Test hook: a new value of an input channel, delivered at once (as a real device would).
   void inject(std::string_view channel, double value);
@@ -51,6 +59,11 @@ class SimDriver final : public drivers::Driver {
   double last_output(std::string_view channel) const;
   // Test hook: the channel has no fresh value (as a CAN signal past its timeout reports).
   void report_stale(std::string_view channel);
+  // Test hook: a fault that changes no state (as a refused Modbus address or a short HID
+  // report is reported).
+  void report_fault(std::string_view text) {
+    if (events_) events_->on_fault(text);
+  }
 
  private:
   struct Input {
@@ -58,6 +71,14 @@ class SimDriver final : public drivers::Driver {
     std::optional<GeneratorSpec> generator;
     double last = 0;
     bool sent = false;
+    // The device's own state while offline: what a replay line or inject() set meanwhile, so
+    // that on its return the channel reports what it reads now (not what it read before).
+    std::optional<double> state;
+  };
+  struct Output {
+    std::string name;
+    double value = std::nan("");
+    bool pending = false;  // written while offline: recorded when the device is back
   };
   double now() const;
   void tick();
@@ -68,14 +89,16 @@ class SimDriver final : public drivers::Driver {
   drivers::Clock::time_point at(double t) const;  // run time -> clock time
   bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
   void update_dropout(double t);
+  void come_back(double t);
 
   std::string name_;
   SimSettings settings_;
   SimContext context_;
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
   std::map<std::string, std::size_t, std::less<>> input_index_;
-  std::vector<std::string> outputs_;        // bound outputs, by ChannelId
-  std::vector<double> output_values_;
+  std::vector<Output> outputs_;             // bound outputs, by ChannelId
+  std::vector<std::string> text_outputs_, texts_;  // bound text outputs and their last text
+  std::vector<bool> text_pending_;                 // written while offline: recorded on return
   std::vector<ReplayLine> replay_;
   std::size_t replay_next_ = 0;
   std::map<std::string, double> stuck_at_;  // channel -> value held by a stuck fault

@@ -25,6 +25,7 @@ struct GeneratorSpec {
   std::vector<std::pair<double, double>> steps;  // [t, value], t increasing
   unsigned seed = 1;                             // noise
   double rate_hz = 0;                            // sample rate override (0: the device's)
+  double resolution = 0;                         // values rounded to this step (an ADC's count); 0: none
 };
 
 enum class FaultKind { dropout, stuck, noise, latency };
@@ -44,6 +45,9 @@ struct SimSettings {
   std::optional<std::string> record;            // JSON lines of output writes
   std::vector<FaultSpec> faults;
 };
+
+// The keys of a `driver: sim` device (config/key_table.hpp).
+const config::KeyTable& sim_keys();
 
 // Reads the device's mapping (driver: sim already chosen). Paths are relative to the panel file.
 std::optional<SimSettings> parse_sim_settings(config::MapReader& device);

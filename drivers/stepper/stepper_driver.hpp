@@ -8,8 +8,11 @@
 //              with one is not homed; without one, `home: at-start` drives it against the
 //              zero stop first and `home: never` trusts it is at 0. Then starts the worker,
 //              which opens the lines (on failure: offline, retried with backoff 0.25..5 s).
-//   write()    the latest target per motor wins (under the device's mutex); the worker re-plans
-//              at its next step (within one step interval) or at once when at rest.
+//   write()    stages the latest target per motor; flush() (the daemon calls it once per loop
+//              turn) hands the change set to the worker under one lock, so motors written
+//              together start together; the worker re-plans at its next step (within one step
+//              interval) or at once when at rest. Targets written while the lines are gone are
+//              kept (the latest) and driven once they are back (after homing if steps were lost).
 //   release()  coils off (enable inactive) as soon as the motor is at rest; position kept.
 //   set_zero() the step position where the motor is becomes 0 (the needle does not move; a
 //              move under way stops where it is), the target too; remembered at once
@@ -51,6 +54,7 @@ class StepperDriver final : public drivers::Driver {
   drivers::BindResult bind_output(std::string_view channel) override;
   void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
   void write(drivers::ChannelId channel, double degrees) override;
+  void flush() override;
   void release(drivers::ChannelId channel) override;
   bool set_zero(drivers::ChannelId channel) override;
   void stop() override;
@@ -58,6 +62,7 @@ class StepperDriver final : public drivers::Driver {
   drivers::DeviceState state() const override;
   drivers::Counters counters() const override;
   std::vector<drivers::ChannelInfo> channels() const override;
+  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // For `monitor` and tests; nullopt for an unknown motor.
   std::optional<MotorStatus> status(std::string_view motor) const;

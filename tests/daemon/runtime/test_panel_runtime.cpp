@@ -3,6 +3,8 @@
 
 #include <boost/asio/io_context.hpp>
 #include <cmath>
+#include <map>
+#include <thread>
 
 #include "runtime_fixture.hpp"
 
@@ -112,6 +114,28 @@ TEST_F(Fixture, StaleInputParksTheOutputsItFeedsUntilAFreshSample) {
   sim("engine").inject("rpm", 1750);  // the same value, fresh again
   spin(20ms);
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
+}
+
+// An outage that comes while an output is slewing turns it toward park at once: the settling
+// timer, due before the propagation that parks it, must not take another step toward the
+// value from before the outage (the checker caught one at the end of a sim dropout).
+TEST_F(Fixture, AnOutageDuringASlewNeverStepsTowardTheOldTargetAgain) {
+  build(kPanel, ", slew: 90");
+  sim("engine").inject("rpm", 3500);
+  spin(200ms);  // slewing up, the settling timer armed
+  std::this_thread::sleep_for(20ms);  // the timer is due before the outage's propagation runs
+  sim("engine").report_stale("rpm");
+  const auto at_outage = writes("servo.0").back().value;
+  const auto n = writes("servo.0").size();
+  spin(100ms);
+  auto w = writes("servo.0");
+  ASSERT_GT(w.size(), n);
+  double last = at_outage;
+  for (std::size_t i = n; i < w.size(); ++i) {
+    EXPECT_LE(w[i].value, last + 1e-9) << "a step away from park after the outage, write " << i << " t=" << w[i].t
+                                       << " " << w[i - 1].value << " -> " << w[i].value << " (n " << n << ")";
+    last = w[i].value;
+  }
 }
 
 TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {
@@ -326,6 +350,39 @@ inputs:
   ASSERT_EQ(link.writes.size(), 1u);
   EXPECT_EQ(link.writes[0].second, 1.0);
   rt->set_sim_link(nullptr);
+}
+
+// A fault that leaves the device's state as it is (a short HID report, a refused Modbus
+// address) is the status line's last error: it does not say "none" meanwhile.
+TEST_F(Fixture, AFaultReportedByADriverIsTheStatusLinesLastError) {
+  build(kPanel);
+  EXPECT_NE(rt->status().line().find("last error: none"), std::string::npos) << rt->status().line();
+  sim("engine").report_fault("input report 3 has 3 data bytes, the descriptor says 27: read zero-filled");
+  EXPECT_EQ(rt->status().last_error,
+            "device engine: input report 3 has 3 data bytes, the descriptor says 27: read zero-filled");
+  EXPECT_NE(rt->status().line().find("last error: device engine: input report 3"), std::string::npos);
+}
+
+// What `monitor` reads: an input whose dataref was never measured is `unknown` in the view (a
+// device away from the start), one measured is `fresh`, and `stale` after its outage.
+TEST_F(Fixture, TheViewSaysWhichInputsWereNeverMeasured) {
+  std::string text = kPanel;
+  text.replace(text.find("oil: { generate: none } } }"), 27,
+               "oil: { generate: none } }, faults: [{ kind: dropout, at: 0, duration: 1000 }] }");
+  text.replace(text.find("  gauges: { driver: sim }"), 25,
+               "  gauges: { driver: sim }\n  box: { driver: sim, channels: { flaps: { generate: constant, value: 2 } } }");
+  text.replace(text.find("inputs:\n"), 8, "inputs:\n  - { from: box/flaps, to: sim/flaps }\n");
+  build(text);
+  spin(20ms);
+  std::map<std::string, std::string> state;
+  for (const auto& r : rt->view().inputs) state[r.label] = r.state;
+  EXPECT_EQ(state["engine/rpm"], "unknown");  // its device was away from the start
+  EXPECT_EQ(state["engine/oil"], "unknown");
+  EXPECT_EQ(state["box/flaps"], "fresh");
+  sim("box").report_stale("flaps");
+  spin(20ms);
+  for (const auto& r : rt->view().inputs) state[r.label] = r.state;
+  EXPECT_EQ(state["box/flaps"], "stale");
 }
 
 }  // namespace
