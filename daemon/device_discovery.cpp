@@ -76,6 +76,8 @@ std::string yaml_quoted(const std::string& s) {
     out += c;
   }
   return out + "\"";
+}
+
 bool mobiflight_vendor(std::string_view vid) {
   return vid == "2341" || vid == "2a03" || vid == "1a86" || vid == "1b4f" || vid == "2e8a";
 }
@@ -125,7 +127,7 @@ std::vector<FoundDevice> discover_i2c_buses(const DiscoveryRoots& roots) {
     if (adapter.empty()) adapter = read_line(dir / "device" / "name");
     out.push_back({(fs::path(roots.dev) / name).string(), adapter.empty() ? "I2C bus" : adapter,
                    // The kernel's node name (the reader wants /dev/i2c-N, whatever root was scanned).
-                   "{ driver: pca9685, bus: " + yaml_quoted("/dev/" + name) + ", address: 0x40 }"});
+                   "{ driver: pca9685, bus: " + yaml_quoted("/dev/" + name) + ", address: 0x40 }", {}, {}});
   }
   return out;
 }
@@ -137,7 +139,7 @@ std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots) {
     const std::string name = dir.filename().string();
     const auto state = read_line(dir / "operstate");
     out.push_back({name, "CAN interface" + (state.empty() ? "" : " (" + state + ")"),
-                   "{ driver: can, interface: " + yaml_quoted(name) + " }"});
+                   "{ driver: can, interface: " + yaml_quoted(name) + " }", {}, {}});
   }
   return out;
 }
@@ -151,7 +153,7 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
     auto snippet = [](const std::string& chip) {
       return "{ driver: gpio, chip: " + yaml_quoted(chip) + ", inputs: { line0: { line: 0 } } }";
     };
-    FoundDevice d{p.string(), "GPIO chip", snippet(name)};
+    FoundDevice d{p.string(), "GPIO chip", snippet(name), {}, {}};
     try {
       const auto chip = gpio::GpioChip::open(p.string());
       d.description = chip.label() + ", " + count_of(chip.num_lines(), "line");
