@@ -1,6 +1,7 @@
 // WebConsole: the server, the state as JSON, the test mode and its owners (see web_console.hpp).
 #include "daemon/web_console.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
@@ -14,10 +15,17 @@ namespace pb::daemon {
 
 using nlohmann::json;
 
-WebConsole::WebConsole(PanelHost& host, Options options) : host_(host), options_(std::move(options)) {
-  // Test hook: PB_TEST_CONSOLE_IDLE=SECONDS shortens the 60 s idle end of the test mode.
-  if (const char* env = std::getenv("PB_TEST_CONSOLE_IDLE")) idle_seconds_ = std::atof(env);
+namespace {
+double idle_seconds() {
+  // Test hook: PB_TEST_CONSOLE_IDLE=SECONDS shortens the 60 s idle end of the test mode (the
+  // rule itself is tested with made-up times: test_console_test_owners).
+  if (const char* env = std::getenv("PB_TEST_CONSOLE_IDLE")) return std::atof(env);
+  return WebConsole::kIdleSeconds;
 }
+}  // namespace
+
+WebConsole::WebConsole(PanelHost& host, Options options)
+    : host_(host), options_(std::move(options)), tests_(idle_seconds()) {}
 
 WebConsole::~WebConsole() { stop(); }
 
@@ -45,9 +53,7 @@ std::optional<std::string> WebConsole::start() {
 }
 
 void WebConsole::stop() {
-  if (auto* rt = host_.runtime())
-    for (const auto& [o, t] : tests_) rt->end_test(o);
-  tests_.clear();
+  end_tests(tests_.release_all());
   if (idle_timer_) idle_timer_->cancel();
   if (server_) server_->stop();
 }
@@ -56,7 +62,7 @@ std::uint16_t WebConsole::port() const { return server_ ? server_->port() : 0; }
 
 void WebConsole::after_reload(bool ok) {
   (void)ok;
-  tests_.clear();  // the old runtime ended them; indices may differ now
+  tests_.forget();  // the old runtime ended them; indices may differ now
   if (server_) server_->push_now();
 }
 
@@ -155,7 +161,7 @@ std::string WebConsole::state_json() {
   for (std::size_t i = 0; i < v.outputs.size(); ++i) {
     const auto& o = v.outputs[i];
     json lim = o.limits ? json::array({o.limits->first, o.limits->second}) : json(nullptr);
-    auto owner = tests_.find(i);
+    const auto owner = tests_.holder(i);
     outputs.push_back({{"label", o.label},
                        {"from", o.from},
                        {"to", o.to},
@@ -168,7 +174,7 @@ std::string WebConsole::state_json() {
                        {"parked", o.parked},
                        {"waiting", o.waiting},
                        {"testing", o.testing},
-                       {"tester", owner == tests_.end() ? json(nullptr) : json(owner->second.client)},
+                       {"tester", owner ? json(*owner) : json(nullptr)},
                        {"calibrate", points(o.calibrate)},
                        {"limits", lim},
                        {"park", optional_number(o.park)},
@@ -233,10 +239,9 @@ std::string WebConsole::learn(std::string_view op) {
 std::optional<std::string> WebConsole::test(std::uint64_t client, std::size_t output, double value) {
   auto* rt = host_.runtime();
   if (!rt) return "no panel";
-  auto it = tests_.find(output);
-  if (it != tests_.end() && it->second.client != client) return "another console is testing this output";
+  if (auto h = tests_.holder(output); h && *h != client) return "another console is testing this output";
   if (auto err = rt->test_output(output, value)) return err;
-  tests_[output] = {client, std::chrono::steady_clock::now()};
+  tests_.move(output, client, rt->now());
   arm_idle();
   return std::nullopt;
 }
@@ -264,26 +269,22 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
   if (op == "set_zero") {
     auto o = index();
     if (!o) return reply(op, "set_zero needs \"output\"");
-    auto it = tests_.find(*o);
-    if (it == tests_.end() || it->second.client != client)
+    if (!tests_.holds(*o, client))
       return reply(op, "set zero is part of the test mode: put the output in test mode from this page first");
     if (auto err = rt->set_zero(*o)) return reply(op, *err);
-    it->second.last_move = std::chrono::steady_clock::now();
+    tests_.touch(*o, client, rt->now());
+    arm_idle();
     if (server_) server_->push_now();
     return reply(op, "");
   }
   if (op == "test_end") {
     auto o = index();
     if (!o) return reply(op, "test_end needs \"output\"");
-    auto it = tests_.find(*o);
-    if (it != tests_.end() && it->second.client == client) {
-      rt->end_test(*o);
-      tests_.erase(it);
-    }
+    if (tests_.release(*o, client)) end_tests({*o});
     return reply(op, "");
   }
   if (op == "test_end_all") {
-    end_tests_of(client);
+    end_tests(tests_.release_client(client));
     return reply(op, "");
   }
   if (op == "lamps") {
@@ -297,9 +298,8 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
       if (!lit) continue;
       if (on) {
         if (auto err = test(client, o, *lit)) error = *err;
-      } else if (auto it = tests_.find(o); it != tests_.end() && it->second.client == client) {
-        rt->end_test(o);
-        tests_.erase(it);
+      } else if (tests_.release(o, client)) {
+        end_tests({o});
       }
     }
     return reply(op, error);
@@ -307,36 +307,30 @@ std::string WebConsole::message(std::uint64_t client, std::string_view text) {
   return reply(op, "unknown op '" + op + "' (test, test_end, test_end_all, set_zero, lamps, learn_start, learn_pick, ping)");
 }
 
-void WebConsole::end_tests_of(std::uint64_t client) {
+void WebConsole::end_tests(const std::vector<std::size_t>& outputs) {
   auto* rt = host_.runtime();
-  for (auto it = tests_.begin(); it != tests_.end();) {
-    if (it->second.client != client) {
-      ++it;
-      continue;
-    }
-    if (rt) rt->end_test(it->first);
-    it = tests_.erase(it);
-  }
+  if (!rt) return;
+  for (auto o : outputs) rt->end_test(o);
 }
 
-void WebConsole::client_closed(std::uint64_t client) { end_tests_of(client); }
+void WebConsole::client_closed(std::uint64_t client) { end_tests(tests_.release_client(client)); }
 
 void WebConsole::arm_idle() {
-  if (!idle_timer_ || tests_.empty()) return;
-  idle_timer_->expires_after(std::chrono::milliseconds(500));
+  auto* rt = host_.runtime();
+  const auto due = tests_.next_idle();
+  if (!idle_timer_ || !rt || !due) return;
+  // One wake-up when the oldest move goes idle (moves since only push it later: checked then).
+  idle_timer_->expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(std::max(0.0, *due - rt->now()))));
   idle_timer_->async_wait([this](const boost::system::error_code& ec) {
     if (ec) return;
-    const auto now = std::chrono::steady_clock::now();
     auto* rt = host_.runtime();
-    for (auto it = tests_.begin(); it != tests_.end();) {
-      if (now - it->second.last_move < std::chrono::duration<double>(idle_seconds_)) {
-        ++it;
-        continue;
-      }
-      log::notice("console: test mode idle for " + std::to_string(static_cast<int>(idle_seconds_)) + " s: output back to its inputs");
-      if (rt) rt->end_test(it->first);
-      it = tests_.erase(it);
-    }
+    if (!rt) return;
+    const auto idle = tests_.release_idle(rt->now());
+    if (!idle.empty())
+      log::notice("console: test mode idle for " + std::to_string(static_cast<int>(tests_.idle_seconds())) +
+                  " s: output back to its inputs");
+    end_tests(idle);
     arm_idle();
   });
 }

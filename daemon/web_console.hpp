@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/console_test_owners.hpp"
 #include "daemon/web/web_server.hpp"
 
 namespace pb::daemon {
@@ -50,15 +51,11 @@ class WebConsole final : public web::ConsoleBackend {
   void client_closed(std::uint64_t client) override;
 
  private:
-  struct Test {
-    std::uint64_t client = 0;
-    std::chrono::steady_clock::time_point last_move;
-  };
   std::string reply(std::string_view op, const std::string& error, const nlohmann::json& extra = {}) const;
   std::string learn(std::string_view op);  // learn_start, learn_pick
   std::optional<std::string> test(std::uint64_t client, std::size_t output, double value);
-  void end_tests_of(std::uint64_t client);
-  void arm_idle();
+  void end_tests(const std::vector<std::size_t>& outputs);  // back to their inputs (by their slew)
+  void arm_idle();  // the timer for the next test to go idle (on the runtime's clock)
   web::HttpReply save(std::string_view body);  // console_save.cpp
   web::HttpReply file_reply() const;           // console_save.cpp
   bool can_save(std::string* why) const;       // console_save.cpp
@@ -66,9 +63,8 @@ class WebConsole final : public web::ConsoleBackend {
   PanelHost& host_;
   Options options_;
   std::unique_ptr<web::WebServer> server_;
-  std::map<std::size_t, Test> tests_;  // by output index
+  TestOwners tests_;
   std::unique_ptr<boost::asio::steady_timer> idle_timer_;
-  double idle_seconds_ = kIdleSeconds;
   std::optional<std::uint64_t> learn_reloads_;  // the host's reload count at the learn's Start
   bool token_required_ = false;
   std::string token_path_;

@@ -12,3 +12,5 @@ add_dependencies(test_web_console panelbridge)
 pb_test(NAME test_web_test_mode SOURCES test_web_test_mode.cpp LIBS pb_web_test_client pb_recording_check LABELS integration
         TIMEOUT 300)
 add_dependencies(test_web_test_mode panelbridge)
+# The test mode's holders and its 60 s idle rule, with made-up times.
+pb_test(NAME test_console_test_owners SOURCES test_console_test_owners.cpp LIBS pb_daemon)

@@ -13,68 +13,128 @@ namespace {
 
 using nlohmann::json;
 
-TEST(WebConsoleTestMode, DrivesAnOutputAndGivesItBackByItsSlew) {
-  WebDaemon d(kWebPanel, {}, {"PB_TEST_CONSOLE_IDLE=1"});
-  ASSERT_NE(d.port(), 0) << d.log();
-  ASSERT_TRUE(settled(d.wait_for(settled)));
-  WsClient ws;
-  std::string err;
-  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  ws.send(R"({"op":"test","output":0,"value":5000})");  // clamped to the limits
-  auto s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 2100.0);
-  ws.send(R"({"op":"test","output":0,"value":1200})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1200.0; });
-  ASSERT_EQ(s["outputs"][0]["device_value"], 1200.0);
-  // A second console cannot take it.
-  WsClient other;
-  ASSERT_TRUE(other.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  other.send(R"({"op":"test","output":0,"value":1300})");
-  bool refused = false;
-  for (int i = 0; i < 50 && !refused; ++i) {
-    auto m = other.read(5);
-    if (!m) break;
-    auto j = json::parse(*m);
-    refused = j["type"] == "reply" && j["ok"] == false;
-  }
-  EXPECT_TRUE(refused);
-  ws.send(R"({"op":"test_end","output":0})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  // Closing the page ends its tests; so does the idle time (1 s here, 60 s in service).
-  ws.send(R"({"op":"test","output":0,"value":1000})");
-  d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 1000.0; });
-  ws.close();
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  other.send(R"({"op":"test","output":0,"value":1100})");
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == true; });
-  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; });
-  EXPECT_EQ(s["outputs"][0]["device_value"], 1500.0);
-  EXPECT_NE(d.log().find("idle"), std::string::npos);
-  // Lamps: all lit, then given back.
-  WsClient lamps;
-  ASSERT_TRUE(lamps.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
-  lamps.send(R"({"op":"lamps","on":true})");
-  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == true; });
-  EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
-  lamps.send(R"({"op":"lamps","on":false})");
-  s = d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == false; });
-  EXPECT_EQ(d.stop(), 0);
-  // Every return from the test mode moved by the output's slew: 400 degrees/s = 1481 us/s.
-  const auto writes = recorded_writes(d.record(), "gauges", "servo.0");
-  std::vector<recording::Write> after_1200;
-  bool seen = false;
-  for (const auto& [t, v] : writes) {
-    if (v == 1200.0) seen = true;
-    if (seen && v != 1000.0 && v != 1100.0) after_1200.push_back({t, v});
-    if (seen && v == 1500.0) break;
-  }
-  ASSERT_GE(after_1200.size(), 3u);
+// The servo's slew: 400 degrees/s over a 270 degree, 1000 us table.
+recording::OutputRule servo_rule() {
   recording::OutputRule rule;
   rule.park = 1000;
   rule.rate = 400.0 * 1000.0 / 270.0;
-  EXPECT_EQ(recording::describe(recording::check_writes("gauges/servo.0", after_1200, {}, rule)), "");
+  return rule;
+}
+
+// The recorded writes of the servo from the first `from` on, up to its live 1500 again.
+std::vector<recording::Write> return_from(const std::string& record, double from) {
+  std::vector<recording::Write> back;
+  bool seen = false;
+  for (const auto& [t, v] : recorded_writes(record, "gauges", "servo.0")) {
+    if (v == from) seen = true;
+    if (seen) back.push_back({t, v});
+    if (seen && v == 1500.0) break;
+  }
+  return back;
+}
+
+// A return from `from` to 1500 that slews: the last write is the live value, there are values
+// on the way (not one step), every step is within the rate, and the whole recording holds the
+// output guarantee (its checker judges the first write after the test mode from the last one
+// inside it).
+void expect_slewed_back(WebDaemon& d, double from) {
+  const auto back = return_from(d.record(), from);
+  ASSERT_FALSE(back.empty()) << "no write of " << from;
+  EXPECT_EQ(back.back().value, 1500.0);
+  std::size_t between = 0;
+  for (const auto& w : back) between += (w.value - from) * (w.value - 1500.0) < 0;
+  EXPECT_GE(between, 2u) << "a jump from " << from << " to 1500";
+  EXPECT_EQ(recording::describe(recording::check_writes("gauges/servo.0", back, {}, servo_rule())), "");
+  EXPECT_EQ(recording::describe(recording::check_recording_file(d.record())), "");
+}
+
+bool back_live(const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] == 1500.0; }
+
+struct TestModeFixture {
+  WebDaemon d;
+  WsClient ws;
+  bool connected = false;
+  explicit TestModeFixture(std::vector<std::string> env = {}) : d(kWebPanel, {}, std::move(env)) {}
+  // Connected, the servo settled at its live 1500, then driven to `value` in the test mode.
+  ::testing::AssertionResult drive(double value) {
+    if (d.port() == 0) return ::testing::AssertionFailure() << d.log();
+    if (!settled(d.wait_for(settled))) return ::testing::AssertionFailure() << "not settled\n" << d.log();
+    std::string err;
+    if (!connected && !(connected = ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)))
+      return ::testing::AssertionFailure() << err;
+    ws.send(R"({"op":"test","output":0,"value":)" + std::to_string(value) + "}");
+    const auto s = d.wait_for([&](const json& s) { return s["outputs"][0]["device_value"] == value; });
+    if (s["outputs"][0]["device_value"] != value || s["outputs"][0]["testing"] != true)
+      return ::testing::AssertionFailure() << "not driven to " << value << ": " << s.dump();
+    return ::testing::AssertionSuccess();
+  }
+};
+
+TEST(WebConsoleTestMode, DrivesWithinTheLimitsAndOnlyForThePageThatHoldsIt) {
+  TestModeFixture f;
+  ASSERT_TRUE(f.drive(1200));
+  f.ws.send(R"({"op":"test","output":0,"value":5000})");  // clamped to the limits
+  auto s = f.d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 2100.0; });
+  EXPECT_EQ(s["outputs"][0]["device_value"], 2100.0);
+  // A second console cannot take it, nor end it.
+  WsClient other;
+  std::string err;
+  ASSERT_TRUE(other.connect(f.d.port(), "/ws", {{"Origin", f.d.origin()}}, &err)) << err;
+  other.send(R"({"op":"test","output":0,"value":1300})");
+  const auto r = reply_to(other, "test");
+  ASSERT_TRUE(r.is_object());
+  EXPECT_EQ(r["ok"], false);
+  other.send(R"({"op":"test_end","output":0})");
+  ASSERT_TRUE(reply_to(other, "test_end").is_object());
+  s = f.d.snapshot();
+  EXPECT_EQ(s["outputs"][0]["testing"], true);
+  EXPECT_EQ(s["outputs"][0]["device_value"], 2100.0);
+}
+
+TEST(WebConsoleTestMode, TheLeaveButtonReturnsToTheLiveValueByTheSlew) {
+  TestModeFixture f;
+  ASSERT_TRUE(f.drive(1200));
+  f.ws.send(R"({"op":"test_end","output":0})");
+  EXPECT_TRUE(back_live(f.d.wait_for(back_live)));
+  EXPECT_EQ(f.d.stop(), 0);
+  expect_slewed_back(f.d, 1200);
+}
+
+TEST(WebConsoleTestMode, ClosingThePageReturnsToTheLiveValueByTheSlew) {
+  TestModeFixture f;
+  ASSERT_TRUE(f.drive(1100));
+  f.ws.close();
+  EXPECT_TRUE(back_live(f.d.wait_for(back_live)));
+  EXPECT_EQ(f.d.stop(), 0);
+  expect_slewed_back(f.d, 1100);
+}
+
+TEST(WebConsoleTestMode, AnIdleTestReturnsToTheLiveValueByTheSlew) {
+  // The idle time shortened to 1 s (the 60 s rule itself: test_console_test_owners, with
+  // made-up times); this only waits for it to happen, it measures nothing.
+  TestModeFixture f({"PB_TEST_CONSOLE_IDLE=1"});
+  ASSERT_TRUE(f.drive(1900));
+  EXPECT_TRUE(back_live(f.d.wait_for(back_live)));
+  EXPECT_FALSE(f.ws.closed());  // the page is still there: the idle time ended it
+  EXPECT_NE(f.d.log().find("test mode idle"), std::string::npos) << f.d.log();
+  EXPECT_EQ(f.d.stop(), 0);
+  expect_slewed_back(f.d, 1900);
+}
+
+TEST(WebConsoleTestMode, EveryLampLitThenGivenBack) {
+  TestModeFixture f;
+  ASSERT_TRUE(settled(f.d.wait_for(settled)));
+  std::string err;
+  ASSERT_TRUE(f.ws.connect(f.d.port(), "/ws", {{"Origin", f.d.origin()}}, &err)) << err;
+  f.ws.send(R"({"op":"lamps","on":true})");
+  auto s = f.d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == true; });
+  EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
+  EXPECT_EQ(s["outputs"][0]["testing"], false);  // the servo is no lamp
+  f.ws.send(R"({"op":"lamps","on":false})");
+  s = f.d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == false; });
+  EXPECT_EQ(s["outputs"][1]["testing"], false);
+  EXPECT_EQ(f.d.stop(), 0);
+  EXPECT_EQ(recording::describe(recording::check_recording_file(f.d.record())), "");
 }
 
 TEST(WebConsoleTestMode, AReturnFromPastTheTableEndSlewsInsteadOfJumping) {
