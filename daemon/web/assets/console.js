@@ -14,6 +14,7 @@ let learned = null;        // the daemon's pick: { key, min, max, changes, switc
 let calPoints = [];        // [[raw, value], ...] for the input being calibrated
 let outPairs = [];         // [[mark, device], ...] for the output being calibrated
 let outTesting = null;     // index of the output in test mode from this page
+let testPending = 0;       // test messages not answered yet: a push sent before them still shows no test mode
 let gaugesKey = '';
 
 function message(text, error = false) {
@@ -28,17 +29,23 @@ function connect() {
   ws.onclose = () => {
     $('link-state').textContent = 'disconnected'; $('link-state').className = 'badge down';
     outTesting = null;
+    testPending = 0;
     setTimeout(connect, 1000);
   };
   ws.onmessage = ev => {
     const m = JSON.parse(ev.data);
     if (m.type === 'state') render(m);
     else if (m.type === 'reply' && m.op === 'learn_pick') learnPicked(m);
+    else if (m.type === 'reply' && m.op === 'test') testAnswered(m);
     else if (m.type === 'reply' && !m.ok) message(`${m.op}: ${m.error}`, true);
   };
 }
 
-function send(msg) { if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify(msg)); }
+function send(msg) {
+  if (!ws || ws.readyState !== WebSocket.OPEN) return false;
+  ws.send(JSON.stringify(msg));
+  return true;
+}
 
 async function loadFile() {
   const r = await fetch('/api/file');
@@ -239,7 +246,7 @@ $('cal-clear').onclick = () => { calPoints = []; $('cal-save').disabled = true; 
 $('cal-save').onclick = async () => {
   const c = currentInput();
   if (!c || calPoints.length < 2) return;
-  if (await save([{ set: ['inputs', c[0], 'calibrate'], value: calPoints }], 'Input calibration')) calPoints = [];
+  if (await save([{ set: ['inputs', c[0], 'calibrate'], value: calPoints }], 'Input calibration')) { calPoints = []; $('cal-save').disabled = true; }
 };
 
 function renderInputCal() {
@@ -280,9 +287,14 @@ function driveTo(v) {
   if (!c) return;
   const [lo, hi] = sliderRange(c[1]);
   v = Math.min(hi, Math.max(lo, v));
-  outTesting = c[0];
   $('out-slider').value = v;
-  send({ op: 'test', output: c[0], value: v });
+  if (!send({ op: 'test', output: c[0], value: v })) return;
+  outTesting = c[0];
+  testPending++;
+}
+function testAnswered(m) {
+  testPending = Math.max(0, testPending - 1);
+  if (!m.ok) { outTesting = null; message(`Test mode: ${m.error}`, true); }
 }
 $('out-select').onchange = () => { if (outTesting !== null) send({ op: 'test_end', output: outTesting }); outTesting = null; outPairs = []; renderOutputCal(); };
 $('out-test').onclick = () => { const c = currentOutput(); if (c) driveTo(c[1].device_value); };
@@ -309,7 +321,7 @@ $('out-save').onclick = async () => {
   const pairs = outPairs;
   if (outTesting !== null) send({ op: 'test_end', output: outTesting });
   outTesting = null;
-  if (await save([{ set: ['outputs', c[0], 'calibrate'], value: pairs }], 'Output calibration')) outPairs = [];
+  if (await save([{ set: ['outputs', c[0], 'calibrate'], value: pairs }], 'Output calibration')) { outPairs = []; $('out-save').disabled = true; }
 };
 let lampsOn = false;
 $('lamps-test').onclick = () => { lampsOn = !lampsOn; send({ op: 'lamps', on: lampsOn }); $('lamps-test').textContent = lampsOn ? 'Lamps back' : 'Test all lamps'; };
@@ -322,7 +334,9 @@ function renderOutputCal() {
   const slider = $('out-slider');
   slider.min = lo; slider.max = hi;
   const mine = o.testing && outTesting === c[0];
-  if (!mine && outTesting === c[0]) outTesting = null;   // ended by the daemon (idle, reload)
+  // Ended by the daemon (idle, reload): once every test message is answered, a push without
+  // the test mode is not one sent before it began.
+  if (!mine && outTesting === c[0] && testPending === 0) outTesting = null;
   slider.disabled = !mine;
   if (!mine) slider.value = o.device_value;
   $('out-leave').disabled = !mine;

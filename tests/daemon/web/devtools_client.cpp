@@ -145,8 +145,16 @@ std::string CdpSession::text(const std::string& id) {
   return v.is_string() ? v.get<std::string>() : std::string();
 }
 
-std::string CdpSession::screenshot_png() {
-  return base64_decode(call("Page.captureScreenshot", {{"format", "png"}}).value("data", ""));
+std::string CdpSession::screenshot_png(bool full_page) {
+  json params{{"format", "png"}};
+  if (full_page) {
+    // The whole page from its top, not only what the viewport shows after the last click.
+    eval("window.scrollTo(0, 0)");
+    const json size = call("Page.getLayoutMetrics").value("cssContentSize", json::object());
+    params["captureBeyondViewport"] = true;
+    params["clip"] = {{"x", 0}, {"y", 0}, {"width", size.value("width", 1280.0)}, {"height", size.value("height", 1000.0)}, {"scale", 1}};
+  }
+  return base64_decode(call("Page.captureScreenshot", params).value("data", ""));
 }
 
 // ---- HeadlessChromium ----

@@ -42,7 +42,7 @@ class CdpSession {
   // Drags a range input to `value`, firing `input`.
   void slide(const std::string& id, double value);
   std::string text(const std::string& id);  // textContent
-  std::string screenshot_png();             // the viewport, PNG bytes
+  std::string screenshot_png(bool full_page = false);  // the viewport (or the whole page), PNG bytes
 
  private:
   WsClient ws_;
