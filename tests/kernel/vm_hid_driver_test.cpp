@@ -339,6 +339,34 @@ TEST(HidDriverInKernel, BindingsMadeBeforePlugAreCheckedWhenItAppears) {
   drv.stop();
 }
 
+TEST(HidDriverInKernel, ABindingMadeWhileOnlineIsDeliveredFromTheNextReport) {
+  // The web console binds every channel a device lists once it is online (for learn): the
+  // new binding is decoded from the next report on, its first value delivered even when it
+  // did not change, and the bindings made before keep theirs (only changes).
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-BIND");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-BIND"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "never online";
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 1000.0; }));
+  const auto x_samples = rec.count(x);
+  auto rz = id(drv.bind_input("axis.RZ.raw"));
+  auto b2 = id(drv.bind_input("button.2"));
+  EXPECT_NE(rz, x);
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));  // nothing changed on the device
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz).has_value() && rec.last(b2).has_value(); }));
+  EXPECT_EQ(rec.last(rz), 1234.0);
+  EXPECT_EQ(rec.last(b2), 0.0);
+  EXPECT_EQ(rec.count(x), x_samples);  // not delivered again
+  dev.input(joystick_report(0x02, 0x88, 1001, 1300));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz) == 1300.0 && rec.last(b2) == 1.0 && rec.last(x) == 1001.0; }));
+  EXPECT_EQ(rec.count(rz), 2u);
+  drv.stop();
+}
+
 TEST(HidDriverInKernel, DevicesListingShowsIdsSerialAndChannels) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LIST");
   ASSERT_TRUE(wait_for_serial("PB-LIST"));
