@@ -65,11 +65,14 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     b.device_channel = find_channel(chans, b.name, b.input);
     b.delivered = false;
     if (!b.input || b.device_channel < 0) return;
-    binding_of[std::size_t(b.device_channel)] = int(i);
-    std::vector<std::uint32_t> wanted;
-    for (const auto& other : bindings)
-      if (other.input && other.device_channel >= 0) wanted.push_back(std::uint32_t(other.device_channel));
-    decoder->set_wanted(wanted);
+    auto& of = binding_of[std::size_t(b.device_channel)];
+    if (of.empty()) {
+      std::vector<std::uint32_t> wanted;
+      for (std::size_t c = 0; c < binding_of.size(); ++c)
+        if (!binding_of[c].empty() || c == std::size_t(b.device_channel)) wanted.push_back(std::uint32_t(c));
+      decoder->set_wanted(wanted);
+    }
+    of.push_back(int(i));
   }
 
   // Before start(): read the descriptor of a matching device, if one is plugged in, so that
@@ -150,13 +153,15 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     encoder.emplace(*descriptor, chans);
     std::vector<std::string> missing;
     std::vector<std::uint32_t> wanted;
-    binding_of.assign(chans.size(), -1);
+    binding_of.assign(chans.size(), {});
     for (std::size_t i = 0; i < bindings.size(); ++i) {
       Binding& b = bindings[i];
       b.device_channel = find_channel(chans, b.name, b.input);
       if (b.input && b.device_channel >= 0) {
-        wanted.push_back(std::uint32_t(b.device_channel));
-        binding_of[std::size_t(b.device_channel)] = int(i);
+        // Two names of one channel (usage.X.1 is usage.X) are two bindings fed by one field.
+        auto& of = binding_of[std::size_t(b.device_channel)];
+        if (of.empty()) wanted.push_back(std::uint32_t(b.device_channel));
+        of.push_back(int(i));
       }
       b.delivered = false;
       if (b.device_channel < 0) missing.push_back(b.name);
@@ -257,14 +262,15 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   void deliver(std::span<const std::uint32_t> decoded, drivers::Clock::time_point t) {
     // The decoder only decodes bound channels (set_wanted), so each one maps to a binding.
     for (std::uint32_t c : decoded) {
-      int i = binding_of[c];
-      if (i < 0 || !decoder->present(c)) continue;
-      Binding& b = bindings[std::size_t(i)];
-      double v = decoder->value(c);
-      if (b.delivered && v == b.value) continue;
-      b.value = v;
-      b.delivered = true;
-      events->on_sample(ChannelId(std::size_t(i)), v, t);
+      if (!decoder->present(c)) continue;
+      const double v = decoder->value(c);
+      for (int i : binding_of[c]) {
+        Binding& b = bindings[std::size_t(i)];
+        if (b.delivered && v == b.value) continue;
+        b.value = v;
+        b.delivered = true;
+        events->on_sample(ChannelId(std::size_t(i)), v, t);
+      }
     }
   }
 
@@ -353,7 +359,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   std::vector<Binding> bindings;
   std::optional<ReportDescriptor> descriptor;
   std::vector<ChannelDef> chans;
-  std::vector<int> binding_of;  // device channel -> input binding, -1 if unbound
+  std::vector<std::vector<int>> binding_of;  // device channel -> its input bindings (two names, one field)
   std::optional<ReportDecoder> decoder;
   std::optional<ReportEncoder> encoder;
   bool probed = false;

@@ -367,6 +367,47 @@ TEST(HidDriverInKernel, ABindingMadeWhileOnlineIsDeliveredFromTheNextReport) {
   drv.stop();
 }
 
+TEST(HidDriverInKernel, TwoNamesOfOneFieldBothDeliver) {
+  // A vendor page with one usage repeated (a cockpit board's 4 encoder bytes): its channels
+  // are usage.0xff00.0x0021, .2, .3, .4, and usage.0xff00.0x0021.1 names the first too. The
+  // panel binds it by .1, the web console binds what the device lists (no .1): both deliver.
+  const std::vector<std::uint8_t> vendor = {
+      0x06, 0x00, 0xff,  // Usage Page (vendor 0xff00)
+      0x09, 0x01,        // Usage (0x01)
+      0xa1, 0x01,        // Collection (Application)
+      0x09, 0x21,        //   Usage (0x21)
+      0x15, 0x00,        //   Logical Minimum (0)
+      0x26, 0xff, 0x00,  //   Logical Maximum (255)
+      0x75, 0x08,        //   Report Size (8)
+      0x95, 0x04,        //   Report Count (4)
+      0x81, 0x02,        //   Input (Data, Variable, Absolute)
+      0xc0,              // End Collection
+  };
+  UhidDevice dev(vendor, 0x1209, 0x0001, "pb vendor board", "PB-ALIAS");
+  ASSERT_TRUE(wait_for_serial("PB-ALIAS"));
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidSettings s;
+  s.match.vid = 0x1209;
+  s.match.pid = 0x0001;
+  s.match.serial = "PB-ALIAS";
+  HidDriver drv("board", s);
+  auto first = id(drv.bind_input("usage.0xff00.0x0021.1"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << rec.states.back().second;
+  auto console = id(drv.bind_input("usage.0xff00.0x0021"));  // bound once online, as the console does
+  EXPECT_NE(console, first);
+  dev.input({0x80, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(console).has_value() && rec.last(first).has_value(); }));
+  EXPECT_EQ(rec.last(first), rec.last(console));
+  EXPECT_NEAR(*rec.last(console), 128.0 / 255.0, 1e-9);
+  dev.input({0x40, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(first) == 2 && rec.count(console) == 2; }))
+      << "first " << rec.count(first) << ", console " << rec.count(console);
+  EXPECT_EQ(rec.last(first), rec.last(console));
+  drv.stop();
+}
+
 TEST(HidDriverInKernel, DevicesListingShowsIdsSerialAndChannels) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LIST");
   ASSERT_TRUE(wait_for_serial("PB-LIST"));
