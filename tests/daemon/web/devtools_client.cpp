@@ -257,12 +257,15 @@ bool HeadlessChromium::start(std::string* error) {
 std::unique_ptr<CdpSession> HeadlessChromium::open(const std::string& url, int width, int height, std::string* error) {
   const std::string target = browser_.call("Target.createTarget", {{"url", "about:blank"}})["targetId"];
   auto page = std::make_unique<CdpSession>();
+  page->target_ = target;
   if (!page->connect(port_, "/devtools/page/" + target, error)) return nullptr;
   page->call("Emulation.setDeviceMetricsOverride",
              {{"width", width}, {"height", height}, {"deviceScaleFactor", 1}, {"mobile", false}});
   page->call("Page.navigate", {{"url", url}});
   return page;
 }
+
+void HeadlessChromium::close(CdpSession& page) { browser_.call("Target.closeTarget", {{"targetId", page.target()}}); }
 
 std::string HeadlessChromium::log() const { return slurp(err_path_); }
 

@@ -43,10 +43,13 @@ class CdpSession {
   void slide(const std::string& id, double value);
   std::string text(const std::string& id);  // textContent
   std::string screenshot_png(bool full_page = false);  // the viewport (or the whole page), PNG bytes
+  const std::string& target() const { return target_; }  // its tab's id (a page session)
 
  private:
+  friend class HeadlessChromium;
   WsClient ws_;
   int next_id_ = 1;
+  std::string target_;
 };
 
 class HeadlessChromium {
@@ -62,6 +65,8 @@ class HeadlessChromium {
   bool start(std::string* error);
   // A new tab at `url` (width x height CSS pixels); its session.
   std::unique_ptr<CdpSession> open(const std::string& url, int width, int height, std::string* error);
+  // Closes the tab as a user does (the page's unload handlers run, its WebSocket closes).
+  void close(CdpSession& page);
   std::string log() const;  // its stderr
 
  private:

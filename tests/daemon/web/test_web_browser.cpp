@@ -6,8 +6,10 @@
 // into the file; an input calibration captures min, centre and max while the lever moves; an
 // output calibration drives the servo in the test mode and captures two dial marks. After each
 // save the file on disk is exactly the old one with that edit, and the running panel reloaded
-// with it. Its last view is the README's screenshot (PB_CONSOLE_SCREENSHOT=FILE, see
-// scripts/console-screenshot.sh; by default BUILD/console.png).
+// with it (the RPM shown is the new table's). Closing a tab that holds an output in the test
+// mode gives the output back. The view with the servo in the test mode is the README's
+// screenshot (PB_CONSOLE_SCREENSHOT=FILE, see scripts/console-screenshot.sh; by default
+// BUILD/console.png).
 // Skipped, with the reason, only where Chromium is not installed.
 #include <gtest/gtest.h>
 
@@ -205,6 +207,17 @@ TEST_F(BrowserTest, TheNeedleFollowsTheEnginesAngleAndLearnAndBothCalibrationsSa
   s = reloaded(d, 2);
   ASSERT_EQ(s.value("reloads", 0), 2) << d.log();
   EXPECT_EQ(s["inputs"][0]["calibrate"], points);
+  // The running panel reads the lever through the new table: the RPM the page shows beside
+  // each raw value is the new table's (once the reload reached the page), render after render.
+  const std::string new_rpm =
+      "((raw) => { const p = " + points.dump() + ";"
+      " if (raw <= p[0][0]) return p[0][1]; if (raw >= p[2][0]) return p[2][1];"
+      " const i = raw < p[1][0] ? 0 : 1;"
+      " return p[i][1] + (raw - p[i][0]) * (p[i + 1][1] - p[i][1]) / (p[i + 1][0] - p[i][0]); })";
+  const std::string matches = "(() => { const s = " + std::string(kShown) + "; if (!s) return false;"
+                              " return Math.abs(parseFloat(s.rpm) - " + new_rpm + "(parseFloat(s.raw))) <= 0.5; })()";
+  ASSERT_EQ(page.wait_for(matches), true) << page.eval(kShown).dump();
+  for (int i = 0; i < 20; ++i) EXPECT_EQ(page.eval(matches), true) << page.eval(kShown).dump();
   EXPECT_EQ(page.eval("document.getElementById('cal-save').disabled"), true);  // saved: nothing left to save
 
   // ---- output calibration: the servo in the test mode, two dial marks, save ----
@@ -252,6 +265,24 @@ TEST_F(BrowserTest, TheNeedleFollowsTheEnginesAngleAndLearnAndBothCalibrationsSa
   s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false; });
   EXPECT_EQ(s["outputs"][0]["testing"], false);
   EXPECT_EQ(d.count_in_log("reloaded:"), 3u) << d.log();
+
+  // ---- closing the page ends its test mode: the servo goes back to the lever ----
+  std::string err;
+  auto tab = browser_->open("http://127.0.0.1:" + std::to_string(d.port()) + "/", 1280, 1000, &err);
+  ASSERT_TRUE(tab) << err;
+  ASSERT_EQ(tab->wait_for("document.getElementById('link-state')?.textContent === 'live'"), true);
+  ASSERT_EQ(tab->wait_for("document.getElementById('out-select').options.length === 2"), true);
+  tab->choose("out-select", "0");
+  tab->click("out-test");
+  ASSERT_EQ(tab->wait_for("!document.getElementById('out-slider').disabled"), true);
+  tab->slide("out-slider", 950);
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 950.0; });
+  ASSERT_EQ(s["outputs"][0]["testing"], true);
+  const auto returns = d.count_in_log("back from the test mode");
+  browser_->close(*tab);
+  s = d.wait_for([](const json& s) { return s["outputs"][0]["testing"] == false && s["outputs"][0]["device_value"] > 1000.0; });
+  EXPECT_EQ(s["outputs"][0]["testing"], false) << s.dump();
+  EXPECT_EQ(d.count_in_log("back from the test mode"), returns + 1) << d.log();
 }
 
 }  // namespace
