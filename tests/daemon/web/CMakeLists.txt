@@ -20,3 +20,6 @@ pb_test(NAME test_console_test_owners SOURCES test_console_test_owners.cpp LIBS 
 pb_test(NAME test_web_browser SOURCES test_web_browser.cpp devtools_client.cpp LIBS pb_web_test_client
         LABELS integration browser TIMEOUT 600)
 add_dependencies(test_web_browser panelbridge)
+# The panel's web: section across reloads: kept, restarted, closed, opened again.
+pb_test(NAME test_web_reload SOURCES test_web_reload.cpp LIBS pb_web_test_client LABELS integration TIMEOUT 300)
+add_dependencies(test_web_reload panelbridge)
