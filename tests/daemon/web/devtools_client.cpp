@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -160,6 +161,12 @@ std::string CdpSession::screenshot_png(bool full_page) {
 // ---- HeadlessChromium ----
 
 std::optional<std::string> HeadlessChromium::find() {
+  // PB_CHROMIUM=PATH picks another browser (a path that does not exist: as if none were
+  // installed, to see the skip).
+  if (const char* chosen = std::getenv("PB_CHROMIUM")) {
+    if (::access(chosen, X_OK) == 0) return std::string(chosen);
+    return std::nullopt;
+  }
   // The binary itself, not the /usr/bin/chromium wrapper script (which does not exec it).
   for (const char* p : {"/usr/lib/chromium/chromium", "/usr/bin/chromium"})
     if (::access(p, X_OK) == 0) return std::string(p);

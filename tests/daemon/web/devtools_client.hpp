@@ -54,7 +54,7 @@ class CdpSession {
 
 class HeadlessChromium {
  public:
-  // The browser's executable, or nullopt where Chromium is not installed.
+  // The browser's executable (PB_CHROMIUM, else Debian's), or nullopt where there is none.
   static std::optional<std::string> find();
   explicit HeadlessChromium(std::string executable);
   ~HeadlessChromium();  // closes the browser and ends its processes (its own process group)

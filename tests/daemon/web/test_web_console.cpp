@@ -3,7 +3,8 @@
 // rules hold on a console beyond loopback, bad clients (a malformed request, a 1 MB header, a
 // WebSocket flood, a client that never reads) are refused or dropped while the loop goes on
 // (the recording keeps the output guarantee), and a save edits the file in place, keeps
-// FILE.bak and reloads the panel. The test mode: test_web_test_mode.cpp.
+// FILE.bak and reloads the panel. The test mode: test_web_test_mode.cpp; the web: section on
+// reload: test_web_reload.cpp; a real browser: test_web_browser.cpp.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
