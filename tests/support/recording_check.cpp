@@ -109,6 +109,7 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
       o.judge.rule.rate = j["rate"].is_number() ? std::optional<double>(j["rate"].get<double>()) : std::nullopt;
       o.judge.rule.hold = j.value("on_stale", std::string("park")) == "hold";
       o.deps = j["deps"].get<std::vector<std::string>>();
+      o.testing = false;  // a new runtime: the console's test mode ended with the old one
     } else if (j.contains("freshness")) {
       freshness[j["dataref"].get<std::string>()] = j["freshness"].get<std::string>();
     } else if (j.contains("stop")) {

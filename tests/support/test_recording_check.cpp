@@ -101,6 +101,16 @@ TEST(RecordingCheck, TheTestModesMovesAreTheUsersButItsReturnMustSlew) {
   EXPECT_NE(p[0].find("from 1500 to 1010"), std::string::npos) << p[0];
 }
 
+TEST(RecordingCheck, AReloadEndsTheTestModeAndItsReturnIsJudged) {
+  // A reload during the test mode: the new runtime's header ends it (no "on": false line).
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), test_mode(0.3, true), write(0.3, 1500),
+                                   R"({"t":0.5,"output":"g/servo.0","park":1000,"rate":100,"deps":["sim/rpm"]})",
+                                   fresh(0.55), write(0.6, 1010)};
+  auto p = check_recording(jump);
+  ASSERT_EQ(p.size(), 1u) << describe(p);
+  EXPECT_NE(p[0].find("from 1500 to 1010"), std::string::npos) << p[0];
+}
+
 TEST(RecordingCheck, ABrokenLineIsReported) {
   auto p = check_recording({"{not json"});
   ASSERT_EQ(p.size(), 1u);

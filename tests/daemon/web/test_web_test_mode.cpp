@@ -121,6 +121,27 @@ TEST(WebConsoleTestMode, AnIdleTestReturnsToTheLiveValueByTheSlew) {
   expect_slewed_back(f.d, 1900);
 }
 
+TEST(WebConsoleTestMode, AReloadEndsTheTestModeAndTheReturnSlews) {
+  // SIGHUP while the page holds the servo: the new panel starts from where the servo is and
+  // slews back to the live value; the page holds nothing after it (it may test again).
+  TestModeFixture f;
+  ASSERT_TRUE(f.drive(1250));
+  f.d.rewrite_and_reload(kWebPanel);
+  ASSERT_TRUE(f.d.wait_for_log("reloaded:")) << f.d.log();
+  auto s = f.d.wait_for([](const json& s) { return s.value("reloads", 0) == 1 && back_live(s); });
+  EXPECT_TRUE(back_live(s)) << s.dump();
+  EXPECT_EQ(s["outputs"][0]["tester"], nullptr);
+  EXPECT_EQ(f.d.stop(), 0);
+  const auto back = return_from(f.d.record(), 1250);
+  ASSERT_FALSE(back.empty());
+  EXPECT_EQ(back.back().value, 1500.0);
+  std::size_t between = 0;
+  for (const auto& w : back) between += (w.value - 1250) * (w.value - 1500.0) < 0;
+  EXPECT_GE(between, 2u) << "a jump from 1250 to 1500 across the reload";
+  EXPECT_EQ(recording::describe(recording::check_writes("gauges/servo.0", back, {}, servo_rule())), "");
+  EXPECT_EQ(recording::describe(recording::check_recording_file(f.d.record())), "");
+}
+
 TEST(WebConsoleTestMode, EveryLampLitThenGivenBack) {
   TestModeFixture f;
   ASSERT_TRUE(settled(f.d.wait_for(settled)));
