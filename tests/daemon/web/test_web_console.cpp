@@ -177,10 +177,13 @@ TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {
     clients = json::parse(*m).value("clients", 0);
     if (clients == 1) break;
   }
-  EXPECT_EQ(clients, 1u);
+  // Not dropped within the limit: fail here (reading the slow client's pushes below would go
+  // on until the ctest timeout, as it did once on a loaded machine).
+  ASSERT_EQ(clients, 1u) << "the slow client was not dropped within 60 s";
   bool slow_dropped = false;
   int backlog = 0;
-  for (; backlog < 20000 && !slow_dropped; ++backlog) slow_dropped = !slow.read(5);
+  const auto drain_until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (; !slow_dropped && std::chrono::steady_clock::now() < drain_until; ++backlog) slow_dropped = !slow.read(5);
   EXPECT_TRUE(slow_dropped) << backlog;
   std::cerr << "backlog " << backlog << "\n";
   EXPECT_NE(d.snapshot().dump(), "null");
