@@ -350,6 +350,75 @@ TEST(HidDriverInKernel, BindingsMadeBeforePlugAreCheckedWhenItAppears) {
   drv.stop();
 }
 
+TEST(HidDriverInKernel, ABindingMadeWhileOnlineIsDeliveredFromTheNextReport) {
+  // The web console binds every channel a device lists once it is online (for learn): the
+  // new binding is decoded from the next report on, its first value delivered even when it
+  // did not change, and the bindings made before keep theirs (only changes).
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-BIND");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-BIND"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "never online";
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 1000.0; }));
+  const auto x_samples = rec.count(x);
+  auto rz = id(drv.bind_input("axis.RZ.raw"));
+  auto b2 = id(drv.bind_input("button.2"));
+  EXPECT_NE(rz, x);
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));  // nothing changed on the device
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz).has_value() && rec.last(b2).has_value(); }));
+  EXPECT_EQ(rec.last(rz), 1234.0);
+  EXPECT_EQ(rec.last(b2), 0.0);
+  EXPECT_EQ(rec.count(x), x_samples);  // not delivered again
+  dev.input(joystick_report(0x02, 0x88, 1001, 1300));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz) == 1300.0 && rec.last(b2) == 1.0 && rec.last(x) == 1001.0; }));
+  EXPECT_EQ(rec.count(rz), 2u);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, TwoNamesOfOneFieldBothDeliver) {
+  // A vendor page with one usage repeated (a cockpit board's 4 encoder bytes): its channels
+  // are usage.0xff00.0x0021, .2, .3, .4, and usage.0xff00.0x0021.1 names the first too. The
+  // panel binds it by .1, the web console binds what the device lists (no .1): both deliver.
+  const std::vector<std::uint8_t> vendor = {
+      0x06, 0x00, 0xff,  // Usage Page (vendor 0xff00)
+      0x09, 0x01,        // Usage (0x01)
+      0xa1, 0x01,        // Collection (Application)
+      0x09, 0x21,        //   Usage (0x21)
+      0x15, 0x00,        //   Logical Minimum (0)
+      0x26, 0xff, 0x00,  //   Logical Maximum (255)
+      0x75, 0x08,        //   Report Size (8)
+      0x95, 0x04,        //   Report Count (4)
+      0x81, 0x02,        //   Input (Data, Variable, Absolute)
+      0xc0,              // End Collection
+  };
+  UhidDevice dev(vendor, 0x1209, 0x0001, "pb vendor board", "PB-ALIAS");
+  ASSERT_TRUE(wait_for_serial("PB-ALIAS"));
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidSettings s;
+  s.match.vid = 0x1209;
+  s.match.pid = 0x0001;
+  s.match.serial = "PB-ALIAS";
+  HidDriver drv("board", s);
+  auto first = id(drv.bind_input("usage.0xff00.0x0021.1"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << rec.states.back().second;
+  auto console = id(drv.bind_input("usage.0xff00.0x0021"));  // bound once online, as the console does
+  EXPECT_NE(console, first);
+  dev.input({0x80, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(console).has_value() && rec.last(first).has_value(); }));
+  EXPECT_EQ(rec.last(first), rec.last(console));
+  EXPECT_NEAR(*rec.last(console), 128.0 / 255.0, 1e-9);
+  dev.input({0x40, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(first) == 2 && rec.count(console) == 2; }))
+      << "first " << rec.count(first) << ", console " << rec.count(console);
+  EXPECT_EQ(rec.last(first), rec.last(console));
+  drv.stop();
+}
+
 TEST(HidDriverInKernel, DevicesListingShowsIdsSerialAndChannels) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LIST");
   ASSERT_TRUE(wait_for_serial("PB-LIST"));

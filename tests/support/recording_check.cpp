@@ -70,7 +70,7 @@ struct Judge {
 std::vector<std::string> check_writes(const std::string& output, const std::vector<Write>& writes,
                                       const std::vector<Span>& not_fresh, const OutputRule& rule) {
   std::vector<std::string> problems;
-  Judge judge{output, rule, std::nullopt};
+  Judge judge{output, rule, std::nullopt, kTimeRounding};
   for (const auto& w : writes) {
     bool inside = false;
     for (const auto& s : not_fresh) inside = inside || (w.t >= s.from + rule.grace && w.t < s.to);
@@ -83,6 +83,7 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines, 
   struct Output {
     Judge judge;
     std::vector<std::string> deps;
+    bool testing = false;  // the console's test mode drives it
   };
   std::vector<std::string> problems;
   std::map<std::string, Output> outputs;           // by "device/channel"
@@ -111,14 +112,22 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines, 
       o.judge.rule.rate = j["rate"].is_number() ? std::optional<double>(j["rate"].get<double>()) : std::nullopt;
       o.judge.rule.hold = j.value("on_stale", std::string("park")) == "hold";
       o.deps = j["deps"].get<std::vector<std::string>>();
+      o.testing = false;  // a new runtime: the console's test mode ended with the old one
     } else if (j.contains("freshness")) {
       freshness[j["dataref"].get<std::string>()] = j["freshness"].get<std::string>();
     } else if (j.contains("stop")) {
       stopping = true;
+    } else if (j.contains("test") && j["test"].is_string()) {
+      if (auto it = outputs.find(j["test"].get<std::string>()); it != outputs.end()) it->second.testing = j.value("on", false);
     } else if (j.contains("device") && j.contains("value")) {
       const std::string name = j["device"].get<std::string>() + "/" + j["channel"].get<std::string>();
       auto it = outputs.find(name);
       if (it == outputs.end()) continue;  // a device write no output header names (a driver test)
+      if (it->second.testing) {
+        // The user's own moves: not judged, but the return from the last one is.
+        it->second.judge.last = Write{t, j["value"].get<double>()};
+        continue;
+      }
       bool not_fresh = stopping;
       for (const auto& d : it->second.deps) {
         auto f = freshness.find(d);
