@@ -130,7 +130,7 @@ struct RotationQuery {
     std::uint32_t slot;  // the rotation's angle slot
     bool minus;          // antiparallel to the axis
   };
-  std::vector<Term> terms;  // chain order, as rotation_about() sums them
+  std::vector<Term> terms;  // in the order rotation_about() sums them (block to root)
 };
 
 class Evaluator {

@@ -57,6 +57,9 @@ class OutputRecorder {
   // thread-safe to set while recording.
   using Observer = std::function<void(double t, const std::string& device, const std::string& channel, double value)>;
   void set_observer(Observer o) { observer_ = std::move(o); }
+  // record() does something: keeps, writes or tells the observer (a device may skip reading
+  // the clock for a write otherwise).
+  bool wants_writes() const { return observer_ || active(); }
 
  private:
   void write_line(const std::string& line);  // to the file and the in-memory lines

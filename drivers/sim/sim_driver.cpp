@@ -286,7 +286,7 @@ void SimDriver::write(ChannelId channel, double value) {
   if (out.pending) return;
   ++counters_.writes_out;
   // now() is a clock read: only when something records (a bench or a panel without --record pays nothing).
-  if (context_.recorder && context_.recorder->active()) context_.recorder->record(now(), name_, out.name, value);
+  if (context_.recorder && context_.recorder->wants_writes()) context_.recorder->record(now(), name_, out.name, value);
 }
 
 void SimDriver::release(ChannelId channel) {

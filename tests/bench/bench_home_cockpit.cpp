@@ -58,7 +58,7 @@ std::string panel_yaml(std::uint16_t port) {
                   "devices:\n"
                   "  quadrant:\n    driver: sim\n    rate_hz: 1000\n    channels:\n";
   for (int i = 0; i < 4; ++i)
-    y += "      axis." + n(i) + ": { generate: sine, period: 20, phase: " + n(i) + ", min: 0, max: 1023, rate_hz: 1000, resolution: 1 }\n";
+    y += "      axis." + n(i) + ": { generate: sine, period: 20, phase: 0." + n(2 * i) + ", min: 0, max: 1023, rate_hz: 1000, resolution: 1 }\n";
   for (int i = 0; i < 16; ++i) y += "      button." + n(i + 1) + ": { generate: square, period: " + n(3 + i) + " }\n";
   y += "  knobs:\n    driver: sim\n    channels:\n";
   for (int e = 0; e < 2; ++e)

@@ -40,6 +40,7 @@
 #include "daemon/panel_runtime.hpp"
 #include "daemon/xplane_bridge.hpp"
 #include "drivers/sim/output_recorder.hpp"
+#include <atomic>
 #include "fake_xplane.hpp"
 
 namespace {
@@ -109,7 +110,21 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   auto xcfg = pb::daemon::parse_sim_section(*panel, diags, &invalid);
   boost::asio::io_context io;
   std::shared_ptr<pb::sim::OutputRecorder> recorder;
-  if (record) recorder = std::make_shared<pb::sim::OutputRecorder>();
+  // The latency pass: the recorder keeps nothing (no JSON line, no record); an observer stores
+  // each write's stamp and value in a vector reserved up front (its cost is in that pass's CPU).
+  struct Stamp {
+    double t, value;
+  };
+  std::vector<Stamp> stamps;
+  std::atomic<bool> stamping{false};
+  if (record) {
+    recorder = std::make_shared<pb::sim::OutputRecorder>();
+    recorder->keep_in_memory(false);
+    stamps.reserve(static_cast<std::size_t>(rate * datarefs * (seconds + 2)) + 1024);
+    recorder->set_observer([&](double t, const std::string&, const std::string&, double v) {
+      if (stamping.load(std::memory_order_relaxed) && stamps.size() < stamps.capacity()) stamps.push_back({t, v});
+    });
+  }
   pb::daemon::PanelRuntime::Options ro;
   ro.epoch = Clock::now();
   ro.recorder = recorder;
@@ -153,7 +168,7 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   const std::uint64_t packets0 = sim.data_packets_sent();
   const std::uint64_t values0 = on_loop([&] { return bridge.link().counters().values_in; });
   const std::uint64_t writes0 = on_loop(writes);
-  const std::size_t records0 = record ? recorder->records().size() : 0;
+  stamping = true;
   const double cpu0 = thread_cpu_seconds(loop.native_handle());
   const auto t0 = Clock::now();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
@@ -164,6 +179,10 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   const auto c = on_loop([&] { return bridge.link().counters(); });
   res.values = c.values_in - values0;
   res.writes = on_loop(writes) - writes0;
+  on_loop([&] {
+    stamping = false;
+    return 0;
+  });
   res.dropped = c.dropped_foreign + c.dropped_wrong_header + c.dropped_truncated + c.dropped_oversized +
                 c.dropped_malformed + c.dropped_unknown_index;
   on_loop([&] {
@@ -177,10 +196,8 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   if (record) {
     const auto epoch_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(ro.epoch.time_since_epoch()).count();
-    const auto recs = recorder->records();
     const auto t0_s = std::chrono::duration<double>(t0 - ro.epoch).count();
-    for (std::size_t i = records0; i < recs.size(); ++i) {
-      const auto& r = recs[i];
+    for (const auto& r : stamps) {
       if (r.t < t0_s || r.t > t0_s + res.wall) continue;
       const auto k = std::llround(r.value);
       if (k < 0) continue;

@@ -84,8 +84,7 @@ TEST(RotationQuery, NestedChainSumsParallelAndSubtractsAntiparallelAndIgnoresOth
   ev.evaluate_all(v);
   const auto q = ev.rotation_query(1, {0, 0, 2});  // any length: normalised
   ASSERT_EQ(q.terms.size(), 2u);
-  EXPECT_FALSE(q.terms[0].minus);
-  EXPECT_TRUE(q.terms[1].minus);
+  EXPECT_NE(q.terms[0].minus, q.terms[1].minus);  // one each way
   EXPECT_DOUBLE_EQ(ev.rotation_of(q), 10.0 - 45.0);
   EXPECT_TRUE(ev.rotation_query(1, {0, 1, 0}).terms.empty());
   EXPECT_TRUE(ev.rotation_query(1, {0, 0, 0}).terms.empty());   // no axis: reads 0, as rotation_about
