@@ -27,22 +27,29 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// steady_clock is CLOCK_MONOTONIC (libstdc++ on Linux): the same clock the condition variable
-// waits on and clock_nanosleep sleeps on.
-Nanos mono_now() { return std::chrono::steady_clock::now().time_since_epoch(); }
-
-void sleep_until(Nanos t) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t.count() / 1000000000);
-  ts.tv_nsec = static_cast<long>(t.count() % 1000000000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+class MonotonicStepClock final : public StepClock {
+ public:
+  Nanos now() override { return std::chrono::steady_clock::now().time_since_epoch(); }
+  void sleep_until(Nanos t) override {
+    timespec ts{};
+    ts.tv_sec = static_cast<time_t>(t.count() / 1000000000);
+    ts.tv_nsec = static_cast<long>(t.count() % 1000000000);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
   }
-}
+  bool wait_until(std::unique_lock<std::mutex>& lock, std::condition_variable& cv, Nanos t,
+                  const std::function<bool()>& woken) override {
+    const std::chrono::steady_clock::time_point until(std::chrono::duration_cast<std::chrono::steady_clock::duration>(t));
+    return cv.wait_until(lock, until, woken);
+  }
+};
 
 constexpr auto kStopSettle = 5s;  // how long stop() lets the park moves finish
 constexpr auto kBackoffFirst = 250ms, kBackoffMax = 5000ms;
 
 }  // namespace
+
+std::shared_ptr<StepClock> monotonic_step_clock() { return std::make_shared<MonotonicStepClock>(); }
 
 struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   struct Motor {
@@ -59,6 +66,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   StepperSettings settings;
   std::shared_ptr<drivers::DriverMemory> memory;
   PinsOpener opener;
+  std::shared_ptr<StepClock> clock;
 
   // Loop thread only.
   std::vector<std::optional<double>> staged;  // per motor: degrees written since the last flush()
@@ -79,10 +87,12 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   std::atomic<bool> announced{false};
   std::thread worker;  // last: joined before the members it uses go
 
-  Impl(std::string n, StepperSettings s, std::shared_ptr<drivers::DriverMemory> m, PinsOpener o)
-      : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), opener(std::move(o)) {
+  Impl(std::string n, StepperSettings s, std::shared_ptr<drivers::DriverMemory> m, PinsOpener o,
+       std::shared_ptr<StepClock> c)
+      : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), opener(std::move(o)), clock(std::move(c)) {
     for (const auto& ms : settings.motors) motors.emplace_back(ms);
     if (!opener) opener = gpio_pins_opener(settings.chip, name);
+    if (!clock) clock = monotonic_step_clock();
   }
 
   std::string key(const Motor& m) const { return name + "/" + m.settings.name; }
@@ -154,7 +164,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
         m.pins->set_dir(n.direction > 0);
         m.dir = n.direction;
       }
-      at = mono_now();  // the interval to the next step counts from the edge itself
+      at = clock->now();  // the interval to the next step counts from the edge itself
       m.pins->step_pulse();
     } catch (const std::exception& e) {
       ++counters.errors;
@@ -181,7 +191,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
     for (;;) {
       if (stopping && (all_at_rest() || std::chrono::steady_clock::now() >= stop_deadline)) return true;
       changed = false;
-      const Nanos now = mono_now();
+      const Nanos now = clock->now();
       std::optional<Nanos> next_step, next_wait;
       bool stepped = false;
       for (auto& m : motors) {
@@ -214,11 +224,10 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
         // Step timing: an absolute deadline on CLOCK_MONOTONIC. A write arriving meanwhile is
         // planned with right after (a step interval is at most 1 / v0).
         lock.unlock();
-        sleep_until(*next_step);
+        clock->sleep_until(*next_step);
         lock.lock();
       } else if (next_wait) {
-        const std::chrono::steady_clock::time_point until(std::chrono::duration_cast<std::chrono::steady_clock::duration>(*next_wait));
-        wake.wait_until(lock, until, [this] { return changed || stopping; });
+        clock->wait_until(lock, wake, *next_wait, [this] { return changed || stopping; });
       } else {
         wake.wait(lock, [this] { return changed || stopping; });
       }
@@ -288,8 +297,9 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
 };
 
 StepperDriver::StepperDriver(std::string name, StepperSettings settings, std::shared_ptr<drivers::DriverMemory> memory,
-                             PinsOpener opener)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory), std::move(opener))) {}
+                             PinsOpener opener, std::shared_ptr<StepClock> clock)
+    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory), std::move(opener),
+                                   std::move(clock))) {}
 
 StepperDriver::~StepperDriver() {
   // Without stop(): halt at once and remember nothing (the positions are not known to be exact).

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "drivers/driver.hpp"
+#include "drivers/stepper/step_clock.hpp"
 #include "drivers/stepper/step_dir_pins.hpp"
 #include "drivers/stepper/stepper_settings.hpp"
 
@@ -45,9 +46,10 @@ struct MotorStatus {
 
 class StepperDriver final : public drivers::Driver {
  public:
-  // `opener` empty: GPIO lines on settings.chip.
+  // `opener` empty: GPIO lines on settings.chip; `clock` empty: CLOCK_MONOTONIC (tests pass
+  // a fake to check the planned step times).
   StepperDriver(std::string name, StepperSettings settings, std::shared_ptr<drivers::DriverMemory> memory,
-                PinsOpener opener = {});
+                PinsOpener opener = {}, std::shared_ptr<StepClock> clock = {});
   ~StepperDriver() override;
 
   drivers::BindResult bind_input(std::string_view channel) override;

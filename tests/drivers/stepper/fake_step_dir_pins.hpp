@@ -1,6 +1,8 @@
 #pragma once
 // Stands in for the GPIO lines (no GPIO chip here): counts the steps each way and keeps the
-// dir and enable levels, readable from the test thread while the driver's worker steps.
+// dir and enable levels, readable from the test thread while the driver's worker steps. With a
+// FakeStepClock on the bench, the pulse and enable times are the fake clock's (the schedule the
+// driver keeps); without, steady_clock's.
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/stepper/step_clock.hpp"
 #include "drivers/stepper/step_dir_pins.hpp"
 
 namespace pb::stepper {
@@ -22,19 +25,45 @@ struct FakeMotorLines {
   std::atomic<long> steps_while_disabled{0};
   std::atomic<bool> fail_next_step{false};  // the next step_pulse throws (chip removed)
   std::mutex times_mutex;
-  std::vector<std::chrono::steady_clock::time_point> times;  // of each pulse
+  std::vector<std::chrono::nanoseconds> times;                        // of each pulse
+  std::vector<std::pair<std::chrono::nanoseconds, bool>> enable_changes;  // when, on (under times_mutex)
+};
+
+// Time stands still until the driver sleeps or waits, then jumps to the deadline (plus
+// `late(deadline)` for a sleep: a worker woken late). Thread-safe; `late` is set before start.
+class FakeStepClock final : public StepClock {
+ public:
+  explicit FakeStepClock(Nanos start = std::chrono::seconds(100)) : t_(start.count()) {}
+  Nanos now() override { return Nanos(t_.load()); }
+  void sleep_until(Nanos t) override { advance_to(t + (late ? late(t) : Nanos(0))); }
+  bool wait_until(std::unique_lock<std::mutex>&, std::condition_variable&, Nanos t,
+                  const std::function<bool()>& woken) override {
+    if (woken()) return true;
+    advance_to(t);
+    return woken();
+  }
+  std::function<Nanos(Nanos)> late;
+
+ private:
+  void advance_to(Nanos t) {
+    auto cur = t_.load();
+    while (cur < t.count() && !t_.compare_exchange_weak(cur, t.count())) {
+    }
+  }
+  std::atomic<Nanos::rep> t_;
 };
 
 class FakeStepDirPins final : public StepDirPins {
  public:
-  explicit FakeStepDirPins(std::shared_ptr<FakeMotorLines> l) : l_(std::move(l)) {}
+  FakeStepDirPins(std::shared_ptr<FakeMotorLines> l, std::shared_ptr<StepClock> clock)
+      : l_(std::move(l)), clock_(std::move(clock)) {}
   void set_dir(bool up) override { l_->dir_up = up; }
   void step_pulse() override {
     if (l_->fail_next_step.exchange(false)) throw std::runtime_error("fake: line gone");
     if (!l_->enabled) ++l_->steps_while_disabled;
     {
       std::lock_guard g(l_->times_mutex);
-      l_->times.push_back(std::chrono::steady_clock::now());
+      l_->times.push_back(now());
     }
     if (l_->dir_up) {
       ++l_->up;
@@ -44,10 +73,20 @@ class FakeStepDirPins final : public StepDirPins {
       --l_->net;
     }
   }
-  void set_enable(bool on) override { l_->enabled = on; }
+  void set_enable(bool on) override {
+    {
+      std::lock_guard g(l_->times_mutex);
+      l_->enable_changes.emplace_back(now(), on);
+    }
+    l_->enabled = on;
+  }
 
  private:
+  std::chrono::nanoseconds now() const {
+    return clock_ ? clock_->now() : std::chrono::steady_clock::now().time_since_epoch();
+  }
   std::shared_ptr<FakeMotorLines> l_;
+  std::shared_ptr<StepClock> clock_;
 };
 
 // One FakeMotorLines per motor name, kept across openers (and driver instances).
@@ -56,6 +95,7 @@ struct FakeBench {
   std::map<std::string, std::shared_ptr<FakeMotorLines>> motors;
   std::atomic<int> opens{0};
   std::atomic<int> fail_opens{0};  // this many opens throw first
+  std::shared_ptr<StepClock> clock;  // the times the pins record (empty: steady_clock)
 
   std::shared_ptr<FakeMotorLines> lines(const std::string& motor) {
     std::lock_guard g(mutex);
@@ -70,7 +110,7 @@ struct FakeBench {
         throw std::runtime_error("fake: chip gpiochip9 not found");
       }
       ++opens;
-      return std::make_unique<FakeStepDirPins>(lines(m.name));
+      return std::make_unique<FakeStepDirPins>(lines(m.name), clock);
     };
   }
 };

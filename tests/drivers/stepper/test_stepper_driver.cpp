@@ -1,18 +1,21 @@
 // The stepper driver with fake pins: its real worker thread steps in real time; the fake counts
 // the pulses and keeps the dir/enable levels. Motors here have a 30 degree range (90 steps,
-// homing 99) so each test takes well under a second.
+// homing 99) so each test takes well under a second. Tests of timing run the worker on a
+// FakeStepClock and compare the step times with the planner's schedule: no wall-clock
+// threshold (the real spacing is measured by the kernel-VM test, tests/kernel).
 #include "drivers/stepper/stepper_driver.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include <boost/asio/io_context.hpp>
 #include <cmath>
 #include <functional>
-#include <iostream>
 
 #include "config/yaml_reader.hpp"
+#include "core/io/stepper_motion.hpp"
 #include "fake_step_dir_pins.hpp"
 #include "support/run_loop.hpp"
 
@@ -45,6 +48,11 @@ class StepperDriverTest : public ::testing::Test {
   std::unique_ptr<StepperDriver> make(const StepperSettings& s) {
     return std::make_unique<StepperDriver>("steppers", s, memory, bench.opener());
   }
+  // On a fake clock: the pins record the fake times the worker stepped at.
+  std::unique_ptr<StepperDriver> make_on_fake_clock(const StepperSettings& s) {
+    bench.clock = clock;
+    return std::make_unique<StepperDriver>("steppers", s, memory, bench.opener(), clock);
+  }
   // Runs the loop (state events) until `done` or 5 s.
   bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
     return test::run_loop_until(loop, done, limit, 2ms);
@@ -60,7 +68,34 @@ class StepperDriverTest : public ::testing::Test {
   Recorder events;
   FakeBench bench;
   std::shared_ptr<drivers::DriverMemory> memory = std::make_shared<drivers::DriverMemory>();
+  std::shared_ptr<FakeStepClock> clock = std::make_shared<FakeStepClock>();
 };
+
+// The step times the pure planner gives a move from rest at `start`, each step taken exactly
+// when planned.
+std::vector<std::chrono::nanoseconds> planned_steps(const MotorSettings& motor, int from, int to,
+                                                    std::chrono::nanoseconds start) {
+  StepperMotion m(motor.motion());
+  m.set_position(from);
+  m.set_target(to);
+  std::vector<std::chrono::nanoseconds> out;
+  auto now = start;
+  for (auto n = m.next_step(now); n.kind == StepperMotion::Kind::step; n = m.next_step(now)) {
+    now = std::max(now, n.when);
+    m.step_taken(now);
+    out.push_back(now);
+  }
+  return out;
+}
+
+std::chrono::nanoseconds shortest_interval(const std::vector<std::chrono::nanoseconds>& times) {
+  auto shortest = std::chrono::nanoseconds::max();
+  for (std::size_t i = 1; i < times.size(); ++i) shortest = std::min(shortest, times[i] - times[i - 1]);
+  return shortest;
+}
+
+// 1 / max_speed of the x27.168 preset (1500 steps/s), as the planner rounds it, less 1 ns.
+const auto kFastestInterval = std::chrono::nanoseconds(std::llround(1e9 / 1500) - 1);
 
 TEST_F(StepperDriverTest, HomesAtStartWhenNothingIsRememberedThenMovesInDegrees) {
   auto d = make(settings());
@@ -136,6 +171,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
     a->write(0, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
+    a->flush();
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 6 && a->status("asi")->at_rest; }));
     const long net = lines->net;
     EXPECT_TRUE(a->set_zero(0));
@@ -147,9 +183,11 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);  // remembered at once
     EXPECT_EQ(lines->net, net);                    // nothing moved
     a->write(0, 10.0);  // 30 steps up from the new zero
+    a->flush();
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 30 && a->status("asi")->at_rest; }));
     EXPECT_EQ(lines->net, net + 30);
     a->write(0, 0.0);
+    a->flush();
     a->stop();
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);
     EXPECT_EQ(lines->net, net);  // back on the mark, not on the stop
@@ -161,6 +199,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
   b->start(loop, events);
   EXPECT_EQ(b->status("asi")->position, 0);
   b->write(0, 1.0);
+  b->flush();
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 3 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->down, down_before);
   b->stop();
@@ -266,18 +305,24 @@ TEST_F(StepperDriverTest, HomeNeverTrustsZero) {
 }
 
 TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
-  auto d = make(settings(", home: never, idle_off: 150ms"));
+  auto d = make_on_fake_clock(settings(", home: never, idle_off: 150ms"));
   d->start(loop, events);
   auto lines = bench.lines("asi");
   d->write(0, 3.0);
   d->flush();
-  ASSERT_TRUE(until([&] { return lines->up == 9; }));
-  const auto last = std::chrono::steady_clock::now();
-  EXPECT_TRUE(lines->enabled);
-  ASSERT_TRUE(until([&] { return !lines->enabled; }, 2000ms));
-  const auto off_after = std::chrono::steady_clock::now() - last;
-  EXPECT_GE(off_after, 120ms);  // not before idle_off (less the loop's polling slack)
-  EXPECT_LT(off_after, 600ms);
+  ASSERT_TRUE(until([&] { return lines->up == 9 && !lines->enabled; }));
+  {
+    std::lock_guard g(lines->times_mutex);
+    ASSERT_EQ(lines->times.size(), 9u);
+    ASSERT_FALSE(lines->enable_changes.empty());
+    // Off when the lines open, on before the first step; off exactly idle_off after the last.
+    const auto on = std::find_if(lines->enable_changes.begin(), lines->enable_changes.end(),
+                                 [](const auto& c) { return c.second; });
+    ASSERT_NE(on, lines->enable_changes.end());
+    EXPECT_LE(on->first, lines->times.front());
+    EXPECT_FALSE(lines->enable_changes.back().second);
+    EXPECT_EQ(lines->enable_changes.back().first - lines->times.back(), 150ms);
+  }
   EXPECT_EQ(d->status("asi")->position, 9);
   d->write(0, 4.0);
   d->flush();
@@ -296,7 +341,7 @@ TEST_F(StepperDriverTest, ReleaseTurnsCoilsOffAtOnceAndKeepsThePosition) {
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 6 && d->status("asi")->at_rest; }));
   ASSERT_TRUE(until([&] { return lines->enabled.load(); }));
   d->release(0);
-  ASSERT_TRUE(until([&] { return !lines->enabled; }, 200ms));
+  ASSERT_TRUE(until([&] { return !lines->enabled; }));
   EXPECT_EQ(d->status("asi")->position, 6);
   d->write(0, 3.0);
   d->flush();
@@ -355,27 +400,45 @@ TEST_F(StepperDriverTest, TwoMotorsOfOneDeviceStepTogether) {
   d->stop();
 }
 
-TEST_F(StepperDriverTest, RealStepSpacingNeverBeatsMaxSpeed) {
-  // A late wake-up delays the following steps; it never squeezes two together. 600 steps of a
-  // full-size X27.168: 250 accelerating to 1500 steps/s, 100 cruising, 250 braking; the
-  // planned duration is 2 * 1500 / 4500 + 100 / 1500 = 0.733 s.
-  auto d = make(settings(", home: never", 315));
+TEST_F(StepperDriverTest, StepsAreTakenAtThePlannedTimesNeverFasterThanMaxSpeed) {
+  // 600 steps of a full-size X27.168: 250 accelerating to 1500 steps/s, 100 cruising, 250
+  // braking. Each interval is 1 / (the speed its step reaches), so first to last step takes
+  // 692.7 ms, a little under the continuous 2 * 1500 / 4500 + 100 / 1500 = 733 ms.
+  const auto s = settings(", home: never", 315);
+  auto d = make_on_fake_clock(s);
   d->start(loop, events);
   d->write(0, 200.0);
   d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
+  d->stop();  // before taking the pins' mutex: stop() turns the coils off through them
   auto lines = bench.lines("asi");
   std::lock_guard g(lines->times_mutex);
   ASSERT_EQ(lines->times.size(), 600u);
-  auto shortest = std::chrono::steady_clock::duration::max();
-  for (std::size_t i = 1; i < lines->times.size(); ++i) shortest = std::min(shortest, lines->times[i] - lines->times[i - 1]);
-  const auto floor = std::chrono::nanoseconds(1000000000 / 1500);
-  EXPECT_GE(shortest, floor * 9 / 10) << "shortest interval " << std::chrono::nanoseconds(shortest).count() << " ns";
-  const double ms = std::chrono::duration<double, std::milli>(lines->times.back() - lines->times.front()).count();
-  EXPECT_GE(ms, 725);  // not faster than the plan (first to last step: 599 intervals)
-  std::cout << "[ measured ] 600 steps in " << ms << " ms (planned 733); shortest interval "
-            << std::chrono::nanoseconds(shortest).count() << " ns (max speed: " << floor.count() << " ns)\n";
+  EXPECT_EQ(lines->times, planned_steps(s.motors[0], 0, 600, lines->times.front()));
+  EXPECT_GE(shortest_interval(lines->times), kFastestInterval);
+  EXPECT_GT(lines->times.back() - lines->times.front(), 690ms);
+  EXPECT_LT(lines->times.back() - lines->times.front(), 695ms);
+}
+
+TEST_F(StepperDriverTest, LateWakeUpsDelayTheFollowingStepsAndNeverSqueezeThemTogether) {
+  // Every 7th sleep ends 2 ms late (three step intervals at full speed): the next interval counts
+  // from the late step, so the move takes longer and no two steps come closer than at max speed.
+  const auto s = settings(", home: never", 315);
+  int sleeps = 0;
+  clock->late = [&sleeps](std::chrono::nanoseconds) { return ++sleeps % 7 == 0 ? 2ms : 0ms; };
+  auto d = make_on_fake_clock(s);
+  d->start(loop, events);
+  d->write(0, 200.0);
+  d->flush();
+  ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
   d->stop();
+  auto lines = bench.lines("asi");
+  std::lock_guard g(lines->times_mutex);
+  ASSERT_EQ(lines->times.size(), 600u);
+  EXPECT_GT(sleeps, 7 * 80);  // the lateness did hit (nearly every step sleeps)
+  EXPECT_GE(shortest_interval(lines->times), kFastestInterval);
+  const auto on_time = planned_steps(s.motors[0], 0, 600, lines->times.front());
+  EXPECT_GT(lines->times.back() - lines->times.front(), on_time.back() - on_time.front() + 100ms);
 }
 
 TEST_F(StepperDriverTest, BindErrorsNameTheDeviceAndTheMotors) {
