@@ -113,7 +113,7 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
       return;
     }
     spec.source_file = cfg.file;
-    model = obj8::parse(*text, {cfg.file}, *cfg.datarefs, local);
+    model = obj8::parse(*text, {cfg.file, kMaxObjCommands}, *cfg.datarefs, local);
     snippet = locate_snippet(n, yaml_text);
     for (auto d : local.items()) {
       d.where = snippet->map(d.where, cfg.file);
@@ -141,7 +141,7 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
       a.finish();
       return;
     }
-    model = obj8::parse(*text, {spec.source_file}, *cfg.datarefs, local);
+    model = obj8::parse(*text, {spec.source_file, kMaxObjCommands}, *cfg.datarefs, local);
     diags.append(local);
   }
   auto sel = read_selector(a, diags);

@@ -6,8 +6,10 @@
 
 #include "config/panel_config.hpp"
 #include "config/panel_keys.hpp"
+#include "config/panel_limits.hpp"
 #include "config/panel_sections.hpp"
 #include "config/text_file.hpp"
+#include "config/yaml_limits.hpp"
 #include "config/yaml_reader.hpp"
 #include "config/yaml_syntax.hpp"
 
@@ -131,6 +133,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
     diags.add(explain_yaml_error(text, file, e.mark.line, e.mark.column, e.msg));
     return std::nullopt;
   }
+  if (!check_yaml_limits(text, file, diags)) return std::nullopt;
   // yaml-cpp lets a quoted text run to the end of the file; nobody means that.
   if (auto d = unclosed_quote(text, file)) {
     diags.add(std::move(*d));
@@ -164,6 +167,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
   top.finish();
   check_writers(cfg, diags);
   check_output_channels(cfg, diags);
+  check_panel_limits(cfg, diags);
   if (diags.error_count() > errors_before) {
     if (partial) *partial = std::move(cfg);
     return std::nullopt;

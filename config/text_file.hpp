@@ -8,15 +8,12 @@
 #include <string>
 #include <string_view>
 
+#include "config/limits.hpp"
+
 namespace pb::config {
 
-// A panel file is a page or two of YAML; 4 MiB is far past any real one and small enough that
-// a wrong file (a log, an image, /var/log/syslog) is refused before it is parsed.
-inline constexpr std::uintmax_t kMaxPanelFileBytes = 4u << 20;
-// Real cockpit .obj files run to tens of MiB (geometry); the animation reader skips it fast.
-inline constexpr std::uintmax_t kMaxObjFileBytes = 256u << 20;
-// X-Plane 12's DataRefs.txt is about 2 MiB.
-inline constexpr std::uintmax_t kMaxDatarefsFileBytes = 32u << 20;
+// The size limits (kMaxPanelFileBytes, kMaxObjFileBytes, kMaxDatarefsFileBytes) live with the
+// others in config/limits.hpp.
 
 struct TextFileRules {
   std::string_view what;         // "panel file", ".obj file": named in the messages

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -78,6 +79,9 @@ struct AnimModel {
 
 struct ParseOptions {
   std::string file;                // named in diagnostics
+  // Animation commands kept before the file is refused (the panel loader passes
+  // config::kMaxObjCommands; geometry lines are skipped, not counted).
+  std::size_t max_commands = std::numeric_limits<std::size_t>::max();
 };
 
 // Whole OBJ8 file or bare snippet (R0). Errors and warnings go to `diags` (file, line, column);

@@ -274,6 +274,11 @@ class Parser {
     c.line = sc_.line();
     model_.commands.push_back(std::move(c));
     model_.blocks[stack_.back()].commands.push_back(idx);
+    if (model_.commands.size() > opt_.max_commands)
+      error(1, "animation command number " + std::to_string(model_.commands.size()) + ", past the limit of " +
+                   std::to_string(opt_.max_commands) +
+                   " animation commands in one OBJ8 file (a whole cockpit has a few thousand); name a smaller "
+                   ".obj, or an anim: snippet of the blocks the panel drives");
     return idx;
   }
 
