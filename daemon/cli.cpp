@@ -59,6 +59,10 @@ int cli_main(int argc, char** argv) {
   auto* u = app.add_subcommand("udev-rules", "Print udev rules that give the service access to exactly this panel's devices");
   u->add_option("--config,-c", udev.config, "Panel YAML file")->required();
   u->add_option("--group", udev.group, "Group to grant (default panelbridge)");
+  u->add_flag("--install", udev.install,
+              "Write the rules to RULES_DIR/61-panelbridge-PANEL.rules (atomically), reload udev and re-trigger the "
+              "panel's device subsystems (needs root)");
+  u->add_option("--rules-dir", udev.rules_dir, "Where --install writes (default /etc/udev/rules.d)");
 
   try {
     app.parse(argc, argv);

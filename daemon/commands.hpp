@@ -62,6 +62,8 @@ int run_schema(const SchemaArgs& args);
 struct UdevRulesArgs {
   std::string config;
   std::string group = "panelbridge";  // the service's group (systemd/panelbridge.sysusers)
+  bool install = false;               // write RULES_DIR/61-panelbridge-PANEL.rules, reload udev
+  std::string rules_dir = "/etc/udev/rules.d";
 };
 int run_udev_rules(const UdevRulesArgs& args);
 

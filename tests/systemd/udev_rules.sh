@@ -1,7 +1,8 @@
 #!/bin/sh
 # usage: udev_rules.sh SYSTEMD_SOURCE_DIR
 # One group across the three files: the unit's User=/Group=, the sysusers user, and every udev
-# rule's GROUP= (with MODE 0660). Each device family the drivers open has its rule.
+# rule's GROUP= (with MODE 0660). No rule grants hidraw (keyboards, security keys): HID panels
+# get a per-panel rule from `panelbridge udev-rules --install`.
 set -eu
 dir=$1
 rules=$dir/60-panelbridge.rules
@@ -20,8 +21,9 @@ while IFS= read -r line; do
   echo "$line" | grep -q 'SUBSYSTEM=="' || fail "rule matching no SUBSYSTEM: $line"
 done <"${TMPDIR:-/tmp}/pb-rules.$$"
 rm -f "${TMPDIR:-/tmp}/pb-rules.$$"
-[ "$n" -eq 4 ] || fail "expected 4 rules (hidraw, gpio, i2c-dev, Pololu USB), found $n"
-for family in 'SUBSYSTEM=="hidraw", KERNEL=="hidraw' 'SUBSYSTEM=="gpio", KERNEL=="gpiochip' \
+[ "$n" -eq 3 ] || fail "expected 3 rules (gpio, i2c-dev, Pololu USB), found $n"
+if grep -v '^[[:space:]]*#' "$rules" | grep -q 'hidraw'; then fail "a rule grants hidraw nodes (every keyboard)"; fi
+for family in 'SUBSYSTEM=="gpio", KERNEL=="gpiochip' \
               'SUBSYSTEM=="i2c-dev", KERNEL=="i2c-' 'SUBSYSTEM=="usb", ENV{DEVTYPE}=="usb_device", ATTR{idVendor}=="1ffb"'; do
   grep -q "^$family" "$rules" || fail "no rule for $family"
 done
