@@ -20,3 +20,7 @@ pb_test(NAME test_sim_link_visible SOURCES test_sim_link_visible.cpp
         LIBS pb_fake_xplane nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 target_include_directories(test_sim_link_visible PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_dependencies(test_sim_link_visible panelbridge)
+# Resources over 50 reloads (issue 17): the process's fds and threads do not grow.
+pb_test(NAME test_reload_resources SOURCES test_reload_resources.cpp LIBS pb_fake_xplane pb_modbus_test_support LABELS integration TIMEOUT 300)
+target_include_directories(test_reload_resources PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_dependencies(test_reload_resources panelbridge)
