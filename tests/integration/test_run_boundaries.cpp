@@ -322,9 +322,10 @@ TEST(RunBoundaries, ModbusStartRefusedAddressServerRestartAndStop) {
   const double k = since(t0, killed), s = since(t0, term);
   const double inf = 1e9;
   // The server's receive times bunch writes the daemon made a tick apart (a write waits for the
-  // read in progress): the slew is judged with 25 units (50 ms at 500/s) of slack, far below
-  // the jump it is there to catch (300 to park at once).
-  recording::OutputRule needle{0.0, 500.0, false, 25.0, 0.1};
+  // read in progress, more so on a busy machine): on them the needle is judged by the park
+  // windows only (toward park, never away); its slew is judged on the recording
+  // (expect_guarantee above), in the daemon's own time.
+  recording::OutputRule needle{0.0, 500.0, false, 25.0, 0.1, /*times_from_outside=*/true};
   EXPECT_EQ(recording::describe(recording::check_writes(
                 "plc/needle", ServerWrites::of(*server, 20, t0, true),
                 {{0, since(t0, *first_rpm)}, {k, since(t0, *rpm_again)}, {s, inf}}, needle)),
@@ -402,7 +403,7 @@ TEST(RunBoundaries, ModbusReloadHoldsTheOutputsThenSigtermSlewsToPark) {
     if (t >= hup && t < term) {
       EXPECT_EQ(v, 160) << "gauge2 moved during the reload";
     }
-  recording::OutputRule needle{0.0, 500.0, false, 25.0, 0.1};  // slack: see the test above
+  recording::OutputRule needle{0.0, 500.0, false, 25.0, 0.1, /*times_from_outside=*/true};  // see the test above
   EXPECT_EQ(recording::describe(recording::check_writes("plc/needle", ServerWrites::of(*server, 20, t0, true),
                                                         {{0, since(t0, *first_rpm)}, {since(t0, term), 1e9}}, needle)),
             "");

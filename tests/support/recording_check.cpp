@@ -30,7 +30,7 @@ struct Judge {
 
   // stopping: a stop parks every output, `on_stale: hold` ones too.
   void write(const Write& w, bool not_fresh, bool stopping, std::vector<std::string>& problems) {
-    if (last && rule.rate) {
+    if (last && rule.rate && !rule.times_from_outside) {
       const double dt = std::max(0.0, w.t - last->t);
       const double allowed = *rule.rate * (dt + kTimeRounding) + rule.tolerance;
       if (std::fabs(w.value - last->value) > allowed)

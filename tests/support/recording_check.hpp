@@ -40,6 +40,11 @@ struct OutputRule {
   // server killed, a frame no longer sent): writes within it after a span begins are not
   // judged by the park rule. 0 for the recording's own freshness lines.
   double grace = 0;
+  // The writes' times were taken outside the daemon (a server's receive times): `rate` still
+  // shapes the park rule (only toward park) but the step size is not judged on them, since a
+  // busy machine bunches receive times; the slew is judged on the daemon's own recording
+  // (check_recording_file), stamped by the clock its limiter uses.
+  bool times_from_outside = false;
 };
 
 std::vector<std::string> check_writes(const std::string& output, const std::vector<Write>& writes,

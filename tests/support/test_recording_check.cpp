@@ -85,6 +85,20 @@ TEST(RecordingCheck, ExternalSpansWithAGraceForTheDaemonToNotice) {
   EXPECT_EQ(check_writes("modbus/hr.10", writes, spans, rule).size(), 1u);
 }
 
+TEST(RecordingCheck, TimesFromOutsideJudgeTheParkWindowsButNotTheStepSize) {
+  OutputRule rule;
+  rule.park = 0;
+  rule.rate = 100;
+  // Two writes bunched by the receiver (1 ms apart, 50 units): too steep on these times.
+  const std::vector<Write> bunched = {{0, 0}, {1.0, 50}, {1.001, 100}};
+  const std::vector<Span> start = {{0, 0.5}};
+  EXPECT_EQ(check_writes("modbus/hr.20", bunched, start, rule).size(), 1u);
+  rule.times_from_outside = true;
+  EXPECT_EQ(describe(check_writes("modbus/hr.20", bunched, start, rule)), "");
+  // Still judged: moving away from park while not fresh.
+  EXPECT_EQ(check_writes("modbus/hr.20", {{0, 0}, {0.2, 40}}, start, rule).size(), 1u);
+}
+
 TEST(RecordingCheck, ABrokenLineIsReported) {
   auto p = check_recording({"{not json"});
   ASSERT_EQ(p.size(), 1u);
