@@ -5,7 +5,8 @@
 #
 # Adding a fuzz target: one pb_fuzz_target(NAME x ...) line in tests/fuzz/CMakeLists.txt; every
 # build-fuzz/fuzz/pb_fuzz_* is run. Optionally one line "x <seed folder>" in SEEDS below (the
-# folder may be absent; libFuzzer reads it recursively and never writes to it).
+# folder may be absent; libFuzzer reads it recursively and never writes to it), and optionally
+# "x SECONDS" in TIMES to run it for less than FUZZ_SECONDS (CI's time budget).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
@@ -14,6 +15,15 @@ shared=${PB_SHARED_DIR:-$(cd "$root/.." && pwd)/shared}
 
 SEEDS=(
   "obj8_parser $shared/corpus/obj8"
+  "panel_loader $root/tests/config/fixtures"
+  "datarefs_txt $root/tests/config/fixtures/datarefs"
+)
+# The targets of issue 17 share 90 s of CI time; FUZZ_SECONDS (scripts/fuzz-long.sh style runs)
+# caps them too.
+TIMES=(
+  "panel_loader 30"
+  "xplane_packets 30"
+  "datarefs_txt 30"
 )
 
 instrument="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
@@ -22,6 +32,18 @@ CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja \
   -DPB_SHARED_DIR="$shared" \
   -DCMAKE_CXX_FLAGS="$instrument" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build "$build" --target pb_fuzzers -j "${JOBS:-$(nproc)}"
+
+seconds_of() {
+  local entry n t
+  for entry in "${TIMES[@]}"; do
+    read -r n t <<<"$entry"
+    if [ "$n" = "$1" ]; then
+      if [ "$t" -lt "$seconds" ]; then echo "$t"; else echo "$seconds"; fi
+      return
+    fi
+  done
+  echo "$seconds"
+}
 
 seeds_of() {
   local entry n dir
@@ -46,11 +68,12 @@ for exe in "$build"/fuzz/pb_fuzz_*; do
   elif [ -n "$seeds" ]; then
     echo "run-fuzzers: $name: seed folder '$seeds' absent; starting from its own corpus only" >&2
   fi
-  echo "== fuzzing $name for ${seconds}s"
+  run_for=$(seconds_of "$name")
+  echo "== fuzzing $name for ${run_for}s"
   log="$build/$name.log"
   ran=$((ran + 1))
   if UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 "$exe" \
-      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len="${FUZZ_MAX_LEN:-65536}" -print_final_stats=1 \
+      -max_total_time="$run_for" -timeout=10 -rss_limit_mb=2048 -max_len="${FUZZ_MAX_LEN:-65536}" -print_final_stats=1 \
       -artifact_prefix="$artifacts" "${dirs[@]}" >"$log" 2>&1; then
     grep -E '^stat::number_of_executed_units|^Done' "$log" || true
   else
@@ -68,4 +91,4 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "run-fuzzers: failed: ${failed[*]}" >&2
   exit 1
 fi
-echo "run-fuzzers: all $ran fuzzer(s) ran ${seconds}s each without findings"
+echo "run-fuzzers: all $ran fuzzer(s) ran (up to ${seconds}s each) without findings"

@@ -2,6 +2,7 @@
 // visibility for the blocks whose flag can change, frames never here (see
 // evaluator_queries.cpp: only when someone asks).
 #include <algorithm>
+#include <numeric>
 #include <ranges>
 #include <stdexcept>
 #include <string>
@@ -64,7 +65,11 @@ Evaluator::Evaluator(const AnimModel& model) : model_(&model), tables_(std::make
   seed_epoch_.assign(nb, 0);
   // Every dataref at 0; every block's flag once (evaluate_all redoes only those that can change).
   evaluate_all({});
-  visibility(t, std::views::iota(BlockIndex{0}, static_cast<BlockIndex>(nb)), {}, {flag_.data(), matched_.data(), vis_.data()});
+  // Every block, as a plain list (clang 14 cannot iterate views::iota with g++ 12's <ranges>,
+  // which the fuzz build needs).
+  std::vector<BlockIndex> all(nb);
+  std::iota(all.begin(), all.end(), BlockIndex{0});
+  visibility(t, all, {}, {flag_.data(), matched_.data(), vis_.data()});
 }
 
 Vec3 Evaluator::value(std::uint32_t c) const {

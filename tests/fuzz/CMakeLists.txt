@@ -22,6 +22,18 @@ pb_fuzz_target(NAME obj8_parser SOURCES fuzz_obj8_parser.cpp LIBS pb_core)
 pb_fuzz_target(NAME hid_descriptor SOURCES fuzz_hid_descriptor.cpp LIBS pb_hid_descriptor)
 pb_fuzz_target(NAME maestro_answers SOURCES fuzz_maestro_answers.cpp LIBS pb_maestro_protocol)
 pb_fuzz_target(NAME mobiflight_lines SOURCES fuzz_mobiflight_lines.cpp LIBS pb_mobiflight_protocol)
+# Issue 17: the whole panel loader, X-Plane datagrams (the wire code compiled in alone: the
+# link's Asio parts are not needed to validate a packet), DataRefs.txt.
+# The loader's sources without yaml_edit.cpp (the console's editor, not the loader: its
+# recursive FlowValue does not compile with clang 14 against g++ 12's <vector>).
+file(GLOB _pb_fuzz_config_sources ${CMAKE_SOURCE_DIR}/config/*.cpp)
+list(FILTER _pb_fuzz_config_sources EXCLUDE REGEX "yaml_edit\\.cpp$")
+pb_fuzz_target(NAME panel_loader SOURCES fuzz_panel_loader.cpp ${_pb_fuzz_config_sources} LIBS pb_core yaml-cpp)
+target_include_directories(pb_fuzz_panel_loader PRIVATE ${CMAKE_SOURCE_DIR})
+pb_fuzz_target(NAME xplane_packets SOURCES fuzz_xplane_packets.cpp ${CMAKE_SOURCE_DIR}/drivers/xplane/xplane_wire.cpp
+               LIBS pb_core)
+target_include_directories(pb_fuzz_xplane_packets PRIVATE ${CMAKE_SOURCE_DIR})
+pb_fuzz_target(NAME datarefs_txt SOURCES fuzz_datarefs_txt.cpp LIBS pb_core)
 
 # `cmake --build build-fuzz --target pb_fuzzers` builds every target above (and only those).
 get_property(_pb_fuzz_targets GLOBAL PROPERTY PB_FUZZ_TARGETS)
