@@ -59,9 +59,11 @@ TEST(WebConsole, SnapshotAndPushesCarryTheRuntimesValues) {
   auto hello = ws.read(5);
   ASSERT_TRUE(hello);
   EXPECT_EQ(json::parse(*hello)["type"], "hello");
-  const auto start = std::chrono::steady_clock::now();
-  int states = 0;
-  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(2)) {
+  // Ten pushes; coalesced to at most push_hz (30) a second in the daemon's own time: each
+  // state's "t" (the runtime's clock when it was built) at least 1/30 s after the previous
+  // one's. Judged on those stamps, not on when this client got round to reading them.
+  std::vector<double> stamps;
+  while (stamps.size() < 10) {
     auto m = ws.read(5);
     ASSERT_TRUE(m);
     auto j = json::parse(*m);
@@ -69,11 +71,11 @@ TEST(WebConsole, SnapshotAndPushesCarryTheRuntimesValues) {
     EXPECT_EQ(j["outputs"][0]["device_value"], 1500.0);
     EXPECT_EQ(j["outputs"][0]["from_value"], 135.0);
     EXPECT_EQ(j["inputs"][0]["value"], 1500.0);
-    ++states;
+    stamps.push_back(j["t"].get<double>());
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(states, 2);
-  EXPECT_LE(states, 30 * seconds + 2) << "pushes are coalesced to at most 30 a second";
+  for (std::size_t i = 1; i < stamps.size(); ++i)
+    EXPECT_GE(stamps[i] - stamps[i - 1], 1.0 / 30 - 1e-9) << "pushes " << i - 1 << " and " << i
+                                                          << " closer than 1/30 s: not coalesced";
   // The recording saw the same device value the console shows.
   d.stop();
   const auto writes = recorded_writes(d.record(), "gauges", "servo.0");
