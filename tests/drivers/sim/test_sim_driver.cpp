@@ -5,6 +5,7 @@
 #include <boost/asio/io_context.hpp>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "drivers/sim/sim_driver.hpp"
 
@@ -35,6 +36,13 @@ struct SimFixture : ::testing::Test {
   void spin(std::chrono::milliseconds d) {
     loop.restart();
     loop.run_for(d);
+  }
+  // Runs the loop until `done` (a generous bound on a hang, not a timing check: a busy
+  // machine delays the timers, never fails the test).
+  bool spin_until(const std::function<bool()>& done, std::chrono::seconds limit = 10s) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (!done() && std::chrono::steady_clock::now() < end) spin(10ms);
+    return done();
   }
   static SimSettings with_input(const std::string& name, GeneratorKind k = GeneratorKind::none) {
     SimSettings s;
@@ -91,11 +99,13 @@ TEST_F(SimFixture, ReplayLinesArriveInOrderAtTheirTimes) {
   SimDriver d("panel", s, ctx);
   d.bind_input("x");
   d.start(loop, events);
-  spin(300ms);
+  ASSERT_TRUE(spin_until([&] { return events.samples.size() >= 3; }));
+  spin(50ms);  // nothing else follows
   std::filesystem::remove(path);
   ASSERT_EQ(events.samples.size(), 3u);  // 0 at start (generate: none), then the two lines
   EXPECT_EQ(events.samples[1].second, 1.0);
   EXPECT_EQ(events.samples[2].second, 2.0);
+  // Delivered (and stamped) no earlier than its line says: t = 0.10 s after the epoch.
   EXPECT_GE(events.times[2] - ctx.epoch, 100ms);
 }
 
@@ -145,7 +155,7 @@ TEST_F(SimFixture, LatencyFaultDelaysDelivery) {
   const auto sent = drivers::Clock::now();
   d.inject("x", 3);
   EXPECT_TRUE(events.samples.empty());
-  spin(300ms);
+  ASSERT_TRUE(spin_until([&] { return !events.samples.empty(); }));
   ASSERT_EQ(events.samples.size(), 1u);
   EXPECT_GE(events.times[0] - sent, 100ms);
 }
