@@ -54,7 +54,25 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     b.name = std::string(channel);
     b.input = input;
     bindings.push_back(std::move(b));
+    if (decoder) take_binding(bindings.size() - 1);
     return ChannelId(bindings.size() - 1);
+  }
+
+  // A binding made while the device is open (the console binds the channels a device lists
+  // once it is online): it is decoded from the next report on, which delivers it.
+  void take_binding(std::size_t i) {
+    Binding& b = bindings[i];
+    b.device_channel = find_channel(chans, b.name, b.input);
+    b.delivered = false;
+    if (!b.input || b.device_channel < 0) return;
+    auto& of = binding_of[std::size_t(b.device_channel)];
+    if (of.empty()) {
+      std::vector<std::uint32_t> wanted;
+      for (std::size_t c = 0; c < binding_of.size(); ++c)
+        if (!binding_of[c].empty() || c == std::size_t(b.device_channel)) wanted.push_back(std::uint32_t(c));
+      decoder->set_wanted(wanted);
+    }
+    of.push_back(int(i));
   }
 
   // Before start(): read the descriptor of a matching device, if one is plugged in, so that
@@ -135,13 +153,15 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     encoder.emplace(*descriptor, chans);
     std::vector<std::string> missing;
     std::vector<std::uint32_t> wanted;
-    binding_of.assign(chans.size(), -1);
+    binding_of.assign(chans.size(), {});
     for (std::size_t i = 0; i < bindings.size(); ++i) {
       Binding& b = bindings[i];
       b.device_channel = find_channel(chans, b.name, b.input);
       if (b.input && b.device_channel >= 0) {
-        wanted.push_back(std::uint32_t(b.device_channel));
-        binding_of[std::size_t(b.device_channel)] = int(i);
+        // Two names of one channel (usage.X.1 is usage.X) are two bindings fed by one field.
+        auto& of = binding_of[std::size_t(b.device_channel)];
+        if (of.empty()) wanted.push_back(std::uint32_t(b.device_channel));
+        of.push_back(int(i));
       }
       b.delivered = false;
       if (b.device_channel < 0) missing.push_back(b.name);
@@ -241,16 +261,20 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   void deliver(std::span<const std::uint32_t> decoded, drivers::Clock::time_point t) {
     // The decoder only decodes bound channels (set_wanted), so each one maps to a binding.
+    // One report is one batch: the daemon applies its channels together, then evaluates once.
+    batch.clear();
     for (std::uint32_t c : decoded) {
-      int i = binding_of[c];
-      if (i < 0 || !decoder->present(c)) continue;
-      Binding& b = bindings[std::size_t(i)];
-      double v = decoder->value(c);
-      if (b.delivered && v == b.value) continue;
-      b.value = v;
-      b.delivered = true;
-      events->on_sample(ChannelId(std::size_t(i)), v, t);
+      if (!decoder->present(c)) continue;
+      const double v = decoder->value(c);
+      for (int i : binding_of[c]) {
+        Binding& b = bindings[std::size_t(i)];
+        if (b.delivered && v == b.value) continue;
+        b.value = v;
+        b.delivered = true;
+        batch.push_back({ChannelId(std::size_t(i)), v});
+      }
     }
+    if (!batch.empty()) events->on_samples(batch, t);
   }
 
   void go_offline(const std::string& reason) {
@@ -338,13 +362,14 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   std::vector<Binding> bindings;
   std::optional<ReportDescriptor> descriptor;
   std::vector<ChannelDef> chans;
-  std::vector<int> binding_of;  // device channel -> input binding, -1 if unbound
+  std::vector<std::vector<int>> binding_of;  // device channel -> its input bindings (two names, one field)
   std::optional<ReportDecoder> decoder;
   std::optional<ReportEncoder> encoder;
   bool probed = false;
 
   boost::asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
+  std::vector<drivers::Sample> batch;  // one report's changed channels (capacity kept)
   // Member order: the stream and timer go before the monitor is reset in stop(); all of them
   // need the loop alive when destroyed, which the contract guarantees (drivers die first).
   std::optional<boost::asio::posix::stream_descriptor> stream;

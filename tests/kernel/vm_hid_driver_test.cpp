@@ -34,7 +34,12 @@ struct Recorder : drivers::DriverEvents {
   std::vector<Sample> samples;
   std::vector<std::pair<DeviceState, std::string>> states;
   std::vector<std::string> faults;
+  std::vector<std::size_t> batches;  // the size of each on_samples() delivery
   void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.push_back({c, v}); }
+  void on_samples(std::span<const drivers::Sample> batch, drivers::Clock::time_point t) override {
+    batches.push_back(batch.size());
+    DriverEvents::on_samples(batch, t);
+  }
   void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
   void on_fault(std::string_view text) override { faults.emplace_back(text); }
   std::optional<double> last(ChannelId c) const {
@@ -117,6 +122,12 @@ TEST(HidDriverInKernel, FindsJoystickByIdsAndReadsAxesButtonsHat) {
   EXPECT_EQ(rec.last(hat), -1.0);  // released
   EXPECT_EQ(rec.count(x), 1u);
   EXPECT_EQ(drv.counters().samples_in, 2u);
+  // One report is one batch: every sample came in one, the last report's 2 changes together.
+  std::size_t batched = 0;
+  for (auto n : rec.batches) batched += n;
+  EXPECT_EQ(batched, rec.samples.size());
+  ASSERT_FALSE(rec.batches.empty());
+  EXPECT_EQ(rec.batches.back(), 2u);
   drv.stop();
 }
 
@@ -336,6 +347,75 @@ TEST(HidDriverInKernel, BindingsMadeBeforePlugAreCheckedWhenItAppears) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-LATE");
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::degraded; }));
   EXPECT_NE(rec.states.back().second.find("no channel button.40"), std::string::npos) << rec.states.back().second;
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, ABindingMadeWhileOnlineIsDeliveredFromTheNextReport) {
+  // The web console binds every channel a device lists once it is online (for learn): the
+  // new binding is decoded from the next report on, its first value delivered even when it
+  // did not change, and the bindings made before keep theirs (only changes).
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-BIND");
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidDriver drv("stick", leonardo("PB-BIND"));
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << "never online";
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 1000.0; }));
+  const auto x_samples = rec.count(x);
+  auto rz = id(drv.bind_input("axis.RZ.raw"));
+  auto b2 = id(drv.bind_input("button.2"));
+  EXPECT_NE(rz, x);
+  dev.input(joystick_report(0x00, 0x88, 1000, 1234));  // nothing changed on the device
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz).has_value() && rec.last(b2).has_value(); }));
+  EXPECT_EQ(rec.last(rz), 1234.0);
+  EXPECT_EQ(rec.last(b2), 0.0);
+  EXPECT_EQ(rec.count(x), x_samples);  // not delivered again
+  dev.input(joystick_report(0x02, 0x88, 1001, 1300));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(rz) == 1300.0 && rec.last(b2) == 1.0 && rec.last(x) == 1001.0; }));
+  EXPECT_EQ(rec.count(rz), 2u);
+  drv.stop();
+}
+
+TEST(HidDriverInKernel, TwoNamesOfOneFieldBothDeliver) {
+  // A vendor page with one usage repeated (a cockpit board's 4 encoder bytes): its channels
+  // are usage.0xff00.0x0021, .2, .3, .4, and usage.0xff00.0x0021.1 names the first too. The
+  // panel binds it by .1, the web console binds what the device lists (no .1): both deliver.
+  const std::vector<std::uint8_t> vendor = {
+      0x06, 0x00, 0xff,  // Usage Page (vendor 0xff00)
+      0x09, 0x01,        // Usage (0x01)
+      0xa1, 0x01,        // Collection (Application)
+      0x09, 0x21,        //   Usage (0x21)
+      0x15, 0x00,        //   Logical Minimum (0)
+      0x26, 0xff, 0x00,  //   Logical Maximum (255)
+      0x75, 0x08,        //   Report Size (8)
+      0x95, 0x04,        //   Report Count (4)
+      0x81, 0x02,        //   Input (Data, Variable, Absolute)
+      0xc0,              // End Collection
+  };
+  UhidDevice dev(vendor, 0x1209, 0x0001, "pb vendor board", "PB-ALIAS");
+  ASSERT_TRUE(wait_for_serial("PB-ALIAS"));
+  boost::asio::io_context loop;
+  Recorder rec;
+  HidSettings s;
+  s.match.vid = 0x1209;
+  s.match.pid = 0x0001;
+  s.match.serial = "PB-ALIAS";
+  HidDriver drv("board", s);
+  auto first = id(drv.bind_input("usage.0xff00.0x0021.1"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online; })) << rec.states.back().second;
+  auto console = id(drv.bind_input("usage.0xff00.0x0021"));  // bound once online, as the console does
+  EXPECT_NE(console, first);
+  dev.input({0x80, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(console).has_value() && rec.last(first).has_value(); }));
+  EXPECT_EQ(rec.last(first), rec.last(console));
+  EXPECT_NEAR(*rec.last(console), 128.0 / 255.0, 1e-9);
+  dev.input({0x40, 0x01, 0x02, 0x03});
+  ASSERT_TRUE(run_until(loop, [&] { return rec.count(first) == 2 && rec.count(console) == 2; }))
+      << "first " << rec.count(first) << ", console " << rec.count(console);
+  EXPECT_EQ(rec.last(first), rec.last(console));
   drv.stop();
 }
 

@@ -14,7 +14,8 @@ namespace {
 // moved to (the loop's own latency, rounding to 6 decimals): two stamps may be up to this much
 // closer than the moments they belong to. Far below any jump the check is there to catch (a
 // jump of the size of one 250 Hz tick is 2 times this).
-constexpr double kTimeRounding = 2e-3;
+// (The default of check_recording's time_slack; kTimeRounding below.)
+constexpr double kTimeRounding = kDefaultTimeSlack;
 
 std::string num(double v) {
   char buf[32];
@@ -27,12 +28,13 @@ struct Judge {
   std::string name;
   OutputRule rule;
   std::optional<Write> last;
+  double time_slack = kTimeRounding;
 
   // stopping: a stop parks every output, `on_stale: hold` ones too.
   void write(const Write& w, bool not_fresh, bool stopping, std::vector<std::string>& problems) {
     if (last && rule.rate && !rule.times_from_outside) {
       const double dt = std::max(0.0, w.t - last->t);
-      const double allowed = *rule.rate * (dt + kTimeRounding) + rule.tolerance;
+      const double allowed = *rule.rate * (dt + time_slack) + rule.tolerance;
       if (std::fabs(w.value - last->value) > allowed)
         problems.push_back(name + ": at t=" + num(w.t) + " a step of " + num(w.value - last->value) + " (from " +
                            num(last->value) + " to " + num(w.value) + " in " + num(dt) + " s), more than the slew allows (" +
@@ -68,7 +70,7 @@ struct Judge {
 std::vector<std::string> check_writes(const std::string& output, const std::vector<Write>& writes,
                                       const std::vector<Span>& not_fresh, const OutputRule& rule) {
   std::vector<std::string> problems;
-  Judge judge{output, rule, std::nullopt};
+  Judge judge{output, rule, std::nullopt, kTimeRounding};
   for (const auto& w : writes) {
     bool inside = false;
     for (const auto& s : not_fresh) inside = inside || (w.t >= s.from + rule.grace && w.t < s.to);
@@ -77,10 +79,11 @@ std::vector<std::string> check_writes(const std::string& output, const std::vect
   return problems;
 }
 
-std::vector<std::string> check_recording(const std::vector<std::string>& lines) {
+std::vector<std::string> check_recording(const std::vector<std::string>& lines, double time_slack) {
   struct Output {
     Judge judge;
     std::vector<std::string> deps;
+    bool testing = false;  // the console's test mode drives it
   };
   std::vector<std::string> problems;
   std::map<std::string, Output> outputs;           // by "device/channel"
@@ -104,18 +107,27 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
       }
       Output& o = outputs[j["output"].get<std::string>()];
       o.judge.name = j["output"].get<std::string>();
+      o.judge.time_slack = time_slack;
       o.judge.rule.park = j["park"].is_number() ? std::optional<double>(j["park"].get<double>()) : std::nullopt;
       o.judge.rule.rate = j["rate"].is_number() ? std::optional<double>(j["rate"].get<double>()) : std::nullopt;
       o.judge.rule.hold = j.value("on_stale", std::string("park")) == "hold";
       o.deps = j["deps"].get<std::vector<std::string>>();
+      o.testing = false;  // a new runtime: the console's test mode ended with the old one
     } else if (j.contains("freshness")) {
       freshness[j["dataref"].get<std::string>()] = j["freshness"].get<std::string>();
     } else if (j.contains("stop")) {
       stopping = true;
+    } else if (j.contains("test") && j["test"].is_string()) {
+      if (auto it = outputs.find(j["test"].get<std::string>()); it != outputs.end()) it->second.testing = j.value("on", false);
     } else if (j.contains("device") && j.contains("value")) {
       const std::string name = j["device"].get<std::string>() + "/" + j["channel"].get<std::string>();
       auto it = outputs.find(name);
       if (it == outputs.end()) continue;  // a device write no output header names (a driver test)
+      if (it->second.testing) {
+        // The user's own moves: not judged, but the return from the last one is.
+        it->second.judge.last = Write{t, j["value"].get<double>()};
+        continue;
+      }
       bool not_fresh = stopping;
       for (const auto& d : it->second.deps) {
         auto f = freshness.find(d);
@@ -127,13 +139,13 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines) 
   return problems;
 }
 
-std::vector<std::string> check_recording_file(const std::string& path) {
+std::vector<std::string> check_recording_file(const std::string& path, double time_slack) {
   std::ifstream in(path);
   if (!in) return {"cannot read the recording " + path};
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) lines.push_back(line);
-  return check_recording(lines);
+  return check_recording(lines, time_slack);
 }
 
 std::string describe(const std::vector<std::string>& problems) {

@@ -15,6 +15,9 @@
 //                         second;
 //   no value unmeasured   follows from the first: until each dependency is fresh again after an
 //                         outage (or first measured), only park values are written.
+// The web console's test mode (`{"test": OUTPUT, "on": true|false}` lines) takes an output
+// from its inputs: the writes inside it are the user's and are not judged, but the first
+// writes after it are judged by the slew from the last one (the return must not jump).
 // Problems are sentences naming the output, the time and the values; none means it holds.
 #include <optional>
 #include <string>
@@ -54,8 +57,13 @@ std::vector<std::string> check_writes(const std::string& output, const std::vect
 // output's rule and dependencies (a later header for the same output, after a reload, replaces
 // it), {"dataref","freshness"} lines the dependencies' state, {"stop"} the start of the stop,
 // {"device","channel","value"} the writes.
-std::vector<std::string> check_recording(const std::vector<std::string>& lines);
-std::vector<std::string> check_recording_file(const std::string& path);
+// time_slack: how much closer than the moments they belong to two write stamps may be (the
+// stamps are read when the device takes the write, after the turn's own latency). 2 ms on the
+// host; a guest of the kernel VM (qemu TCG on a busy 2-core host) is preempted mid-turn for
+// tens of milliseconds and passes more.
+inline constexpr double kDefaultTimeSlack = 2e-3;
+std::vector<std::string> check_recording(const std::vector<std::string>& lines, double time_slack = kDefaultTimeSlack);
+std::vector<std::string> check_recording_file(const std::string& path, double time_slack = kDefaultTimeSlack);
 
 // For gtest: "" when there is nothing, else every problem on its own line (at most 20).
 std::string describe(const std::vector<std::string>& problems);

@@ -37,6 +37,15 @@ TEST(RecordingCheck, AStepBeyondTheSlewIsCaught) {
   EXPECT_NE(p[0].find("more than the slew allows"), std::string::npos) << p[0];
 }
 
+TEST(RecordingCheck, TimeSlackForgivesStampsBunchedByTheLoopButNotAJump) {
+  // 10 units in 0.05 s at 100/s: 5 allowed, 5.2 with the default 2 ms; 7 with 20 ms of slack.
+  std::vector<std::string> bunched = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1000), write(0.25, 1006)};
+  EXPECT_EQ(check_recording(bunched).size(), 1u);
+  EXPECT_EQ(describe(check_recording(bunched, 0.02)), "");
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1000), write(0.25, 1050)};
+  EXPECT_EQ(check_recording(jump, 0.02).size(), 1u);
+}
+
 TEST(RecordingCheck, MovingAwayFromParkWhileStaleIsCaught) {
   std::vector<std::string> lines = {kHeader, write(0, 1000), fresh(0.1), write(1, 1050), fresh(1.1, "stale"),
                                     write(1.2, 1060)};
@@ -97,6 +106,32 @@ TEST(RecordingCheck, TimesFromOutsideJudgeTheParkWindowsButNotTheStepSize) {
   EXPECT_EQ(describe(check_writes("modbus/hr.20", bunched, start, rule)), "");
   // Still judged: moving away from park while not fresh.
   EXPECT_EQ(check_writes("modbus/hr.20", {{0, 0}, {0.2, 40}}, start, rule).size(), 1u);
+}
+
+std::string test_mode(double t, bool on) {
+  return R"({"t":)" + std::to_string(t) + R"(,"test":"g/servo.0","on":)" + (on ? "true" : "false") + "}";
+}
+
+TEST(RecordingCheck, TheTestModesMovesAreTheUsersButItsReturnMustSlew) {
+  std::vector<std::string> ok = {kHeader, write(0, 1000), fresh(0.1), write(0.2, 1010), test_mode(0.3, true),
+                                 write(0.3, 1500), write(0.4, 1200), test_mode(0.5, false), write(0.6, 1190),
+                                 write(0.7, 1180)};
+  EXPECT_EQ(describe(check_recording(ok)), "");
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), test_mode(0.3, true), write(0.3, 1500),
+                                   test_mode(0.5, false), write(0.6, 1010)};  // straight back
+  auto p = check_recording(jump);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("from 1500 to 1010"), std::string::npos) << p[0];
+}
+
+TEST(RecordingCheck, AReloadEndsTheTestModeAndItsReturnIsJudged) {
+  // A reload during the test mode: the new runtime's header ends it (no "on": false line).
+  std::vector<std::string> jump = {kHeader, write(0, 1000), fresh(0.1), test_mode(0.3, true), write(0.3, 1500),
+                                   R"({"t":0.5,"output":"g/servo.0","park":1000,"rate":100,"deps":["sim/rpm"]})",
+                                   fresh(0.55), write(0.6, 1010)};
+  auto p = check_recording(jump);
+  ASSERT_EQ(p.size(), 1u) << describe(p);
+  EXPECT_NE(p[0].find("from 1500 to 1010"), std::string::npos) << p[0];
 }
 
 TEST(RecordingCheck, ABrokenLineIsReported) {
