@@ -2,8 +2,12 @@
 // Shared helpers of the OBJ8 tests: parse a text, give datarefs values by name, evaluate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,6 +22,26 @@ inline ::testing::AssertionResult Near(double got, double want) {
   double tol = 1e-6 * std::max(1.0, std::fabs(want));
   if (std::fabs(got - want) <= tol) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "got " << got << ", want " << want;
+}
+
+// The .obj files of shared/corpus/obj8 (PB_SHARED_DIR), sorted; none when it is absent.
+inline std::vector<std::filesystem::path> corpus_files() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> out;
+  const fs::path root = fs::path(PB_SHARED_DIR) / "corpus" / "obj8";
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(root, ec))
+    if (e.is_regular_file() && e.path().extension() == ".obj") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 // One parsed text. Not movable: the evaluator points into the model.

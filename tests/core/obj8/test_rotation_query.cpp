@@ -13,24 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<fs::path> corpus_files() {
-  std::vector<fs::path> out;
-  const fs::path root = fs::path(PB_SHARED_DIR) / "corpus" / "obj8";
-  std::error_code ec;
-  if (!fs::is_directory(root, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(root, ec))
-    if (e.is_regular_file() && e.path().extension() == ".obj") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Every block x every axis the file rotates about (both senses): query == rotation_about, to the bit.
 std::size_t expect_queries_match(const AnimModel& model, const Evaluator& ev) {
   std::vector<Vec3> axes{{0, 0, 1}};
