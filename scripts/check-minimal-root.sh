@@ -64,6 +64,9 @@ if [ "${PB_KEEP_ROOT:-0}" != 1 ] || [ ! -d "$root" ]; then
   cp -a "$base" "$root"
 fi
 cp /etc/resolv.conf "$root/etc/resolv.conf"
+# A container runtime or a CI machine provides /etc/hosts (debootstrap writes none): without
+# it `localhost` does not resolve (XPlaneLinkRecovery.HostNameIsResolved).
+[ -f "$root/etc/hosts" ] || printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost ip6-loopback\n' > "$root/etc/hosts"
 
 # 3. The checkout as a new user gets it: a clone of the committed branch, shared/ beside it.
 name=$(basename "$checkout")
