@@ -72,7 +72,7 @@ struct MobiFlightDriverTest : ::testing::Test {
   ~MobiFlightDriverTest() override {
     // Sessions parked by a test are closed before the next one starts.
     loop.restart();
-    loop.run_for(20ms);
+    loop.run_for(5s);  // returns once the parked sessions' keep timers have fired (no work left)
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }
