@@ -18,21 +18,35 @@ using detail::for_chain;
 
 bool Evaluator::visible(BlockIndex b) const { return vis_.at(b) != 0; }
 
+namespace {
+// R10's terms of block b's chain about `axis` (unit length): f(angle slot, antiparallel) for
+// each rotation parallel or antiparallel to it, block to root. One walk for rotation_about()
+// and rotation_query(), so the two cannot disagree.
+template <typename F>
+void for_rotation_terms(const AnimModel& model, const detail::EvalTables& tables, BlockIndex b, Vec3 axis, F&& f) {
+  for_chain(model, b, [&](BlockIndex blk, std::uint32_t count) {
+    const auto& own = model.blocks[blk].commands;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      std::uint32_t c = own[i];
+      const detail::CommandSlot& k = tables.command[c];
+      if (k.kind != CommandKind::rotate) continue;
+      double d = dot(model.commands[c].axis, axis);
+      if (d >= kParallel) f(k.slot, false);
+      else if (d <= -kParallel) f(k.slot, true);
+    }
+    return true;
+  });
+}
+}  // namespace
+
 double Evaluator::rotation_about(BlockIndex b, Vec3 axis) const {
   auto a = normalised(axis);
   if (!a || b >= vis_.size()) return 0;
   double sum = 0;
-  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
-    const auto& own = model_->blocks[blk].commands;
-    for (std::uint32_t i = 0; i < count; ++i) {
-      std::uint32_t c = own[i];
-      const detail::CommandSlot& k = tables_->command[c];
-      if (k.kind != CommandKind::rotate) continue;
-      double d = dot(model_->commands[c].axis, *a);
-      if (d >= kParallel) sum += angle_[k.slot];         // never wrapped: 720 is 720
-      else if (d <= -kParallel) sum -= angle_[k.slot];
-    }
-    return true;
+  // Never wrapped: 720 is 720.
+  for_rotation_terms(*model_, *tables_, b, *a, [&](std::uint32_t slot, bool minus) {
+    if (minus) sum -= angle_[slot];
+    else sum += angle_[slot];
   });
   return sum;
 }
@@ -41,18 +55,8 @@ RotationQuery Evaluator::rotation_query(BlockIndex b, Vec3 axis) const {
   RotationQuery q;
   auto a = normalised(axis);
   if (!a || b >= vis_.size()) return q;
-  for_chain(*model_, b, [&](BlockIndex blk, std::uint32_t count) {
-    const auto& own = model_->blocks[blk].commands;
-    for (std::uint32_t i = 0; i < count; ++i) {
-      std::uint32_t c = own[i];
-      const detail::CommandSlot& k = tables_->command[c];
-      if (k.kind != CommandKind::rotate) continue;
-      double d = dot(model_->commands[c].axis, *a);
-      if (d >= kParallel) q.terms.push_back({k.slot, false});
-      else if (d <= -kParallel) q.terms.push_back({k.slot, true});
-    }
-    return true;
-  });
+  for_rotation_terms(*model_, *tables_, b, *a,
+                     [&](std::uint32_t slot, bool minus) { q.terms.push_back({slot, minus}); });
   return q;
 }
 

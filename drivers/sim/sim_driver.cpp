@@ -88,26 +88,25 @@ BindResult SimDriver::bind_text_output(std::string_view channel) {
     return "device " + name_ + " (sim) has no output channel '" + std::string(channel) + "'; its outputs: " + known;
   }
   for (ChannelId i = 0; i < text_outputs_.size(); ++i)
-    if (text_outputs_[i] == channel) return i;
-  text_outputs_.emplace_back(channel);
-  texts_.emplace_back();
-  text_pending_.push_back(false);
+    if (text_outputs_[i].name == channel) return i;
+  text_outputs_.push_back({std::string(channel), "", false});
   return static_cast<ChannelId>(text_outputs_.size() - 1);
 }
 
 void SimDriver::write_text(ChannelId channel, std::string_view text) {
   if (channel >= text_outputs_.size()) return;
-  texts_[channel] = std::string(text);
+  auto& out = text_outputs_[channel];
+  out.text = std::string(text);
   // As write(): a device that is not there keeps the latest text and shows it when back.
-  text_pending_[channel] = state_ != DeviceState::online;
-  if (text_pending_[channel]) return;
+  out.pending = state_ != DeviceState::online;
+  if (out.pending) return;
   ++counters_.writes_out;
-  if (context_.recorder) context_.recorder->record_text(now(), name_, text_outputs_[channel], texts_[channel]);
+  if (context_.recorder) context_.recorder->record_text(now(), name_, out.name, out.text);
 }
 
 std::string SimDriver::last_text(std::string_view channel) const {
-  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
-    if (text_outputs_[i] == channel) return texts_[i];
+  for (const auto& out : text_outputs_)
+    if (out.name == channel) return out.text;
   return "";
 }
 
@@ -167,10 +166,10 @@ void SimDriver::come_back(double t) {
       out.pending = false;
       if (context_.recorder) context_.recorder->record(t, name_, out.name, out.value);
     }
-  for (std::size_t i = 0; i < text_outputs_.size(); ++i)
-    if (text_pending_[i]) {
-      text_pending_[i] = false;
-      if (context_.recorder) context_.recorder->record_text(t, name_, text_outputs_[i], texts_[i]);
+  for (auto& out : text_outputs_)
+    if (out.pending) {
+      out.pending = false;
+      if (context_.recorder) context_.recorder->record_text(t, name_, out.name, out.text);
     }
   // Every input reports its state once, changed or not: the value it holds now (a replayed
   // or `generate: none` channel: the latest given while away; a generator: computed by

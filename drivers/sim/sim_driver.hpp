@@ -80,6 +80,11 @@ class SimDriver final : public drivers::Driver {
     double value = std::nan("");
     bool pending = false;  // written while offline: recorded when the device is back
   };
+  struct TextOutput {
+    std::string name;
+    std::string text;      // the last text written
+    bool pending = false;  // written while offline: recorded when the device is back
+  };
   double now() const;
   void tick();
   void arm();
@@ -97,8 +102,7 @@ class SimDriver final : public drivers::Driver {
   std::vector<Input> inputs_;               // bound inputs, by ChannelId
   std::map<std::string, std::size_t, std::less<>> input_index_;
   std::vector<Output> outputs_;             // bound outputs, by ChannelId
-  std::vector<std::string> text_outputs_, texts_;  // bound text outputs and their last text
-  std::vector<bool> text_pending_;                 // written while offline: recorded on return
+  std::vector<TextOutput> text_outputs_;    // bound text outputs, by their ChannelId
   std::vector<ReplayLine> replay_;
   std::size_t replay_next_ = 0;
   std::map<std::string, double> stuck_at_;  // channel -> value held by a stuck fault

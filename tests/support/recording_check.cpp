@@ -10,13 +10,6 @@ namespace pb::recording {
 
 namespace {
 
-// A write's time stamp is read when the device takes it, a little after the moment the chain
-// moved to (the loop's own latency, rounding to 6 decimals): two stamps may be up to this much
-// closer than the moments they belong to. Far below any jump the check is there to catch (a
-// jump of the size of one 250 Hz tick is 2 times this).
-// (The default of check_recording's time_slack; kTimeRounding below.)
-constexpr double kTimeRounding = kDefaultTimeSlack;
-
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -28,7 +21,7 @@ struct Judge {
   std::string name;
   OutputRule rule;
   std::optional<Write> last;
-  double time_slack = kTimeRounding;
+  double time_slack = kDefaultTimeSlack;
 
   // stopping: a stop parks every output, `on_stale: hold` ones too.
   void write(const Write& w, bool not_fresh, bool stopping, std::vector<std::string>& problems) {
@@ -70,7 +63,7 @@ struct Judge {
 std::vector<std::string> check_writes(const std::string& output, const std::vector<Write>& writes,
                                       const std::vector<Span>& not_fresh, const OutputRule& rule) {
   std::vector<std::string> problems;
-  Judge judge{output, rule, std::nullopt, kTimeRounding};
+  Judge judge{output, rule, std::nullopt, kDefaultTimeSlack};
   for (const auto& w : writes) {
     bool inside = false;
     for (const auto& s : not_fresh) inside = inside || (w.t >= s.from + rule.grace && w.t < s.to);
