@@ -85,7 +85,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   void connect() {
     if (stopped) return;
     if (settings.match_serial) return find_by_serial();
-    if (auto kept = SessionPool::instance().claim_port(*settings.port); kept && kept->is_open()) return adopt(std::move(kept));
+    if (auto kept = SessionPool::of(*loop).claim_port(*settings.port); kept && kept->is_open()) return adopt(std::move(kept));
     session = std::make_unique<BoardSession>(*loop, *settings.port, timing());
     session->set_plan(settings.board);
     session->set_listener(this);
@@ -108,7 +108,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   }
 
   void find_by_serial() {
-    if (auto kept = SessionPool::instance().claim_serial(*settings.match_serial); kept && kept->is_open())
+    if (auto kept = SessionPool::of(*loop).claim_serial(*settings.match_serial); kept && kept->is_open())
       return adopt(std::move(kept));
     candidates.clear();
     tried.clear();
@@ -124,7 +124,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     while (!candidates.empty()) {
       const std::string port = candidates.back();
       candidates.pop_back();
-      if (SessionPool::instance().parked(port)) {
+      if (SessionPool::of(*loop).parked(port)) {
         tried.push_back(port + " (kept for another device)");
         continue;
       }
@@ -164,7 +164,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
       auto self = w.lock();
       if (!self || !self->session) return;
       self->session->set_listener(nullptr);
-      SessionPool::instance().park(*self->loop, std::move(self->session), std::chrono::seconds(10));
+      SessionPool::of(*self->loop).park(std::move(self->session), std::chrono::seconds(10));
       self->try_next_candidate();
     });
     return false;
@@ -319,7 +319,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     if (session) {
       if (keep_open && session->is_open()) {
         session->set_listener(nullptr);
-        SessionPool::instance().park(*loop, std::move(session));
+        SessionPool::of(*loop).park(std::move(session));
       } else {
         session->close();
       }

@@ -13,9 +13,14 @@ struct SessionPool::Entry {
   std::unique_ptr<boost::asio::steady_timer> timer;
 };
 
-SessionPool& SessionPool::instance() {
-  static SessionPool pool;
-  return pool;
+SessionPool& SessionPool::of(boost::asio::io_context& loop) { return boost::asio::use_service<SessionPool>(loop); }
+
+SessionPool::SessionPool(boost::asio::io_context& loop) : boost::asio::io_context::service(loop) {}
+
+void SessionPool::shutdown() {
+  for (auto& e : entries_)
+    if (e->session) e->session->close();
+  entries_.clear();
 }
 
 bool same_node(const std::string& a, const std::string& b) {
@@ -25,8 +30,9 @@ bool same_node(const std::string& a, const std::string& b) {
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
-void SessionPool::park(boost::asio::io_context& loop, std::unique_ptr<BoardSession> s, std::chrono::milliseconds keep) {
+void SessionPool::park(std::unique_ptr<BoardSession> s, std::chrono::milliseconds keep) {
   if (!s) return;
+  auto& loop = get_io_context();
   auto e = std::make_shared<Entry>();
   e->session = std::move(s);
   std::weak_ptr<Entry> w = e;

@@ -6,7 +6,8 @@
 //     dropped the device);
 //   - `match: { serial }` opens boards to learn their serial; one that belongs to another
 //     device of the same panel is parked for `keep` (a few seconds) for that device to claim.
-// One pool per process, used on the loop thread only.
+// One pool per io_context (an Asio service of it), used on that loop's thread only: the pool's
+// timers and sessions belong to that loop and are closed with it, never after it.
 #include <boost/asio/io_context.hpp>
 #include <chrono>
 #include <memory>
@@ -16,13 +17,15 @@
 
 namespace pb::mobiflight {
 
-class SessionPool {
+class SessionPool : public boost::asio::io_context::service {
  public:
-  static SessionPool& instance();
+  static inline boost::asio::io_context::id id;
+  // The pool of `loop`, made on first use.
+  static SessionPool& of(boost::asio::io_context& loop);
+  explicit SessionPool(boost::asio::io_context& loop);
 
   // keep 0: until the loop's next turn.
-  void park(boost::asio::io_context& loop, std::unique_ptr<BoardSession> s,
-            std::chrono::milliseconds keep = std::chrono::milliseconds(0));
+  void park(std::unique_ptr<BoardSession> s, std::chrono::milliseconds keep = std::chrono::milliseconds(0));
   // The parked session on `port` (the same node, through links), or nullptr.
   std::unique_ptr<BoardSession> claim_port(const std::string& port);
   // The parked session of the board with this MobiFlight serial, or nullptr.
@@ -32,6 +35,8 @@ class SessionPool {
   std::size_t size() const;
 
  private:
+  // The loop is going away: close what is still parked while its services exist.
+  void shutdown() override;
   struct Entry;
   std::vector<std::shared_ptr<Entry>> entries_;
 };

@@ -70,9 +70,7 @@ struct MobiFlightDriverTest : ::testing::Test {
     std::filesystem::create_directories(dir);
   }
   ~MobiFlightDriverTest() override {
-    // Sessions parked by a test are closed before the next one starts.
-    loop.restart();
-    loop.run_for(5s);  // returns once the parked sessions' keep timers have fired (no work left)
+    // Sessions a test left parked are closed with `loop` (the pool is a service of it).
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }
@@ -305,7 +303,7 @@ TEST_F(MobiFlightDriverTest, HandOverKeepsThePortOpenNoResetNoUpload) {
   EXPECT_EQ(twin.boots(), boots);
   EXPECT_TRUE(twin.received(13).empty());
   EXPECT_EQ(twin.received(), (std::vector<std::string>{"9", "12", "23", "18,0", "2,0,255"}));
-  EXPECT_EQ(SessionPool::instance().size(), 0u);
+  EXPECT_EQ(SessionPool::of(loop).size(), 0u);
   second.stop();
 }
 
@@ -315,9 +313,28 @@ TEST_F(MobiFlightDriverTest, AHandOverNobodyClaimsClosesThePort) {
   drv.start(loop, rec);
   ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
   drv.hand_over();
-  EXPECT_EQ(SessionPool::instance().size(), 1u);
+  EXPECT_EQ(SessionPool::of(loop).size(), 1u);
   ASSERT_TRUE(run_until([&] { return !twin.port_open(); }));
-  EXPECT_EQ(SessionPool::instance().size(), 0u);
+  EXPECT_EQ(SessionPool::of(loop).size(), 0u);
+}
+
+TEST_F(MobiFlightDriverTest, ASessionParkedOnOneLoopIsNotSeenByAnotherAndClosesWithItsLoop) {
+  BoardTwin twin(loop, twin_options("1.22.Btn1:"));
+  auto other = std::make_unique<boost::asio::io_context>();
+  {
+    MobiFlightDriver drv("mega", settings(twin));
+    drv.start(loop, rec);
+    ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+    auto moved = std::make_unique<BoardSession>(*other, twin.link(), SessionTiming{});
+    // A board session the other loop's pool holds for 10 s, then the loop is destroyed early.
+    SessionPool::of(*other).park(std::move(moved), 10s);
+    EXPECT_EQ(SessionPool::of(*other).size(), 1u);
+    EXPECT_EQ(SessionPool::of(loop).size(), 0u);
+    EXPECT_FALSE(SessionPool::of(loop).parked(twin.link()));
+    drv.stop();
+  }
+  other.reset();  // the pool of `other` closes its session here, not at process exit (ASan checks)
+  EXPECT_EQ(SessionPool::of(loop).size(), 0u);
 }
 
 TEST_F(MobiFlightDriverTest, StopSendsTheParkValuesThenClosesThePort) {
