@@ -228,8 +228,12 @@ void PanelRuntime::send_to_sim(Input& in) {
 }
 
 void PanelRuntime::send_local_state() {
+  // A lever or a latching switch has a position the sim must learn; a toggle or an encoder that
+  // follows the sim has none of its own: the sim's state is the truth (a heading bug at 270 stays
+  // at 270 when the link comes up or X-Plane restarts), and only a press or a detent sends.
   for (const auto& in : inputs_)
-    if (in->dataref != kNoDataref && !in->from_sim && fresh_.fresh(in->dataref)) send_to_sim(*in);
+    if (in->dataref != kNoDataref && !in->from_sim && !in->follows_sim && fresh_.fresh(in->dataref))
+      send_to_sim(*in);
 }
 
 void PanelRuntime::freshened(DatarefId id) {

@@ -279,6 +279,44 @@ TEST_F(Fixture, AnUnmeasuredOrStaleLocalValueIsNeverSent) {
   rt->set_sim_link(nullptr);
 }
 
+const char* kFollowPanel = R"(panel: t
+devices:
+  knobs: { driver: sim, channels: { light: { generate: none }, up: { generate: none }, down: { generate: none } } }
+inputs:
+  - { from: knobs/light, to: sim/landing, mode: toggle }
+  - { encoder: { up: knobs/up, down: knobs/down, step: 1, min: 0, max: 359, wrap: true }, to: sim/heading }
+)";
+
+// The heading bug at 270 in the sim stays there when the link comes up (or X-Plane restarts):
+// a toggle or an encoder has no position of its own to tell; only a press or a detent sends.
+TEST_F(Fixture, AToggleAndAnEncoderThatFollowTheSimAreNotPushedWhenTheLinkComesUp) {
+  rt = make(kFollowPanel, true);
+  RecordingLink link;
+  rt->set_sim_link(&link);
+  rt->start();
+  spin(20ms);
+  rt->on_sim_state(true, "X-Plane answering");
+  rt->send_local_state();
+  EXPECT_TRUE(link.writes.empty()) << "nothing of the panel's idle state overwrites the sim's";
+  rt->on_sim_value("sim/heading", 270);
+  sim("knobs").inject("up", 1);
+  spin(20ms);
+  ASSERT_EQ(link.writes.size(), 1u);
+  EXPECT_EQ(link.writes[0], std::make_pair(std::string("sim/heading"), 271.0)) << "a detent counts from the sim's 270";
+  rt->on_sim_value("sim/heading", 271);  // the echo
+  rt->on_sim_state(false, "no data for 2 s");  // X-Plane restarts with its own heading bug
+  rt->on_sim_state(true, "X-Plane answering");
+  rt->send_local_state();
+  EXPECT_EQ(link.writes.size(), 1u) << "the restarted sim keeps its heading: the panel's 271 is not pushed over it";
+  rt->on_sim_value("sim/heading", 90);
+  sim("knobs").inject("up", 0);
+  sim("knobs").inject("up", 1);
+  spin(20ms);
+  ASSERT_EQ(link.writes.size(), 2u);
+  EXPECT_EQ(link.writes[1], std::make_pair(std::string("sim/heading"), 91.0)) << "the next detent counts from the sim's 90";
+  rt->set_sim_link(nullptr);
+}
+
 TEST_F(Fixture, SimDatarefsAreUnknownUntilTheirFirstAnswerAndStaleAfterSilence) {
   rt = make(kSimPanel, true);
   rt->start();
