@@ -6,7 +6,8 @@
 # Adding a fuzz target: one pb_fuzz_target(NAME x ...) line in tests/fuzz/CMakeLists.txt; every
 # build-fuzz/fuzz/pb_fuzz_* is run. Optionally one line "x <seed folder>" in SEEDS below (the
 # folder may be absent; libFuzzer reads it recursively and never writes to it), and optionally
-# "x SECONDS" in TIMES to run it for less than FUZZ_SECONDS (CI's time budget).
+# "x SECONDS" in TIMES to run it for less than FUZZ_SECONDS (CI's time budget; FUZZ_NO_CAPS=1,
+# as scripts/fuzz-long.sh sets, runs every target the full FUZZ_SECONDS).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
@@ -38,7 +39,7 @@ seconds_of() {
   for entry in "${TIMES[@]}"; do
     read -r n t <<<"$entry"
     if [ "$n" = "$1" ]; then
-      if [ "$t" -lt "$seconds" ]; then echo "$t"; else echo "$seconds"; fi
+      if [ "$t" -lt "$seconds" ] && [ "${FUZZ_NO_CAPS:-0}" != 1 ]; then echo "$t"; else echo "$seconds"; fi
       return
     fi
   done

@@ -22,7 +22,7 @@ pb_fuzz_target(NAME obj8_parser SOURCES fuzz_obj8_parser.cpp LIBS pb_core)
 pb_fuzz_target(NAME hid_descriptor SOURCES fuzz_hid_descriptor.cpp LIBS pb_hid_descriptor)
 pb_fuzz_target(NAME maestro_answers SOURCES fuzz_maestro_answers.cpp LIBS pb_maestro_protocol)
 pb_fuzz_target(NAME mobiflight_lines SOURCES fuzz_mobiflight_lines.cpp LIBS pb_mobiflight_protocol)
-# Issue 17: the whole panel loader, X-Plane datagrams (the wire code compiled in alone: the
+# Issue 17: CAN frames (signals, CANaerospace), Modbus replies (planner, split, codec), the whole panel loader, X-Plane datagrams (the wire code compiled in alone: the
 # link's Asio parts are not needed to validate a packet), DataRefs.txt.
 # The loader's sources without yaml_edit.cpp (the console's editor, not the loader: its
 # recursive FlowValue does not compile with clang 14 against g++ 12's <vector>).
@@ -34,6 +34,11 @@ pb_fuzz_target(NAME xplane_packets SOURCES fuzz_xplane_packets.cpp ${CMAKE_SOURC
                LIBS pb_core)
 target_include_directories(pb_fuzz_xplane_packets PRIVATE ${CMAKE_SOURCE_DIR})
 pb_fuzz_target(NAME datarefs_txt SOURCES fuzz_datarefs_txt.cpp LIBS pb_core)
+pb_fuzz_target(NAME can_frames SOURCES fuzz_can_frames.cpp LIBS pb_can_codec)
+# The planner and the codec compiled in alone (pb_driver_modbus brings libmodbus and Asio).
+pb_fuzz_target(NAME modbus_replies SOURCES fuzz_modbus_replies.cpp ${CMAKE_SOURCE_DIR}/drivers/modbus/read_planner.cpp
+               ${CMAKE_SOURCE_DIR}/drivers/modbus/value_codec.cpp ${CMAKE_SOURCE_DIR}/drivers/modbus/settings.cpp LIBS pb_core)
+target_include_directories(pb_fuzz_modbus_replies PRIVATE ${CMAKE_SOURCE_DIR})
 
 # `cmake --build build-fuzz --target pb_fuzzers` builds every target above (and only those).
 get_property(_pb_fuzz_targets GLOBAL PROPERTY PB_FUZZ_TARGETS)
