@@ -13,6 +13,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(PB_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(PB_TSAN "Build with ThreadSanitizer (scripts/run-tests.sh runs the threaded drivers' tests in it)" OFF)
 option(PB_BUILD_TESTS "Build the tests" ON)
 option(PB_BUILD_BENCH "Build the benchmarks" ON)
 option(PB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
@@ -32,6 +33,22 @@ if(PB_SANITIZE)
     # in libstdc++'s basic_string). Only in this build it stays a warning; the normal build,
     # which CI also runs, keeps it an error.
     add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
+endif()
+
+if(PB_TSAN)
+  if(PB_SANITIZE)
+    message(FATAL_ERROR "PB_TSAN=ON and PB_SANITIZE=ON exclude each other (ThreadSanitizer cannot run "
+                        "with AddressSanitizer): configure them in two build folders (build-tsan, build-asan).")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  # Asio orders a handler's memory with std::atomic_thread_fence, which ThreadSanitizer does
+  # not model (g++: -Wtsan, "not supported"); without the fences the handoff is the
+  # scheduler's mutex, which TSan sees. Every TU (asio_impl.cpp too) gets the same setting.
+  add_compile_definitions(BOOST_ASIO_DISABLE_FENCED_BLOCK)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=maybe-uninitialized)  # the same false positive as under ASan
   endif()
 endif()
 
