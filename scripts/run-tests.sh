@@ -33,7 +33,7 @@ if [ "${PB_SKIP_ASAN:-0}" != 1 ]; then
   BUILD_DIR="$root/build-asan" bash "$root/scripts/build.sh" -DPB_SANITIZE=ON -DPB_BUILD_BENCH=OFF \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$sanitizer_flags"
   log=$(mktemp)
-  if ! (cd "$root/build-asan" && ctest --output-on-failure -j "$JOBS" -LE 'kernel|package|systemd|install') >"$log" 2>&1; then
+  if ! (cd "$root/build-asan" && ctest --output-on-failure -j "$JOBS" -LE 'kernel|package|systemd|install|soak') >"$log" 2>&1; then
     cat "$log"
     echo "ASan/UBSan tests failed" >&2
     exit 1

@@ -9,27 +9,15 @@
 #include <cstdint>
 #include <span>
 
+#include "byte_reader.hpp"
+
 #include "drivers/can/canaerospace.hpp"
 #include "drivers/can/frame_codec.hpp"
-
-namespace {
-
-struct Reader {
-  std::span<const std::uint8_t> d;
-  std::uint8_t next() {
-    if (d.empty()) return 0;
-    const std::uint8_t b = d[0];
-    d = d.subspan(1);
-    return b;
-  }
-};
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace pb::can;
   if (size == 0) return 0;
-  Reader in{{data, size}};
+  pb::fuzz::ByteReader in{{data, size}};
   FrameSpec spec;
   spec.id = {static_cast<std::uint32_t>(in.next()) << 3, false};
   spec.length = std::size_t(in.next() % 9);

@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+
+#include "byte_reader.hpp"
 #include <vector>
 
 #include "drivers/modbus/read_planner.hpp"
@@ -19,15 +21,6 @@ namespace {
 
 using namespace pb::modbus;
 
-struct Reader {
-  std::span<const std::uint8_t> d;
-  std::uint8_t next() {
-    if (d.empty()) return 0;
-    const std::uint8_t b = d[0];
-    d = d.subspan(1);
-    return b;
-  }
-};
 
 bool is_bits(Table t) { return t == Table::coil || t == Table::discrete; }
 
@@ -60,7 +53,7 @@ void split_down(const PlannedRead& r, const std::vector<ChannelSettings>& ch, co
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  Reader in{{data, size}};
+  pb::fuzz::ByteReader in{{data, size}};
   PlanLimits lim;
   lim.max_registers = 4 + in.next() % 122;  // the settings refuse a limit below a channel's span (4 at most)
   lim.max_bits = 1 + (in.next() * 8) % 2000;

@@ -22,6 +22,10 @@ struct Judge {
   OutputRule rule;
   std::optional<Write> last;
   double time_slack = kDefaultTimeSlack;
+  // A reload handed the output to a new runtime (a header after writes): that runtime's first
+  // write may be the position it took over, whatever the freshness (it moves nothing; the
+  // daemon keeps still across a reload rather than flicker to park and back).
+  bool handed_over = false;
 
   // stopping: a stop parks every output, `on_stale: hold` ones too.
   void write(const Write& w, bool not_fresh, bool stopping, std::vector<std::string>& problems) {
@@ -33,7 +37,9 @@ struct Judge {
                            num(last->value) + " to " + num(w.value) + " in " + num(dt) + " s), more than the slew allows (" +
                            num(allowed) + ")");
     }
-    if (not_fresh) {
+    const bool takeover = handed_over && last && std::fabs(w.value - last->value) <= rule.tolerance;
+    handed_over = false;
+    if (not_fresh && !takeover) {
       if ((rule.hold && !stopping) || !rule.park) {
         // Holding: the device keeps what it had. Writing that again (a reloaded driver that
         // must drive its servo again) moves nothing; anything else does.
@@ -99,6 +105,7 @@ std::vector<std::string> check_recording(const std::vector<std::string>& lines, 
         header_t = t;
       }
       Output& o = outputs[j["output"].get<std::string>()];
+      o.judge.handed_over = o.judge.last.has_value();
       o.judge.name = j["output"].get<std::string>();
       o.judge.time_slack = time_slack;
       o.judge.rule.park = j["park"].is_number() ? std::optional<double>(j["park"].get<double>()) : std::nullopt;

@@ -15,6 +15,9 @@
 //                         second;
 //   no value unmeasured   follows from the first: until each dependency is fresh again after an
 //                         outage (or first measured), only park values are written.
+// A reload (a later header for an output that wrote before) hands the output over: the new
+// runtime's first write may repeat the last one whatever the freshness (nothing moves); any
+// other value is judged as above.
 // The web console's test mode (`{"test": OUTPUT, "on": true|false}` lines) takes an output
 // from its inputs: the writes inside it are the user's and are not judged, but the first
 // writes after it are judged by the slew from the last one (the return must not jump).

@@ -82,6 +82,25 @@ TEST(RecordingCheck, AReloadStartsWithEverythingUnknownAgain) {
   EXPECT_EQ(check_recording(lines).size(), 1u);
 }
 
+// A reload hands the output over: its first write may repeat the position it took over while
+// nothing is fresh yet (the daemon keeps still rather than flicker to park); another value, a
+// second write, or the same value after a device outage without a reload is still caught.
+TEST(RecordingCheck, AReloadMayRewriteThePositionItTookOverButNothingElse) {
+  const char* kNoSlew = R"({"t":0.000000,"output":"g/servo.0","park":1000,"rate":null,"deps":["sim/rpm"]})";
+  const std::string reload = R"({"t":5.000000,"output":"g/servo.0","park":1000,"rate":null,"deps":["sim/rpm"]})";
+  std::vector<std::string> kept = {kNoSlew, write(0, 1000), fresh(0.1), write(0.2, 1420), reload, write(5.0, 1420),
+                                   fresh(5.1), write(5.2, 1430)};
+  EXPECT_EQ(describe(check_recording(kept)), "");
+  std::vector<std::string> other = {kNoSlew, write(0, 1000), fresh(0.1), write(0.2, 1420), reload, write(5.0, 1500)};
+  EXPECT_EQ(check_recording(other).size(), 1u) << "a new value before anything is measured";
+  std::vector<std::string> twice = {kNoSlew, write(0, 1000), fresh(0.1), write(0.2, 1420), reload, write(5.0, 1420),
+                                    write(5.1, 1420)};
+  EXPECT_EQ(check_recording(twice).size(), 1u) << "only the takeover's first write";
+  std::vector<std::string> outage = {kNoSlew, write(0, 1000), fresh(0.1), write(0.2, 1420), fresh(0.3, "stale"),
+                                     write(0.4, 1420)};
+  EXPECT_EQ(check_recording(outage).size(), 1u) << "an outage without a reload parks";
+}
+
 TEST(RecordingCheck, ExternalSpansWithAGraceForTheDaemonToNotice) {
   OutputRule rule;
   rule.park = 0;

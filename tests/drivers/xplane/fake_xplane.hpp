@@ -21,6 +21,7 @@ namespace pb::xplane::testing {
 
 struct FakeOptions {
   double frame_hz = 60;                       // simulated frame rate: data goes out per frame
+  std::uint16_t port = 0;                     // 0: a free port; a restarted fake takes its old one
   std::uint16_t beacon_port = 0;              // 0: no beacons
   std::string beacon_group = "239.255.1.1";
   double beacon_period = 0.1;                 // seconds (X-Plane: 1 s; faster keeps tests short)
