@@ -11,6 +11,10 @@ namespace pb::daemon {
 std::string udev_rules_for(const config::PanelConfig& panel, const std::vector<ParsedDevice>& devices,
                            const std::string& group);
 
+// Comment lines (ending the rules) naming the systemd drop-ins the panel's devices want (CAN:
+// can.conf, HID: hid-hotplug.conf) and how to install them for its instance; "" for none.
+std::string systemd_dropins_advice(const config::PanelConfig& panel, const std::vector<ParsedDevice>& devices);
+
 // The subsystems the rules match (SUBSYSTEM=="X"), each once, in order: what `udevadm
 // trigger` re-applies them to.
 std::vector<std::string> udev_subsystems(const std::string& rules);

@@ -103,6 +103,33 @@ std::string udev_rules_for(const config::PanelConfig& panel, const std::vector<P
       out += head + "# no device node (simulated)\n";
     }
   }
+  return out + systemd_dropins_advice(panel, devices);
+}
+
+std::string systemd_dropins_advice(const config::PanelConfig& panel, const std::vector<ParsedDevice>& devices) {
+  // The unit allows only AF_UNIX and AF_INET(6); a family a device needs comes with a drop-in
+  // for this panel's instance alone (systemd/can.conf, systemd/hid-hotplug.conf).
+  std::vector<std::pair<std::string, std::string>> wanted;  // drop-in, which devices
+  auto want = [&](const std::string& file, const std::string& device) {
+    for (auto& [f, who] : wanted)
+      if (f == file) return void(who += ", " + device);
+    wanted.emplace_back(file, device);
+  };
+  for (const auto& d : devices) {
+    if (d.family->name == "can") want("can.conf", d.spec->name);
+    if (d.family->name == "hid") want("hid-hotplug.conf", d.spec->name);
+  }
+  if (wanted.empty()) return "";
+  const std::string dir = "/etc/systemd/system/panelbridge@" + panel.panel + ".service.d/";
+  std::string out = "# systemd: the unit allows only local and Internet sockets; this panel's devices want more.\n";
+  for (const auto& [file, who] : wanted)
+    out += std::string("#   ") + file + " for " + who +
+           (file == "can.conf" ? " (SocketCAN: without it the device stays offline)\n"
+                               : " (found the moment it is plugged in: without it, by retries)\n");
+  out += "# Install them for this instance (as root):\n";
+  for (const auto& [file, who] : wanted)
+    out += "#   install -D -m 644 /usr/share/panelbridge/systemd/" + file + " " + dir + file + "\n";
+  out += "#   systemctl daemon-reload && systemctl restart panelbridge@" + panel.panel + "\n";
   return out;
 }
 

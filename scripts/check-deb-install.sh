@@ -23,7 +23,9 @@ $SUDO dpkg -i "$deb"
 step "files"
 for f in /usr/bin/panelbridge /usr/lib/systemd/system/panelbridge@.service \
          /usr/lib/sysusers.d/panelbridge.conf /usr/lib/udev/rules.d/60-panelbridge.rules \
-         /etc/panelbridge/example.yaml /usr/share/doc/panelbridge/systemd.md; do
+         /etc/panelbridge/example.yaml /usr/share/doc/panelbridge/systemd.md \
+         /usr/share/panelbridge/systemd/web-save.conf /usr/share/panelbridge/systemd/can.conf \
+         /usr/share/panelbridge/systemd/hid-hotplug.conf; do
   [ -f "$f" ] || fail "missing after install: $f"
 done
 [ -d /usr/share/panelbridge/examples ] || fail "missing: /usr/share/panelbridge/examples"
@@ -49,7 +51,7 @@ systemd-analyze verify --man=no /usr/lib/systemd/system/panelbridge@.service
 score=$(systemd-analyze security --offline=yes /usr/lib/systemd/system/panelbridge@.service 2>&1 |
         sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\) .*/\1/p')
 echo "exposure: $score"
-awk -v s="$score" 'BEGIN { exit !(s != "" && s <= 2.0) }' || fail "exposure '$score' > 2.0"
+awk -v s="$score" 'BEGIN { exit !(s != "" && s <= 1.5) }' || fail "exposure '$score' > 1.5 (least privilege, issue 17)"
 if [ -d /run/systemd/system ]; then
   systemctl cat panelbridge@ci.service >/dev/null || fail "systemd does not load panelbridge@ci"
 fi

@@ -20,5 +20,6 @@ install(CODE [[
 install(FILES panelbridge.sysusers DESTINATION lib/sysusers.d RENAME panelbridge.conf)
 install(FILES 60-panelbridge.rules DESTINATION lib/udev/rules.d)
 install(FILES README.md DESTINATION share/doc/panelbridge RENAME systemd.md)
-# The drop-in that lets one instance's web console save its panel file.
-install(FILES web-save.conf DESTINATION share/panelbridge/systemd)
+# Drop-ins for one instance: its web console saves its panel file (web-save.conf), it has a CAN
+# bus (can.conf), it finds USB HID devices the moment they are plugged in (hid-hotplug.conf).
+install(FILES web-save.conf can.conf hid-hotplug.conf DESTINATION share/panelbridge/systemd)

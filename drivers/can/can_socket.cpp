@@ -18,6 +18,10 @@ int open_can_socket(const std::string& interface, bool fd_frames, const std::vec
   const int s = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (s < 0) {
     why = std::string("socket(PF_CAN): ") + std::strerror(errno);
+    // Refused by the service's RestrictAddressFamilies, or no CAN support in the kernel.
+    if (errno == EAFNOSUPPORT)
+      why += " (under systemd: install the drop-in can.conf for this instance, `panelbridge udev-rules --config FILE` "
+             "says how; otherwise load the kernel's CAN support: modprobe can-raw)";
     return -1;
   }
   auto fail = [&](const std::string& what) {

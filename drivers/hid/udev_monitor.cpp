@@ -55,7 +55,8 @@ UdevMonitor::UdevMonitor(boost::asio::io_context& loop, Handler handler)
   impl_->monitor = udev_monitor_new_from_netlink(impl_->ctx, "kernel");
   if (!impl_->monitor || udev_monitor_filter_add_match_subsystem_devtype(impl_->monitor, "hidraw", nullptr) < 0 ||
       udev_monitor_enable_receiving(impl_->monitor) < 0) {
-    impl_->error = "cannot open a udev monitor on the kernel netlink socket (hot-plug falls back to retries)";
+    impl_->error = "cannot open a udev monitor on the kernel netlink socket (hot-plug falls back to retries; under "
+                   "systemd the drop-in hid-hotplug.conf allows it, `panelbridge udev-rules --config FILE` says how)";
     return;
   }
   impl_->stream.assign(udev_monitor_get_fd(impl_->monitor));

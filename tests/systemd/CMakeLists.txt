@@ -10,11 +10,18 @@ endfunction()
 
 # Exposure of the unit as written must stay in systemd-analyze's "OK" band (<= 2.0).
 pb_systemd_test(systemd_unit_security unit_security.sh ${_pb_sd}/panelbridge@.service 2.0)
-# The web console: the state directory (its token) keeps the unit at 1.6 or below, and so does
-# the drop-in that lets one instance save its panel file (web-save.conf).
-pb_systemd_test(systemd_unit_security_web unit_security.sh ${_pb_sd}/panelbridge@.service 1.6)
+# Least privilege (issue 17): the unit as shipped (the web console's state directory included)
+# at 1.5 or below, and with the drop-in that lets one instance save its panel file
+# (web-save.conf) or find HID devices the moment they are plugged (hid-hotplug.conf). A CAN
+# panel's drop-in (can.conf: AF_CAN, an "exotic" family to systemd-analyze) costs 0.3 for
+# that instance only: 1.6 or below.
+pb_systemd_test(systemd_unit_security_least unit_security.sh ${_pb_sd}/panelbridge@.service 1.5)
 pb_systemd_test(systemd_unit_security_web_save unit_with_dropin_security.sh ${_pb_sd}/panelbridge@.service
-                ${_pb_sd}/web-save.conf 1.6)
+                ${_pb_sd}/web-save.conf 1.5)
+pb_systemd_test(systemd_unit_security_hid_hotplug unit_with_dropin_security.sh ${_pb_sd}/panelbridge@.service
+                ${_pb_sd}/hid-hotplug.conf 1.5)
+pb_systemd_test(systemd_unit_security_can unit_with_dropin_security.sh ${_pb_sd}/panelbridge@.service
+                ${_pb_sd}/can.conf 1.6)
 # systemd-sysusers creates the user, its group and the dialout membership in a scratch root.
 pb_systemd_test(systemd_sysusers_creates_user sysusers.sh ${_pb_sd}/panelbridge.sysusers)
 # The udev rules, the sysusers file and the unit agree on one group, with 0660 nodes.

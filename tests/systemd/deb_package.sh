@@ -23,7 +23,8 @@ dpkg-deb -c "$deb" | awk '{ print $NF }' >"$tmp/contents"
 for f in ./usr/bin/panelbridge ./usr/lib/systemd/system/panelbridge@.service \
          ./usr/lib/sysusers.d/panelbridge.conf ./usr/lib/udev/rules.d/60-panelbridge.rules \
          ./usr/share/doc/panelbridge/systemd.md ./etc/panelbridge/example.yaml \
-         ./usr/share/panelbridge/examples/; do
+         ./usr/share/panelbridge/examples/ ./usr/share/panelbridge/systemd/web-save.conf \
+         ./usr/share/panelbridge/systemd/can.conf ./usr/share/panelbridge/systemd/hid-hotplug.conf; do
   grep -qx "$f" "$tmp/contents" || { cat "$tmp/contents"; fail "not in the package: $f"; }
 done
 grep -q '^\./usr/local/' "$tmp/contents" && fail "files under /usr/local in the package"

@@ -30,6 +30,25 @@ TEST(UdevRules, HidDevicesAreMatchedByTheirIdsAndSerial) {
       << r;
 }
 
+// The unit refuses AF_CAN and AF_NETLINK: the rules say which drop-ins this panel's instance
+// wants, for which devices, and how to install them; a panel without CAN or HID wants none.
+TEST(UdevRules, TheSystemdDropInsThePanelsDevicesWantAreNamed) {
+  auto r = rules_for(
+      "panel: cockpit\ndevices:\n"
+      "  yoke: { driver: hid, match: { vid: 0x068e, pid: 0x00f2 } }\n"
+      "  pedals: { driver: hid, match: { vid: 0x068e, pid: 0x00f3 } }\n"
+      "  bus: { driver: can, interface: can0, signals: [{ name: flaps, id: 0x120, start_bit: 0, length: 12 }] }\n");
+  EXPECT_NE(r.find("#   can.conf for bus (SocketCAN: without it the device stays offline)\n"), std::string::npos) << r;
+  EXPECT_NE(r.find("#   hid-hotplug.conf for yoke, pedals (found the moment it is plugged in"), std::string::npos) << r;
+  EXPECT_NE(r.find("#   install -D -m 644 /usr/share/panelbridge/systemd/can.conf "
+                   "/etc/systemd/system/panelbridge@cockpit.service.d/can.conf\n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("#   systemctl daemon-reload && systemctl restart panelbridge@cockpit\n"), std::string::npos) << r;
+  const auto plain = rules_for("panel: p\ndevices:\n  g: { driver: gpio, chip: gpiochip0, inputs: { gear: 17 } }\n");
+  EXPECT_EQ(plain.find("systemd"), std::string::npos) << plain;
+}
+
 TEST(UdevRules, SerialPortsByKernelNameOrByLink) {
   const std::string channels = ", channels: [ { name: rpm, unit: 1, table: holding, address: 0, type: u16 } ] }\n";
   auto r = rules_for("panel: p\ndevices:\n"
