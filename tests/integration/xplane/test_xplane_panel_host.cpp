@@ -57,6 +57,16 @@ class HostThread {
   int rc_ = -1;
 };
 
+// What to print when a wait fails on a busy machine: the daemon's view of the link and the
+// fake's (what it was asked for, how much it sent), so the next reader sees which side stopped.
+std::string diagnose(HostThread& host, const FakeXPlane& sim) {
+  std::string out = "daemon: " + host.status_line() + "\nfake X-Plane: " + std::to_string(sim.data_packets_sent()) +
+                    " data packets sent, subscriptions:";
+  for (const auto& [index, sub] : sim.subscriptions())
+    out += " [" + std::to_string(index) + "] " + sub.dataref + " @" + std::to_string(sub.freq) + " Hz";
+  return out;
+}
+
 double bus_value(daemon::PanelRuntime& rt, const std::string& name) { return rt.bus().get(*rt.names().find(name)); }
 double gauge(daemon::PanelRuntime& rt, const std::string& channel) {
   return static_cast<sim::SimDriver*>(rt.device("gauges"))->last_output(channel);
@@ -68,9 +78,10 @@ TEST(XPlanePanelHost, SimValueLandsOnTheBusAndTheGaugeIsWrittenCalibrated) {
   sim.set_value(kRpm, 1750.0f);
   Workdir w;
   HostThread host(w.write("p.yaml", panel_yaml(sim.port())));
-  ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == kSimDatarefs; }));
-  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return rt.status().sim_live; }); }));
-  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(120); }); }));
+  ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == kSimDatarefs; })) << diagnose(host, sim);
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return rt.status().sim_live; }); })) << diagnose(host, sim);
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(120); }); }))
+      << diagnose(host, sim);
   EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kAirspeed); }), 120.0);
   EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kRpm); }), 1750.0);
   EXPECT_EQ(host.on_loop([](auto& rt) { return gauge(rt, "servo.rpm"); }), rpm_us(1750));
@@ -148,14 +159,17 @@ TEST(XPlanePanelHost, ToggleAndEncoderFollowTheSimsValueAndDoNotEchoIt) {
   Workdir w;
   HostThread host(w.write("p.yaml", follow_yaml(sim.port())));
   const std::set<std::string> followed = {kLanding, "sim/cockpit/autopilot/heading_mag"};
-  ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == followed; })) << "both followed datarefs subscribed";
+  ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == followed; })) << "both followed datarefs subscribed\n"
+                                                                            << diagnose(host, sim);
   const auto heading = "sim/cockpit/autopilot/heading_mag";
   // The sim moves them: a click on the landing-light switch, the heading bug dragged to 270.
   const auto drefs_before = sim.drefs().size();
   sim.set_value(kLanding, 1.0f);
   sim.set_value(heading, 270.0f);
-  ASSERT_TRUE(wait_until([&] { return host.on_loop([&](auto& rt) { return bus_value(rt, heading) == 270.0; }); }));
-  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return bus_value(rt, kLanding) == 1.0; }); }));
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([&](auto& rt) { return bus_value(rt, heading) == 270.0; }); }))
+      << "bus: " << host.on_loop([&](auto& rt) { return bus_value(rt, heading); }) << "\n" << diagnose(host, sim);
+  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return bus_value(rt, kLanding) == 1.0; }); }))
+      << diagnose(host, sim);
   std::this_thread::sleep_for(200ms);
   EXPECT_EQ(sim.drefs().size(), drefs_before) << "a value that came from the sim is not sent back";
   // One press of the toggle flips from the sim's 1 to 0; one detent up counts from 270.
