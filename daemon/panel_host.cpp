@@ -80,6 +80,7 @@ int PanelHost::run() {
       return 1;
     }
   recorder_->keep_in_memory(false);
+  recorder_->set_error_handler([](const std::string& why) { log::warning(why); });
   Diagnostics diags;
   auto loaded = load(diags);
   runtime_ = std::move(loaded.runtime);

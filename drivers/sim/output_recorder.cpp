@@ -10,6 +10,7 @@ std::optional<std::string> OutputRecorder::open(const std::string& path, bool tr
   std::lock_guard lock(mutex_);
   if (file_) std::fclose(file_);
   file_ = std::fopen(path.c_str(), truncate ? "w" : "a");
+  path_ = path;
   active_ = keep_ || file_;
   if (!file_) return "cannot open record file " + path + ": " + std::strerror(errno);
   return std::nullopt;
@@ -48,10 +49,16 @@ std::string head(double t, const std::string& device, const std::string& channel
 
 void OutputRecorder::write_line(const std::string& line) {
   if (keep_) lines_.push_back(line);
-  if (file_) {
-    std::fputs(line.c_str(), file_);
-    std::fputc('\n', file_);
-  }
+  if (file_ && (std::fputs(line.c_str(), file_) == EOF || std::fputc('\n', file_) == EOF)) fail(errno);
+}
+
+void OutputRecorder::fail(int err) {
+  std::fclose(file_);  // what stdio still buffers cannot be written either
+  file_ = nullptr;
+  active_ = keep_;
+  if (on_error_)
+    on_error_("cannot write the record file " + path_ + ": " + std::strerror(err) +
+              "; recording stopped, the panel keeps running (free space there, or give --record another file)");
 }
 
 void OutputRecorder::record(double t, const std::string& device, const std::string& channel, double value) {
@@ -93,7 +100,7 @@ bool OutputRecorder::active() const { return active_.load(std::memory_order_rela
 
 void OutputRecorder::flush() {
   std::lock_guard lock(mutex_);
-  if (file_) std::fflush(file_);
+  if (file_ && std::fflush(file_) != 0) fail(errno);
 }
 
 std::vector<std::string> OutputRecorder::lines() const {

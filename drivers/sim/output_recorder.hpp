@@ -8,7 +8,9 @@
 // "deps":[...]}, every freshness change {"t","dataref":NAME,"freshness":"fresh"|"stale"|"unknown"},
 // and {"t","stop":BUDGET_S}, so tests/support/recording_check can check a whole run.
 // One recorder serves every sim device of a run and outlives reloads, so a run's file is one
-// continuous record.
+// continuous record. A write to the file that fails (a full disk, a vanished mount) ends the
+// file's recording at once and is reported once through the error handler; the run goes on
+// (a panel never stops for its log of writes).
 #include <cstdio>
 #include <atomic>
 #include <functional>
@@ -42,6 +44,13 @@ class OutputRecorder {
   // `fields` is a JSON object ("{...}", not empty); it is written with "t" first.
   void record_note(double t, const std::string& fields);
   void flush();
+  // Called once, with a sentence naming the file and the system's reason, when writing the file
+  // fails; the file is closed then and nothing more is written to it. On the recording
+  // thread, under the recorder's lock: the handler must not call the recorder.
+  void set_error_handler(std::function<void(const std::string&)> h) {
+    std::lock_guard lock(mutex_);
+    on_error_ = std::move(h);
+  }
   std::vector<Record> records() const;
   // Every line so far (writes, releases, notes) in order, as written to the file (kept in
   // memory like records()).
@@ -63,8 +72,11 @@ class OutputRecorder {
 
  private:
   void write_line(const std::string& line);  // to the file and the in-memory lines
+  void fail(int err);                         // the file cannot be written: close and report
   mutable std::mutex mutex_;
   std::FILE* file_ = nullptr;
+  std::string path_;
+  std::function<void(const std::string&)> on_error_;
   bool keep_ = true;
   // keep_ || file_, read without the lock on the write path: a panel that records nothing pays
   // for nothing (set under the lock, before recording starts, like the observer).

@@ -128,6 +128,22 @@ TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
   expect_guarantee(w.dir / "out.jsonl");
 }
 
+// Disk full for --record (/dev/full: every write fails with ENOSPC): said once, naming the file
+// and the reason, and the panel runs on and stops as usual.
+TEST(RunE2E, ARecordFileThatCannotBeWrittenIsSaidOnceAndTheRunGoesOn) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  Workdir w;
+  auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: sine, period: 1, min: 0, max: 3000 } } }", ""));
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--duration", "2.5", "--record", "/dev/full"});
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  const std::string err = p.err();
+  const std::string said = "cannot write the record file /dev/full: No space left on device; recording stopped";
+  const auto first = err.find(said);
+  ASSERT_NE(first, std::string::npos) << err;
+  EXPECT_EQ(err.find(said, first + 1), std::string::npos) << "said once\n" << err;
+  EXPECT_NE(err.find("stopping: --duration elapsed"), std::string::npos) << err;
+}
+
 TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   Workdir w;
   const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }";
