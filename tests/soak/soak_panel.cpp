@@ -43,9 +43,12 @@ namespace {
 constexpr long kWatchdogUsec = 4'000'000;
 constexpr double kWatchdogSeconds = kWatchdogUsec / 1e6;
 
+// Every fifth version of the panel file is broken: the daemon must keep the last good one.
+bool broken_version(int version) { return version % 5 == 4; }
+
 std::string panel_text(std::uint16_t xp_port, int mb_port, int version) {
-  // Every fifth version is broken (a tab in the indentation): the daemon keeps the last good one.
-  if (version % 5 == 4) return "panel: soak\ndevices:\n\tbroken: { driver: sim }\n";
+  // A tab in the indentation.
+  if (broken_version(version)) return "panel: soak\ndevices:\n\tbroken: { driver: sim }\n";
   const std::string slew = std::to_string(1500 + 500 * (version % 2));  // versions differ
   return "panel: soak\n"
          "sim:\n"
@@ -223,7 +226,7 @@ int main(int argc, char** argv) try {
       write_file(cfg, panel_text(xo.port, mb->port(), version));
       daemon.signal(SIGHUP);
       ++reloads;
-      if (version % 5 == 4) ++broken;
+      if (broken_version(version)) ++broken;
       next_reload += 10;
     }
     if (t >= next_xp) {

@@ -56,18 +56,19 @@ class ChildProcess {
     std::remove(err_path_.c_str());
   }
   void signal(int sig) { ::kill(pid_, sig); }
-  // Exit status, or -1 if it did not exit within the timeout (then it is killed).
+  // Exit status, or -1 if it did not exit within the timeout (then it is killed). Always looks
+  // once, so wait(0ms) asks whether it has exited by now.
   int wait(std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
     const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
+    for (;;) {
       int st = 0;
       if (waitpid(pid_, &st, WNOHANG) == pid_) {
         exited_ = true;
         return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
       }
+      if (std::chrono::steady_clock::now() >= until) return -1;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    return -1;
   }
   std::string out() const { return slurp(out_path_); }
   std::string err() const { return slurp(err_path_); }
