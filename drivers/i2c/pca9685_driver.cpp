@@ -8,6 +8,7 @@
 #include <bitset>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <thread>
 
@@ -118,14 +119,7 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
       return;
     }
     ready = false;
-    go_on_bus();
-    worker->run([t = transport, steps = init_steps, w = weak_from_this()](const I2cWorker::Report& report) {
-      std::string why;
-      const bool ok = run_steps(*t, steps, why);
-      report([w, ok, why] {
-        if (auto self = w.lock()) self->bus_done(ok, why, true);
-      });
-    });
+    put_on_bus(true, [steps = init_steps](I2cTransport& t, std::string& why) { return run_steps(t, steps, why); });
   }
 
   // On the worker: the init sequence, its oscillator wait included.
@@ -148,9 +142,20 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     return true;
   }
 
-  void go_on_bus() {
+  // Runs `work` (the init, or one transfer) on the worker with this device's transport; its
+  // outcome comes back to bus_done() on the loop. Until then the device is on the bus, and the
+  // work guard keeps the loop's run() from returning under it.
+  using BusWork = std::function<bool(I2cTransport&, std::string& why)>;
+  void put_on_bus(bool init, BusWork work) {
     on_bus = true;
     bus_work.emplace(loop->get_executor());
+    worker->run([t = transport, work = std::move(work), init, w = weak_from_this()](const I2cWorker::Report& report) {
+      std::string why;
+      const bool ok = work(*t, why);
+      report([w, ok, why, init] {
+        if (auto self = w.lock()) self->bus_done(ok, why, init);
+      });
+    });
   }
 
   // The worker's report of the init (`init`) or of a transfer, back on the loop.
@@ -224,13 +229,8 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     if (!ready || !transport || on_bus || stopped) return;  // kept in the image
     auto plan = take_changes();
     if (!plan) return;
-    go_on_bus();
-    worker->run([t = transport, plan = std::move(*plan), w = weak_from_this()](const I2cWorker::Report& report) {
-      std::string why;
-      const bool ok = t->write(plan.reg, plan.bytes, why);
-      report([w, ok, why] {
-        if (auto self = w.lock()) self->bus_done(ok, why, false);
-      });
+    put_on_bus(false, [plan = std::move(*plan)](I2cTransport& t, std::string& why) {
+      return t.write(plan.reg, plan.bytes, why);
     });
   }
 
