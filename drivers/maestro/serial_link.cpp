@@ -1,29 +1,22 @@
 #include "drivers/maestro/serial_link.hpp"
 #include "core/diag/plural.hpp"
 
-#include <fcntl.h>
-#include <termios.h>
-#include <unistd.h>
-
-#include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
-#include <cerrno>
-#include <cstring>
 #include <optional>
+
+#include "drivers/tty_stream.hpp"
 
 namespace pb::maestro {
 
 namespace asio = boost::asio;
 
 struct SerialLink::State : std::enable_shared_from_this<State> {
-  asio::io_context& loop;
   std::string port;
   Framing framing;
   std::chrono::milliseconds reply_timeout;
-  std::optional<asio::posix::stream_descriptor> stream;
+  drivers::TtyStream tty;
   asio::steady_timer reply_timer;
-  std::vector<std::uint8_t> outbox;  // bytes the tty did not take yet
-  bool write_waiting = false;
+  std::vector<std::uint8_t> commands;  // the bytes of one send() or query(), reused
   // The query in flight.
   std::optional<Reply> reply;
   std::vector<std::uint8_t> answer;
@@ -32,128 +25,52 @@ struct SerialLink::State : std::enable_shared_from_this<State> {
   Lost* on_lost = nullptr;
 
   State(asio::io_context& l, std::string p, Framing f, std::chrono::milliseconds t)
-      : loop(l), port(std::move(p)), framing(f), reply_timeout(t), reply_timer(l) {}
+      : port(p), framing(f), reply_timeout(t), tty(l, std::move(p)), reply_timer(l) {}
 
   bool open(std::string& what) {
-    const int fd = ::open(port.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) {
-      what = "port " + port + ": " + std::strerror(errno);
-      return false;
-    }
-    termios t{};
-    if (::tcgetattr(fd, &t) != 0) {
-      what = "port " + port + " is not a serial port: " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    // Raw bytes both ways: no echo, no line editing, no CR/LF translation, no flow control.
-    ::cfmakeraw(&t);
-    t.c_cflag |= CLOCAL | CREAD;
-    // VMIN 1: with O_NONBLOCK an empty tty then reads EAGAIN, and 0 only means hangup (with VMIN 0
-    // an empty read would return 0 as well, indistinguishable from a vanished device).
-    t.c_cc[VMIN] = 1;
-    t.c_cc[VTIME] = 0;
-    // The Maestro's USB command port ignores the baud rate; a UART adapter needs one: 115200 is
-    // within what the Maestro detects (0xAA baud detection or a fixed rate set in its settings).
-    ::cfsetispeed(&t, B115200);
-    ::cfsetospeed(&t, B115200);
-    if (::tcsetattr(fd, TCSANOW, &t) != 0) {
-      what = "port " + port + ": cannot set raw mode: " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    ::tcflush(fd, TCIOFLUSH);
-    stream.emplace(loop, fd);
-    outbox.clear();
-    arm_read();
+    if (!tty.open(what)) return false;
     what = "port " + port;
     return true;
   }
 
   void close() {
-    boost::system::error_code ignored;
+    tty.close();
+    forget_query();
+  }
+
+  void forget_query() {
     reply_timer.cancel();
-    if (stream) stream->close(ignored);
-    stream.reset();
-    outbox.clear();
-    write_waiting = false;
     reply.reset();
     answer.clear();
   }
 
-  void lost(const std::string& why) {
-    close();
-    if (on_lost && *on_lost) (*on_lost)("port " + port + ": " + why);
+  void lost(const std::string& why) {  // the tty has closed itself
+    forget_query();
+    if (on_lost && *on_lost) (*on_lost)(why);
   }
 
   void append(const Command& c) {
     switch (c.kind) {
-      case Command::Kind::target: append_set_target(outbox, framing, c.channel, c.value); break;
-      case Command::Kind::speed: append_set_speed(outbox, framing, c.channel, c.value); break;
-      case Command::Kind::acceleration: append_set_acceleration(outbox, framing, c.channel, c.value); break;
-      case Command::Kind::targets: append_set_multiple_targets(outbox, framing, c.channel, c.targets); break;
+      case Command::Kind::target: append_set_target(commands, framing, c.channel, c.value); break;
+      case Command::Kind::speed: append_set_speed(commands, framing, c.channel, c.value); break;
+      case Command::Kind::acceleration: append_set_acceleration(commands, framing, c.channel, c.value); break;
+      case Command::Kind::targets: append_set_multiple_targets(commands, framing, c.channel, c.targets); break;
     }
   }
 
-  // Writes as much of the outbox as the tty takes; waits for writability for the rest.
-  void drain() {
-    if (!stream || write_waiting) return;
-    while (!outbox.empty()) {
-      const ssize_t n = ::write(stream->native_handle(), outbox.data(), outbox.size());
-      if (n > 0) {
-        outbox.erase(outbox.begin(), outbox.begin() + n);
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        write_waiting = true;
-        stream->async_wait(asio::posix::descriptor_base::wait_write,
-                           [w = weak_from_this()](const boost::system::error_code& ec) {
-                             auto self = w.lock();
-                             if (!self || ec == asio::error::operation_aborted || !self->stream) return;
-                             self->write_waiting = false;
-                             if (ec) return self->lost("wait: " + ec.message());
-                             self->drain();
-                           });
-        return;
-      }
-      return lost(std::string("write: ") + (n < 0 ? std::strerror(errno) : "nothing written"));
-    }
+  void send(std::span<const Command> list) {
+    commands.clear();
+    for (const auto& c : list) append(c);
+    tty.write(commands);
   }
 
-  void arm_read() {
-    stream->async_wait(asio::posix::descriptor_base::wait_read, [w = weak_from_this()](const boost::system::error_code& ec) {
-      auto self = w.lock();
-      if (!self || ec == asio::error::operation_aborted || !self->stream) return;
-      if (ec) return self->lost("wait: " + ec.message());
-      self->on_readable();
-    });
-  }
-
-  void on_readable() {
-    std::uint8_t buf[256];
-    for (;;) {
-      const ssize_t n = ::read(stream->native_handle(), buf, sizeof buf);
-      if (n > 0) {
-        take(buf, static_cast<std::size_t>(n));
-        if (!stream) return;
-        continue;
-      }
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
-      // 0: hung up (the USB device went away); EIO: the same on some ttys, or a pty's master closed.
-      return lost(n == 0 ? "hung up (device gone)" : std::string("read: ") + std::strerror(errno));
-    }
-    arm_read();
-  }
-
-  void take(const std::uint8_t* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
+  void take(std::span<const std::uint8_t> bytes) {
+    for (std::uint8_t b : bytes) {
       if (!reply) {
         ++dropped;
         continue;
       }
-      answer.push_back(p[i]);
+      answer.push_back(b);
       if (answer.size() == expected) finish();
     }
   }
@@ -172,12 +89,13 @@ struct SerialLink::State : std::enable_shared_from_this<State> {
   }
 
   void query(const std::vector<std::uint8_t>& channels, Reply cb) {
-    if (!stream) return cb(std::nullopt, "port " + port + " is not open");
+    if (!tty.is_open()) return cb(std::nullopt, "port " + port + " is not open");
     if (reply) return cb(std::nullopt, "a query is still outstanding");
     // Bytes of an earlier answer that came too late must not be taken for this one.
-    ::tcflush(stream->native_handle(), TCIFLUSH);
-    for (auto c : channels) append_get_position(outbox, framing, c);
-    append_get_errors(outbox, framing);
+    tty.discard_input();
+    commands.clear();
+    for (auto c : channels) append_get_position(commands, framing, c);
+    append_get_errors(commands, framing);
     reply = std::move(cb);
     answer.clear();
     expected = 2 * (channels.size() + 1);
@@ -193,13 +111,20 @@ struct SerialLink::State : std::enable_shared_from_this<State> {
                            std::to_string(self->reply_timeout.count()) + " ms (got " + std::to_string(got) + " of " +
                            count_of(self->expected, "byte") + ")");
     });
-    drain();
+    tty.write(commands);
   }
 };
 
 SerialLink::SerialLink(asio::io_context& loop, std::string port, Framing framing, std::chrono::milliseconds reply_timeout)
     : state_(std::make_shared<State>(loop, std::move(port), framing, reply_timeout)) {
   state_->on_lost = &on_lost;
+  // Held while a reply runs: it may destroy this link.
+  state_->tty.on_bytes = [w = std::weak_ptr<State>(state_)](std::span<const std::uint8_t> b) {
+    if (auto s = w.lock()) s->take(b);
+  };
+  state_->tty.on_lost = [w = std::weak_ptr<State>(state_)](const std::string& why) {
+    if (auto s = w.lock()) s->lost(why);
+  };
 }
 
 SerialLink::~SerialLink() {
@@ -209,13 +134,10 @@ SerialLink::~SerialLink() {
 
 bool SerialLink::open(std::string& what) { return state_->open(what); }
 void SerialLink::close() { state_->close(); }
-bool SerialLink::is_open() const { return state_->stream.has_value(); }
+bool SerialLink::is_open() const { return state_->tty.is_open(); }
 std::uint64_t SerialLink::dropped() const { return state_->dropped; }
 
-void SerialLink::send(std::span<const Command> commands) {
-  for (const auto& c : commands) state_->append(c);
-  state_->drain();
-}
+void SerialLink::send(std::span<const Command> commands) { state_->send(commands); }
 
 void SerialLink::query(const std::vector<std::uint8_t>& channels, Reply reply) { state_->query(channels, std::move(reply)); }
 

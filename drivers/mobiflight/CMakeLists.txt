@@ -10,7 +10,7 @@ target_link_libraries(pb_mobiflight_settings PUBLIC pb_mobiflight_protocol pb_co
 
 # The driver family: the serial port and the handshake in the Asio loop.
 pb_driver_family(NAME mobiflight
-  SOURCES serial_port.cpp board_session.cpp session_pool.cpp mobiflight_driver.cpp board_probe.cpp
+  SOURCES board_session.cpp session_pool.cpp mobiflight_driver.cpp board_probe.cpp
   LIBS pb_mobiflight_settings)
 
 # The sim twin: a board in process, on a pty's master side, speaking the firmware's protocol

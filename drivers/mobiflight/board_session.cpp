@@ -27,7 +27,7 @@ constexpr std::size_t kMaxChunk = kMaxCommandBytes - 3;
 }  // namespace
 
 BoardSession::BoardSession(asio::io_context& loop, std::string port, SessionTiming timing)
-    : loop_(loop), port_(loop, std::move(port)), timing_(timing), reply_timer_(loop), keepalive_timer_(loop) {
+    : loop_(loop), port_(loop, std::move(port), {.exclusive = true, .hangup_on_close = true}), timing_(timing), reply_timer_(loop), keepalive_timer_(loop) {
   port_.on_bytes = [this](std::span<const std::uint8_t> b) { on_bytes(b); };
   port_.on_drained = [this] {
     if (listener_) listener_->on_drained();
@@ -54,7 +54,8 @@ bool BoardSession::open(std::string* why) {
   decoder_.reset();
   info_.reset();
   config_.reset();
-  if (!port_.open(why)) return false;
+  std::string unsaid;
+  if (!port_.open(why ? *why : unsaid)) return false;
   phase_ = Phase::booting;
   expect(Await::boot, timing_.boot_wait);
   return true;

@@ -33,7 +33,7 @@
 #include "drivers/mobiflight/cmd_messenger.hpp"
 #include "drivers/mobiflight/mobiflight_settings.hpp"
 #include "drivers/mobiflight/protocol.hpp"
-#include "drivers/mobiflight/serial_port.hpp"
+#include "drivers/tty_stream.hpp"
 
 namespace pb::mobiflight {
 
@@ -120,7 +120,10 @@ class BoardSession {
   std::string what() const;  // "board SN-... on PORT" for messages
 
   boost::asio::io_context& loop_;
-  SerialPort port_;
+  // The board's USB serial port. Opening raises DTR, which resets an Arduino Mega or Uno (its
+  // USB chip pulses RESET): the board boots and says so. Closing drops DTR (HUPCL), which does
+  // not reset it. The port is locked (flock): a second panelbridge or `devices` leaves it alone.
+  drivers::TtyStream port_;
   SessionTiming timing_;
   Decoder decoder_;
   boost::asio::steady_timer reply_timer_, keepalive_timer_;
