@@ -48,7 +48,9 @@ class SimMonitor final : public xplane::LinkListener {
     values_[slot] = value;
     state_[slot] = Freshness::fresh;
   }
-  void on_send_failing(bool failing, std::string_view why) override { reporter_.on_send_failing(failing, why); }
+  void on_send_failing(bool failing, std::string_view what, std::string_view advice) override {
+    reporter_.on_send_failing(failing, what, advice);
+  }
   void on_link_state(bool live, std::string_view why) override {
     reporter_.on_link_state(live, why, link_);
     if (!live)

@@ -42,10 +42,12 @@ void SimLinkReporter::on_link_state(bool live, std::string_view why, const xplan
   else log::warning("X-Plane link stale: " + std::string(why));
 }
 
-void SimLinkReporter::on_send_failing(bool failing, std::string_view why) {
-  if (failing) log::warning("X-Plane link: " + std::string(why));
-  else log::notice("X-Plane link: " + std::string(why));
-  send_failure_ = failing ? std::string(why.substr(0, why.find(';'))) : std::string();
+void SimLinkReporter::on_send_failing(bool failing, std::string_view what, std::string_view advice) {
+  std::string line = "X-Plane link: " + std::string(what);
+  if (!advice.empty()) line += "; " + std::string(advice);
+  if (failing) log::warning(line);
+  else log::notice(line);
+  send_failure_ = failing ? std::string(what) : std::string();
 }
 
 std::string SimLinkReporter::text() const {

@@ -20,11 +20,11 @@ class SimLinkReporter {
   void stop();
   // From LinkListener::on_link_state; `link` tells where the sim is.
   void on_link_state(bool live, std::string_view why, const xplane::XPlaneLink& link);
-  // From LinkListener::on_send_failing: logged (once per streak, as the link says it), and
-  // shown by text() until sending works again.
-  void on_send_failing(bool failing, std::string_view why);
-  // The link's state for a view; while sends fail, what fails (the first sentence of the
-  // link's words: "cannot send to X-Plane at H:P: REASON").
+  // From LinkListener::on_send_failing: logged with its advice (once per streak, as the link
+  // says it), and `what` shown by text() until sending works again.
+  void on_send_failing(bool failing, std::string_view what, std::string_view advice);
+  // The link's state for a view; while sends fail, what fails ("cannot send to X-Plane at
+  // H:P: REASON").
   std::string text() const;
   SimLinkWatch::State state() const { return watch_.state(); }
 

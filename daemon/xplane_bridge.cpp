@@ -105,6 +105,8 @@ void XPlaneBridge::on_resubscribed() {
   if (runtime_) runtime_->send_local_state();
 }
 
-void XPlaneBridge::on_send_failing(bool failing, std::string_view why) { reporter_.on_send_failing(failing, why); }
+void XPlaneBridge::on_send_failing(bool failing, std::string_view what, std::string_view advice) {
+  reporter_.on_send_failing(failing, what, advice);
+}
 
 }  // namespace pb::daemon

@@ -40,7 +40,7 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   void on_values_done() override;
   void on_link_state(bool live, std::string_view why) override;
   void on_resubscribed() override;
-  void on_send_failing(bool failing, std::string_view why) override;
+  void on_send_failing(bool failing, std::string_view what, std::string_view advice) override;
 
  private:
   xplane::XPlaneConfig config_;

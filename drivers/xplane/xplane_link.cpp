@@ -240,17 +240,18 @@ class XPlaneLink::Impl : public std::enable_shared_from_this<Impl> {
       if (!send_failing_) {
         send_failing_ = true;
         failed_since_ = c_.send_errors - 1;
-        listener_.on_send_failing(true, "cannot send to X-Plane at " + describe(*sim_) + ": " + ec.message() +
-                                            "; check sim: xplane: host and port in the panel file, and that this "
-                                            "machine has a network route to that address (values are sent again "
-                                            "when it has)");
+        listener_.on_send_failing(true, "cannot send to X-Plane at " + describe(*sim_) + ": " + ec.message(),
+                                  "check sim: xplane: host and port in the panel file, and that this machine has a "
+                                  "network route to that address (values are sent again when it has)");
       }
       return false;
     }
     if (send_failing_) {
       send_failing_ = false;
-      listener_.on_send_failing(false, "sending to X-Plane at " + describe(*sim_) + " again (" +
-                                           std::to_string(c_.send_errors - failed_since_) + " packets could not be sent)");
+      listener_.on_send_failing(false,
+                                "sending to X-Plane at " + describe(*sim_) + " again (" +
+                                    std::to_string(c_.send_errors - failed_since_) + " packets could not be sent)",
+                                {});
     }
     return true;
   }

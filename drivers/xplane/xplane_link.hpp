@@ -48,12 +48,14 @@ class LinkListener {
   // Every dataref was (re)subscribed at the sim: a new or restarted X-Plane, or a retry while
   // silent. The moment to send it the panel's own values (DREF goes out only on change).
   virtual void on_resubscribed() {}
-  // Sending to X-Plane began to fail (`failing`; `why` names the address, the system's reason
-  // and what to check; once per streak of failures, not per packet) or works again. Called from
-  // inside a send: the listener reports it and sends nothing itself.
-  virtual void on_send_failing(bool failing, std::string_view why) {
+  // Sending to X-Plane began to fail (`failing`, once per streak of failures, not per packet)
+  // or works again. `what` says it ("cannot send to X-Plane at H:P: REASON", or "sending to
+  // X-Plane at H:P again (N packets could not be sent)"); `advice`, while failing, what to check
+  // (empty otherwise). Called from inside a send: the listener reports it and sends nothing itself.
+  virtual void on_send_failing(bool failing, std::string_view what, std::string_view advice) {
     (void)failing;
-    (void)why;
+    (void)what;
+    (void)advice;
   }
 };
 
