@@ -111,7 +111,11 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
         stamp[b] = epoch;
         seeds[n_seeds++] = b;
       }
-  if (n_seeds > 1) std::sort(seeds, seeds + n_seeds);
+  // Often in order already: a sim packet's or an input batch's datarefs come in the order they
+  // were subscribed or bound, which is often the file's order of the blocks that read them. The
+  // check is one pass; the sort it saves was a fifth of this function in a 2,000-dataref X-Plane
+  // panel (bench_xplane_panel under callgrind: 194 -> 157 instructions per value, of 924).
+  if (n_seeds > 1 && !std::is_sorted(seeds, seeds + n_seeds)) std::sort(seeds, seeds + n_seeds);
 
   // Plain pointers: the byte stores below may alias anything, members would be reloaded.
   const detail::CommandSlot* cmd = t.command.data();
