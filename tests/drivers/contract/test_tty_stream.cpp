@@ -1,19 +1,17 @@
-// drivers/tty_stream: a real pty (openpty) stands for the USB serial device; the test holds
-// its master side, the stream opens the slave by name as it opens /dev/ttyACM0.
+// drivers/tty_stream against a real pty (tests/support/pty.hpp) standing for the USB serial device.
 #include "drivers/tty_stream.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <pty.h>
 #include <sys/file.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <stdexcept>
 #include <string>
 #include <thread>
 
+#include "support/pty.hpp"
 #include "support/run_loop.hpp"
 
 namespace pb::drivers {
@@ -21,32 +19,23 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Pty {
-  int master = -1;
-  std::string path;
-  Pty() {
-    int slave = -1;
-    char name[128];
-    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
-    ::close(slave);  // the stream opens it by name
-    path = name;
-    ::fcntl(master, F_SETFL, O_NONBLOCK);
-  }
-  ~Pty() {
-    if (master >= 0) ::close(master);
-  }
-  std::string read_all() const {
-    std::string out;
-    char buf[4096];
-    for (ssize_t n; (n = ::read(master, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-    return out;
-  }
-};
+using test::Pty;
 
 struct TtyStreamTest : ::testing::Test {
   boost::asio::io_context loop;
   Pty pty;
   bool until(const std::function<bool()>& done) { return test::run_loop_until(loop, done, 5s, 5ms); }
+  // Writes numbered lines until the tty takes no more (the master reads nothing meanwhile):
+  // the last ones wait in the stream's outbox. Returns every byte written.
+  static std::string fill(TtyStream& tty) {
+    std::string sent;
+    for (int i = 0; tty.queued() == 0 && i < 100000; ++i) {
+      const std::string line = std::to_string(i) + ",";
+      sent += line;
+      tty.write(line);
+    }
+    return sent;
+  }
 };
 
 TEST_F(TtyStreamTest, BytesGoOutAndComeInRaw) {
@@ -122,8 +111,7 @@ TEST_F(TtyStreamTest, ADeviceThatGoesAwayIsLostOnceAndClosed) {
     ++lost;
     said = w;
   };
-  ::close(pty.master);  // the USB device unplugged: the slave reads EIO or 0
-  pty.master = -1;
+  pty.hang_up();
   ASSERT_TRUE(until([&] { return lost > 0; }));
   loop.restart();
   loop.run_for(50ms);
@@ -143,12 +131,7 @@ TEST_F(TtyStreamTest, WhatAFullTtyCannotTakeWaitsAndGoesInOrder) {
   ASSERT_TRUE(tty.open(why)) << why;
   int drained = 0;
   tty.on_drained = [&] { ++drained; };
-  std::string sent;
-  for (int i = 0; tty.queued() == 0 && i < 100000; ++i) {
-    const std::string line = std::to_string(i) + ",";
-    sent += line;
-    tty.write(line);
-  }
+  std::string sent = fill(tty);
   ASSERT_GT(tty.queued(), 0u) << "the pty never filled";
   for (int i = 0; i < 50; ++i) tty.write("x");  // behind the full tty, in order
   sent += std::string(50, 'x');
@@ -167,12 +150,8 @@ TEST_F(TtyStreamTest, CloseGivesQueuedBytesTheirTimeToLeave) {
   TtyStream tty(loop, pty.path);
   std::string why;
   ASSERT_TRUE(tty.open(why)) << why;
-  std::string sent;
-  for (int i = 0; tty.queued() == 0 && i < 100000; ++i) {
-    sent += "park,";
-    tty.write("park,");
-  }
-  ASSERT_GT(tty.queued(), 0u);
+  const std::string sent = fill(tty);  // the park values, the last of them still queued
+  ASSERT_GT(tty.queued(), 0u) << "the pty never filled";
   // The device reads while close() waits: close takes what is queued to the tty.
   std::string got;
   std::thread reader([&] {

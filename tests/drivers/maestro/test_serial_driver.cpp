@@ -4,7 +4,6 @@
 // so nothing here is faked.
 #include <fcntl.h>
 #include <poll.h>
-#include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -17,6 +16,7 @@
 #include <variant>
 
 #include "drivers/maestro/maestro_driver.hpp"
+#include "support/pty.hpp"
 #include "support/run_loop.hpp"
 
 namespace pb::maestro {
@@ -38,24 +38,7 @@ struct Recorder : drivers::DriverEvents {
 };
 
 // The Maestro's side of the port.
-struct Pty {
-  int master = -1;
-  std::string path;
-  Pty() {
-    int slave = -1;
-    char name[128];
-    if (::openpty(&master, &slave, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
-    ::close(slave);  // the driver opens it by name
-    path = name;
-    ::fcntl(master, F_SETFL, O_NONBLOCK);
-  }
-  ~Pty() {
-    if (master >= 0) ::close(master);
-  }
-  void hang_up() {
-    ::close(master);
-    master = -1;
-  }
+struct Pty : test::Pty {
   void answer(const Bytes& b) const { ASSERT_EQ(::write(master, b.data(), b.size()), ssize_t(b.size())); }
 };
 
