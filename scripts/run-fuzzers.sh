@@ -19,6 +19,8 @@ SEEDS=(
   "panel_loader $root/tests/config/fixtures"
   "datarefs_txt $root/tests/config/fixtures/datarefs"
   "web_console $root/tests/fuzz/seeds/web_console"
+  "hid_descriptor $root/tests/fuzz/seeds/hid_descriptor"
+  "mobiflight_lines $root/tests/fuzz/seeds/mobiflight_lines"
 )
 # The targets of issue 17 share 90 s of CI time; FUZZ_SECONDS (scripts/fuzz-long.sh style runs)
 # caps them too.
