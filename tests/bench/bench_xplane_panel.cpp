@@ -11,17 +11,28 @@
 //   - latency per output write: from the fake's stamp just before send_to() of packet k (every
 //     value in packet k is k) to the sim driver's write of the output whose value is k (the
 //     recorder's timestamp, taken in SimDriver::write). Includes the loopback, the loop thread's
-//     wake-up, draining the frame's other packets, and one propagation. Every output write of
-//     the window is a sample.
-// Two passes: without a recorder (CPU as in a real panel, whose outputs go to hardware), then
-// with an in-memory recorder (the latency stamps; its push_back cost is in that pass's CPU).
+//     wake-up, the packets of the frame ahead of packet k, and packet k's own propagation.
+//     Every output write of the window is a sample; those of a frame's first packet (nothing
+//     ahead of it) are also reported alone.
+//   - the loop thread's involuntary context switches in the window (was it preempted?), and the
+//     steal time of the VM's CPUs (did the host take them?).
+// Three passes: without a recorder (CPU as in a real panel, whose outputs go to hardware), then
+// with an in-memory recorder (the latency stamps; its push_back cost is in that pass's CPU),
+// then the baseline: the same fake and traffic to a bare blocking socket that only stamps each
+// packet's arrival, the machine's floor for loopback and a thread's wake-up.
 //
 //   build/bin/bench_xplane_panel [--datarefs 2000] [--rate 60] [--seconds 10] [--fifo 0|1]
 // Targets: <= 5 % of one core, p99 <= 200 us.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <pthread.h>
+#include <sys/socket.h>
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
@@ -40,7 +51,7 @@
 #include "daemon/panel_runtime.hpp"
 #include "daemon/xplane_bridge.hpp"
 #include "drivers/sim/output_recorder.hpp"
-#include <atomic>
+#include "drivers/xplane/xplane_wire.hpp"
 #include "fake_xplane.hpp"
 
 namespace {
@@ -85,9 +96,107 @@ std::string panel_yaml(int n, std::uint16_t port, double rate) {
 struct Result {
   double wall = 0, cpu = 0;
   std::uint64_t packets = 0, values = 0, writes = 0, dropped = 0;
-  std::vector<std::int64_t> latency_ns;
+  std::vector<std::int64_t> latency_ns;        // every output write
+  std::vector<std::int64_t> first_packet_ns;   // writes of a frame's first packet only
+  std::uint64_t preempted = 0;                 // the loop thread's involuntary context switches
+  double steal_s = 0;                          // CPU time the hypervisor took from this VM's CPUs
   bool ok = false;
 };
+
+// A packet starts a frame when it was sent more than a millisecond after the one before it (the
+// fake sends a frame's packets back to back, frames 16.7 ms apart at 60 Hz).
+bool starts_frame(const pb::xplane::testing::FakeXPlane& sim, std::uint64_t k) {
+  return k == 0 || sim.send_time(k) - sim.send_time(k - 1) > 1'000'000;
+}
+
+// nonvoluntary_ctxt_switches of one thread of this process (/proc/self/task/TID/status).
+std::uint64_t involuntary_switches(pid_t tid) {
+  std::ifstream f("/proc/self/task/" + std::to_string(tid) + "/status");
+  std::string key;
+  std::uint64_t n = 0;
+  while (f >> key) {
+    if (key == "nonvoluntary_ctxt_switches:") {
+      f >> n;
+      return n;
+    }
+    f.ignore(4096, '\n');
+  }
+  return 0;
+}
+
+// Steal time of all CPUs so far, in seconds (/proc/stat's first line, 8th value, in USER_HZ).
+double steal_seconds() {
+  std::ifstream f("/proc/stat");
+  std::string cpu;
+  std::uint64_t v[8] = {};
+  f >> cpu;
+  for (auto& x : v) f >> x;
+  return static_cast<double>(v[7]) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// The machine's floor for the same traffic: the same fake at the same rate sending to a bare
+// blocking UDP socket on its own thread, which does nothing but stamp each packet's arrival
+// (send -> recv returned). No Asio, no parse beyond the first pair, no daemon.
+struct Baseline {
+  std::vector<std::int64_t> all_ns, first_packet_ns;
+  std::uint64_t packets = 0;
+};
+
+Baseline run_bare(int datarefs, double rate, double seconds) {
+  Baseline b;
+  pb::xplane::testing::FakeOptions fo;
+  fo.frame_hz = rate;
+  fo.sequence_values = true;
+  pb::xplane::testing::FakeXPlane sim(fo);
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(sim.port());
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  // Requests are paced and the missing ones sent again, as the daemon's request pacer does: 2,000
+  // back to back overflow the fake's receive buffer and loopback drops the rest.
+  const auto warm_end = Clock::now() + std::chrono::seconds(30);
+  for (auto subs = sim.subscriptions(); subs.size() < static_cast<std::size_t>(datarefs) && Clock::now() < warm_end;
+       subs = sim.subscriptions()) {
+    for (int i = 0; i < datarefs; ++i) {
+      if (subs.count(i)) continue;
+      auto req = pb::xplane::wire::encode_rref_request(static_cast<std::int32_t>(rate), i,
+                                                       "sim/bench/value[" + std::to_string(i) + "]");
+      if (req) sendto(fd, req->data(), req->size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      if (i % 50 == 49) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (sim.subscriptions().size() != static_cast<std::size_t>(datarefs))
+    std::fprintf(stderr, "baseline: only %zu of %d subscriptions reached the fake sim\n", sim.subscriptions().size(),
+                 datarefs);
+  timeval tv{0, 200'000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::vector<std::pair<std::uint64_t, std::int64_t>> got;  // packet, arrival
+  got.reserve(static_cast<std::size_t>(rate * (datarefs / 183 + 1) * (seconds + 2)) + 64);
+  const auto warm = Clock::now() + std::chrono::seconds(1);
+  const auto end = warm + std::chrono::duration<double>(seconds);
+  std::uint8_t buf[2048];
+  while (Clock::now() < end) {
+    const ssize_t n = recv(fd, buf, sizeof buf, 0);
+    const auto at = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+    pb::xplane::wire::RrefResponse r;
+    if (n <= 0 || pb::xplane::wire::RrefResponse::parse({buf, static_cast<std::size_t>(n)}, r) !=
+                      pb::xplane::wire::Reject::none || r.size() == 0)
+      continue;
+    if (Clock::now() >= warm && got.size() < got.capacity())
+      got.emplace_back(static_cast<std::uint64_t>(std::llround(r[0].value)), at);
+  }
+  close(fd);
+  for (const auto& [k, at] : got) {
+    const std::int64_t sent = sim.send_time(k);
+    if (sent <= 0) continue;
+    b.all_ns.push_back(at - sent);
+    if (starts_frame(sim, k)) b.first_packet_ns.push_back(at - sent);
+  }
+  b.packets = got.size();
+  return b;
+}
 
 Result run_once(int datarefs, double rate, double seconds, bool fifo, bool record) {
   Result res;
@@ -143,7 +252,11 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   bridge.attach(*rt);
 
   auto work = boost::asio::make_work_guard(io);
-  std::thread loop([&] { io.run(); });
+  std::atomic<pid_t> loop_tid{0};
+  std::thread loop([&] {
+    loop_tid = static_cast<pid_t>(syscall(SYS_gettid));
+    io.run();
+  });
   if (fifo) {
     sched_param sp{};
     sp.sched_priority = 10;
@@ -169,10 +282,14 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   const std::uint64_t values0 = on_loop([&] { return bridge.link().counters().values_in; });
   const std::uint64_t writes0 = on_loop(writes);
   stamping = true;
+  const std::uint64_t preempted0 = involuntary_switches(loop_tid);
+  const double steal0 = steal_seconds();
   const double cpu0 = thread_cpu_seconds(loop.native_handle());
   const auto t0 = Clock::now();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   const double cpu1 = thread_cpu_seconds(loop.native_handle());
+  res.preempted = involuntary_switches(loop_tid) - preempted0;
+  res.steal_s = steal_seconds() - steal0;
   res.wall = std::chrono::duration<double>(Clock::now() - t0).count();
   res.cpu = cpu1 - cpu0;
   res.packets = sim.data_packets_sent() - packets0;
@@ -203,7 +320,9 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
       if (k < 0) continue;
       const std::int64_t sent = sim.send_time(static_cast<std::uint64_t>(k));
       if (sent <= 0) continue;
-      res.latency_ns.push_back(epoch_ns + static_cast<std::int64_t>(r.t * 1e9) - sent);
+      const std::int64_t ns = epoch_ns + static_cast<std::int64_t>(r.t * 1e9) - sent;
+      res.latency_ns.push_back(ns);
+      if (starts_frame(sim, static_cast<std::uint64_t>(k))) res.first_packet_ns.push_back(ns);
     }
   }
   res.ok = subscribed;
@@ -229,6 +348,7 @@ int main(int argc, char** argv) {
   }
   Result plain = run_once(datarefs, rate, seconds, fifo, false);
   Result rec = run_once(datarefs, rate, seconds, fifo, true);
+  Baseline bare = run_bare(datarefs, rate, seconds);
   if (!plain.ok || !rec.ok) return 1;
   auto pct = [](const Result& r) { return 100.0 * r.cpu / r.wall; };
   auto per_s = [](std::uint64_t n, const Result& r) { return static_cast<double>(n) / r.wall; };
@@ -248,15 +368,22 @@ int main(int argc, char** argv) {
   std::printf("| loop CPU per value, ns                  | %11.1f | %10.1f |         |\n",
               plain.values ? 1e9 * plain.cpu / static_cast<double>(plain.values) : 0.0,
               rec.values ? 1e9 * rec.cpu / static_cast<double>(rec.values) : 0.0);
-  const std::size_t n = rec.latency_ns.size();
-  std::printf("| send -> output write p50, us            |             | %10.1f |         |\n",
-              percentile_us(rec.latency_ns, 0.50));
-  std::printf("| send -> output write p99, us            |             | %10.1f | <= 200  |\n",
-              percentile_us(rec.latency_ns, 0.99));
-  std::printf("| send -> output write max, us            |             | %10.1f |         |\n",
-              percentile_us(rec.latency_ns, 1.0));
-  std::printf("| latency samples (output writes)         |             | %10zu |         |\n", n);
+  std::printf("| loop thread preempted, switches/s       |             | %10.1f |         |\n",
+              per_s(rec.preempted, rec));
+  std::printf("| CPU stolen by the hypervisor, ms/s      |             | %10.1f |         |\n",
+              1e3 * rec.steal_s / rec.wall);
   std::printf("| dropped packets/pairs (all classes)     | %11llu | %10llu | 0       |\n",
               static_cast<unsigned long long>(plain.dropped), static_cast<unsigned long long>(rec.dropped));
+  // Latency, beside the machine's floor for the same packets in the same run (see run_bare).
+  std::printf("\n| latency, us                                        |    p50 |    p99 |    max | samples |\n");
+  std::printf("|----------------------------------------------------|--------|--------|--------|---------|\n");
+  auto row = [](const char* what, std::vector<std::int64_t>& v, const char* goal) {
+    std::printf("| %-50s | %6.0f | %6.0f | %6.0f | %7zu |%s\n", what, percentile_us(v, 0.50), percentile_us(v, 0.99),
+                percentile_us(v, 1.0), v.size(), goal);
+  };
+  row("send -> output write, every write", rec.latency_ns, " p99 goal 200");
+  row("send -> output write, a frame's first packet", rec.first_packet_ns, "");
+  row("baseline: send -> bare recv, every packet", bare.all_ns, "");
+  row("baseline: send -> bare recv, a frame's first packet", bare.first_packet_ns, "");
   return 0;
 }
