@@ -24,3 +24,6 @@ add_dependencies(test_sim_link_visible panelbridge)
 pb_test(NAME test_reload_resources SOURCES test_reload_resources.cpp LIBS pb_fake_xplane pb_modbus_test_support LABELS integration TIMEOUT 300)
 target_include_directories(test_reload_resources PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_dependencies(test_reload_resources panelbridge)
+# The X-Plane fast path allocates nothing (issue 16): socket read to device write.
+pb_test(NAME test_xplane_no_allocation SOURCES test_xplane_no_allocation.cpp LIBS pb_daemon pb_fake_xplane
+        LABELS integration TIMEOUT 120)
