@@ -1,36 +1,9 @@
 // The evaluation path allocates nothing (architecture: values on every change, at bus rate).
 // Counts calls of the global operator new while evaluate_all / evaluate_changed run; its own
 // executable, since it replaces operator new for the whole program.
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "obj8_test_util.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// g++ 12 cannot see that this new and these deletes are a pair (both malloc/free) once they
-// are inlined into gtest's code, and warns -Wmismatched-new-delete; the pairing is right.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow forms too (std::stable_sort's temporary buffer uses them): every form that can
-// reach the free() below must come from the malloc() above, or a sanitizer sees a mismatch.
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/count_allocations.hpp"
 
 namespace pb::obj8::test {
 namespace {
@@ -50,8 +23,7 @@ TEST(Obj8NoAllocation, EvaluateAllAndChangedAllocateNothing) {
   std::vector<DatarefId> all(s.names.size());
   for (DatarefId i = 0; i < all.size(); ++i) all[i] = i;
 
-  g_allocations = 0;
-  g_counting = true;
+  pb::test::allocations::start();
   std::size_t reported = 0;
   for (int round = 0; round < 50; ++round) {
     for (auto& x : v) x += 0.1;
@@ -65,8 +37,8 @@ TEST(Obj8NoAllocation, EvaluateAllAndChangedAllocateNothing) {
     (void)ev.rotation_about(3, {0, 0, 1});
     (void)ev.visible(5);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const long allocated = pb::test::allocations::stop();
+  EXPECT_EQ(allocated, 0);
   EXPECT_GT(reported, 0u) << "the loop did change something";
 }
 

@@ -4,34 +4,8 @@
 // since it replaces operator new for the whole program.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "runtime_fixture.hpp"
-
-namespace {
-thread_local bool t_counting = false;
-thread_local long t_allocations = 0;
-}  // namespace
-
-// g++ 12 cannot see that this new and these deletes are a pair (both malloc/free) once they
-// are inlined into gtest's code, and warns -Wmismatched-new-delete; the pairing is right.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (t_counting) ++t_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (t_counting) ++t_allocations;
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/count_allocations.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -77,11 +51,10 @@ TEST_F(Fixture, ABatchThroughTheWholePanelAllocatesNothing) {
   };
   for (int r = 0; r < 20; ++r) turn(r);  // warm up: every vector at its working size
   const auto writes_before = rt->device("gauges")->counters().writes_out;
-  t_allocations = 0;
-  t_counting = true;
+  pb::test::allocations::start();
   for (int r = 20; r < 520; ++r) turn(r);
-  t_counting = false;
-  EXPECT_EQ(t_allocations, 0) << "allocations on the fast path over 500 turns";
+  const long allocated = pb::test::allocations::stop();
+  EXPECT_EQ(allocated, 0) << "allocations on the fast path over 500 turns";
   EXPECT_GT(rt->device("gauges")->counters().writes_out, writes_before + 500 * n / 2) << "the path ran";
 }
 

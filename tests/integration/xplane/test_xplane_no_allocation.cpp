@@ -7,39 +7,15 @@
 
 #include <boost/asio/io_context.hpp>
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <string>
 
 #include "daemon/panel_runtime.hpp"
 #include "daemon/xplane_bridge.hpp"
 #include "drivers/sim/output_recorder.hpp"
 #include "fake_xplane.hpp"
-
-namespace {
-thread_local bool t_counting = false;
-thread_local long t_allocations = 0;
-}  // namespace
-
-// g++ 12 cannot see that this new and these deletes are a pair (both malloc/free) once they
-// are inlined into gtest's code, and warns -Wmismatched-new-delete; the pairing is right.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (t_counting) ++t_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (t_counting) ++t_allocations;
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/count_allocations.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -104,12 +80,11 @@ TEST(XPlaneNoAllocation, PacketsFromTheSocketToTheDeviceWriteAllocateNothing) {
 
   const auto values_before = bridge.link().counters().values_in;
   const auto writes_before = writes();
-  t_allocations = 0;
-  t_counting = true;
+  pb::test::allocations::start();
   for (int i = 0; i < 200; ++i) loop.run_for(10ms);  // about 200 frames, 400 packets
-  t_counting = false;
+  const long allocated = pb::test::allocations::stop();
   const auto values = bridge.link().counters().values_in - values_before;
-  EXPECT_EQ(t_allocations, 0) << "allocations on the X-Plane fast path over " << values << " values";
+  EXPECT_EQ(allocated, 0) << "allocations on the X-Plane fast path over " << values << " values";
   EXPECT_GT(values, 100u * n) << "the packets arrived";
   EXPECT_GT(writes() - writes_before, 100u * n) << "the needles were written";
 
