@@ -8,22 +8,30 @@
 //   sparse  32 inputs at 100 Hz each, every sample its own wake-up (phases spread over the
 //           period): CPU per wake-up, the cost of the loop around the work;
 //   idle    nothing changes: the loop should sleep.
+// Beside them, two baselines of what a wake-up costs this machine with no daemon work: the
+// same timer loop with no sample, and the loop woken through a pipe by another thread at the
+// same rate (a real device's hidraw node, CAN socket or tty wakes the loop that way).
 // CPU is CLOCK_THREAD_CPUTIME_ID, the injection included.
 // usage: bench_runtime [seconds=5] [rate_hz=1000] [channels=256]
 //        bench_runtime --count [rounds=2000] [channels=256]   (for callgrind: no timers, no
 //        sleeping; `rounds` full batches, then rounds*8 single-sample wake-ups, each a poll of
 //        the loop; instruction counts per sample are then exact and repeatable:
 //        valgrind --tool=callgrind --toggle-collect='*inject*' build/bin/bench_runtime --count)
+#include <fcntl.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "daemon/panel_runtime.hpp"
@@ -118,6 +126,55 @@ std::pair<double, double> drive(Panel& p, double period, double seconds, const s
   return {wall, thread_cpu() - cpu0};
 }
 
+// The loop woken through a file descriptor instead of a timer, as a real device wakes it (a
+// hidraw node, a CAN socket, a serial port): another thread writes one byte into a pipe every
+// `period`; the loop waits for it readable, reads it, waits again. No sample, no timer on the
+// loop. Returns {wakes, loop thread cpu seconds}.
+std::pair<long long, double> drive_fd(boost::asio::io_context& loop, double period, double seconds) {
+  int fds[2];
+  if (::pipe2(fds, O_NONBLOCK | O_CLOEXEC) != 0) return {0, 0};
+  boost::asio::posix::stream_descriptor rd(loop, fds[0]);
+  long long wakes = 0;
+  std::function<void()> wait = [&] {
+    rd.async_wait(boost::asio::posix::descriptor_base::wait_read, [&](const boost::system::error_code& ec) {
+      if (ec) return;
+      char buf[64];
+      while (::read(fds[0], buf, sizeof buf) > 0) {
+      }
+      ++wakes;
+      wait();
+    });
+  };
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    const long step = static_cast<long>(period * 1e9);
+    while (!stop.load(std::memory_order_relaxed)) {
+      next.tv_nsec += step;
+      while (next.tv_nsec >= 1'000'000'000) {
+        next.tv_nsec -= 1'000'000'000;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+      const char b = 1;
+      (void)!::write(fds[1], &b, 1);
+    }
+  });
+  loop.restart();
+  const double cpu0 = thread_cpu();
+  wait();
+  loop.run_for(std::chrono::milliseconds(static_cast<int>(seconds * 1000)));
+  const double cpu = thread_cpu() - cpu0;
+  stop = true;
+  writer.join();
+  rd.close();
+  ::close(fds[1]);
+  loop.restart();
+  loop.poll();  // the cancelled wait
+  return {wakes, cpu};
+}
+
 }  // namespace
 
 // The same two loads without timers, for instruction counts.
@@ -195,6 +252,9 @@ int main(int argc, char** argv) {
   long long bare_wakes = 0;
   const auto [bwall, bcpu] = drive(sparse, 1.0 / (32 * 100.0), seconds, [&] { ++bare_wakes; });
   (void)bwall;
+  // The same rate of wake-ups through a descriptor, as real devices wake the loop.
+  const auto [fd_wakes, fd_cpu] = drive_fd(sparse.loop, 1.0 / (32 * 100.0), seconds);
+  const double per_fd = fd_wakes > 0 ? fd_cpu / static_cast<double>(fd_wakes) * 1e9 : 0.0;
   const double per_wake = wakes > 0 ? scpu / static_cast<double>(wakes) * 1e9 : 0.0;
   const double per_bare = bare_wakes > 0 ? bcpu / static_cast<double>(bare_wakes) * 1e9 : 0.0;
 
@@ -213,6 +273,8 @@ int main(int argc, char** argv) {
   std::printf("| CPU per wake-up, 32 x 100 Hz | %.0f ns (%lld wake-ups) | |\n", per_wake, wakes);
   std::printf("| baseline: the same timer loop, no sample | %.0f ns (%lld wake-ups) | |\n", per_bare, bare_wakes);
   std::printf("| the daemon's share of a wake-up (the two above) | %.0f ns | <= 1000 ns |\n", per_wake - per_bare);
+  std::printf("| baseline: the loop woken through a pipe (as a device fd wakes it), no timer, no sample | %.0f ns (%lld wake-ups) | |\n",
+              per_fd, fd_wakes);
   std::printf("| CPU, idle | %.4f %% of one core | ~0 |\n", idle.second / idle.first * 100);
   (void)swall;
   full.rt->stop();
