@@ -22,6 +22,9 @@
 // packet's arrival, the machine's floor for loopback and a thread's wake-up.
 //
 //   build/bin/bench_xplane_panel [--datarefs 2000] [--rate 60] [--seconds 10] [--fifo 0|1]
+//                                [--changing-every M]
+// --changing-every M: only every M-th dataref changes (the others stay 0), as in a real sim's
+// frame, where most datarefs hold still; the default 1 changes all of them every frame.
 // Targets: <= 5 % of one core, p99 <= 200 us.
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -198,11 +201,12 @@ Baseline run_bare(int datarefs, double rate, double seconds) {
   return b;
 }
 
-Result run_once(int datarefs, double rate, double seconds, bool fifo, bool record) {
+Result run_once(int datarefs, double rate, double seconds, bool fifo, bool record, int every) {
   Result res;
   pb::xplane::testing::FakeOptions fo;
   fo.frame_hz = rate;
   fo.sequence_values = true;
+  fo.sequence_every = every;
   fo.fifo_priority = fifo ? 10 : 0;
   pb::xplane::testing::FakeXPlane sim(fo);
 
@@ -336,26 +340,31 @@ int main(int argc, char** argv) {
   double rate = 60;
   double seconds = 10;
   bool fifo = false;
+  int every = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--datarefs")) datarefs = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--fifo")) fifo = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--changing-every")) every = std::max(1, std::atoi(argv[i + 1]));
     else {
-      std::fprintf(stderr, "usage: %s [--datarefs N] [--rate HZ] [--seconds S] [--fifo 0|1]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--datarefs N] [--rate HZ] [--seconds S] [--fifo 0|1] [--changing-every M]\n",
+                   argv[0]);
       return 2;
     }
   }
-  Result plain = run_once(datarefs, rate, seconds, fifo, false);
-  Result rec = run_once(datarefs, rate, seconds, fifo, true);
+  Result plain = run_once(datarefs, rate, seconds, fifo, false, every);
+  Result rec = run_once(datarefs, rate, seconds, fifo, true, every);
   Baseline bare = run_bare(datarefs, rate, seconds);
   if (!plain.ok || !rec.ok) return 1;
   auto pct = [](const Result& r) { return 100.0 * r.cpu / r.wall; };
   auto per_s = [](std::uint64_t n, const Result& r) { return static_cast<double>(n) / r.wall; };
   std::printf("bench_xplane_panel: %d datarefs -> %d animations -> %d sim outputs at %.0f Hz, %.1f s per pass, "
-              "loop thread %s, %u CPUs online\n",
+              "loop thread %s, %u CPUs online; %s\n",
               datarefs, datarefs, datarefs, rate, seconds, fifo ? "SCHED_FIFO" : "SCHED_OTHER",
-              std::thread::hardware_concurrency());
+              std::thread::hardware_concurrency(),
+              every == 1 ? "every dataref changes every frame"
+                         : ("one dataref in " + std::to_string(every) + " changes every frame").c_str());
   std::printf("| metric                                  | no recorder | recorder   | target  |\n");
   std::printf("|-----------------------------------------|-------------|------------|---------|\n");
   std::printf("| packets/s sent by the fake              | %11.0f | %10.0f |         |\n", per_s(plain.packets, plain),

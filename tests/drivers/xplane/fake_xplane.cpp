@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <boost/asio/io_context.hpp>
@@ -209,7 +210,7 @@ class FakeXPlane::Impl {
       std::span<wire::RrefPair> chunk(pairs_.data() + at, n);
       const std::uint64_t k = packets_sent_.load();
       if (opt_.sequence_values)
-        for (auto& p : chunk) p.value = static_cast<float>(k);
+        for (auto& p : chunk) p.value = p.index % std::max(1, opt_.sequence_every) == 0 ? static_cast<float>(k) : 0.0f;
       const wire::Bytes bytes = wire::encode_rref_response(chunk);
       if (send_times_)
         send_times_[k % kSendTimes].store(

@@ -33,6 +33,9 @@ struct FakeOptions {
   // Bench mode: every value in the k-th data packet is k, and the send time of packet k is kept
   // (send_time(k)), so a receiver can measure latency per packet.
   bool sequence_values = false;
+  // With sequence_values: only the subscriptions whose index is a multiple of this carry k; the
+  // others stay 0, as most of a real sim's datarefs do from one frame to the next.
+  int sequence_every = 1;
   // Bench: run the fake's thread SCHED_FIFO at this priority (0: normal scheduling), so a busy
   // machine delays its sends less. Ignored if the system refuses.
   int fifo_priority = 0;
