@@ -76,16 +76,20 @@ TEST(XPlaneNoAllocation, PacketsFromTheSocketToTheDeviceWriteAllocateNothing) {
   while ((sim.subscriptions().size() < std::size_t{n} || writes() < 20u * n) && Clock::now() < warm_end)
     loop.run_for(10ms);
   ASSERT_EQ(sim.subscriptions().size(), std::size_t{n}) << "the subscriptions did not reach the fake X-Plane";
-  for (int i = 0; i < 50; ++i) loop.run_for(10ms);
+  for (int i = 0; i < 50; ++i) loop.run_for(10ms);  // and half a second more
 
   const auto values_before = bridge.link().counters().values_in;
   const auto writes_before = writes();
+  // 200 frames (400 packets, 40,000 values), however slowly a loaded machine delivers them.
+  const std::uint64_t wanted = 200u * n;
+  const auto count_end = Clock::now() + 60s;
   pb::test::allocations::start();
-  for (int i = 0; i < 200; ++i) loop.run_for(10ms);  // about 200 frames, 400 packets
+  while (bridge.link().counters().values_in - values_before < wanted && Clock::now() < count_end)
+    loop.run_for(10ms);
   const long allocated = pb::test::allocations::stop();
   const auto values = bridge.link().counters().values_in - values_before;
   EXPECT_EQ(allocated, 0) << "allocations on the X-Plane fast path over " << values << " values";
-  EXPECT_GT(values, 100u * n) << "the packets arrived";
+  EXPECT_GE(values, wanted) << "the packets arrived";
   EXPECT_GT(writes() - writes_before, 100u * n) << "the needles were written";
 
   rt->stop();
