@@ -89,6 +89,7 @@ struct Counters {
   std::uint64_t errors = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t dropped = 0;  // malformed or foreign input that was discarded
+  std::uint64_t reads = 0;    // HID and sim: wake-ups that read the device (read_every_ms lowers them)
 };
 
 class DriverEvents {

@@ -10,6 +10,8 @@ panel: c172-throttle
 devices:
   quadrant:                  # the throttle lever and the landing-light switch
     driver: sim
+    # read_every_ms: 10        # on a real 1 kHz USB throttle (driver: hid): its reports read in
+                               # bursts, a tenth of the wake-ups, at most 10 ms later
     channels:
       axis.Z:   { generate: sine, period: 4, min: 0, max: 1023 }
       button.3: { generate: square, period: 6 }

@@ -18,6 +18,7 @@
 #include "drivers/hid/report_decoder.hpp"
 #include "drivers/hid/report_encoder.hpp"
 #include "drivers/hid/udev_monitor.hpp"
+#include "core/io/read_pacer.hpp"
 
 namespace pb::hid {
 
@@ -115,6 +116,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     events = &e;
     running = true;
     timer.emplace(l);
+    pace_timer.emplace(l);
     stream.emplace(l);
     std::weak_ptr<Impl> weak = weak_from_this();
     monitor = std::make_unique<UdevMonitor>(l, [weak](const std::string& action, const std::string& node) {
@@ -170,6 +172,8 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     }
     decoder->set_wanted(wanted);
     stream->assign(fd);
+    ++opened;
+    pacer = ReadPacer(std::chrono::duration<double>(settings.read_every).count());
     current_path = found->path;
     if (ever_online) ++counters.reconnects;
     ever_online = true;
@@ -231,15 +235,25 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
                        });
   }
 
+  void on_readable(const boost::system::error_code& ec) {
+    if (!running || !stream->is_open()) return;
+    if (ec) return go_offline("read from " + current_path + " failed: " + ec.message());
+    // read_every_ms: a stream that paused for less than the interval and resumed waits for the
+    // rest of it; anything else is read now.
+    const double t = seconds_now();
+    const double at = pacer.drain_at(t);
+    if (at > t) return drain_later(at - t);
+    drain();
+  }
+
   // Every report waiting, one read() each (hidraw gives one report per read), up to a bound so
   // other handlers get their turn. hidraw keeps 63 unread reports per reader and drops newer
   // ones while full: a wakeup that found that many (the loop was busy while the device sent a
   // storm) may have lost the newest, so the device is asked for its current reports once they
   // are all read (GET_REPORT, as at open); a lever that stopped inside the storm would
   // otherwise read where its 63rd report left it until it moves again.
-  void on_readable(const boost::system::error_code& ec) {
-    if (!running || !stream->is_open()) return;
-    if (ec) return go_offline("read from " + current_path + " failed: " + ec.message());
+  void drain() {
+    ++counters.reads;
     std::size_t got = 0;
     bool drained = false;
     for (int k = 0; k < kMaxReportsPerWakeup; ++k) {
@@ -256,7 +270,28 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
       if (!running || !stream->is_open()) return;
     }
     if (drained && got >= kHidrawKept) read_current_reports();
+    // read_every_ms: a device that sent something is likely streaming, so it is read again an
+    // interval from now without waiting on its descriptor (one wake-up per interval, not two);
+    // a drain that found nothing goes back to waiting, so a quiet device costs no wake-ups.
+    if (got > 0 && pacer.interval() > 0) {
+      pacer.drained(seconds_now());
+      return drain_later(pacer.interval());
+    }
     read();
+  }
+
+  void drain_later(double seconds) {
+    pace_timer->expires_after(std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(seconds)));
+    pace_timer->async_wait([weak = weak_from_this(), opened = opened](const boost::system::error_code& ec) {
+      auto self = weak.lock();
+      // `opened`: a wait armed for a node that was closed since must not read its successor.
+      if (!self || ec || !self->running || self->opened != opened || !self->stream->is_open()) return;
+      self->drain();
+    });
+  }
+
+  static double seconds_now() {
+    return std::chrono::duration<double>(drivers::Clock::now().time_since_epoch()).count();
   }
 
   void take_report(std::span<const std::uint8_t> bytes, drivers::Clock::time_point t) {
@@ -303,6 +338,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   }
 
   void close_stream() {
+    if (pace_timer) pace_timer->cancel();
     if (stream && stream->is_open()) {
       boost::system::error_code ignored;
       stream->cancel(ignored);
@@ -393,6 +429,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   // need the loop alive when destroyed, which the contract guarantees (drivers die first).
   std::optional<boost::asio::posix::stream_descriptor> stream;
   std::optional<boost::asio::steady_timer> timer;
+  std::optional<boost::asio::steady_timer> pace_timer;  // read_every_ms: the next drain
   std::unique_ptr<UdevMonitor> monitor;
   std::array<std::uint8_t, 16385> buffer{};  // the largest report hidraw delivers, plus its id
   static constexpr std::size_t kHidrawKept = 63;      // HIDRAW_BUFFER_SIZE 64, one slot always free
@@ -403,6 +440,8 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   bool announced = false;
   bool running = false;
   bool ever_online = false;
+  ReadPacer pacer{0};
+  std::uint64_t opened = 0;                 // nodes opened so far (a pacing wait names its node)
   bool said_no_get_report = false;          // GET_REPORT refused: logged once per driver
   std::set<std::uint8_t> report_short;      // report ids already said to be short
   std::uint64_t short_reports = 0;

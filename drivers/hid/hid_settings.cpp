@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "config/read_every_setting.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 
@@ -62,6 +63,7 @@ const config::KeyTable& hid_keys() {
           {.name = "match", .type = KeyType::table, .doc = "which device: { vid, pid, serial, usage_page, usage, interface, path }",
            .required = true, .sub = &match_keys()},
           config::kReconnectKey,
+          config::kReadEveryKey,
       }};
   return t;
 }
@@ -99,6 +101,7 @@ std::optional<HidSettings> parse_hid_settings(config::MapReader& r) {
     if (!m.valid()) return std::nullopt;
   }
   config::read_reconnect_ms(r, s.reconnect_initial, s.reconnect_max);
+  s.read_every = config::read_every_ms(r);
   r.finish();
   if (r.diags().error_count() != errors_before) return std::nullopt;
   return s;

@@ -13,6 +13,7 @@
 //         interface: 0         # USB interface number
 //         path: /dev/hidraw3   # one node (unstable across replugs: prefer ids)
 //       reconnect_ms: [250, 5000]   # first and longest retry delay while offline
+//       read_every_ms: 10           # a streaming device read at most every 10 ms (default 0)
 //
 // When several devices match, the first by hidraw path is used.
 #include <chrono>
@@ -42,6 +43,7 @@ struct HidSettings {
   HidMatch match;
   std::chrono::milliseconds reconnect_initial{250};
   std::chrono::milliseconds reconnect_max{5000};
+  std::chrono::milliseconds read_every{0};  // 0: each report as it comes
 };
 
 // The keys of a `driver: hid` device (config/key_table.hpp).

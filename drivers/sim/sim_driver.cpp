@@ -37,7 +37,10 @@ std::optional<std::vector<ReplayLine>> read_replay(const std::string& path, std:
 }
 
 SimDriver::SimDriver(std::string name, SimSettings settings, SimContext context)
-    : name_(std::move(name)), settings_(std::move(settings)), context_(std::move(context)) {
+    : name_(std::move(name)),
+      settings_(std::move(settings)),
+      context_(std::move(context)),
+      pacer_(std::chrono::duration<double>(settings_.read_every).count()) {
   if (settings_.replay) {
     std::string why;
     if (auto lines = read_replay(*settings_.replay, &why)) replay_ = std::move(*lines);
@@ -235,8 +238,24 @@ void SimDriver::emit(Input& in, double value, double t) {
 
 void SimDriver::tick() {
   const double t = now();
+  ++counters_.reads;
+  // read_every_ms, as a paced HID read: the samples the device took since the last wake-up,
+  // each its own batch at its own time, then the present. At most as many as hidraw keeps
+  // unread (a faster device read this seldom loses the oldest, as a real one does).
+  if (pacer_.interval() > 0 && sampled_) {
+    int n = 0;
+    for (auto d = next_due(last_sample_); d && *d < t && n < kMaxCatchUp; d = next_due(*d), ++n) sample(*d);
+  }
+  sample(t);
+  if (pacer_.interval() > 0) pacer_.drained(t);
+  arm();
+}
+
+void SimDriver::sample(double t) {
+  sampled_ = true;
+  last_sample_ = t;
   update_dropout(t);
-  batching_ = true;  // one tick, one batch: every channel it changed, with one time stamp
+  batching_ = true;  // one sample, one batch: every channel it changed, with one time stamp
   for (auto& in : inputs_)
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
@@ -249,12 +268,9 @@ void SimDriver::tick() {
       if (in.name == line.channel) emit(in, line.value, t);
   }
   deliver_batch();
-  arm();
 }
 
-void SimDriver::arm() {
-  if (!timer_) return;
-  const double t = now();
+std::optional<double> SimDriver::next_due(double t) const {
   std::optional<double> next;
   auto consider = [&](std::optional<double> c) {
     if (c && (!next || *c < *next)) next = c;
@@ -268,9 +284,17 @@ void SimDriver::arm() {
     // While noise is injected the value changes at the device rate.
     if (f.kind == FaultKind::noise && t >= f.at && t < f.at + f.duration) consider(t + 1.0 / settings_.rate_hz);
   }
+  return next;
+}
+
+void SimDriver::arm() {
+  if (!timer_) return;
+  const auto next = next_due(now());
   if (!next) return;
+  // read_every_ms: a change inside the interval after the last wake-up waits for its end.
+  const double wake = pacer_.drain_at(*next);
   timer_->expires_at(context_.epoch +
-                     std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(*next)));
+                     std::chrono::duration_cast<drivers::Clock::duration>(std::chrono::duration<double>(wake)));
   timer_->async_wait([this, alive = alive_](const boost::system::error_code& ec) {
     if (!ec && *alive) tick();
   });

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "drivers/driver.hpp"
 #include "drivers/sim/output_recorder.hpp"
 #include "drivers/sim/sim_settings.hpp"
+#include "core/io/read_pacer.hpp"
 
 namespace pb::sim {
 
@@ -86,7 +88,9 @@ class SimDriver final : public drivers::Driver {
     bool pending = false;  // written while offline: recorded when the device is back
   };
   double now() const;
-  void tick();
+  void tick();                                   // the timer's wake-up: sample(), then arm()
+  void sample(double t);                         // the device's state at run time t, one batch
+  std::optional<double> next_due(double t) const;  // the next moment after t anything changes
   void arm();
   void emit(Input& in, double value, double t);
   void deliver(drivers::ChannelId id, double value, drivers::Clock::time_point when);
@@ -115,6 +119,10 @@ class SimDriver final : public drivers::Driver {
   bool batching_ = false;
   std::vector<drivers::Sample> batch_;  // reserved for every input at start(): no allocation
   drivers::Clock::time_point batch_time_{};
+  ReadPacer pacer_{0};      // read_every_ms (the HID key's twin)
+  bool sampled_ = false;    // sample() has run: catching up starts from last_sample_
+  double last_sample_ = 0;
+  static constexpr int kMaxCatchUp = 63;  // what hidraw keeps unread
 };
 
 }  // namespace pb::sim

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "config/read_every_setting.hpp"
+
 namespace pb::sim {
 
 namespace {
@@ -116,6 +118,7 @@ const config::KeyTable& sim_keys() {
       .keys = {
           {.name = "rate_hz", .type = KeyType::number, .doc = "generator sample rate", .min = 0.1, .max = 10000.0,
            .default_text = "100"},
+          config::kReadEveryKey,
           {.name = "channels", .type = KeyType::table_map, .doc = "input channels: CHANNEL: { generate: ..., ... }",
            .sub = &generator_keys()},
           {.name = "outputs", .type = KeyType::custom, .doc = "declared output channels; absent: any name is accepted",
@@ -136,6 +139,7 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
   const auto errors = diags.error_count();
   SimSettings s;
   if (auto v = device.number("rate_hz")) s.rate_hz = *v;
+  s.read_every = config::read_every_ms(device);
   if (device.has("channels")) {
     auto ch = device.node("channels");
     if (!ch.IsMap()) {

@@ -75,7 +75,7 @@ TEST(ChannelBinding, UnknownDriverSuggests) {
 TEST(ChannelBinding, UnknownKeyInASimDeviceSuggests) {
   EXPECT_EQ(check_lines("panel: t\ndevices:\n  q:\n    driver: sim\n    chanels: {}\n"),
             Lines{"p.yaml:5:5: error: devices.q: unknown key 'chanels' (did you mean 'channels'?); valid keys: "
-                  "channels, driver, faults, outputs, rate_hz, record or replay"});
+                  "channels, driver, faults, outputs, rate_hz, read_every_ms, record or replay"});
 }
 
 TEST(ChannelBinding, UnknownKeyInASimChannelSuggests) {

@@ -304,6 +304,60 @@ TEST(HidDriverInKernel, AReportStormPastHidrawsBufferEndsOnTheDevicesState) {
   drv.stop();
 }
 
+// read_every_ms: a lever streaming a report every 2 ms, read every 50 ms. The reports that came
+// meanwhile wait in hidraw and are drained in one wake-up, each still its own batch, in order,
+// none lost; then a button pressed after a quiet spell is read in a read of its own.
+TEST(HidDriverInKernel, ReadEveryDrainsAStreamOncePerIntervalEachReportItsOwnBatch) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-PACED");
+  dev.set_state(joystick_report(0, 0x88, 0, 0));
+  boost::asio::io_context loop;
+  Recorder rec;
+  auto settings = leonardo("PB-PACED");
+  settings.read_every = 50ms;
+  HidDriver drv("quadrant", settings);
+  auto x = id(drv.bind_input("axis.X.raw"));
+  auto b1 = id(drv.bind_input("button.1"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online && rec.last(x).has_value(); }));
+  const auto reads_before = drv.counters().reads;
+  const std::size_t batches_before = rec.batches.size();
+  constexpr std::uint16_t kReports = 150;
+  const auto began = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point ended;
+  std::thread lever([&] {
+    for (std::uint16_t k = 1; k <= kReports; ++k) {
+      dev.input(joystick_report(0, 0x88, k, 0));
+      std::this_thread::sleep_for(2ms);
+    }
+    ended = std::chrono::steady_clock::now();
+  });
+  const bool all = run_until(loop, [&] { return rec.last(x) == double(kReports); });
+  lever.join();
+  ASSERT_TRUE(all) << "the lever read " << rec.last(x).value_or(-1);
+  // Every report, in order, one batch each (a stall of the VM past 63 reports would drop the
+  // oldest as hidraw does; 2 ms apart that needs a 126 ms stall between two 50 ms reads).
+  std::vector<double> seen;
+  for (const auto& smp : rec.samples)
+    if (smp.channel == x && smp.value > 0) seen.push_back(smp.value);
+  ASSERT_EQ(seen.size(), std::size_t(kReports));
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], double(i + 1));
+  EXPECT_EQ(rec.batches.size() - batches_before, std::size_t(kReports));
+  // Reads are at least 50 ms apart while the stream flows (a pause in the sender costs one
+  // more, read at once when the stream resumes): a slow VM lengthens the stream and the bound.
+  const auto reads = drv.counters().reads - reads_before;
+  const auto intervals = std::uint64_t((ended - began) / 50ms);
+  EXPECT_LE(reads, 2 * intervals + 2) << reads << " reads for " << kReports << " reports in "
+                                      << std::chrono::duration<double>(ended - began).count() << " s";
+  EXPECT_LT(reads, std::uint64_t(kReports));
+  // Quiet for longer than the interval, then one press: read at once, in a read of its own.
+  run_until(loop, [] { return false; }, 1s);
+  const auto quiet_reads = drv.counters().reads;
+  dev.input(joystick_report(0x01, 0x88, kReports, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(b1) == 1.0; }));
+  EXPECT_EQ(drv.counters().reads, quiet_reads + 1);
+  drv.stop();
+}
+
 // A device that refuses GET_REPORT is read from its first report, and the log says so once.
 TEST(HidDriverInKernel, ADeviceRefusingGetReportIsReadFromItsFirstReportAndSaysSoOnce) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-NOGET");

@@ -34,6 +34,25 @@ TEST(HidSettings, PathAloneIsEnough) {
   EXPECT_EQ(p.settings->reconnect_initial.count(), 250);
 }
 
+TEST(HidSettings, ReadEveryMsIsReadAndDefaultsToEachReportAsItComes) {
+  auto p = parse("match: { vid: 0x068e }\nread_every_ms: 10\n");
+  ASSERT_TRUE(p.settings) << p.messages;
+  EXPECT_EQ(p.settings->read_every.count(), 10);
+  auto d = parse("match: { vid: 0x068e }\n");
+  ASSERT_TRUE(d.settings) << d.messages;
+  EXPECT_EQ(d.settings->read_every.count(), 0);
+}
+
+// Past 50 ms a 1 kHz device overflows hidraw's 63 kept reports: refused, at its line and
+// column, with the valid range.
+TEST(HidSettings, ReadEveryMsPastFiftyIsRefusedWithTheValidRange) {
+  auto p = parse("match: { vid: 0x068e }\nread_every_ms: 100\n");
+  EXPECT_FALSE(p.settings);
+  EXPECT_NE(p.messages.find("panel.yaml:2:16"), std::string::npos) << p.messages;
+  EXPECT_NE(p.messages.find("devices.stick.read_every_ms: 100 is out of range; valid: from 0 to 50"), std::string::npos)
+      << p.messages;
+}
+
 TEST(HidSettings, MissingMatchIsAnError) {
   auto p = parse("driver: hid\n");
   EXPECT_FALSE(p.settings);

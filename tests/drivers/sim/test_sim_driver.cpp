@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <span>
+#include <vector>
 
 #include "drivers/sim/sim_driver.hpp"
 
@@ -236,6 +238,87 @@ TEST_F(SimFixture, EveryInputReportsItsStateAgainAfterADropout) {
   EXPECT_EQ(of(got, x), (std::vector<double>{7, 7}));
   EXPECT_EQ(of(got, r), (std::vector<double>{1, 2}));  // 2 was replayed while away: reported on return
   EXPECT_EQ(events.stale, 2);
+}
+
+// read_every_ms (the HID key's twin): what each batch held, when it arrived, and how many
+// reads the driver had made by then.
+struct PacedEvents : drivers::DriverEvents {
+  struct Batch {
+    std::vector<drivers::Sample> samples;
+    drivers::Clock::time_point stamp, arrived;
+    std::uint64_t reads = 0;
+  };
+  const SimDriver* driver = nullptr;
+  std::vector<Batch> batches;
+  void on_sample(ChannelId c, double v, drivers::Clock::time_point t) override {
+    on_samples(std::vector<drivers::Sample>{{c, v}}, t);
+  }
+  void on_samples(std::span<const drivers::Sample> s, drivers::Clock::time_point t) override {
+    batches.push_back({{s.begin(), s.end()}, t, drivers::Clock::now(), driver->counters().reads});
+  }
+  void on_stale(ChannelId) override {}
+  void on_state(DeviceState, std::string_view) override {}
+};
+
+// A ramp sampled at 200 Hz, read every 50 ms: about ten samples a read, each still its own
+// batch, stamped with its own time and holding the ramp's value at that time.
+TEST_F(SimFixture, ReadEveryDrainsAStreamOncePerIntervalEachSampleItsOwnBatchAtItsOwnTime) {
+  for (const auto every : {50ms, 0ms}) {
+    SCOPED_TRACE("read_every_ms " + std::to_string(every.count()));
+    auto s = with_input("axis.X", GeneratorKind::ramp);
+    s.inputs["axis.X"].period = 100;  // value = t / 100: every sample differs
+    s.rate_hz = 200;
+    s.read_every = every;
+    SimContext c{drivers::Clock::now(), nullptr};
+    SimDriver d("quadrant", s, c);
+    d.bind_input("axis.X");
+    PacedEvents ev;
+    ev.driver = &d;
+    boost::asio::io_context l;
+    d.start(l, ev);
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (ev.batches.size() < 60 && std::chrono::steady_clock::now() < end) l.run_for(10ms);
+    d.stop();
+    ASSERT_GE(ev.batches.size(), 60u);
+    for (std::size_t i = 0; i < ev.batches.size(); ++i) {
+      const auto& b = ev.batches[i];
+      ASSERT_EQ(b.samples.size(), 1u);
+      const double t = std::chrono::duration<double>(b.stamp - c.epoch).count();
+      EXPECT_NEAR(b.samples[0].value, t / 100, 1e-9) << "batch " << i;  // the ramp at its stamp
+      if (i > 0) {
+        EXPECT_GT(b.stamp, ev.batches[i - 1].stamp);
+      }
+      EXPECT_GE(b.arrived, b.stamp);
+    }
+    const auto reads = ev.batches.back().reads;
+    if (every > 0ms) {  // a loaded machine only makes the reads fewer
+      EXPECT_LE(reads * 3, ev.batches.size()) << reads << " reads for " << ev.batches.size() << " samples";
+    } else {
+      EXPECT_EQ(reads, ev.batches.size());  // each sample read as it comes
+    }
+  }
+}
+
+// Two changes 10 ms apart, read every 50 ms: the first after a quiet spell is read at once
+// (a read of its own); the second, inside the interval, waits for its end and keeps its time.
+TEST_F(SimFixture, ReadEveryReadsAChangeAfterAQuietSpellAtOnceAndHoldsOneInsideTheInterval) {
+  auto s = with_input("button.1", GeneratorKind::steps);
+  s.inputs["button.1"].steps = {{0.0, 0}, {0.30, 1}, {0.31, 2}};
+  s.read_every = 50ms;
+  SimDriver d("switches", s, ctx);
+  d.bind_input("button.1");
+  PacedEvents ev;
+  ev.driver = &d;
+  d.start(loop, ev);
+  ASSERT_TRUE(spin_until([&] { return !ev.batches.empty() && ev.batches.back().samples[0].value == 2; }));
+  d.stop();
+  ASSERT_EQ(ev.batches.size(), 3u);  // 0 at start, then 1, then 2
+  const auto& one = ev.batches[1];
+  const auto& two = ev.batches[2];
+  EXPECT_LT(one.reads, two.reads);  // not held back to be read with the second
+  EXPECT_GE(one.stamp - ctx.epoch, 300ms);
+  EXPECT_NEAR(std::chrono::duration<double>(two.stamp - ctx.epoch).count(), 0.31, 1e-6);  // its own time
+  EXPECT_GE(two.arrived - one.stamp, 50ms - 1us);  // read an interval after the first read
 }
 
 }  // namespace
