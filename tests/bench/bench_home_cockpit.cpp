@@ -16,7 +16,9 @@
 // nothing, as the HID driver does. Measured: the loop thread's CPU (CLOCK_THREAD_CPUTIME_ID) over the run, as % of one core,
 // and what it handled. Release build:
 //   cmake -S . -B build-rel -G Ninja -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel --target bench_home_cockpit
-//   build-rel/bin/bench_home_cockpit [seconds=20]
+//   build-rel/bin/bench_home_cockpit [seconds=20] [read_every_ms=0]
+// read_every_ms: the quadrant's key of that name (its reports drained every N ms, as a HID
+// device so set is): the quadrant's reads per second are printed beside the CPU.
 // Goal: <= 0.3 % of one core.
 #include <pthread.h>
 #include <time.h>
@@ -56,12 +58,12 @@ std::string value_ref(int i) { return "sim/bench/needle[" + n(i) + "]"; }
 std::string part_ref(int j, int k) { return "sim/bench/part[" + n(j * kConditions + k) + "]"; }
 float needle_value(int i, double t) { return 100.0f + 50.0f * static_cast<float>(std::sin(t / (10.0 + i))); }
 
-std::string panel_yaml(std::uint16_t port) {
+std::string panel_yaml(std::uint16_t port, int read_every_ms) {
   std::string y = "panel: home-cockpit\n"
                   "sim:\n"
                   "  xplane: { host: 127.0.0.1, port: " + n(port) + ", rate_hz: 30, stale_after: 5 }\n"
                   "devices:\n"
-                  "  quadrant:\n    driver: sim\n    rate_hz: 1000\n    channels:\n";
+                  "  quadrant:\n    driver: sim\n    rate_hz: 1000\n    read_every_ms: " + n(read_every_ms) + "\n    channels:\n";
   for (int i = 0; i < 4; ++i)
     y += "      axis." + n(i) + ": { generate: sine, period: 20, phase: 0." + n(2 * i) + ", min: 0, max: 1023, rate_hz: 1000, resolution: 1 }\n";
   for (int i = 0; i < 16; ++i) y += "      button." + n(i + 1) + ": { generate: square, period: " + n(3 + i) + " }\n";
@@ -106,6 +108,7 @@ std::string panel_yaml(std::uint16_t port) {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
+  const int read_every_ms = argc > 2 ? std::atoi(argv[2]) : 0;
   pb::xplane::testing::FakeOptions fo;
   fo.frame_hz = 30;
   pb::xplane::testing::FakeXPlane sim(fo);
@@ -113,7 +116,7 @@ int main(int argc, char** argv) {
   for (int j = 0; j < kLamps; ++j)
     for (int k = 0; k < kConditions; ++k) sim.set_value(part_ref(j, k), 1.0f);
   pb::Diagnostics diags;
-  auto panel = pb::config::load_panel_text(panel_yaml(sim.port()), "home-cockpit.yaml", diags);
+  auto panel = pb::config::load_panel_text(panel_yaml(sim.port(), read_every_ms), "home-cockpit.yaml", diags);
   bool invalid = false;
   auto xcfg = panel ? pb::daemon::parse_sim_section(*panel, diags, &invalid) : std::nullopt;
   if (!panel || !xcfg) {
@@ -152,9 +155,9 @@ int main(int argc, char** argv) {
     std::uint64_t samples = 0, writes = 0;
     for (const char* d : {"quadrant", "knobs", "switches"}) samples += rt->device(d)->counters().samples_in;
     writes = rt->device("gauges")->counters().writes_out;
-    return std::make_tuple(samples, writes, bridge.link().counters().values_in);
+    return std::make_tuple(samples, writes, bridge.link().counters().values_in, rt->device("quadrant")->counters().reads);
   };
-  const auto [s0, w0, v0] = on_loop(counters);
+  const auto [s0, w0, v0, r0] = on_loop(counters);
   const double cpu0 = thread_cpu_seconds(loop.native_handle());
   const auto t0 = Clock::now();
   // In flight: the needles' values move (X-Plane sends them at 30 Hz whether they move or not).
@@ -165,7 +168,7 @@ int main(int argc, char** argv) {
   }
   const double cpu = thread_cpu_seconds(loop.native_handle()) - cpu0;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const auto [s1, w1, v1] = on_loop(counters);
+  const auto [s1, w1, v1, r1] = on_loop(counters);
   on_loop([&] {
     rt->stop();
     bridge.stop();
@@ -175,11 +178,12 @@ int main(int argc, char** argv) {
   loop.join();
 
   std::printf("bench_home_cockpit: 40 inputs (4 levers sampled at 1 kHz, 16 buttons, 2 encoders, 16 switches), "
-              "20 outputs, %zu sim datarefs at 30 Hz, %.1f s\n", datarefs, wall);
+              "20 outputs, %zu sim datarefs at 30 Hz, quadrant read_every_ms %d, %.1f s\n", datarefs, read_every_ms, wall);
   std::printf("| measure | value | goal |\n|---|---|---|\n");
   std::printf("| input samples delivered | %.0f /s | |\n", static_cast<double>(s1 - s0) / wall);
   std::printf("| sim values received | %.0f /s | |\n", static_cast<double>(v1 - v0) / wall);
   std::printf("| output writes | %.0f /s | |\n", static_cast<double>(w1 - w0) / wall);
+  std::printf("| quadrant reads (loop wake-ups) | %.0f /s | |\n", static_cast<double>(r1 - r0) / wall);
   std::printf("| loop thread CPU | %.3f %% of one core | <= 0.3 %% |\n", 100.0 * cpu / wall);
   return 0;
 }
