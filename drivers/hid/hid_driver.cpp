@@ -239,10 +239,12 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     if (!running || !stream->is_open()) return;
     if (ec) return go_offline("read from " + current_path + " failed: " + ec.message());
     // read_every_ms: a stream that paused for less than the interval and resumed waits for the
-    // rest of it; anything else is read now.
-    const double t = seconds_now();
-    const double at = pacer.drain_at(t);
-    if (at > t) return drain_later(at - t);
+    // rest of it; anything else is read now. Without the key, no clock read here.
+    if (pacer.interval() > 0) {
+      const double t = seconds_now();
+      const double at = pacer.drain_at(t);
+      if (at > t) return drain_later(at - t);
+    }
     drain();
   }
 
