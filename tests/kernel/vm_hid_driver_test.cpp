@@ -358,6 +358,53 @@ TEST(HidDriverInKernel, ReadEveryDrainsAStreamOncePerIntervalEachReportItsOwnBat
   drv.stop();
 }
 
+// read_every_ms across an unplug: the device vanishes while a paced read is pending, comes
+// back, and its next stream is read in order and still paced (a wait armed for the old node
+// reads nothing of the new one).
+TEST(HidDriverInKernel, ReadEveryUnplugWhilePacedThenReplugReadsTheNewStreamInOrder) {
+  UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-PACEPLUG");
+  dev.set_state(joystick_report(0, 0x88, 0, 0));
+  boost::asio::io_context loop;
+  Recorder rec;
+  auto settings = leonardo("PB-PACEPLUG");
+  settings.read_every = 50ms;
+  HidDriver drv("quadrant", settings);
+  auto x = id(drv.bind_input("axis.X.raw"));
+  drv.start(loop, rec);
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online && rec.last(x).has_value(); }));
+  dev.input(joystick_report(0, 0x88, 7, 0));
+  ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 7.0; }));  // read: the next read is 50 ms away
+  dev.destroy();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::offline; })) << "no offline after unplug";
+  dev.set_state(joystick_report(0, 0x88, 0, 0));
+  dev.create();
+  ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online && rec.last(x) == 0.0; }))
+      << "no online after replug";
+  const std::size_t from = rec.samples.size();
+  const auto reads_before = drv.counters().reads;
+  constexpr std::uint16_t kReports = 60;
+  const auto began = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point ended;
+  std::thread lever([&] {
+    for (std::uint16_t k = 1; k <= kReports; ++k) {
+      dev.input(joystick_report(0, 0x88, k, 0));
+      std::this_thread::sleep_for(2ms);
+    }
+    ended = std::chrono::steady_clock::now();
+  });
+  const bool all = run_until(loop, [&] { return rec.last(x) == double(kReports); });
+  lever.join();
+  ASSERT_TRUE(all) << "the lever read " << rec.last(x).value_or(-1);
+  std::vector<double> seen;
+  for (std::size_t i = from; i < rec.samples.size(); ++i)
+    if (rec.samples[i].channel == x) seen.push_back(rec.samples[i].value);
+  ASSERT_EQ(seen.size(), std::size_t(kReports));
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], double(i + 1));
+  const auto reads = drv.counters().reads - reads_before;
+  EXPECT_LE(reads, 2 * std::uint64_t((ended - began) / 50ms) + 2) << reads << " reads for " << kReports << " reports";
+  drv.stop();
+}
+
 // A device that refuses GET_REPORT is read from its first report, and the log says so once.
 TEST(HidDriverInKernel, ADeviceRefusingGetReportIsReadFromItsFirstReportAndSaysSoOnce) {
   UhidDevice dev(testdata::arduino_joystick_library, leonardo_vid, leonardo_pid, "Arduino Leonardo", "PB-NOGET");
