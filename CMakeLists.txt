@@ -33,17 +33,25 @@ option(PB_UNIT_TESTS "Build and list the unit and integration tests (pb_test)" O
 # not run them: a guest's ASan build would only be slower).
 option(PB_SYSTEM_TESTS "Build and list the kernel-VM and soak tests" ON)
 option(PB_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Warnings are always on; they are errors only where someone is there to fix them: CI
+# (scripts/run-tests.sh passes -DPB_WERROR=ON to every tree it configures) and developers
+# (scripts/build.sh passes it unless given PB_WERROR). A user's build (quickstart.sh demo, or
+# any CMAKE_BUILD_TYPE with another compiler version) warns and builds.
+option(PB_WERROR "Warnings are errors (CI and developers)" OFF)
 
-add_compile_options(-Wall -Wextra -Werror)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # g++ 12 at -O3 reports std::string appends as overlapping memcpy (GCC bug 105329, a false
-  # positive inside libstdc++); it stays a warning, every other warning stays an error.
-  add_compile_options(-Wno-error=restrict)
+add_compile_options(-Wall -Wextra)
+if(PB_WERROR)
+  add_compile_options(-Werror)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # g++ 12 at -O3 reports std::string appends as overlapping memcpy (GCC bug 105329, a false
+    # positive inside libstdc++); it stays a warning, every other warning stays an error.
+    add_compile_options(-Wno-error=restrict)
+  endif()
 endif()
 if(PB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(PB_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # The sanitizers' instrumentation defeats g++ 12's flow analysis: copying a default
     # std::optional<std::string> is reported "may be used uninitialized" (false positive, seen
     # in libstdc++'s basic_string). Only in this build it stays a warning; the normal build,
@@ -63,7 +71,7 @@ if(PB_TSAN)
   # not model (g++: -Wtsan, "not supported"); without the fences the handoff is the
   # scheduler's mutex, which TSan sees. Every TU (asio_impl.cpp too) gets the same setting.
   add_compile_definitions(BOOST_ASIO_DISABLE_FENCED_BLOCK)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  if(PB_WERROR AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-error=maybe-uninitialized)  # the same false positive as under ASan
   endif()
 endif()

@@ -9,6 +9,7 @@ pkg_check_modules(HIDAPI IMPORTED_TARGET hidapi-hidraw)
 pkg_check_modules(LIBMODBUS IMPORTED_TARGET libmodbus)
 pkg_check_modules(LIBGPIOD IMPORTED_TARGET libgpiodcxx)
 pkg_check_modules(LIBUSB IMPORTED_TARGET libusb-1.0)
+pkg_check_modules(LIBMOSQUITTO IMPORTED_TARGET libmosquitto)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_library(pb_asio STATIC ${CMAKE_SOURCE_DIR}/drivers/common/asio_impl.cpp)

@@ -181,6 +181,8 @@ std::optional<InputSpec> read_input(const YAML::Node& node, std::size_t index, P
     auto c = in.string("command");
     if (c && c->find(' ') == std::string::npos && !c->empty()) spec.command = *c;
     else if (c) in.error("command", "an X-Plane command path has no spaces, e.g. sim/flight_controls/flaps_down");
+    spec.hold_pos = in.where("hold");
+    if (auto h = in.boolean("hold")) spec.hold = *h;
   } else {
     read_from();
     read_to();

@@ -70,6 +70,8 @@ struct InputSpec {
   SourcePos to_pos;
   std::string command;           // kind command: X-Plane command sent on press
   SourcePos command_pos;
+  bool hold = false;             // kind command: held while pressed (the Web API), not fired once
+  SourcePos hold_pos;
   AxisSpec axis;
   EncoderSpec encoder;
   double on = 1, off = 0;        // momentary/toggle/hysteresis values
@@ -125,6 +127,7 @@ struct WebSpec {
   std::uint16_t port = 8088;       // 0: the system picks one (logged)
   std::optional<std::string> token_file;  // default: the service's state directory
   bool read_only = false;          // look, never change (no test mode, no save)
+  double test_idle = 60;           // seconds a test with no move from its page lasts
   SourcePos pos;
 };
 inline constexpr std::uint16_t kDefaultWebPort = 8088;
@@ -145,8 +148,15 @@ struct TextOutputSpec {
   std::string label;         // "format -> device/channel", for the view and messages
   ChannelRef to;
   TextTemplate text;         // `from:` + format is a template of one field
+  SourcePos format_pos;      // where `format:` is (check --datarefs names a field's format there)
   Points calibrate;          // `from:` only: its value -> the number shown
   std::optional<std::string> park;
+  // `length:` the bytes of each text dataref it shows (%s) read over UDP (NAME[0] ..
+  // NAME[length-1]); the Web API brings the whole value.
+  int length = kDefaultTextLength;
+  SourcePos length_pos;
+  static constexpr int kDefaultTextLength = 40;  // acf_ICAO's, acf_tailnum's; nav ids fit in it
+  bool shows_text() const;  // some field is %s
 };
 
 struct PanelConfig {
@@ -157,6 +167,7 @@ struct PanelConfig {
   double stop_within = 2.0;
   std::vector<DeviceSpec> devices;
   std::optional<YAML::Node> xplane;         // `sim: { xplane: {...} }`, read by the link
+  std::optional<YAML::Node> share_mqtt;     // `share: { mqtt: {...} }`, read by the share link
   std::optional<WebSpec> web;               // `web:`, the console
   std::vector<InputSpec> inputs;
   std::vector<AnimationSpec> animations;

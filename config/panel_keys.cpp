@@ -27,6 +27,16 @@ const KeyTable& sim_keys() {
   return t;
 }
 
+const KeyTable& share_keys() {
+  static const KeyTable t{
+      .id = "share",
+      .doc = "local datarefs shared with the cockpit's other panels",
+      .keys = {{.name = "mqtt", .type = KeyType::table,
+                .doc = "through an MQTT broker (Mosquitto): what this panel gives and takes",
+                .sub_id = "share_mqtt"}}};
+  return t;
+}
+
 const KeyTable& panel_keys() {
   static const KeyTable t{
       .id = "panel_file",
@@ -56,6 +66,8 @@ const KeyTable& panel_keys() {
            .doc = "block values or datarefs -> device channels; with format: datarefs as text on a display",
            .schema = R"j({"type": "array", "items": {"anyOf": [{"$ref": "#/definitions/output"},
                                                              {"$ref": "#/definitions/text_output"}]}})j"},
+          {.name = "share", .type = KeyType::table,
+           .doc = "local datarefs shared with the other panels of the cockpit (optional)", .sub = &share_keys()},
           {.name = "web", .type = KeyType::table, .doc = "the web console (optional)", .sub = &web_keys()},
       }};
   return t;
@@ -179,11 +191,15 @@ const KeyTable& encoder_input_keys() {
 const KeyTable& command_input_keys() {
   static const KeyTable t{
       .id = "command_input",
-      .doc = "a button that sends an X-Plane command on press",
+      .doc = "a button that sends an X-Plane command on press (or holds it while pressed)",
       .keys = {
           kFrom,
           {.name = "command", .type = KeyType::custom, .doc = "the X-Plane command, e.g. sim/lights/landing_lights_toggle",
            .required = true, .schema = R"j({"type": "string", "pattern": "^[^ ]+$"})j"},
+          {.name = "hold", .type = KeyType::boolean,
+           .doc = "true: the command is held while the button is (a starter, a trim switch); needs sim.xplane.web. "
+                  "false: it fires once per press (UDP CMND)",
+           .default_text = "false"},
       }};
   return t;
 }
@@ -290,12 +306,16 @@ const KeyTable& text_output_keys() {
            .doc = "with from: [[dataref value, number shown], ...], first numbers increasing", .min_points = 2},
           {.name = "park", .type = KeyType::string,
            .doc = "the text shown while a value is unknown or stale and at stop (\"\" blanks); absent: dashes"},
+          {.name = "length", .type = KeyType::integer,
+           .doc = "a text dataref (%s): how many of its bytes are read over UDP, one element each (DataRefs.txt's "
+                  "byte[N]); the Web API brings them all",
+           .min = 1, .max = 1024, .default_text = "40"},
       }};
   return t;
 }
 
 std::vector<const KeyTable*> panel_tables() {
-  return {&panel_keys(),          &sim_keys(),          &axis_input_keys(),   &switch_input_keys(),
+  return {&panel_keys(),          &sim_keys(),          &share_keys(),          &axis_input_keys(),   &switch_input_keys(),
           &hysteresis_input_keys(), &multi_input_keys(), &encoder_input_keys(), &encoder_keys(),
           &command_input_keys(),  &anim_animation_keys(), &obj_animation_keys(), &block_keys(),
           &output_keys(),         &text_output_keys(),  &web_keys()};

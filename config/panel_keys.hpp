@@ -10,8 +10,9 @@
 
 namespace pb::config {
 
-const KeyTable& panel_keys();  // the top level: panel, stop_within, devices, sim, inputs, animations, outputs
+const KeyTable& panel_keys();  // the top level: panel, stop_within, devices, sim, inputs, animations, outputs, share, web
 const KeyTable& sim_keys();    // sim: { xplane: ... }
+const KeyTable& share_keys();  // share: { mqtt: ... }
 
 // inputs[]: one table per kind (the kind follows from the keys: encoder:, positions:,
 // command:, or mode:).

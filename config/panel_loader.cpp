@@ -100,6 +100,14 @@ void read_sim(MapReader& top, PanelConfig& cfg) {
   sim.finish();
 }
 
+void read_share(MapReader& top, PanelConfig& cfg) {
+  auto share = top.map("share");
+  if (!share.valid()) return;
+  auto m = share.node("mqtt");
+  if (m.IsDefined() && !m.IsNull()) cfg.share_mqtt = m;
+  share.finish();
+}
+
 // One writer per dataref (the bus rule), checked where every writer is known.
 void check_writers(const PanelConfig& cfg, Diagnostics& diags) {
   std::map<std::string, const InputSpec*> writers;
@@ -170,6 +178,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
   read_animations(top, cfg, text, diags);
   read_inputs(top, cfg, diags);
   read_outputs(top, cfg, diags);
+  read_share(top, cfg);
   read_web(top, cfg);
   top.finish();
   check_writers(cfg, diags);

@@ -5,12 +5,22 @@
 //     format: "%07.3f"
 //     calibrate: [[0, 0], [1000, 1]]     # optional: the dataref's value -> the number shown
 //     park: "----"                       # optional: shown while the value is unknown or stale
+//   - from: sim/cockpit2/radios/indicators/nav1_nav_id   # a text (byte) dataref
+//     to: mega/lcd.Lcd1
+//     format: "NAV1 %-4s"
+//     length: 8                          # optional: bytes read over UDP (default 40)
 //   - to: mega/lcd.Lcd1                  # or a template; a list is one line per entry
 //     format: ["COM1 {sim/cockpit2/radios/actuators/com1_frequency_hz_833*0.001:%07.3f}", "NAV1 {sim/x:%6.2f}"]
 #include "config/panel_keys.hpp"
 #include "config/panel_sections.hpp"
 
 namespace pb::config {
+
+bool TextOutputSpec::shows_text() const {
+  for (const auto& f : text.fields)
+    if (f.format.conversion == 's') return true;
+  return false;
+}
 
 namespace {
 
@@ -49,6 +59,7 @@ std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size
     if (!from && diags.error_count() == errors)
       r.error("from", "a text output shows datarefs (or has no from: and a template format)");
   }
+  out.format_pos = r.where("format");
   auto text = format_text(r, cfg, diags);
   if (text && r.has("format")) {
     std::string why;
@@ -79,6 +90,13 @@ std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size
     else out.calibrate = *p;
   }
   out.park = r.string("park");
+  out.length_pos = r.where("length");
+  if (auto n = r.integer("length")) {
+    if (!out.shows_text()) r.error("length", "length is for a text dataref shown with %s (e.g. format: \"%s\"); this output shows numbers");
+    else out.length = static_cast<int>(*n);
+  }
+  if (out.shows_text() && !out.calibrate.empty())
+    r.error("calibrate", "calibrate maps a number; a text dataref (%s) is shown as it is");
   // A text is never held while its value is stale: the keys of numeric outputs do not apply.
   // Said with what a text output takes instead (rather than as unknown keys).
   bool numeric_key = false;
@@ -86,7 +104,8 @@ std::optional<TextOutputSpec> read_text_output(const YAML::Node& node, std::size
     if (node[key]) {
       numeric_key = true;
       r.error_at(node[key], r.key_path(key) + ": " + key +
-                                " is for numeric outputs; a text output (format:) takes from, to, format, calibrate and park "
+                                " is for numeric outputs; a text output (format:) takes from, to, format, calibrate, park "
+                                "and length "
                                 "(and shows dashes while a value is unknown or stale, never an old number)");
     }
   if (!numeric_key) r.finish();

@@ -50,6 +50,10 @@ const KeyTable& web_keys() {
            .doc = "the console's token (generated at first start, mode 0600); default: the service's state directory"},
           {.name = "read_only", .type = KeyType::boolean, .doc = "look, never change: no test mode, no save",
            .default_text = "false"},
+          {.name = "test_idle", .type = KeyType::number,
+           .doc = "seconds an output stays in the test mode while its page sends nothing, then returns to its live "
+                  "value by its slew",
+           .min = 1, .max = 3600, .default_text = "60"},
       },
       .short_form = R"j({"type": "null"})j"};
   return t;
@@ -68,6 +72,7 @@ void read_web(MapReader& top, PanelConfig& cfg) {
   }
   spec.token_file = web.string("token_file");
   if (auto ro = web.boolean("read_only")) spec.read_only = *ro;
+  if (auto idle = web.number("test_idle")) spec.test_idle = *idle;
   web.finish();
   cfg.web = spec;
 }

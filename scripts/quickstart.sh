@@ -39,8 +39,9 @@ case "$what" in
     step "build build/bin/panelbridge (only this target: no tests, no benchmarks)"
     build=${BUILD_DIR:-$root/build}
     if [ ! -f "$build/CMakeCache.txt" ]; then
-      # A fresh tree: tests and benchmarks off, so configuring needs no test libraries. A tree
-      # that `test` configured keeps its settings; only the one target is built either way.
+      # A fresh tree: tests and benchmarks off, so configuring needs no test libraries, and no
+      # -DPB_WERROR (a user's build warns, never fails on a warning; CI's does). A tree that
+      # `test` configured keeps its settings; only the one target is built either way.
       cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} \
         -DPB_BUILD_TESTS=OFF -DPB_BUILD_BENCH=OFF
     fi

@@ -7,7 +7,8 @@
 # build-fuzz/fuzz/pb_fuzz_* is run. Optionally one line "x <seed folder>" in SEEDS below (the
 # folder may be absent; libFuzzer reads it recursively and never writes to it), and optionally
 # "x SECONDS" in TIMES to run it for less than FUZZ_SECONDS (CI's time budget; FUZZ_NO_CAPS=1,
-# as scripts/fuzz-long.sh sets, runs every target the full FUZZ_SECONDS).
+# as scripts/fuzz-long.sh sets, runs every target the full FUZZ_SECONDS). Arguments go to cmake's
+# configure (scripts/run-tests.sh gives -DPB_WERROR=ON).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
@@ -34,7 +35,7 @@ instrument="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
 CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPB_FUZZ=ON -DPB_BUILD_TESTS=OFF -DPB_BUILD_BENCH=OFF \
   -DPB_SHARED_DIR="$shared" \
-  -DCMAKE_CXX_FLAGS="$instrument" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+  -DCMAKE_CXX_FLAGS="$instrument" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" "$@" >/dev/null
 cmake --build "$build" --target pb_fuzzers -j "${JOBS:-$(nproc)}"
 
 seconds_of() {

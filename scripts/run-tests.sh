@@ -11,12 +11,20 @@
 #   5. the .deb: built with cpack, installed with dpkg -i, checked, removed and purged
 #      (skipped only if PB_SKIP_DEB=1; it needs root);
 #   6. every ctest test of ./build: the kernel-VM, systemd, package, install and soak tests
-#      (and the unit and integration tests when step 3 was skipped). Its summary is printed last.
+#      (and the unit and integration tests when step 3 was skipped). Its summary is printed last,
+#      then the tests it skipped.
+# Every tree it configures gets -DPB_WERROR=ON: warnings are errors here (a user's build only
+# warns). PB_CI=1 is exported: a test whose prerequisite is missing (a package of
+# scripts/packages.txt, ../shared beside the checkout, root for a network namespace) fails
+# instead of skipping (tests/support/skip_or_fail.hpp, tests/support/skip_or_fail.sh). After
+# every test run, the tests it skipped are listed with their reasons and counted
+# (scripts/skipped-tests.sh).
 # Compiling the tests once, not in both trees, saves a quarter of the whole on 2 cores: the
 # whole ran 77 min to the end of step 3 on CI's 2-core machine, with the limit at 90.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 JOBS=${JOBS:-$(nproc)}
+export PB_CI=${PB_CI:-1}
 
 step() { echo; echo "=== $* ($(date -u +%H:%M:%S))"; }
 
@@ -31,23 +39,26 @@ unit_here=OFF
 [ "${PB_SKIP_ASAN:-0}" != 1 ] || unit_here=ON
 
 step "build"
-bash "$root/scripts/build.sh" -DPB_BUILD_TESTS=ON -DPB_BUILD_BENCH=ON -DPB_UNIT_TESTS=$unit_here -DPB_SYSTEM_TESTS=ON
+bash "$root/scripts/build.sh" -DPB_WERROR=ON -DPB_BUILD_TESTS=ON -DPB_BUILD_BENCH=ON -DPB_UNIT_TESTS=$unit_here \
+  -DPB_SYSTEM_TESTS=ON
 
 step "fuzzers"
 # Short runs in CI (every target, FUZZ_SECONDS each); scripts/fuzz-long.sh runs them long.
-FUZZ_SECONDS=${FUZZ_SECONDS:-20} bash "$root/scripts/run-fuzzers.sh"
+FUZZ_SECONDS=${FUZZ_SECONDS:-20} bash "$root/scripts/run-fuzzers.sh" -DPB_WERROR=ON
 
 if [ "${PB_SKIP_ASAN:-0}" != 1 ]; then
   step "AddressSanitizer/UBSan build and tests"
-  BUILD_DIR="$root/build-asan" bash "$root/scripts/build.sh" -DPB_SANITIZE=ON -DPB_BUILD_BENCH=OFF \
+  BUILD_DIR="$root/build-asan" bash "$root/scripts/build.sh" -DPB_WERROR=ON -DPB_SANITIZE=ON -DPB_BUILD_BENCH=OFF \
     -DPB_UNIT_TESTS=ON -DPB_SYSTEM_TESTS=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$sanitizer_flags"
   log=$(mktemp)
   if ! (cd "$root/build-asan" && ctest --output-on-failure -j "$JOBS" -LE 'kernel|package|systemd|install|soak') >"$log" 2>&1; then
     cat "$log"
+    bash "$root/scripts/skipped-tests.sh" ctest "$root/build-asan" "$log"
     echo "ASan/UBSan tests failed" >&2
     exit 1
   fi
-  tail -n 3 "$log"
+  grep -E '^[0-9]+% tests passed|^Total Test time' "$log"
+  bash "$root/scripts/skipped-tests.sh" ctest "$root/build-asan" "$log"
 fi
 
 if [ "${PB_SKIP_TSAN:-0}" != 1 ]; then
@@ -56,18 +67,22 @@ if [ "${PB_SKIP_TSAN:-0}" != 1 ]; then
   # daemon's only threads besides the loop; their tests run here whole. No suppressions: a
   # report fails the step.
   tsan_tests=(test_modbus_driver_tcp test_modbus_driver_rtu test_stepper_driver test_i2c_worker test_pca9685_driver)
-  cmake -S "$root" -B "$root/build-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPB_TSAN=ON \
+  cmake -S "$root" -B "$root/build-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPB_WERROR=ON -DPB_TSAN=ON \
     -DPB_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$sanitizer_flags" >/dev/null
   cmake --build "$root/build-tsan" -j "$JOBS" --target "${tsan_tests[@]}"
+  tsan_logs=()
   for t in "${tsan_tests[@]}"; do
     log=$(mktemp)
-    if ! TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$root/build-tsan/tests/$t" --gtest_brief=1 >"$log" 2>&1; then
+    tsan_logs+=("$log")
+    # The whole output (no --gtest_brief): its [ RUN ] and [  SKIPPED ] lines name what skipped.
+    if ! TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$root/build-tsan/tests/$t" >"$log" 2>&1; then
       cat "$log"
       echo "ThreadSanitizer: $t failed" >&2
       exit 1
     fi
     echo "$t: $(grep -E '^\[  PASSED  \]' "$log")"
   done
+  bash "$root/scripts/skipped-tests.sh" gtest "$root/build-tsan" "${tsan_logs[@]}"
 fi
 
 if [ "${PB_SKIP_DEB:-0}" != 1 ]; then
@@ -84,4 +99,8 @@ if [ "$unit_here" = OFF ]; then
   echo "build/ as well: bash scripts/build.sh -DPB_UNIT_TESTS=ON, then ctest there."
 fi
 cd "$root/build"
-ctest --output-on-failure -j "$JOBS"
+log=$(mktemp)
+status=0
+ctest --output-on-failure -j "$JOBS" 2>&1 | tee "$log" || status=$?
+bash "$root/scripts/skipped-tests.sh" ctest "$root/build" "$log"
+exit "$status"

@@ -11,7 +11,6 @@ void DatarefBus::resize(std::size_t n) {
   in_changed_.resize(n, 0);
   changed_.reserve(n);  // every id at most once: never reallocates in set()
   writers_.resize(n);
-  subscribers_.resize(n);
 }
 
 bool DatarefBus::set(DatarefId id, double v) {
@@ -51,17 +50,6 @@ std::optional<std::string> DatarefBus::writer_of(DatarefId id) const {
 
 void DatarefBus::release_writer(DatarefId id) {
   if (id < writers_.size()) writers_[id].reset();
-}
-
-void DatarefBus::subscribe(DatarefId id, std::uint32_t subscriber_token) {
-  if (id >= subscribers_.size()) resize(static_cast<std::size_t>(id) + 1);
-  auto& list = subscribers_[id];
-  if (std::find(list.begin(), list.end(), subscriber_token) == list.end()) list.push_back(subscriber_token);
-}
-
-std::span<const std::uint32_t> DatarefBus::subscribers(DatarefId id) const {
-  if (id >= subscribers_.size()) return {};
-  return subscribers_[id];
 }
 
 }  // namespace pb

@@ -8,9 +8,9 @@
 //
 // Lifecycle:
 //   load:   resize(table.size()) after every name is interned; claim_writer() for each input
-//           and link that writes; subscribe() each output to the ids it reads.
-//   run:    set() from inputs / the sim; after a batch, walk changed(), look up subscribers()
-//           and wake them; clear_changed().
+//           and link that writes (who reads what: bus/dataref_readers.hpp).
+//   run:    set() from inputs / the sim; after a batch, walk changed(), wake its readers;
+//           clear_changed().
 //   reload: build a fresh bus (cheap) rather than un-claiming piece by piece.
 //
 // Values: ids never set (or beyond size()) read 0, like a dataref the sim does not know.
@@ -34,7 +34,7 @@ class DatarefBus {
   DatarefBus() = default;
   explicit DatarefBus(std::size_t size) { resize(size); }
 
-  // Grows to hold ids [0, n) (never shrinks). New values read 0, no writer, no subscribers.
+  // Grows to hold ids [0, n) (never shrinks). New values read 0, no writer.
   void resize(std::size_t n);
   std::size_t size() const { return values_.size(); }
 
@@ -59,17 +59,12 @@ class DatarefBus {
   std::optional<std::string> writer_of(DatarefId id) const;
   void release_writer(DatarefId id);
 
-  // Change notification: the runtime subscribes each output (by its own token) to the ids it
-  // reads; subscribers() lists them (each token once per id, in subscription order).
-  void subscribe(DatarefId id, std::uint32_t subscriber_token);
-  std::span<const std::uint32_t> subscribers(DatarefId id) const;
 
  private:
   std::vector<double> values_;
   std::vector<std::uint8_t> in_changed_;  // per id: already in changed_ (dedup without search)
   std::vector<DatarefId> changed_;        // capacity == size(): push_back never reallocates
   std::vector<std::optional<std::string>> writers_;
-  std::vector<std::vector<std::uint32_t>> subscribers_;
   std::uint64_t nan_rejected_ = 0;
 };
 

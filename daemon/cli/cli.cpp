@@ -55,10 +55,11 @@ int cli_main(int argc, char** argv) {
   dv->add_flag("--channels", devices.channels, "List every channel of every device");
 
   MonitorArgs monitor;
-  auto* m = app.add_subcommand("monitor", "Show a device's inputs (raw and calibrated, opening only that device) or the datarefs X-Plane sends (the link alone), live");
+  auto* m = app.add_subcommand("monitor", "Show a device's inputs (raw and calibrated, opening only that device), the datarefs X-Plane sends (the link alone), or what the share link carries, live");
   m->add_option("--config,-c", monitor.config, "Panel YAML file")->required();
   m->add_option("DEVICE", monitor.device, "Device name from the panel file");
   m->add_flag("--sim", monitor.sim, "Show the datarefs that come from the sim");
+  m->add_flag("--share", monitor.share, "Show what the share link gives and takes (share: mqtt), beside the service");
   m->add_option("--duration", monitor.duration, "Stop after SECONDS")->check(CLI::PositiveNumber);
 
   SchemaArgs schema;
@@ -101,12 +102,13 @@ int cli_main(int argc, char** argv) {
   if (u->parsed()) return run_udev_rules(udev);
   if (sc->parsed()) return run_schema(schema);
   if (m->parsed()) {
-    if (!monitor.device && !monitor.sim) {
-      std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim\n", stderr);
+    const int shown = int(monitor.device.has_value()) + int(monitor.sim) + int(monitor.share);
+    if (shown == 0) {
+      std::fputs("panelbridge monitor: name a DEVICE of the panel, or --sim, or --share\n", stderr);
       return 1;
     }
-    if (monitor.device && monitor.sim) {
-      std::fputs("panelbridge monitor: name a DEVICE or --sim, not both (each opens only what it shows)\n", stderr);
+    if (shown > 1) {
+      std::fputs("panelbridge monitor: name one of a DEVICE, --sim or --share (each opens only what it shows)\n", stderr);
       return 1;
     }
     return run_monitor(monitor);

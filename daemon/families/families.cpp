@@ -1,110 +1,17 @@
 #include "daemon/families/families.hpp"
 
-#include "drivers/can/can_driver.hpp"
-#include "drivers/can/can_settings.hpp"
-#include "drivers/gpio/gpio_driver.hpp"
-#include "drivers/gpio/gpio_settings.hpp"
-#include "drivers/hid/hid_driver.hpp"
-#include "drivers/hid/hid_settings.hpp"
-#include "drivers/maestro/maestro_driver.hpp"
-#include "drivers/maestro/maestro_settings.hpp"
-#include "drivers/mobiflight/mobiflight_driver.hpp"
-#include "drivers/mobiflight/mobiflight_settings.hpp"
-#include "drivers/pca9685/pca9685_driver.hpp"
-#include "drivers/pca9685/pca9685_settings.hpp"
-#include "drivers/modbus/modbus_driver.hpp"
-#include "drivers/modbus/settings.hpp"
-#include "drivers/sim/sim_driver.hpp"
-#include "drivers/stepper/stepper_driver.hpp"
-#include "drivers/stepper/stepper_settings.hpp"
+#include <cstdio>
+#include <filesystem>
+
+#include "daemon/families/device_discovery.hpp"
+#include "daemon/families/family_entries.hpp"
 
 namespace pb::daemon {
 
 const std::vector<DriverFamily>& driver_families() {
-  static const std::vector<DriverFamily> families = {
-      {"sim", "simulated device: generated or replayed inputs, recorded outputs, fault injection",
-       &sim::sim_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = sim::parse_sim_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-         return std::make_unique<sim::SimDriver>(device, std::any_cast<const sim::SimSettings&>(settings),
-                                                 sim::SimContext{ctx.epoch, ctx.recorder});
-       }},
-      {"hid", "USB HID device (joystick, throttle, switch panel) through Linux hidraw",
-       &hid::hid_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = hid::parse_hid_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return hid::make_hid_driver(device, std::any_cast<const hid::HidSettings&>(settings));
-       }},
-      {"modbus", "Modbus RTU or TCP I/O modules (libmodbus, one worker thread per bus)",
-       &modbus::modbus_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = modbus::parse_modbus_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return modbus::make_modbus_driver(device, std::any_cast<const modbus::ModbusSettings&>(settings));
-       }},
-      {"can", "SocketCAN interface: DBC-style signals and the CANaerospace profile (raw socket in the loop)",
-       &can::can_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = can::parse_can_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return can::make_can_driver(device, std::any_cast<const can::CanSettings&>(settings));
-       }},
-      {"gpio", "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs (event fds in the loop)",
-       &gpio::gpio_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = gpio::parse_gpio_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-         return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings), ctx.memory);
-       }},
-      {"maestro", "Pololu Maestro servo controller: serial command port (compact/Pololu protocol) or native USB (libusb)",
-       &maestro::maestro_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = maestro::parse_maestro_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return maestro::make_maestro_driver(device, std::any_cast<const maestro::MaestroSettings&>(settings));
-       }},
-      {"pca9685", "PCA9685 16-channel servo/PWM controller on a Linux I2C bus (/dev/i2c-N, i2c-dev ioctls)",
-       &i2c::pca9685_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = i2c::parse_pca9685_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext&) {
-         return i2c::make_pca9685_driver(device, std::any_cast<const i2c::Pca9685Settings&>(settings));
-       }},
-      {"stepper", "gauge steppers (X27.168 / Switec X25) on step/dir drivers (VID6606) over GPIO lines (libgpiod)",
-       &stepper::stepper_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = stepper::parse_stepper_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-         return stepper::make_stepper_driver(device, std::any_cast<const stepper::StepperSettings&>(settings), ctx.memory);
-       }},
-      {"mobiflight", "Arduino board running the MobiFlight firmware (USB serial, CmdMessenger): buttons, encoders, analog, LEDs, servos, steppers, 7-segment modules, LCDs",
-       &mobiflight::mobiflight_keys(),
-       [](config::MapReader& r) -> std::optional<std::any> {
-         if (auto s = mobiflight::parse_mobiflight_settings(r)) return std::any(std::move(*s));
-         return std::nullopt;
-       },
-       [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-         return mobiflight::make_mobiflight_driver(device, std::any_cast<const mobiflight::MobiFlightSettings&>(settings), ctx.memory);
-       }},
-  };
+  static const std::vector<DriverFamily> families = {sim_family(),     hid_family(),     modbus_family(),
+                                                     can_family(),     gpio_family(),    maestro_family(),
+                                                     pca9685_family(), stepper_family(), mobiflight_family()};
   return families;
 }
 
@@ -132,6 +39,44 @@ std::vector<ParsedDevice> parse_devices(const config::PanelConfig& panel, Diagno
     if (auto settings = family->parse(reader)) out.push_back({&d, family, std::move(*settings)});
   }
   return out;
+}
+
+// ---- what several families share ----
+
+std::string hex4(std::uint16_t v) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%04x", v);
+  return buf;
+}
+
+bool udev_safe(const std::string& s) { return s.find_first_of("\"\\\n") == std::string::npos; }
+
+std::string tty_udev_rule(const std::string& port) {
+  const std::filesystem::path p(port);
+  if (p.parent_path() == "/dev") return "SUBSYSTEM==\"tty\", KERNEL==\"" + p.filename().string() + "\"";
+  return "SUBSYSTEM==\"tty\", SYMLINK==\"" + p.lexically_relative("/dev").string() + "\"";
+}
+
+std::string gpio_udev_rule(const std::string& chip) {
+  std::string name = std::filesystem::path(chip).filename().string();
+  if (!name.empty() && name.find_first_not_of("0123456789") == std::string::npos) name = "gpiochip" + name;
+  if (name.rfind("gpiochip", 0) == 0 && name.size() > 8 && name.find_first_not_of("0123456789", 8) == std::string::npos)
+    return "SUBSYSTEM==\"gpio\", KERNEL==\"" + name + "\"";
+  return "# chip '" + chip + "' is a label: udev cannot match it, so every GPIO chip\n"
+         "SUBSYSTEM==\"gpio\", KERNEL==\"gpiochip[0-9]*\"";
+}
+
+const DeviceListing& serial_port_listing() {
+  static const DeviceListing l{[](bool) {
+    return found_section("Serial ports", "serial", discover_serial_ports(),
+                         "none found (USB serial adapters appear as /dev/ttyUSB*, Maestros as /dev/ttyACM*)");
+  }};
+  return l;
+}
+
+const DeviceListing& gpio_chip_listing() {
+  static const DeviceListing l{[](bool) { return found_section("GPIO chips", "gpio", discover_gpio_chips(), "none found"); }};
+  return l;
 }
 
 }  // namespace pb::daemon

@@ -1,7 +1,13 @@
 #pragma once
-// The driver families the daemon knows, each as two functions: read a device's settings from
-// its YAML mapping (errors with FILE:LINE:COL, nothing opened) and create the driver. Adding a
-// family is one entry in driver_registry.cpp.
+// The driver families the daemon knows, one entry each (daemon/families/<family>_family.cpp):
+// everything the daemon does with a family goes through its entry, so a family's name is
+// written once in the daemon. Adding a family is one file here and one line in families.cpp.
+//   keys + parse      its device settings (errors with FILE:LINE:COL, nothing opened);
+//   create            the driver (what `run` starts and `check --devices` opens);
+//   udev_rules        the udev match of one device's node (`udev-rules`);
+//   drop_in           a systemd drop-in its devices need beyond the unit's sandbox;
+//   listing           what `devices` shows of what is plugged in (one listing may serve several
+//                     families: the serial ports are the Maestros' and the Modbus RTU adapters').
 #include <any>
 #include <functional>
 #include <memory>
@@ -23,6 +29,19 @@ struct DriverContext {
   std::shared_ptr<drivers::DriverMemory> memory;
 };
 
+// A systemd drop-in (systemd/NAME) a family's devices need: the unit allows only AF_UNIX and
+// AF_INET(6).
+struct DropIn {
+  const char* file;
+  const char* why;  // what happens without it
+};
+
+// One section of `panelbridge devices`: its text (the title, what is found, each with the
+// line to paste under `devices:`); `channels` is --channels.
+struct DeviceListing {
+  std::function<std::string(bool channels)> print;
+};
+
 struct DriverFamily {
   std::string name;
   std::string summary;
@@ -35,6 +54,11 @@ struct DriverFamily {
   std::function<std::unique_ptr<drivers::Driver>(const std::string& device, const std::any& settings,
                                                  const DriverContext& context)>
       create;
+  // The udev rule lines matching one device's node (each rule line gets the group and mode
+  // appended by `udev-rules`; lines starting with '#' are comments); "" when it has no node.
+  std::function<std::string(const std::any& settings)> udev_rules;
+  const DropIn* drop_in = nullptr;
+  const DeviceListing* listing = nullptr;
 };
 
 const std::vector<DriverFamily>& driver_families();

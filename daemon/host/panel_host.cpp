@@ -3,16 +3,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <boost/asio/post.hpp>
-#include <thread>
 
 #include <unistd.h>
 
 #include <iostream>
 
 #include "daemon/validate/check_warnings.hpp"
+#include "daemon/validate/panel_check.hpp"
 #include "daemon/service/log.hpp"
 #include "daemon/validate/source_texts.hpp"
 #include "daemon/console/web/web_console.hpp"
+#include "links/mqtt/share_config.hpp"
 #include "diag/plural.hpp"
 
 namespace pb::daemon {
@@ -45,16 +46,14 @@ PanelHost::Loaded PanelHost::load(Diagnostics& diags) {
   if (!panel) return out;
   if (options_.transform) options_.transform(*panel);
   log::set_panel(panel->panel);
-  bool invalid = false;
-  out.xplane = xplane::read_xplane_section(*panel, diags, &invalid);
-  if (invalid) return out;
   PanelRuntime::Options ro;
   ro.epoch = epoch_;
   ro.recorder = recorder_;
   ro.memory = memory_;
-  ro.sim_link = out.xplane.has_value();
-  out.runtime = PanelRuntime::build(*panel, loop_, ro, diags);
-  if (out.runtime) add_check_warnings(*panel, *out.runtime, out.xplane.has_value(), diags);
+  auto checked = check_panel(*panel, loop_, diags, ro);
+  out.xplane = checked.xplane;
+  out.share = checked.share;
+  out.runtime = std::move(checked.runtime);
   // With the console, the channels the panel does not name are read too (learn).
   if (out.runtime && options_.console && (options_.web || panel->web)) out.runtime->bind_every_channel();
   return out;
@@ -79,6 +78,22 @@ void PanelHost::connect_sim(const std::optional<xplane::XPlaneConfig>& cfg) {
   if (xplane_) xplane_->attach(*runtime_);
 }
 
+void PanelHost::connect_share(const std::optional<mqtt::ShareConfig>& cfg, const std::string& panel) {
+  // As the X-Plane link: kept across a reload unless its settings changed.
+  if (!(share_ && cfg && share_->config() == *cfg)) {
+    if (share_) share_->stop();
+    share_.reset();
+    if (!cfg) return;
+    share_ = std::make_unique<ShareBridge>(loop_, *cfg, panel);
+    share_->attach(*runtime_);
+    if (auto err = share_->start()) log::error("share link: " + *err);
+    return;
+  }
+  share_->attach(*runtime_);
+}
+
+std::string PanelHost::share_link_text() const { return share_ ? share_->state_text() : std::string(); }
+
 int PanelHost::run() {
   if (options_.record)
     if (auto err = recorder_->open(*options_.record, true)) {
@@ -100,6 +115,7 @@ int PanelHost::run() {
   }
   runtime_->start();
   connect_sim(loaded.xplane);
+  connect_share(loaded.share, runtime_->panel().panel);
   if (!start_console()) {
     runtime_->stop();
     return 1;
@@ -110,7 +126,6 @@ int PanelHost::run() {
   arm_status();
   arm_watchdog();
   arm_view();
-  arm_stall_hook();
   if (options_.duration) {
     stop_timer_.expires_after(seconds(*options_.duration));
     stop_timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -135,12 +150,14 @@ bool PanelHost::reload() {
                ")");
   } else {
     if (xplane_) xplane_->detach();
+    if (share_) share_->detach();
     auto positions = runtime_->handover();
     next->adopt_positions(positions);
     runtime_ = std::move(next);
     // The link first: the new runtime's first evaluation then has the sim's last values and
     // state, so gauges that read the sim stay where they are (no park, no 0, until a packet).
     connect_sim(loaded.xplane);
+    connect_share(loaded.share, runtime_->panel().panel);
     runtime_->start();
     ++reloads_;
     log::notice("reloaded: " + status_line());
@@ -158,6 +175,7 @@ void PanelHost::request_stop(const char* why) {
   notifier_.stopping();
   if (console_) console_->stop();  // the pages see it go; tests end (the outputs slew to park next)
   if (xplane_) xplane_->stop();  // unsubscribes everything (RREF freq 0)
+  if (share_) share_->stop();    // "offline" on its status topic, then DISCONNECT
   signals_.cancel();
   auto finish = [this] {
     if (runtime_) runtime_->finish_stop();
@@ -187,7 +205,7 @@ std::string PanelHost::sim_link_text() const {
   return xplane_ ? xplane_->state_text() : "none (the panel has no sim: section)";
 }
 
-std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text()); }
+std::string PanelHost::status_line() const { return runtime_->status().line(sim_link_text(), share_link_text()); }
 
 void PanelHost::arm_status() {
   // STATUS= follows the panel: checked once a second, sent only when it changed.
@@ -234,6 +252,7 @@ bool PanelHost::console_wanted(std::optional<WebConsoleOptions>& out) const {
     o.port = spec->port;
     o.token_file = spec->token_file;
     o.read_only = spec->read_only;
+    o.test_idle = spec->test_idle;
   }
   if (options_.web) {
     std::string why;
@@ -279,19 +298,6 @@ void PanelHost::reconsider_console(bool reloaded) {
     }
     if (off) return log::notice("web console: off (the panel has no web: section and no --web was given)");
     start_console();
-  });
-}
-
-void PanelHost::arm_stall_hook() {
-  // Test hook: PB_TEST_STALL_AFTER=SECONDS blocks the loop for good, as a deadlock would.
-  const char* env = std::getenv("PB_TEST_STALL_AFTER");
-  if (!env) return;
-  const double after = std::atof(env);
-  stall_timer_.expires_after(seconds(after));
-  stall_timer_.async_wait([](const boost::system::error_code& ec) {
-    if (ec) return;
-    log::warning("PB_TEST_STALL_AFTER: stalling the event loop (test hook)");
-    for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
   });
 }
 

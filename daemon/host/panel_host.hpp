@@ -13,6 +13,7 @@
 #include "daemon/console/web/console_host.hpp"
 #include "daemon/runtime/panel_runtime.hpp"
 #include "daemon/service/sd_notify.hpp"
+#include "daemon/host/share_bridge.hpp"
 #include "daemon/host/xplane_bridge.hpp"
 
 namespace pb::daemon {
@@ -58,19 +59,24 @@ class PanelHost final : public ConsoleHost {
   const std::string& config_path() const override { return options_.config; }
   std::uint64_t reloads() const override { return reloads_; }
   nlohmann::json sim_link_json() const override { return xplane_ ? xplane_->status_json() : nlohmann::json(nullptr); }
+  nlohmann::json share_link_json() const override { return share_ ? share_->status_json() : nlohmann::json(nullptr); }
+  ShareBridge* share() { return share_.get(); }
+  // "connected to H:P, gives N, takes M", or "" without a share: section.
+  std::string share_link_text() const;
 
  private:
   struct Loaded {
     std::unique_ptr<PanelRuntime> runtime;
     std::optional<xplane::XPlaneConfig> xplane;
+    std::optional<mqtt::ShareConfig> share;
   };
   Loaded load(Diagnostics& diags);
   void connect_sim(const std::optional<xplane::XPlaneConfig>& cfg);
+  void connect_share(const std::optional<mqtt::ShareConfig>& cfg, const std::string& panel);
   void wait_signals();
   void arm_status();
   void arm_watchdog();
   void arm_view();
-  void arm_stall_hook();
   // The console the running panel asks for (its `web:` section, `--web` winning over its
   // listen:), nullopt for none; false when --web itself is malformed.
   bool console_wanted(std::optional<WebConsoleOptions>& out) const;
@@ -88,10 +94,11 @@ class PanelHost final : public ConsoleHost {
   // Declared after runtime_: destroyed first, so it never points at a dead runtime.
   std::unique_ptr<XPlaneBridge> xplane_;
   std::optional<xplane::XPlaneConfig> xplane_config_;
+  std::unique_ptr<ShareBridge> share_;  // after runtime_ too: destroyed before it
   Notifier notifier_;
   boost::asio::signal_set signals_{loop_, SIGHUP, SIGTERM, SIGINT};
   boost::asio::steady_timer status_timer_{loop_}, watchdog_timer_{loop_}, view_timer_{loop_},
-      stop_timer_{loop_}, stall_timer_{loop_};
+      stop_timer_{loop_};
   std::string last_status_;
   bool stopping_ = false;
   std::uint64_t reloads_ = 0;

@@ -20,11 +20,12 @@ double PanelRuntime::now() const {
   return std::chrono::duration<double>(drivers::Clock::now() - options_.epoch).count();
 }
 
-std::string RuntimeStatus::line(std::string_view sim_link) const {
+std::string RuntimeStatus::line(std::string_view sim_link, std::string_view share_link) const {
   std::string s = "devices " + std::to_string(devices_online) + "/" + std::to_string(devices_total) + " online, " +
                   count_of(datarefs, "dataref");
   if (!sim_link.empty()) s += ", X-Plane " + std::string(sim_link);
   else if (!sim_live) s += ", sim stale";
+  if (!share_link.empty()) s += ", MQTT " + std::string(share_link);
   s += ", last error: " + (last_error.empty() ? std::string("none") : last_error);
   return s;
 }
@@ -38,11 +39,15 @@ void PanelRuntime::wire_freshness() {
     fresh_.assign(in->dataref, in->source);
   }
   sim_source_ = fresh_.add_source();
+  // The texts come their own way (each element over UDP, or the Web API): their own source.
+  text_source_ = fresh_.add_source();
   for (DatarefId id = 0; id < sim_sourced_.size(); ++id)
-    if (sim_sourced_[id]) fresh_.assign(id, sim_source_);
-  outputs_of_dataref_.assign(names_->size(), {});
-  for (std::uint32_t o = 0; o < outputs_.size(); ++o)
-    for (DatarefId id : outputs_[o]->deps) outputs_of_dataref_[id].push_back(o);
+    if (sim_sourced_[id]) fresh_.assign(id, is_text(id) ? text_source_ : sim_source_);
+  // Each taken dataref is its own source: its publisher, the broker, its confirmation in time.
+  for (auto id : takes_) {
+    take_sources_.push_back(fresh_.add_source());
+    fresh_.assign(id, take_sources_.back());
+  }
 }
 
 void PanelRuntime::start() {
@@ -91,37 +96,29 @@ void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, dri
   for (const auto& route : d.routes[ch]) {
     Input& in = *inputs_[route.input];
     in.raw = value;
-    // The last channel it needed since the outage: this sample completes a measurement.
-    bool completes = false;
-    if (!in.held && !in.seen[route.role]) {
-      in.seen[route.role] = 1;
-      completes = --in.unseen == 0;
-    }
+    // Completes: the last channel it needed since the outage, a measurement.
+    const auto step = in.roles->on_sample(route.role, value);
     std::optional<double> v;
-    const bool press = value != 0;
-    const bool edge = press && !in.pressed[route.role];
-    in.pressed[route.role] = press;
     if (in.axis) {
       // After an outage the filter starts again: nothing from before it is blended in, and
       // the first value is reported whatever min_change says.
-      if (completes) in.axis->restart();
+      if (step.completes) in.axis->restart();
       v = in.axis->on_sample(value, t);
     } else if (in.toggle_or_switch) {
       const bool was_active = in.toggle_or_switch->active(route.role);
       v = in.toggle_or_switch->on_channel(route.role, value, t);
-      // A toggle that follows the sim has no position of its own: only a press changes it.
-      // Its first report (the idle value) would overwrite the sim's state at every start.
       const bool pressed_now = !was_active && in.toggle_or_switch->active(route.role);
-      if (in.follows_sim && link_ && in.spec->kind == config::InputKind::toggle && !pressed_now) v.reset();
+      if (follower_keeps_sims_state(in.follows_sim && link_, in.spec->kind == config::InputKind::toggle, pressed_now))
+        v.reset();
     } else if (in.encoder) {
-      if (route.role < 2) v = in.encoder->on_line(static_cast<int>(route.role), press, t);
-      else if (edge) v = route.role == 2 ? in.encoder->on_up(t) : in.encoder->on_down(t);
-    } else if (edge && link_) {
-      link_->send_command(in.spec->command);
+      if (route.role < 2) v = in.encoder->on_line(static_cast<int>(route.role), step.press, t);
+      else if (step.edge) v = route.role == 2 ? in.encoder->on_up(t) : in.encoder->on_down(t);
+    } else {
+      on_command_sample(in, step);
     }
     if (v) publish(in, *v);
     // A switch whose value did not change still measured it: the bus holds what it read.
-    if (completes) measured(in);
+    if (step.completes) measured(in);
     if (in.axis && in.axis->settling()) request_tick();
   }
 }
@@ -196,9 +193,9 @@ void PanelRuntime::on_device_fault(Device& d, std::string_view what) {
 }
 
 void PanelRuntime::input_outage(Input& in) {
+  if (in.hold) hold_action(in, in.hold->outage());
   if (in.held || in.dataref == kNoDataref) return;
-  std::fill(in.seen.begin(), in.seen.end(), 0);
-  in.unseen = static_cast<std::uint32_t>(in.seen.size());
+  in.roles->outage();
   if (fresh_.outage(in.source)) outage_of(in.dataref);
 }
 
@@ -222,9 +219,28 @@ void PanelRuntime::measured(Input& in) {
 }
 
 void PanelRuntime::send_to_sim(Input& in) {
+  if (share_ && give_of_[in.dataref] != kNone) share_->give(give_of_[in.dataref], bus_.get(in.dataref));
   if (!link_) return;
   link_->write_dataref(names_->name(in.dataref), bus_.get(in.dataref));
   if (in.follows_sim) in.sent = bus_.get(in.dataref), in.sent_at = now();
+}
+
+void PanelRuntime::send_shared_state() {
+  if (!share_) return;
+  for (std::size_t g = 0; g < gives_.size(); ++g)
+    if (fresh_.fresh(gives_[g])) share_->give(g, bus_.get(gives_[g]));
+}
+
+void PanelRuntime::on_shared_value(std::size_t take, double value) {
+  if (take >= takes_.size()) return;
+  const DatarefId id = takes_[take];
+  if (bus_.set(id, value)) schedule_propagate();
+  if (fresh_.measured(id)) freshened(id);
+}
+
+void PanelRuntime::on_shared_stale(std::size_t take) {
+  if (take >= takes_.size()) return;
+  if (fresh_.outage(take_sources_[take])) outage_of(takes_[take]);
 }
 
 void PanelRuntime::send_local_state() {
@@ -238,20 +254,27 @@ void PanelRuntime::send_local_state() {
 
 void PanelRuntime::freshened(DatarefId id) {
   record_freshness(id);
-  text_->touch(id);
-  for (auto o : outputs_of_dataref_[id]) touch(o);
+  for (const auto& r : readers_.of(id)) {
+    if (r.kind == DatarefReaders::Kind::text) text_->touch_output(r.index);
+    else touch(r.index);
+  }
   schedule_propagate();
 }
 
 void PanelRuntime::outage_of(DatarefId id) {
   record_freshness(id);
-  text_->touch(id);
+  // The other panels learn it too: what they take from us is no longer true.
+  if (share_ && id < give_of_.size() && give_of_[id] != kNone) share_->withdraw(give_of_[id]);
   // Parked now, not at the next propagation: a slew tick in between must not take another
   // step with a value that is no longer true.
   const double t = started_ ? now() : 0;
-  for (auto o : outputs_of_dataref_[id]) {
-    if (started_) rest_or_track(*outputs_[o], t);
-    touch(o);
+  for (const auto& r : readers_.of(id)) {
+    if (r.kind == DatarefReaders::Kind::text) {
+      text_->touch_output(r.index);
+      continue;
+    }
+    if (started_) rest_or_track(*outputs_[r.index], t);
+    touch(r.index);
   }
   schedule_propagate();
 }
@@ -279,8 +302,19 @@ void PanelRuntime::follow_sim(Input& in, double value) {
 
 void PanelRuntime::on_sim_value(DatarefId id, double value) {
   if (id < follower_.size() && follower_[id] != kNone) return follow_sim(*inputs_[follower_[id]], value);
-  if (id >= sim_sourced_.size() || !sim_sourced_[id]) return;  // only what the sim owns
+  if (id >= sim_sourced_.size() || !sim_sourced_[id] || is_text(id)) return;  // only what the sim owns
   if (bus_.set(id, value)) schedule_propagate();
+  if (fresh_.measured(id)) freshened(id);
+}
+
+void PanelRuntime::on_sim_text(DatarefId id, std::string_view text) {
+  if (!is_text(id) || !sim_sourced_[id]) return;
+  if (texts_[id] != text) {
+    texts_[id] = std::string(text);
+    for (const auto& r : readers_.of(id))
+      if (r.kind == DatarefReaders::Kind::text) text_->touch_output(r.index);
+    schedule_propagate();
+  }
   if (fresh_.measured(id)) freshened(id);
 }
 
@@ -303,7 +337,13 @@ void PanelRuntime::on_sim_state(bool live, std::string_view why) {
   // comes again (the first answer after an X-Plane restart is fresh, the last before it not).
   if (!live && was && fresh_.outage(sim_source_))
     for (DatarefId id = 0; id < sim_sourced_.size(); ++id)
-      if (sim_sourced_[id]) outage_of(id);
+      if (sim_sourced_[id] && !is_text(id)) outage_of(id);
+}
+
+void PanelRuntime::on_sim_texts_outage() {
+  if (fresh_.outage(text_source_))
+    for (DatarefId id = 0; id < text_length_.size(); ++id)
+      if (is_text(id)) outage_of(id);
 }
 
 void PanelRuntime::touch(std::uint32_t o) {
@@ -327,15 +367,19 @@ void PanelRuntime::schedule_propagate() {
 void PanelRuntime::propagate() {
   propagate_posted_ = false;
   const auto changed = bus_.changed();
-  for (auto id : changed) text_->touch(id);
+  // The readers of a changed value: the texts showing it and the outputs whose value it is
+  // (outputs through a block: the engine says which blocks moved, below).
+  for (auto id : changed)
+    for (const auto& r : readers_.of(id)) {
+      if (r.kind == DatarefReaders::Kind::text) text_->touch_output(r.index);
+      else if (r.direct) touch(r.index);
+    }
   text_->update(now());
   if (changed.empty() && touched_.empty()) return flush_writes();  // what the texts wrote
   const double t = now();
   if (!changed.empty()) {
     for (auto b : evaluator_->evaluate_changed(changed, bus_.values()))
       for (auto o : outputs_of_block_[b]) touch(o);
-    for (auto id : changed)
-      for (auto o : bus_.subscribers(id)) touch(o);
     bus_.clear_changed();
   }
   bool settling = false;

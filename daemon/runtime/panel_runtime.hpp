@@ -35,12 +35,15 @@
 #include <vector>
 
 #include "bus/dataref_bus.hpp"
+#include "bus/dataref_readers.hpp"
 #include "bus/freshness.hpp"
 #include "config/panel_config.hpp"
 #include "daemon/families/families.hpp"
 #include "daemon/runtime/text_outputs.hpp"
 #include "io/axis_input.hpp"
 #include "io/encoder_input.hpp"
+#include "io/held_command.hpp"
+#include "io/input_roles.hpp"
 #include "io/output_chain.hpp"
 #include "io/switch_input.hpp"
 #include "obj8/animation.hpp"
@@ -55,6 +58,23 @@ class SimLink {
   virtual ~SimLink() = default;
   virtual void write_dataref(const std::string& name, double value) = 0;
   virtual void send_command(const std::string& command) = 0;
+  // A held command (`hold: true`), begun on press and ended on release. nullopt: begun (or,
+  // over a link that cannot hold one, fired once); else why not (the panel does not retry:
+  // a starter must not crank by itself later).
+  virtual std::optional<std::string> begin_command(const std::string& command) {
+    send_command(command);
+    return std::nullopt;
+  }
+  virtual void end_command(const std::string& /*command*/) {}
+};
+
+// What the share link does for the runtime (implemented over the MQTT link): the values of the
+// local datarefs this panel gives the others, by their index in shared_gives().
+class ShareSink {
+ public:
+  virtual ~ShareSink() = default;
+  virtual void give(std::size_t give, double value) = 0;
+  virtual void withdraw(std::size_t give) = 0;  // its value is no longer fresh
 };
 
 // How long, after a reload, an adopted output holds where it is while the new drivers' first
@@ -65,8 +85,9 @@ struct RuntimeStatus {
   std::size_t devices_online = 0, devices_total = 0, datarefs = 0;
   bool sim_live = true;
   std::string last_error;
-  // One-line summary for STATUS=; `sim_link` (the link's state in words) replaces "sim stale".
-  std::string line(std::string_view sim_link = {}) const;
+  // One-line summary for STATUS=; `sim_link` (the link's state in words) replaces "sim stale";
+  // `share_link`, the share link's, when there is one.
+  std::string line(std::string_view sim_link = {}, std::string_view share_link = {}) const;
 };
 
 // A snapshot for the live view and tests.
@@ -96,6 +117,10 @@ class PanelRuntime {
     // With a sim link, what comes from the sim is stale until its first data arrives (the
     // outputs that read it rest at park); without one, such datarefs simply read 0 (R5).
     bool sim_link = false;
+    // share: { mqtt: { publish, subscribe } }: the patterns of the local datarefs this panel
+    // gives the other panels, and of those it takes from them (a taken dataref is not the
+    // sim's: it is unknown until the share link brings it, each its own source).
+    std::vector<std::string> share_publish, share_subscribe;
   };
 
   // Nullptr with diags filled when the panel cannot be built.
@@ -124,8 +149,42 @@ class PanelRuntime {
   void adopt_positions(const std::map<std::string, Position>& positions);
 
   void set_sim_link(SimLink* link) { link_ = link; }
-  // Datarefs the panel reads that no local input writes: what the sim link subscribes.
+  // Held commands across a reload: the previous panel held `command`; the new panel's buttons
+  // that hold it keep holding it until they report a release (none begins it anew). Returns how
+  // many did (0: the link should end it: the panel was reloaded without it).
+  std::size_t adopt_hold(const std::string& command);
+  // The link let go of every held command (a lost socket, an X-Plane restart): no button holds
+  // one now, and each must be released before its next press begins it.
+  void on_holds_lost();
+  // The commands held now, one entry per button that holds it.
+  std::vector<std::string> held_commands() const;
+  // The share link: what this panel gives (local datarefs, by index) and takes (datarefs it
+  // reads from other panels, by index), in id order.
+  void set_share(ShareSink* share) { share_ = share; }
+  const std::vector<DatarefId>& shared_gives() const { return gives_; }
+  const std::vector<DatarefId>& shared_takes() const { return takes_; }
+  void on_shared_value(std::size_t take, double value);
+  void on_shared_stale(std::size_t take);
+  // Gives the share link every fresh given value (after a reload, when it attaches).
+  void send_shared_state();
+  // Datarefs the panel reads that no local input writes: what the sim link subscribes (as
+  // numbers; the texts are sim_texts()).
   std::vector<std::string> sim_datarefs() const;
+  // The text datarefs it shows (%s: X-Plane's byte datarefs), each with the bytes to read of it
+  // over UDP (one element each); on_sim_text() brings a whole one.
+  struct SimText {
+    std::string name;
+    int length = 0;
+  };
+  std::vector<SimText> sim_texts() const;
+  // A text dataref's value (every element of it since the last outage, over UDP; the value,
+  // over the Web API). A text is fresh from then on, until the sim's next outage.
+  void on_sim_text(DatarefId id, std::string_view text);
+  // What brought the texts lost them (UDP went silent, the Web API's socket closed): each is
+  // stale until it comes whole again.
+  void on_sim_texts_outage();
+  bool is_text(DatarefId id) const { return id < text_length_.size() && text_length_[id] > 0; }
+  const std::string& text(DatarefId id) const { return texts_[id]; }
   std::vector<std::string> local_datarefs() const;  // written by local inputs (sent to the sim)
   // Local datarefs the sim may change too (toggles, encoders: a click in the 3-D cockpit): the
   // link subscribes them as well and on_sim_value() moves the input's state to the sim's value.
@@ -180,6 +239,7 @@ class PanelRuntime {
   struct Animation;
 
  private:
+  struct Builder;  // build(), by what it builds (runtime_build.cpp)
   PanelRuntime();
   void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
   void on_samples(Device& d, std::span<const drivers::Sample> batch, drivers::Clock::time_point when);
@@ -196,6 +256,8 @@ class PanelRuntime {
   void publish(Input& in, double value);
   void measured(Input& in);       // its dataref is measured now (sent to the sim when it freshens)
   void input_outage(Input& in);   // its device or channel lost it
+  void on_command_sample(Input& in, const InputRoles::Step& step);  // a command button (runtime_commands.cpp)
+  void hold_action(Input& in, HeldCommand::Action action);  // begins or ends its held command
   void freshened(DatarefId id);   // unknown/stale -> fresh: its outputs may leave park
   void outage_of(DatarefId id);   // fresh -> stale: its outputs park
   void follow_sim(Input& in, double value);
@@ -208,6 +270,7 @@ class PanelRuntime {
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
   void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
+  void mark_written(std::uint32_t device);  // a write went to it this turn (numbers and texts alike)
   void flush_writes();  // flush() every device written since the last call
   void bind_channels_of(Device& d);  // the console: every input channel it lists (runtime_console.cpp)
   void arm_release(double at);
@@ -228,7 +291,8 @@ class PanelRuntime {
   DatarefBus bus_;
   FreshnessTable fresh_;
   FreshnessTable::SourceId sim_source_ = FreshnessTable::kNoSource;
-  std::vector<std::vector<std::uint32_t>> outputs_of_dataref_;  // per dataref id: outputs whose deps hold it
+  FreshnessTable::SourceId text_source_ = FreshnessTable::kNoSource;  // the sim's texts
+  DatarefReaders readers_;  // per dataref: the outputs that depend on it, the texts that show it
   std::vector<std::unique_ptr<Device>> devices_;
   std::vector<std::unique_ptr<Input>> inputs_;
   std::vector<std::unique_ptr<Animation>> animations_;
@@ -240,6 +304,8 @@ class PanelRuntime {
   std::vector<std::unique_ptr<Output>> outputs_;
   std::unique_ptr<TextOutputs> text_;  // the outputs with `format:` (daemon/runtime/text_outputs.hpp)
   std::vector<char> sim_sourced_;             // per dataref id: comes from the sim link
+  std::vector<int> text_length_;              // per dataref id: a text (%s): its UDP length; 0: a number
+  std::vector<std::string> texts_;            // per dataref id: a text dataref's value
   std::vector<DatarefId> used_datarefs_;      // written by an input or read by an output, in id order
   std::vector<std::uint32_t> follower_;       // per dataref id: the input that follows the sim, or kNone
   std::vector<std::vector<std::uint32_t>> outputs_of_block_;  // per block of model_
@@ -266,6 +332,10 @@ class PanelRuntime {
   bool sim_live_ = true;
   std::string last_error_;
   SimLink* link_ = nullptr;
+  ShareSink* share_ = nullptr;
+  std::vector<DatarefId> gives_, takes_;         // shared, by index
+  std::vector<std::uint32_t> give_of_;           // per dataref id: its index in gives_, or kNone
+  std::vector<FreshnessTable::SourceId> take_sources_;  // per take: a source of its own
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
 };
 

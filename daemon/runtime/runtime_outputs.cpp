@@ -9,6 +9,7 @@
 #include "daemon/service/log.hpp"
 #include "daemon/runtime/runtime_parts.hpp"
 #include "io/number_text.hpp"
+#include "io/rest_policy.hpp"
 
 namespace pb::daemon {
 
@@ -48,14 +49,15 @@ void PanelRuntime::rest_or_track(Output& out, double t) {
 }
 
 void PanelRuntime::rest(Output& out, double t) {
-  if (stopping_) return out.chain.park(t);
-  // Just reloaded, and its values are only not measured yet (none went stale): it stays where
-  // the previous panel left it while the new drivers deliver their first samples.
   bool stale = false;
   for (auto id : out.deps) stale = stale || fresh_.state(id) == Freshness::stale;
-  if (t < out.grace_until && !stale) return out.chain.hold(t);
-  if (out.spec->hold_when_stale) return out.chain.hold(t);
-  out.chain.park(t);
+  const auto action = rest_action({.stopping = stopping_,
+                                   .all_fresh = false,
+                                   .any_stale = stale,
+                                   .in_reload_grace = t < out.grace_until,
+                                   .hold_when_stale = out.spec->hold_when_stale});
+  if (action == RestAction::hold) out.chain.hold(t);
+  else out.chain.park(t);
 }
 
 void PanelRuntime::drive(Output& out, double t) {
@@ -70,10 +72,7 @@ void PanelRuntime::drive(Output& out, double t) {
     d.driver->write(out.channel, *v);
     if (options_.recorder) options_.recorder->set_moment(std::nullopt);
     out.released = false;
-    if (!d.written) {
-      d.written = true;
-      written_devices_.push_back(out.device);
-    }
+    mark_written(out.device);
   }
   if (d.state == drivers::DeviceState::offline) out.released = false;  // driven again on its return
   // `off_when_parked`: once the park value is reached, and `off_delay` later (the servo still
@@ -87,6 +86,13 @@ void PanelRuntime::drive(Output& out, double t) {
     out.release_at = t + out.spec->off_delay;
     if (!stopping_) arm_release(*out.release_at);
   }
+}
+
+void PanelRuntime::mark_written(std::uint32_t device) {
+  Device& d = *devices_[device];
+  if (d.written) return;
+  d.written = true;
+  written_devices_.push_back(device);
 }
 
 void PanelRuntime::flush_writes() {
@@ -271,6 +277,10 @@ std::map<std::string, PanelRuntime::Position> PanelRuntime::handover() {
 
 void PanelRuntime::adopt_positions(const std::map<std::string, Position>& positions) {
   adopted_ = true;
+  // A key held across the reload is not a press: it begins nothing (adopt_hold() carries on
+  // what the previous panel held).
+  for (auto& in : inputs_)
+    if (in->hold) in->hold.emplace(/*armed=*/false);
   for (auto& out : outputs_)
     if (auto it = positions.find(out->spec->to.text()); it != positions.end())
       if (!out->chain.set_device_position(it->second.device)) out->chain.set_position(it->second.from);

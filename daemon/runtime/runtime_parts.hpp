@@ -4,6 +4,7 @@
 
 #include "daemon/runtime/panel_runtime.hpp"
 #include "bus/freshness.hpp"
+#include "io/input_roles.hpp"
 #include "io/threshold.hpp"
 
 namespace pb::daemon {
@@ -73,15 +74,17 @@ struct PanelRuntime::Input {
   std::optional<AxisInput> axis;
   std::optional<SwitchInput> toggle_or_switch;
   std::optional<EncoderInput> encoder;
-  std::vector<char> pressed;  // per role, for edge detection (encoder buttons, commands)
+  // Per role (a selector's positions, an encoder's lines): press edges, and which have reported
+  // since the last outage (core/io/input_roles).
+  std::optional<InputRoles> roles;
+  // A command held while pressed (`hold: true`): when to begin and end it (core/io/held_command).
+  std::optional<HeldCommand> hold;
   double raw = 0;
   double value = 0;
   // Freshness: the input's own source (its device going offline or its channel timing out is
   // an outage of it). Its dataref is measured again once every channel it reads has sampled
-  // since the last outage (a selector needs all its positions).
+  // since the last outage (a selector needs all its positions: roles).
   FreshnessTable::SourceId source = FreshnessTable::kNoSource;
-  std::vector<char> seen;   // per role: sampled since the last outage
-  std::uint32_t unseen = 0;  // roles not sampled since the last outage
   // A toggle or an encoder holds its state in the panel (a press flips it, a detent counts):
   // it is not measured from the device, so a device outage does not make it stale.
   bool held = false;

@@ -13,7 +13,14 @@ namespace pb::daemon {
 std::vector<std::string> PanelRuntime::sim_datarefs() const {
   std::vector<std::string> out;
   for (DatarefId id = 0; id < sim_sourced_.size(); ++id)
-    if (sim_sourced_[id]) out.push_back(names_->name(id));
+    if (sim_sourced_[id] && !is_text(id)) out.push_back(names_->name(id));
+  return out;
+}
+
+std::vector<PanelRuntime::SimText> PanelRuntime::sim_texts() const {
+  std::vector<SimText> out;
+  for (DatarefId id = 0; id < text_length_.size(); ++id)
+    if (text_length_[id] > 0 && sim_sourced_[id]) out.push_back({names_->name(id), text_length_[id]});
   return out;
 }
 

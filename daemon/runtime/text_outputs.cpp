@@ -1,11 +1,14 @@
 #include "daemon/runtime/text_outputs.hpp"
 
+#include <algorithm>
+#include <map>
+
 namespace pb::daemon {
 
 std::unique_ptr<TextOutputs> TextOutputs::build(const config::PanelConfig& cfg, const DatarefTable& names,
-                                                const DatarefBus& bus, const FreshnessTable& fresh, Devices devices,
-                                                Diagnostics& diags) {
-  std::unique_ptr<TextOutputs> t(new TextOutputs(bus, fresh, std::move(devices)));
+                                                const DatarefBus& bus, const std::vector<std::string>& texts,
+                                                const FreshnessTable& fresh, Devices devices, Diagnostics& diags) {
+  std::unique_ptr<TextOutputs> t(new TextOutputs(bus, texts, fresh, std::move(devices)));
   for (const auto& spec : cfg.text_outputs) {
     Output o;
     o.spec = &spec;
@@ -36,10 +39,6 @@ std::unique_ptr<TextOutputs> TextOutputs::build(const config::PanelConfig& cfg, 
     o.channel = std::get<drivers::ChannelId>(r);
     t->outputs_.push_back(std::move(o));
   }
-  t->by_dataref_.assign(names.size(), {});
-  for (std::uint32_t i = 0; i < t->outputs_.size(); ++i)
-    for (auto id : t->outputs_[i].fields)
-      if (id < t->by_dataref_.size()) t->by_dataref_[id].push_back(i);
   return t;
 }
 
@@ -49,9 +48,26 @@ std::vector<DatarefId> TextOutputs::datarefs() const {
   return out;
 }
 
-void TextOutputs::touch(DatarefId id) {
-  if (id >= by_dataref_.size()) return;
-  for (auto i : by_dataref_[id]) outputs_[i].touched = true, any_touched_ = true;
+std::vector<std::pair<DatarefId, int>> TextOutputs::text_datarefs() const {
+  std::map<DatarefId, int> length;
+  for (const auto& o : outputs_)
+    for (std::size_t i = 0; i < o.fields.size(); ++i)
+      if (o.spec->text.fields[i].format.text()) length[o.fields[i]] = std::max(length[o.fields[i]], o.spec->length);
+  return {length.begin(), length.end()};
+}
+
+std::vector<DatarefId> TextOutputs::number_datarefs() const {
+  std::vector<DatarefId> out;
+  for (const auto& o : outputs_)
+    for (std::size_t i = 0; i < o.fields.size(); ++i)
+      if (!o.spec->text.fields[i].format.text()) out.push_back(o.fields[i]);
+  return out;
+}
+
+void TextOutputs::touch_output(std::uint32_t i) {
+  if (i >= outputs_.size()) return;
+  outputs_[i].touched = true;
+  any_touched_ = true;
 }
 
 void TextOutputs::touch_device(std::uint32_t d) {
@@ -65,12 +81,16 @@ void TextOutputs::touch_all() {
 }
 
 std::string TextOutputs::render(Output& o, bool park) const {
-  std::vector<std::optional<double>> values(o.fields.size());
+  std::vector<FieldValue> values(o.fields.size());
   o.waiting = false;
   for (std::size_t i = 0; i < o.fields.size(); ++i) {
     if (park || !fresh_.fresh(o.fields[i])) {
       o.waiting = true;
       continue;  // unknown or stale: its field shows dashes
+    }
+    if (o.spec->text.fields[i].format.text()) {
+      values[i] = texts_[o.fields[i]];
+      continue;
     }
     double v = bus_.get(o.fields[i]);
     if (i == 0 && o.calibrate) v = o.calibrate->eval(v);

@@ -37,15 +37,23 @@ class TextOutputs {
   };
 
   // Binds every text output's channel; errors (a channel that shows no text) into diags.
+  // `texts`: the text datarefs' values, by dataref id (the runtime's; read when rendering).
   static std::unique_ptr<TextOutputs> build(const config::PanelConfig& cfg, const DatarefTable& names,
-                                            const DatarefBus& bus, const FreshnessTable& fresh, Devices devices,
-                                            Diagnostics& diags);
+                                            const DatarefBus& bus, const std::vector<std::string>& texts,
+                                            const FreshnessTable& fresh, Devices devices, Diagnostics& diags);
 
   // Every dataref a text output reads (the runtime gives those no input writes to the sim).
   std::vector<DatarefId> datarefs() const;
+  // Those shown as text (%s), each with the bytes its output reads over UDP (`length:`; the
+  // longest when several outputs show it), and those shown as numbers.
+  std::vector<std::pair<DatarefId, int>> text_datarefs() const;
+  std::vector<DatarefId> number_datarefs() const;
   bool empty() const { return outputs_.empty(); }
 
-  void touch(DatarefId id);            // its value or its freshness changed
+  std::size_t size() const { return outputs_.size(); }
+  // The datarefs text output `i` shows (the runtime's index of readers holds them).
+  const std::vector<DatarefId>& fields(std::uint32_t i) const { return outputs_[i].fields; }
+  void touch_output(std::uint32_t i);  // a value it shows, or its freshness, changed
   void touch_device(std::uint32_t d);  // the device came back: written again
   void touch_all();
   void hold_until(double t) { hold_until_ = t; }
@@ -74,16 +82,17 @@ class TextOutputs {
     bool touched = true;
     bool force = false;                  // write even when unchanged (the device came back)
   };
-  TextOutputs(const DatarefBus& bus, const FreshnessTable& fresh, Devices devices)
-      : bus_(bus), fresh_(fresh), devices_(std::move(devices)) {}
+  TextOutputs(const DatarefBus& bus, const std::vector<std::string>& texts, const FreshnessTable& fresh,
+              Devices devices)
+      : bus_(bus), texts_(texts), fresh_(fresh), devices_(std::move(devices)) {}
   std::string render(Output& o, bool park) const;
   void write(Output& o, const std::string& text);
 
   const DatarefBus& bus_;
+  const std::vector<std::string>& texts_;
   const FreshnessTable& fresh_;
   Devices devices_;
   std::vector<Output> outputs_;
-  std::vector<std::vector<std::uint32_t>> by_dataref_;
   bool any_touched_ = true;
   double hold_until_ = 0;
   std::uint64_t writes_ = 0;

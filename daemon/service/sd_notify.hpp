@@ -9,8 +9,7 @@
 //   SIGTERM → stopping() → drivers parked → exit
 //   all along: watchdog_ping() from a timer on the event loop every watchdog_interval(), so a
 //   stalled loop stops the pings and systemd restarts the instance (WatchdogSec= in the unit).
-// Test hook (implemented by `panelbridge run`): env PB_TEST_STALL_AFTER=SECONDS makes the loop
-// block after that many seconds, to prove the pings stop.
+// tests/daemon/host/test_watchdog_stall.cpp blocks a host's loop and sees the pings stop.
 #include <chrono>
 #include <optional>
 #include <string_view>

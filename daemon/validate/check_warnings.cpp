@@ -25,10 +25,12 @@ drivers::ChannelTraits traits_of(const PanelRuntime& rt, const config::ChannelRe
   return d ? d->traits(ref.channel) : drivers::ChannelTraits{};
 }
 
-void unfed_outputs(const config::PanelConfig& panel, Diagnostics& diags) {
+void unfed_outputs(const config::PanelConfig& panel, const PanelRuntime& rt, Diagnostics& diags) {
   std::set<std::string> written;
   for (const auto& in : panel.inputs)
     if (!in.to.empty()) written.insert(in.to);
+  // What another panel gives through the share link feeds an output as an input would.
+  for (auto id : rt.shared_takes()) written.insert(rt.names().name(id));
   for (std::size_t i = 0; i < panel.outputs.size(); ++i) {
     const auto& out = panel.outputs[i];
     std::vector<std::string> unfed;
@@ -140,11 +142,26 @@ std::vector<std::string> output_dependencies(const config::PanelConfig& panel, c
   return names;
 }
 
-void add_check_warnings(const config::PanelConfig& panel, const PanelRuntime& runtime, bool sim_link,
+void held_commands_without_web_api(const config::PanelConfig& panel, Diagnostics& diags) {
+  for (std::size_t i = 0; i < panel.inputs.size(); ++i) {
+    const auto& in = panel.inputs[i];
+    if (in.kind != config::InputKind::command || !in.hold) continue;
+    diags.warning(in.hold_pos,
+                  "inputs[" + std::to_string(i) + "].hold: " + in.command +
+                      " cannot be held over UDP: X-Plane's UDP protocol fires a command once, so it fires once on "
+                      "each press",
+                  "add web: { url: \"http://127.0.0.1:8086\" } under sim: xplane: (X-Plane's Web API, 12.1.4 or "
+                  "newer, holds it while the button is pressed)");
+  }
+}
+
+void add_check_warnings(const config::PanelConfig& panel, const PanelRuntime& runtime, bool sim_link, bool web_api,
                         Diagnostics& diags) {
   if (!sim_link) {
-    unfed_outputs(panel, diags);
+    unfed_outputs(panel, runtime, diags);
     commands_without_sim(panel, diags);
+  } else if (!web_api) {
+    held_commands_without_web_api(panel, diags);
   }
   switches_on_axes(panel, runtime, diags);
   outputs_past_the_device(panel, runtime, diags);

@@ -3,7 +3,8 @@
 // loads and builds but would not do what its author expects.
 //   - an output whose datarefs nothing feeds: no input writes them and there is no sim:
 //     section (the runtime parks it for ever);
-//   - a command: input with no sim link (commands go to X-Plane);
+//   - a command: input with no sim link (commands go to X-Plane); a held one (hold: true)
+//     without the Web API (UDP fires it once);
 //   - a switch or a command on an analog channel (it is on at any value but 0);
 //   - output limits (or a calibration's device units) outside what the device can take (a
 //     PCA9685 pulse not shorter than its period, a stepper past its range);
@@ -17,7 +18,8 @@
 
 namespace pb::daemon {
 
-void add_check_warnings(const config::PanelConfig& panel, const PanelRuntime& runtime, bool sim_link,
+// `sim_link`: the panel has sim: xplane:; `web_api`: ... with web: (X-Plane's Web API).
+void add_check_warnings(const config::PanelConfig& panel, const PanelRuntime& runtime, bool sim_link, bool web_api,
                         Diagnostics& diags);
 
 // The datarefs an output's value is computed from (its dataref, or what moves its block's

@@ -20,6 +20,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/can/canaerospace.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 
 namespace pb::can {
 
@@ -77,15 +78,14 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
   std::optional<asio::posix::stream_descriptor> stream;
-  std::optional<asio::steady_timer> retry_timer, stale_timer;
+  std::optional<asio::steady_timer> stale_timer;
   bool stale_armed = false;
   bool stopped = false;
-  bool opened_once = false;
-  Clock::duration backoff{};
-  DeviceState state = DeviceState::offline;
+  drivers::DeviceLifecycle life;
   drivers::Counters counters;
 
-  Impl(std::string n, CanSettings s, SocketOpener o) : name(std::move(n)), settings(std::move(s)), opener(std::move(o)) {
+  Impl(std::string n, CanSettings s, SocketOpener o)
+      : name(std::move(n)), settings(std::move(s)), opener(std::move(o)), life("device '" + name + "'", settings.reconnect) {
     for (const auto& f : settings.frames) {
       codecs.emplace_back(f.spec);
       frame_inputs.emplace_back(f.spec.signals.size());
@@ -98,7 +98,6 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
         return open_can_socket(iface, fd, filters, why);
       };
     }
-    backoff = settings.reconnect_initial;
   }
 
   std::string valid_names(bool input) const {
@@ -177,11 +176,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     }
   }
 
-  void set_state(DeviceState s, const std::string& reason) {
-    if (s == state) return;
-    state = s;
-    if (events) events->on_state(s, "device '" + name + "': " + reason);
-  }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   void open() {
     if (stopped) return;
@@ -193,9 +188,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
       return;
     }
     stream.emplace(*loop, fd);
-    if (opened_once) ++counters.reconnects;
-    opened_once = true;
-    backoff = settings.reconnect_initial;
+    if (life.opened()) ++counters.reconnects;
     const auto now = Clock::now();
     for (auto& b : bindings) {
       b.last_rx = now;  // a timeout counts from the (re)open: a silent node goes stale
@@ -208,10 +201,8 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    retry_timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
-    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
-      if (auto self = w.lock(); self && !ec) self->open();
+    life.retry_later([w = weak_from_this()] {
+      if (auto self = w.lock()) self->open();
     });
   }
 
@@ -524,7 +515,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   void stop() {
     stopped = true;
     boost::system::error_code ignored;
-    if (retry_timer) retry_timer->cancel();
+    life.stop();
     if (stale_timer) stale_timer->cancel();
     for (auto& b : bindings)
       if (b.period_timer) b.period_timer->cancel();
@@ -539,6 +530,7 @@ CanDriver::CanDriver(std::string name, CanSettings settings, SocketOpener opener
 
 CanDriver::~CanDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
+  impl_->life.detach();
   if (!impl_->stopped && impl_->loop) impl_->stop();
 }
 
@@ -548,7 +540,7 @@ drivers::BindResult CanDriver::bind_output(std::string_view channel) { return im
 void CanDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
   impl_->loop = &loop;
   impl_->events = &events;
-  impl_->retry_timer.emplace(loop);
+  impl_->life.start(loop, &events);
   impl_->stale_timer.emplace(loop);
   impl_->index_frames();
   impl_->open();
@@ -557,7 +549,7 @@ void CanDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
 void CanDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
 void CanDriver::flush() { impl_->flush(); }
 void CanDriver::stop() { impl_->stop(); }
-DeviceState CanDriver::state() const { return impl_->state; }
+DeviceState CanDriver::state() const { return impl_->life.state(); }
 drivers::Counters CanDriver::counters() const { return impl_->counters; }
 
 drivers::ChannelTraits CanDriver::traits(std::string_view channel) const {

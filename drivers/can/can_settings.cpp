@@ -167,7 +167,8 @@ const config::KeyTable& can_keys() {
            .required = true},
           {.name = "fd", .type = KeyType::boolean, .doc = "CAN FD frames (payloads up to 64 bytes)",
            .default_text = "false"},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
           {.name = "signals", .type = KeyType::table_list, .doc = "the signals: [{ name, id, start_bit, length, ... }]",
            .sub = &signal_keys()},
           {.name = "canaerospace", .type = KeyType::table,
@@ -189,7 +190,7 @@ std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
     s.interface = *v;
   }
   if (auto v = device.boolean("fd")) s.fd = *v;
-  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(device, s.reconnect);
   std::vector<ParsedSignal> signals;
   if (device.has("signals")) {
     auto list = device.node("signals");

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "drivers/can/frame_codec.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -65,7 +66,7 @@ struct CanAerospaceSettings {
 struct CanSettings {
   std::string interface;
   bool fd = false;
-  std::chrono::milliseconds reconnect_initial{250}, reconnect_max{5000};
+  config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
   std::vector<CanFrameSettings> frames;
   std::optional<CanAerospaceSettings> canaerospace;
 };

@@ -11,6 +11,7 @@
 #include "drivers/gpio/gpio_channels.hpp"
 #include "drivers/gpio/gpio_chip_native.hpp"
 #include "drivers/gpio/matrix_scan.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 
 namespace pb::gpio {
 
@@ -68,14 +69,11 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   bool outputs_dirty = false;                      // written since the last flush()
   std::vector<Input> inputs;
   std::vector<Matrix> matrices;
-  std::optional<asio::steady_timer> retry_timer, debounce_timer, presence_timer;
+  std::optional<asio::steady_timer> debounce_timer, presence_timer;
   std::uint64_t generation = 0;  // bumped on every close: handlers of an older open do nothing
   bool open_now = false;
   bool stopped = false;
-  bool opened_once = false;
-  Clock::duration backoff{};
-  DeviceState state = DeviceState::offline;
-  std::string last_reason;
+  drivers::DeviceLifecycle life{"device '" + name + "'", settings.reconnect};
   drivers::Counters counters;
 
   Impl(std::string n, GpioSettings s, std::shared_ptr<drivers::DriverMemory> m)
@@ -92,7 +90,6 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
       mx.tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / (m.scan_hz * m.rows.size())));
       matrices.push_back(std::move(mx));
     }
-    backoff = settings.reconnect_initial;
   }
 
   drivers::BindResult bind(std::string_view channel, drivers::Direction d) {
@@ -101,14 +98,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
     return r;
   }
 
-  // Reported when the state or its reason changes: the first failure at start is news even
-  // though the device was offline already; the same failure on every retry is not.
-  void set_state(DeviceState s, const std::string& reason) {
-    if (s == state && reason == last_reason) return;
-    state = s;
-    last_reason = reason;
-    if (events) events->on_state(s, "device '" + name + "': " + reason);
-  }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   void sample(ChannelId ch, bool level, Clock::time_point t) {
     ++counters.samples_in;
@@ -201,9 +191,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
     }
     open_now = true;
     outputs_dirty = false;  // requested with the latest values
-    if (opened_once) ++counters.reconnects;
-    opened_once = true;
-    backoff = settings.reconnect_initial;
+    if (life.opened()) ++counters.reconnects;
     set_state(DeviceState::online, "open on " + chip.describe());
     if (!deliver_start_levels()) return;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -269,11 +257,8 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    if (stopped) return;
-    retry_timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
-    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
-      if (auto self = w.lock(); self && !ec) self->open();
+    life.retry_later([w = weak_from_this()] {
+      if (auto self = w.lock()) self->open();
     });
   }
 
@@ -423,7 +408,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
 
   void stop() {
     stopped = true;
-    if (retry_timer) retry_timer->cancel();
+    life.stop();
     flush();  // the last change set the daemon wrote
     if (memory)
       for (std::size_t o = 0; o < output_values.size(); ++o)
@@ -438,6 +423,7 @@ GpioDriver::GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<
 
 GpioDriver::~GpioDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
+  impl_->life.detach();
   if (!impl_->stopped && impl_->loop) impl_->stop();
 }
 
@@ -447,7 +433,7 @@ drivers::BindResult GpioDriver::bind_output(std::string_view channel) { return i
 void GpioDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
   impl_->loop = &loop;
   impl_->events = &events;
-  impl_->retry_timer.emplace(loop);
+  impl_->life.start(loop, &events);
   impl_->debounce_timer.emplace(loop);
   impl_->presence_timer.emplace(loop);
   impl_->open();
@@ -458,7 +444,7 @@ void GpioDriver::flush() { impl_->flush(); }
 // A lamp or LED has nothing to stop: it keeps the level last written (write 0 to turn it off).
 void GpioDriver::release(ChannelId) {}
 void GpioDriver::stop() { impl_->stop(); }
-DeviceState GpioDriver::state() const { return impl_->state; }
+DeviceState GpioDriver::state() const { return impl_->life.state(); }
 drivers::Counters GpioDriver::counters() const { return impl_->counters; }
 
 drivers::ChannelTraits GpioDriver::traits(std::string_view) const {

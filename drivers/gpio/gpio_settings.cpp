@@ -266,7 +266,8 @@ const config::KeyTable& gpio_keys() {
           {.name = "consumer", .type = KeyType::custom, .doc = "the name the kernel shows as the lines' user",
            .default_text = "panelbridge",
            .schema = R"j({"type": "string", "minLength": 1, "maxLength": 31})j"},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
           {.name = "inputs", .type = KeyType::table_map, .doc = "CHANNEL: LINE or { line, bias, active_low, debounce }",
            .sub = &input_keys()},
           {.name = "matrix", .type = KeyType::table_map, .doc = "NAME: a key matrix { rows, columns, ... }",
@@ -291,7 +292,7 @@ std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
     if (v->empty() || v->size() > 31) device.error("consumer", "expected 1..31 characters (the kernel keeps 31)");
     s.consumer = *v;
   }
-  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(device, s.reconnect);
   Uses uses;
   if (device.has("inputs")) read_inputs(device, s, uses);
   if (device.has("matrix")) read_matrices(device, s, uses);

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "drivers/gpio/line_spec.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -72,7 +73,7 @@ struct GpioSettings {
   std::string chip;
   std::chrono::microseconds debounce{5000};
   std::string consumer = "panelbridge";
-  std::chrono::milliseconds reconnect_initial{250}, reconnect_max{5000};
+  config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
   std::vector<InputSettings> inputs;
   std::vector<MatrixSettings> matrices;
   std::vector<OutputSettings> outputs;

@@ -12,6 +12,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <optional>
 
+#include "drivers/common/device_lifecycle.hpp"
 #include "drivers/hid/channel_listing.hpp"
 #include "drivers/hid/channel_table.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
@@ -37,7 +38,8 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     bool delivered = false;   // inputs: sent since the last (re)connect
   };
 
-  Impl(std::string n, HidSettings s) : name(std::move(n)), settings(std::move(s)), backoff(settings.reconnect_initial) {}
+  Impl(std::string n, HidSettings s)
+      : name(std::move(n)), settings(std::move(s)), life("device '" + name + "'", settings.reconnect) {}
 
   // --- configuration -------------------------------------------------------------------------
   BindResult bind(std::string_view channel, bool input) {
@@ -116,7 +118,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     loop = &l;
     events = &e;
     running = true;
-    timer.emplace(l);
+    life.start(l, &e);
     pace_timer.emplace(l);
     stream.emplace(l);
     std::weak_ptr<Impl> weak = weak_from_this();
@@ -128,9 +130,9 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   void on_uevent(const std::string& action, const std::string& node) {
     if (!running) return;
-    if (action == "add" && state == DeviceState::offline) {
+    if (action == "add" && life.state() == DeviceState::offline) {
       if (!try_open()) schedule_retry();
-    } else if (action == "remove" && state != DeviceState::offline && node == current_path) {
+    } else if (action == "remove" && life.state() != DeviceState::offline && node == current_path) {
       go_offline("unplugged (" + node + " removed)");
     }
   }
@@ -176,9 +178,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     ++opened;
     pacer = ReadPacer(std::chrono::duration<double>(settings.read_every).count());
     current_path = found->path;
-    if (ever_online) ++counters.reconnects;
-    ever_online = true;
-    backoff = settings.reconnect_initial;
+    if (life.opened()) ++counters.reconnects;
     if (missing.empty()) {
       set_state(DeviceState::online, found->path + " (" + (info.name.empty() ? found->name : info.name) + ")");
     } else {
@@ -352,25 +352,16 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   void schedule_retry() {
     if (!running) return;
-    timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, settings.reconnect_max);
-    timer->async_wait([weak = weak_from_this()](const boost::system::error_code& ec) {
+    life.retry_later([weak = weak_from_this()] {
       auto self = weak.lock();
-      if (!self || ec || !self->running || self->state != DeviceState::offline) return;
+      // A hot-plug event may have opened it meanwhile.
+      if (!self || !self->running || self->life.state() != DeviceState::offline) return;
       if (!self->try_open()) self->schedule_retry();
     });
   }
 
-  void set_offline_reason(const std::string& reason) {
-    if (state != DeviceState::offline || reason != last_reason || !announced) set_state(DeviceState::offline, reason);
-  }
-
-  void set_state(DeviceState s, const std::string& reason) {
-    state = s;
-    last_reason = reason;
-    announced = true;
-    if (events) events->on_state(s, "device '" + name + "': " + reason);
-  }
+  void set_offline_reason(const std::string& reason) { life.set_state(DeviceState::offline, reason); }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   void write(ChannelId id, double v) {
     if (id >= bindings.size() || bindings[id].input) {
@@ -380,7 +371,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     Binding& b = bindings[id];
     b.value = v;
     b.has_value = true;
-    if (state == DeviceState::offline || b.device_channel < 0 || !encoder) return;  // kept until replug
+    if (life.state() == DeviceState::offline || b.device_channel < 0 || !encoder) return;  // kept until replug
     encoder->set(std::uint32_t(b.device_channel), v);  // sent by flush(): one report per change set
   }
 
@@ -400,10 +391,9 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     if (!running) return;
     flush();
     running = false;
-    if (timer) timer->cancel();
+    life.stop();
     monitor.reset();
     close_stream();
-    state = DeviceState::offline;
   }
 
   std::vector<drivers::ChannelInfo> channel_list() {
@@ -431,24 +421,19 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   // Member order: the stream and timer go before the monitor is reset in stop(); all of them
   // need the loop alive when destroyed, which the contract guarantees (drivers die first).
   std::optional<boost::asio::posix::stream_descriptor> stream;
-  std::optional<boost::asio::steady_timer> timer;
   std::optional<boost::asio::steady_timer> pace_timer;  // read_every_ms: the next drain
   std::unique_ptr<UdevMonitor> monitor;
   std::array<std::uint8_t, 16385> buffer{};  // the largest report hidraw delivers, plus its id
   static constexpr std::size_t kHidrawKept = 63;      // HIDRAW_BUFFER_SIZE 64, one slot always free
   static constexpr int kMaxReportsPerWakeup = 256;
   std::string current_path;
-  DeviceState state = DeviceState::offline;
-  std::string last_reason;
-  bool announced = false;
+  drivers::DeviceLifecycle life;
   bool running = false;
-  bool ever_online = false;
   ReadPacer pacer{0};
   std::uint64_t opened = 0;                 // nodes opened so far (a pacing wait names its node)
   bool said_no_get_report = false;          // GET_REPORT refused: logged once per driver
   std::set<std::uint8_t> report_short;      // report ids already said to be short
   std::uint64_t short_reports = 0;
-  std::chrono::milliseconds backoff;
   drivers::Counters counters;
 };
 
@@ -464,7 +449,7 @@ void HidDriver::write(ChannelId channel, double value) { impl_->write(channel, v
 void HidDriver::flush() { impl_->flush(); }
 std::uint64_t HidDriver::short_reports() const { return impl_->short_reports; }
 void HidDriver::stop() { impl_->stop(); }
-DeviceState HidDriver::state() const { return impl_->state; }
+DeviceState HidDriver::state() const { return impl_->life.state(); }
 drivers::Counters HidDriver::counters() const { return impl_->counters; }
 drivers::ChannelTraits HidDriver::traits(std::string_view channel) const {
   // By the channel's name (the descriptor is not read before start()): axes and their kin are

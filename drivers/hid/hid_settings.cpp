@@ -62,7 +62,8 @@ const config::KeyTable& hid_keys() {
       .keys = {
           {.name = "match", .type = KeyType::table, .doc = "which device: { vid, pid, serial, usage_page, usage, interface, path }",
            .required = true, .sub = &match_keys()},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
           config::kReadEveryKey,
       }};
   return t;
@@ -100,7 +101,7 @@ std::optional<HidSettings> parse_hid_settings(config::MapReader& r) {
     m.finish();
     if (!m.valid()) return std::nullopt;
   }
-  config::read_reconnect_ms(r, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(r, s.reconnect);
   s.read_every = config::read_every_ms(r);
   r.finish();
   if (r.diags().error_count() != errors_before) return std::nullopt;

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -41,8 +42,7 @@ std::string describe(const HidMatch& m);
 
 struct HidSettings {
   HidMatch match;
-  std::chrono::milliseconds reconnect_initial{250};
-  std::chrono::milliseconds reconnect_max{5000};
+  config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
   std::chrono::milliseconds read_every{0};  // 0: each report as it comes
 };
 

@@ -11,6 +11,7 @@
 #include "drivers/maestro/protocol.hpp"
 #include "drivers/maestro/serial_link.hpp"
 #include "drivers/maestro/usb_link.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 #include "core/diag/plural.hpp"
 
 namespace pb::maestro {
@@ -70,18 +71,15 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
   std::unique_ptr<Link> link;
-  std::optional<asio::steady_timer> retry_timer, poll_timer;
+  std::optional<asio::steady_timer> poll_timer;
   bool querying = false;
   bool stopped = false;
-  bool opened_once = false;
   std::string opened_what;
-  Clock::duration backoff{};
-  DeviceState state = DeviceState::offline;
-  std::string state_reason;
+  drivers::DeviceLifecycle life;
   drivers::Counters counters;
 
   Impl(std::string n, MaestroSettings s, LinkFactory f)
-      : name(std::move(n)), settings(std::move(s)), factory(std::move(f)), backoff(settings.reconnect_initial) {
+      : name(std::move(n)), settings(std::move(s)), factory(std::move(f)), life(prefix(), settings.reconnect) {
     if (!factory) factory = make_link;
   }
 
@@ -106,14 +104,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     return static_cast<ChannelId>(bindings.size() - 1);
   }
 
-  // Reported when the state or its reason changes (the first offline reason too, and a new
-  // reason while offline: the port came back but is not a tty, ...); not on every retry.
-  void set_state(DeviceState s, const std::string& reason) {
-    if (s == state && reason == state_reason) return;
-    state = s;
-    state_reason = reason;
-    if (events) events->on_state(s, prefix() + ": " + reason);
-  }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   // The position inputs, then every channel that was sent a pulse (read to see that the
   // Maestro still has it; a channel read for both is asked once).
@@ -168,10 +159,8 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
                                           std::to_string(highest - 1) + " is used (set `model:` to the one you have)");
       return schedule_retry();
     }
-    if (opened_once) ++counters.reconnects;
-    opened_once = true;
+    if (life.opened()) ++counters.reconnects;
     opened_what = what;
-    backoff = settings.reconnect_initial;
     querying = false;
     taken.fill(false);  // a reopened Maestro may be another one, or a restarted one
     const auto start = whole_state();
@@ -201,10 +190,8 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    retry_timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
-    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
-      if (auto self = w.lock(); self && !ec) self->open();
+    life.retry_later([w = weak_from_this()] {
+      if (auto self = w.lock()) self->open();
     });
   }
 
@@ -362,7 +349,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     if (stopped) return;
     if (link && link->is_open()) flush();  // the park values the daemon just wrote
     stopped = true;
-    if (retry_timer) retry_timer->cancel();
+    life.stop();
     if (poll_timer) poll_timer->cancel();
     if (link) link->close();
     set_state(DeviceState::offline, "stopped");
@@ -374,6 +361,7 @@ MaestroDriver::MaestroDriver(std::string name, MaestroSettings settings, LinkFac
 
 MaestroDriver::~MaestroDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
+  impl_->life.detach();
   if (!impl_->stopped && impl_->loop) impl_->stop();
 }
 
@@ -383,7 +371,7 @@ drivers::BindResult MaestroDriver::bind_output(std::string_view channel) { retur
 void MaestroDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
   impl_->loop = &loop;
   impl_->events = &events;
-  impl_->retry_timer.emplace(loop);
+  impl_->life.start(loop, &events);
   impl_->poll_timer.emplace(loop);
   impl_->open();
 }
@@ -400,7 +388,7 @@ void MaestroDriver::release(ChannelId channel) {
 }
 
 void MaestroDriver::stop() { impl_->stop(); }
-DeviceState MaestroDriver::state() const { return impl_->state; }
+DeviceState MaestroDriver::state() const { return impl_->life.state(); }
 drivers::Counters MaestroDriver::counters() const {
   auto c = impl_->counters;
   if (impl_->link) c.dropped += impl_->link->dropped();

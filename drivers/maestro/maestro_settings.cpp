@@ -108,7 +108,8 @@ const config::KeyTable& maestro_keys() {
            .sub = &channel_keys(), .schema = R"j({"propertyNames": {"pattern": "^servo\\.[0-9]+$"}})j"},
           {.name = "poll", .type = KeyType::custom, .doc = "how often positions and errors are read: 10ms to 60s",
            .default_text = "100ms", .schema = R"j({"type": "string", "pattern": "^[0-9.]+(ms|s)$"})j"},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
       }};
   return t;
 }
@@ -149,7 +150,7 @@ std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device)
       device.error("poll", "expected a period from 10ms to 60s, e.g. 100ms or 0.5s");
     else s.poll = *d;
   }
-  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(device, s.reconnect);
   if (device.has("channels")) read_channels(device, s);
   device.finish();
   if (diags.error_count() != errors) return std::nullopt;

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "drivers/maestro/usb_requests.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -40,7 +41,7 @@ struct MaestroSettings {
   const Model* model = nullptr;               // nullptr: any (channels up to 24 are accepted)
   std::map<unsigned, ChannelSettings> channels;
   std::chrono::milliseconds poll{100};
-  std::chrono::milliseconds reconnect_initial{250}, reconnect_max{5000};
+  config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
 
   unsigned channel_limit() const { return model ? model->channels : 24; }
 };

@@ -12,6 +12,7 @@
 #include "drivers/mobiflight/board_session.hpp"
 #include "drivers/mobiflight/output_commands.hpp"
 #include "drivers/mobiflight/session_pool.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 
 namespace pb::mobiflight {
 
@@ -40,31 +41,23 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   asio::io_context* loop = nullptr;
   drivers::DriverEvents* events = nullptr;
   std::unique_ptr<BoardSession> session;
-  std::optional<asio::steady_timer> retry_timer;
   // match: the by-id ports still to try in this round, and what the tried ones were.
   std::vector<std::string> candidates;
   std::vector<std::string> tried;
   bool stopped = false;
   bool ever_ready = false;
-  Clock::duration backoff{};
-  DeviceState state = DeviceState::offline;
-  std::string state_reason;
+  drivers::DeviceLifecycle life;
   std::string problems;  // bound channels the board does not have
   std::string ready_reason;  // what on_ready() said: the board, its port, the problems
   drivers::Counters counters;
 
   Impl(std::string n, MobiFlightSettings s, std::shared_ptr<drivers::DriverMemory> m)
-      : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), backoff(settings.reconnect_initial) {}
+      : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), life(prefix(), settings.reconnect) {}
 
   std::string prefix() const { return "device '" + name + "' (mobiflight)"; }
   SessionTiming timing() const { return {settings.boot_wait, settings.reply_timeout, settings.keepalive}; }
 
-  void set_state(DeviceState s, const std::string& reason) {
-    if (s == state && reason == state_reason) return;
-    state = s;
-    state_reason = reason;
-    if (events) events->on_state(s, prefix() + ": " + reason);
-  }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   drivers::BindResult bind(std::string_view channel, Binding as) {
     std::string why;
@@ -147,11 +140,8 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   }
 
   void schedule_retry() {
-    if (stopped) return;
-    retry_timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, Clock::duration(settings.reconnect_max));
-    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
-      if (auto self = w.lock(); self && !ec) self->connect();
+    life.retry_later([w = weak_from_this()] {
+      if (auto self = w.lock()) self->connect();
     });
   }
 
@@ -222,7 +212,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
 
   void on_ready(bool uploaded) override {
     ever_ready = true;
-    backoff = settings.reconnect_initial;
+    life.opened();  // the backoff starts again; sessions lost are counted as they end (on_down)
     const auto& info = *session->info();
     const auto& config = *session->config();
     problems = outputs.place_all(config, settings.board);
@@ -279,7 +269,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   void on_drained() override { flush(); }
 
   void on_status(const std::string& text) override {
-    if (state == DeviceState::offline) return;
+    if (life.state() == DeviceState::offline) return;
     set_state(DeviceState::degraded, ready_reason + "; " + text);
   }
 
@@ -322,7 +312,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     if (stopped) return;
     flush(true);  // the park values the daemon just wrote
     stopped = true;
-    if (retry_timer) retry_timer->cancel();
+    life.stop();
     if (session) {
       if (keep_open && session->is_open()) {
         session->set_listener(nullptr);
@@ -341,6 +331,7 @@ MobiFlightDriver::MobiFlightDriver(std::string name, MobiFlightSettings settings
 
 MobiFlightDriver::~MobiFlightDriver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
+  impl_->life.detach();
   if (!impl_->stopped && impl_->loop) impl_->stop(false);
 }
 
@@ -353,7 +344,7 @@ drivers::BindResult MobiFlightDriver::bind_text_output(std::string_view channel)
 void MobiFlightDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
   impl_->loop = &loop;
   impl_->events = &events;
-  impl_->retry_timer.emplace(loop);
+  impl_->life.start(loop, &events);
   impl_->connect();
 }
 
@@ -362,7 +353,7 @@ void MobiFlightDriver::write_text(ChannelId channel, std::string_view text) { im
 void MobiFlightDriver::flush() { impl_->flush(); }
 void MobiFlightDriver::stop() { impl_->stop(false); }
 void MobiFlightDriver::hand_over() { impl_->stop(true); }
-DeviceState MobiFlightDriver::state() const { return impl_->state; }
+DeviceState MobiFlightDriver::state() const { return impl_->life.state(); }
 
 drivers::Counters MobiFlightDriver::counters() const {
   auto c = impl_->counters;

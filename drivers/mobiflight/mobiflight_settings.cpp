@@ -280,7 +280,8 @@ const config::KeyTable& mobiflight_keys() {
            .doc = "the devices on the board ({ button: N, pin }, { encoder: N, pins: [a, b] }, ...; see "
                   "drivers/mobiflight/README.md); uploaded when it differs; absent: the board's own config",
            .schema = R"j({"type": "array", "items": {"type": "object"}})j"},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
       }};
   return t;
 }
@@ -309,7 +310,7 @@ std::optional<MobiFlightSettings> parse_mobiflight_settings(config::MapReader& d
   if (!s.port && !device.has("match"))
     diags.error(device.where(), device.path() + ": a mobiflight device needs `port:` (its /dev/serial/by-id path) or "
                                                  "`match: { serial: SN-... }`; `panelbridge devices` lists both");
-  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(device, s.reconnect);
   if (device.has("board")) {
     auto list = device.node("board");
     if (!list.IsSequence()) {

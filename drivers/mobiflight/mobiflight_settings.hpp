@@ -34,6 +34,7 @@
 
 #include "diag/diagnostic.hpp"
 #include "drivers/mobiflight/board_config.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -63,7 +64,7 @@ struct MobiFlightSettings {
   std::optional<std::string> port;
   std::optional<std::string> match_serial;
   std::optional<std::vector<BoardEntry>> board;
-  std::chrono::milliseconds reconnect_initial{500}, reconnect_max{10000};
+  config::Reconnect reconnect{std::chrono::milliseconds(500), std::chrono::milliseconds(10000)};
 
   // Not panel-file keys: the handshake's timing (tests shorten them) and where `match:` looks.
   std::chrono::milliseconds boot_wait{3000};      // after opening: the board's boot message

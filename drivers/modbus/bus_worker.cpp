@@ -13,7 +13,7 @@ namespace {
 constexpr auto kMaxLag = std::chrono::milliseconds(20);
 constexpr std::uint32_t kOutputRequest = 0x80000000u;  // health request ids: reads i, outputs this|j
 
-HealthPolicy policy_of(const ModbusSettings& s) { return {s.offline_after, s.backoff_initial, s.backoff_max}; }
+HealthPolicy policy_of(const ModbusSettings& s) { return {s.offline_after, s.reconnect.first, s.reconnect.max}; }
 
 std::vector<WriteQueue::Clock::duration> min_periods(const ModbusSettings& s, const std::vector<std::size_t>& outs) {
   std::vector<WriteQueue::Clock::duration> p;
@@ -34,11 +34,11 @@ BusWorker::BusWorker(const ModbusSettings& settings, std::vector<std::size_t> in
       link_(settings),
       queue_(min_periods(settings, outputs_)),
       last_(settings.channels.size()),
-      bus_backoff_(settings.backoff_initial, settings.backoff_max) {
+      bus_backoff_(settings.reconnect.first, settings.reconnect.max) {
   const auto now = Clock::now();
   for (auto& r : plan_reads(settings.channels, inputs, limits_of(settings))) {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / r.poll_hz));
-    reads_.push_back({std::move(r), period, now, Backoff(settings.backoff_initial, settings.backoff_max)});
+    reads_.push_back({std::move(r), period, now, Backoff(settings.reconnect.first, settings.reconnect.max)});
   }
   for (const auto& u : settings.units) {
     Unit unit{UnitHealth(policy_of(settings)), {}};
@@ -181,7 +181,7 @@ bool BusWorker::do_writes(std::unique_lock<std::mutex>& lk, Clock::time_point no
     const auto t = Clock::now();
     for (const auto& it : batch.items) {
       if (r.outcome == Outcome::ok) queue_.written(it.output, it.value, t);
-      else queue_.failed(it.output, t, settings_.backoff_initial);
+      else queue_.failed(it.output, t, settings_.reconnect.first);
     }
     if (r.outcome == Outcome::ok) ++counters_.writes_out;
     record(batch.unit, kOutputRequest | std::uint32_t(batch.items.front().output), r, t);
@@ -269,7 +269,7 @@ void BusWorker::refused(std::size_t i, const LinkResult& r, Clock::time_point no
     const auto period = reads_[i].period;
     reads_[i].read = std::move(lower);
     reads_[i].next_due = now;
-    reads_.push_back({std::move(upper), period, now, Backoff(settings_.backoff_initial, settings_.backoff_max)});
+    reads_.push_back({std::move(upper), period, now, Backoff(settings_.reconnect.first, settings_.reconnect.max)});
     return;
   }
   auto& req = reads_[i];
@@ -277,7 +277,7 @@ void BusWorker::refused(std::size_t i, const LinkResult& r, Clock::time_point no
   if (req.refused) return;  // reported when it was first refused
   req.refused = true;
   const auto& ch = settings_.channels[req.read.channels.front()];
-  const auto max_s = std::chrono::duration<double>(settings_.backoff_max).count();
+  const auto max_s = std::chrono::duration<double>(settings_.reconnect.max).count();
   char backoff[32];
   std::snprintf(backoff, sizeof backoff, "%g", max_s);
   fault("refused " + ch.name,

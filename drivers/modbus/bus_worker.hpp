@@ -37,7 +37,7 @@
 
 #include "drivers/common/driver.hpp"
 #include "drivers/common/fault_limiter.hpp"
-#include "drivers/modbus/backoff.hpp"
+#include "io/backoff.hpp"
 #include "drivers/modbus/modbus_link.hpp"
 #include "drivers/modbus/read_planner.hpp"
 #include "drivers/modbus/unit_health.hpp"

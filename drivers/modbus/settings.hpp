@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "drivers/common/driver.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -71,8 +72,8 @@ struct ModbusSettings {
   std::chrono::milliseconds response_timeout{200};
   int retries = 1;                    // extra attempts for a unit that is online
   int offline_after = 3;              // consecutive failed exchanges before a unit is offline
-  std::chrono::milliseconds backoff_initial{100};
-  std::chrono::milliseconds backoff_max{5000};
+  // An offline unit is asked again after first, doubling up to max (reconnect: in the file).
+  config::Reconnect reconnect{std::chrono::milliseconds(100), std::chrono::milliseconds(5000)};
   int merge_gap_registers = 8;        // unused registers a merged read may span
   int merge_gap_bits = 64;
   int max_read_registers = 125;       // protocol limit; some devices accept fewer

@@ -4,7 +4,7 @@
 //   tcp: {host: 127.0.0.1, port: 502}            # or
 //   rtu: {port: /dev/ttyUSB0, baud: 19200, parity: E, data_bits: 8, stop_bits: 1, rs485: false}
 //   response_timeout_ms: 200    retries: 1    offline_after: 3
-//   backoff_initial_ms: 100     backoff_max_ms: 5000
+//   reconnect: { first_ms: 100, max_ms: 5000 }
 //   merge_gap_registers: 8      merge_gap_bits: 64
 //   max_read_registers: 125     max_read_bits: 2000
 //   units: [{id: 1, name: relays}, ...]          # optional; when given, channels must use them
@@ -16,6 +16,7 @@
 #include <algorithm>
 
 #include "config/yaml_reader.hpp"
+#include "config/reconnect_setting.hpp"
 #include "drivers/modbus/settings.hpp"
 #include "core/diag/plural.hpp"
 
@@ -161,12 +162,22 @@ void read_timing(MapReader& r, ModbusSettings& s) {
   if (auto v = r.integer("response_timeout_ms")) s.response_timeout = ms(*v);
   if (auto v = r.integer("retries")) s.retries = int(*v);
   if (auto v = r.integer("offline_after")) s.offline_after = int(*v);
-  if (auto v = r.integer("backoff_initial_ms")) s.backoff_initial = ms(*v);
-  if (auto v = r.integer("backoff_max_ms")) s.backoff_max = ms(*v);
-  if (s.backoff_max < s.backoff_initial)
-    r.error("backoff_max_ms", std::to_string(s.backoff_max.count()) + " is below backoff_initial_ms (" +
-                                  std::to_string(s.backoff_initial.count()) + "); valid: " +
-                                  std::to_string(s.backoff_initial.count()) + " or more");
+  // The family's earlier names for what every family now calls reconnect: still read, with
+  // a warning that gives the new form.
+  if (r.has("backoff_initial_ms") || r.has("backoff_max_ms")) {
+    auto old = s.reconnect;
+    if (auto v = r.integer("backoff_initial_ms")) old.first = ms(*v);
+    if (auto v = r.integer("backoff_max_ms")) old.max = ms(*v);
+    const char* key = r.has("backoff_initial_ms") ? "backoff_initial_ms" : "backoff_max_ms";
+    r.warning(key, "backoff_initial_ms and backoff_max_ms are the old form; write reconnect: { first_ms: " +
+                       std::to_string(old.first.count()) + ", max_ms: " + std::to_string(old.max.count()) + " }");
+    if (old.max < old.first)
+      r.error(key, "backoff_max_ms " + std::to_string(old.max.count()) + " is below backoff_initial_ms " +
+                       std::to_string(old.first.count()) + "; valid: " + std::to_string(old.first.count()) + " or more");
+    else
+      s.reconnect = old;
+  }
+  config::read_reconnect(r, s.reconnect);
   if (auto v = r.integer("max_read_registers")) s.max_read_registers = int(*v);
   if (auto v = r.integer("max_read_bits")) s.max_read_bits = int(*v);
   if (auto v = r.integer("merge_gap_registers")) s.merge_gap_registers = int(*v);
@@ -318,10 +329,14 @@ const config::KeyTable& modbus_keys() {
            .max = 10, .default_text = "1"},
           {.name = "offline_after", .type = KeyType::integer,
            .doc = "consecutive failed exchanges before a unit is offline", .min = 1, .max = 1000, .default_text = "3"},
-          {.name = "backoff_initial_ms", .type = KeyType::integer, .doc = "first retry delay of an offline unit",
-           .min = 1, .max = 600000, .default_text = "100"},
-          {.name = "backoff_max_ms", .type = KeyType::integer, .doc = "longest retry delay of an offline unit",
-           .min = 1, .max = 3600000, .default_text = "5000"},
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
+          {.name = "backoff_initial_ms", .type = KeyType::integer,
+           .doc = "deprecated: reconnect: { first_ms } (the first retry delay of an offline unit)", .min = 1,
+           .max = 600000},
+          {.name = "backoff_max_ms", .type = KeyType::integer,
+           .doc = "deprecated: reconnect: { max_ms } (the longest retry delay of an offline unit)", .min = 1,
+           .max = 3600000},
           {.name = "max_read_registers", .type = KeyType::integer,
            .doc = "registers per read (the protocol's limit; some devices take fewer)", .min = 1, .max = 125,
            .default_text = "125"},

@@ -17,9 +17,11 @@
 #include <vector>
 
 #include "drivers/common/driver.hpp"
-#include "drivers/modbus/backoff.hpp"
+#include "io/backoff.hpp"
 
 namespace pb::modbus {
+
+using pb::Backoff;
 
 struct HealthPolicy {
   int offline_after = 3;

@@ -18,6 +18,7 @@
 #include "drivers/pca9685/pca9685_init_sequence.hpp"
 #include "drivers/pca9685/pca9685_registers.hpp"
 #include "drivers/pca9685/pca9685_update_planner.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 
 namespace pb::i2c {
 
@@ -31,6 +32,15 @@ using chip::InitStep;
 // (all sixteen channels are 6 ms at 100 kHz); a hung one holds each transfer for the adapter's
 // timeout (about 1 s on a Pi), and a stop or a reload must not wait for it.
 constexpr std::chrono::milliseconds kStopWait{1000};
+
+namespace {
+// "pca9685 0x40 on /dev/i2c-1": how the states of this chip begin.
+std::string chip_label(const Pca9685Settings& s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "pca9685 0x%02X on %s", s.address, s.bus.c_str());
+  return text;
+}
+}  // namespace
 
 struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
   std::string name;
@@ -46,7 +56,6 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
   // Shared with the job on the worker, which is the only one to use it while `on_bus`.
   std::shared_ptr<I2cTransport> transport;
   std::optional<I2cWorker> worker;
-  std::optional<asio::steady_timer> retry_timer;
   bool on_bus = false;  // the init or a transfer is on the worker; its report clears it
   // Held while on_bus: the loop has work outstanding (run() does not return, run_for() waits
   // for the report) though nothing of it is in the loop's own queues. Held and let go on the
@@ -55,10 +64,9 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
   bool ready = false;   // init sequence done on the open transport
   bool flush_posted = false;
   bool stopped = false;
-  bool opened_once = false;
-  drivers::Clock::duration backoff{};
-  DeviceState state = DeviceState::offline;
-  std::string last_reason;
+  // The daemon's log line names the device already ("device servos offline: ..."), so the
+  // states say the chip: "pca9685 0x40 on /dev/i2c-1: ...".
+  drivers::DeviceLifecycle life{chip_label(settings), settings.reconnect};
   drivers::Counters counters;
 
   Impl(std::string n, Pca9685Settings s, TransportOpener o)
@@ -69,7 +77,6 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
       const auto address = settings.address;
       opener = [bus, address](std::string& why) -> std::unique_ptr<I2cTransport> { return I2cDev::open(bus, address, why); };
     }
-    backoff = settings.reconnect_initial;
   }
 
   std::string outputs_text() const {
@@ -90,31 +97,17 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
            outputs_text() + (settings.outputs.size() < chip::kChannels ? " (add it to `outputs:`)" : "");
   }
 
-  // "pca9685 0x40 on /dev/i2c-1: ", the start of every state reason.
-  std::string where() const {
-    char text[64];
-    std::snprintf(text, sizeof text, "pca9685 0x%02X on %s: ", settings.address, settings.bus.c_str());
-    return text;
-  }
 
   double period() const { return chip::period_us(settings.prescale, settings.oscillator_hz); }
 
-  // Reported when the state or the reason changes: the first failure after start() is news
-  // (the state was already offline), a retry failing the same way is not. The daemon's log line
-  // names the device already ("device servos offline: ..."), so the reason starts at the chip.
-  void set_state(DeviceState s, const std::string& reason) {
-    if (s == state && reason == last_reason) return;
-    state = s;
-    last_reason = reason;
-    if (events) events->on_state(s, reason);
-  }
+  void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   void open() {
     if (stopped) return;
     std::string why;
     transport = opener(why);
     if (!transport) {
-      set_state(DeviceState::offline, where() + why);
+      set_state(DeviceState::offline, why);
       schedule_retry();
       return;
     }
@@ -171,23 +164,18 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
 
   void initialised() {
     ready = true;
-    if (opened_once) ++counters.reconnects;
-    opened_once = true;
-    backoff = settings.reconnect_initial;
+    if (life.opened()) ++counters.reconnects;
     image.mark_known_changed();
     char text[96];
     std::snprintf(text, sizeof text, "online at %.6g Hz (prescale %u, period %.1f us)", 1e6 / period(), settings.prescale,
                   period());
-    set_state(DeviceState::online, where() + text);
+    set_state(DeviceState::online, text);
     flush();
   }
 
   void schedule_retry() {
-    if (stopped) return;
-    retry_timer->expires_after(backoff);
-    backoff = std::min(backoff * 2, drivers::Clock::duration(settings.reconnect_max));
-    retry_timer->async_wait([w = weak_from_this()](const boost::system::error_code& ec) {
-      if (auto self = w.lock(); self && !ec) self->open();
+    life.retry_later([w = weak_from_this()] {
+      if (auto self = w.lock()) self->open();
     });
   }
 
@@ -195,7 +183,7 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     ++counters.errors;
     transport.reset();
     ready = false;
-    set_state(DeviceState::offline, where() + why);
+    set_state(DeviceState::offline, why);
     schedule_retry();
   }
 
@@ -264,7 +252,7 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     if (stopped) return;
     stopped = true;  // what the worker reports from now on is dropped
     bus_work.reset();
-    if (retry_timer) retry_timer->cancel();
+    life.stop();
     std::string outcome = "stopped";
     if (transport && worker) {
       if (!ready) image.mark_known_changed();  // the init runs first on the worker
@@ -281,11 +269,11 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
       });
       if (!worker->wait_idle(kStopWait)) {
         ++counters.errors;
-        outcome = "stopped; " + where() + "the bus did not take the park values within " +
+        outcome = "stopped; the bus did not take the park values within " +
                   std::to_string(kStopWait.count()) + " ms (a hung bus: check the wiring and the chip's power)";
       } else if (!failed->empty()) {  // read after wait_idle: the job has ended
         ++counters.errors;
-        outcome = "stopped; " + where() + "the park values were not sent: " + *failed;
+        outcome = "stopped; the park values were not sent: " + *failed;
       }
     }
     transport.reset();
@@ -299,6 +287,7 @@ Pca9685Driver::Pca9685Driver(std::string name, Pca9685Settings settings, Transpo
 
 Pca9685Driver::~Pca9685Driver() {
   impl_->events = nullptr;  // the daemon's events may already be gone
+  impl_->life.detach();
   if (!impl_->stopped && impl_->loop) impl_->stop();
 }
 
@@ -312,7 +301,7 @@ drivers::BindResult Pca9685Driver::bind_output(std::string_view channel) { retur
 void Pca9685Driver::start(asio::io_context& loop, drivers::DriverEvents& events) {
   impl_->loop = &loop;
   impl_->events = &events;
-  impl_->retry_timer.emplace(loop);
+  impl_->life.start(loop, &events);
   impl_->worker.emplace([&loop](std::function<void()> fn) { asio::post(loop, std::move(fn)); });
   impl_->open();
 }
@@ -322,7 +311,7 @@ void Pca9685Driver::flush() { impl_->flush(); }
 void Pca9685Driver::release(ChannelId channel) { impl_->release(channel); }
 void Pca9685Driver::stop() { impl_->stop(); }
 bool Pca9685Driver::on_bus() const { return impl_->on_bus; }
-DeviceState Pca9685Driver::state() const { return impl_->state; }
+DeviceState Pca9685Driver::state() const { return impl_->life.state(); }
 drivers::Counters Pca9685Driver::counters() const { return impl_->counters; }
 
 drivers::ChannelTraits Pca9685Driver::traits(std::string_view) const {

@@ -104,7 +104,8 @@ const config::KeyTable& pca9685_keys() {
            .schema = R"j({"type": "array", "items": {"type": "string", "pattern": "^servo\\.[0-9]+(\\.\\.servo\\.[0-9]+)?$"}})j"},
           {.name = "on_stop", .type = KeyType::choice, .doc = "at stop: hold the last pulses, or release (no pulse)",
            .options = {"hold", "release"}, .default_text = "hold"},
-          config::kReconnectKey,
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
       }};
   return t;
 }
@@ -147,7 +148,7 @@ std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device)
   else
     for (unsigned c = 0; c < pca9685::kChannels; ++c) s.outputs.push_back(c);
   if (auto v = device.choice("on_stop")) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
-  config::read_reconnect_ms(device, s.reconnect_initial, s.reconnect_max);
+  config::read_reconnect(device, s.reconnect);
   device.finish();
   if (diags.error_count() != errors) return std::nullopt;
   return s;

@@ -20,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -40,7 +41,7 @@ struct Pca9685Settings {
   bool invert = false;
   std::vector<unsigned> outputs;    // channel numbers, increasing, no repeats
   StopAction on_stop = StopAction::hold;
-  std::chrono::milliseconds reconnect_initial{250}, reconnect_max{5000};
+  config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
 };
 
 std::string servo_channel_name(unsigned channel);  // "servo.3"

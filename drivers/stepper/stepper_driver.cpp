@@ -16,6 +16,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/stepper/gpio_step_dir_pins.hpp"
+#include "drivers/common/device_lifecycle.hpp"
 
 namespace pb::stepper {
 
@@ -45,7 +46,6 @@ class MonotonicStepClock final : public StepClock {
 };
 
 constexpr auto kStopSettle = 5s;  // how long stop() lets the park moves finish
-constexpr auto kBackoffFirst = 250ms, kBackoffMax = 5000ms;
 
 }  // namespace
 
@@ -83,13 +83,18 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   bool opened_once = false;
   std::chrono::steady_clock::time_point stop_deadline;
   drivers::Counters counters;
-  std::atomic<DeviceState> state{DeviceState::offline};
-  std::atomic<bool> announced{false};
+  std::atomic<DeviceState> state{DeviceState::offline};  // what the worker last found
+  drivers::DeviceLifecycle life;  // loop thread only: what is said
   std::thread worker;  // last: joined before the members it uses go
 
   Impl(std::string n, StepperSettings s, std::shared_ptr<drivers::DriverMemory> m, PinsOpener o,
        std::shared_ptr<StepClock> c)
-      : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), opener(std::move(o)), clock(std::move(c)) {
+      : name(std::move(n)),
+        settings(std::move(s)),
+        memory(std::move(m)),
+        opener(std::move(o)),
+        clock(std::move(c)),
+        life("device '" + name + "'", settings.reconnect) {
     for (const auto& ms : settings.motors) motors.emplace_back(ms);
     if (!opener) opener = gpio_pins_opener(settings.chip, name);
     if (!clock) clock = monotonic_step_clock();
@@ -103,13 +108,12 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
     return out;
   }
 
-  // From either thread; the event reaches the loop thread.
+  // From either thread; what is said is decided on the loop thread (DeviceLifecycle's rule).
   void set_state(DeviceState s, const std::string& reason) {
-    const bool first = !announced.exchange(true);  // the first offline (lines not open) is news too
-    if ((state.exchange(s) == s && !first) || !loop) return;
+    state.store(s);
+    if (!loop) return;
     asio::post(*loop, [w = weak_from_this(), s, reason] {
-      auto self = w.lock();
-      if (self && self->events) self->events->on_state(s, "device '" + self->name + "': " + reason);
+      if (auto self = w.lock()) self->life.set_state(s, reason);
     });
   }
 
@@ -239,17 +243,18 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
     // real edge), costing a tenth of the top speed; 1 ns asks for the timer's own precision.
     prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
     std::unique_lock lock(mutex);
-    auto backoff = std::chrono::milliseconds(kBackoffFirst);
+    // The lines are reopened on this thread (a GPIO chip's open can block), with the backoff
+    // every family uses (reconnect: first_ms doubling to max_ms).
+    pb::Backoff backoff(settings.reconnect.first, settings.reconnect.max);
     for (;;) {
       if (!open_pins()) {
-        if (wake.wait_for(lock, backoff, [this] { return stopping; })) break;
-        backoff = std::min(backoff * 2, std::chrono::milliseconds(kBackoffMax));
+        if (wake.wait_for(lock, backoff.next(), [this] { return stopping; })) break;
         continue;
       }
-      backoff = kBackoffFirst;
+      backoff.reset();
       if (drive(lock) || stopping) break;
       // A line failed: give the chip time to come back before reopening.
-      if (wake.wait_for(lock, backoff, [this] { return stopping; })) break;
+      if (wake.wait_for(lock, backoff.next(), [this] { return stopping; })) break;
     }
     close_pins();
   }
@@ -304,6 +309,7 @@ StepperDriver::StepperDriver(std::string name, StepperSettings settings, std::sh
 StepperDriver::~StepperDriver() {
   // Without stop(): halt at once and remember nothing (the positions are not known to be exact).
   impl_->events = nullptr;
+  impl_->life.detach();
   impl_->shutdown(0s);
 }
 
@@ -328,6 +334,7 @@ void StepperDriver::start(asio::io_context& loop, drivers::DriverEvents& events)
   i.started = true;
   i.loop = &loop;
   i.events = &events;
+  i.life.start(loop, &events);
   i.start_motion();
   i.worker = std::thread([impl = impl_.get()] { impl->run(); });
 }
@@ -395,7 +402,9 @@ void StepperDriver::stop() {
   i.shutdown(kStopSettle);
   i.remember();
   i.state.store(DeviceState::offline);
-  if (i.events) i.events->on_state(DeviceState::offline, "device '" + i.name + "': stopped");
+  i.life.stop();
+  i.life.set_state(DeviceState::offline, "stopped");
+  i.life.detach();
   i.events = nullptr;
 }
 

@@ -160,6 +160,8 @@ const config::KeyTable& stepper_keys() {
           {.name = "motors", .type = KeyType::table_map,
            .doc = "MOTOR: { step, dir, enable, preset, ... }; the channel is the motor's name", .required = true,
            .sub = &motor_keys()},
+          config::reconnect_key(),
+          config::reconnect_ms_key(),
       }};
   return t;
 }
@@ -192,6 +194,7 @@ std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device)
       if (auto m = read_motor(r, name)) s.motors.push_back(std::move(*m));
     }
   }
+  config::read_reconnect(device, s.reconnect);
   device.finish();
 
   // One line drives one thing: a line named twice would step two motors at once.

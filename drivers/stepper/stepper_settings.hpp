@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "io/stepper_motion.hpp"
+#include "config/reconnect_setting.hpp"
 
 namespace pb::config {
 class MapReader;
@@ -71,6 +72,7 @@ struct MotorSettings {
 struct StepperSettings {
   std::string chip;
   std::vector<MotorSettings> motors;
+  config::Reconnect reconnect;  // reopening the lines after the chip went away
 };
 
 // Reads the device's mapping (driver: stepper already chosen).

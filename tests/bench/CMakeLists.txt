@@ -46,3 +46,11 @@ set_target_properties(bench_home_cockpit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 add_executable(bench_mobiflight bench_mobiflight.cpp)
 target_link_libraries(bench_mobiflight PRIVATE pb_daemon util)
 set_target_properties(bench_mobiflight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The share link (issue 25): panel A's input -> mosquitto on loopback -> panel B's write, two
+# runtimes on two loops, beside a bare libmosquitto pub/sub of the same traffic.
+# build-rel/bin/bench_share [seconds] [datarefs] [rate_hz]
+add_executable(bench_share bench_share.cpp)
+target_link_libraries(bench_share PRIVATE pb_daemon PkgConfig::LIBMOSQUITTO)
+target_include_directories(bench_share PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/links/mqtt)
+set_target_properties(bench_share PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_definitions(bench_share PRIVATE PB_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -33,11 +33,13 @@ add_custom_target(pb_config_tests DEPENDS ${_pb_config_units} test_channel_bindi
                                           test_check_datarefs test_readme)
 
 # The schema: Debian's python3 with python3-yaml and python3-jsonschema (scripts/packages.txt).
-# HINTS first: a python3 earlier on PATH (pyenv, a venv) may lack the Debian packages.
+# HINTS first: a python3 earlier on PATH (pyenv, a venv) may lack the Debian packages. Without
+# them it skips (77), in CI it fails (tests/support/skip_or_fail.sh).
 find_program(PB_SYSTEM_PYTHON3 python3 HINTS /usr/bin)
 if(PB_SYSTEM_PYTHON3)
   add_test(NAME panel_schema
-           COMMAND ${PB_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
+           COMMAND sh ${CMAKE_SOURCE_DIR}/tests/support/skip_or_fail.sh
+                   ${PB_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schema.py
                    ${CMAKE_SOURCE_DIR}/config/panel.schema.json ${CMAKE_SOURCE_DIR}/config/examples
                    ${CMAKE_CURRENT_SOURCE_DIR}/fixtures $<TARGET_FILE:panelbridge>)
   set_tests_properties(panel_schema PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -6,7 +6,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "daemon/runtime/panel_runtime.hpp"
-#include "links/xplane/udp/xplane_config.hpp"
+#include "daemon/validate/panel_check.hpp"
 #include "panel_text.hpp"
 
 namespace pb::config {
@@ -25,10 +25,8 @@ Checked check_file(const std::string& path) {
   Diagnostics d;
   Checked c;
   if (auto cfg = load_panel(path, d)) {  // what run_check does, without printing
-    bool sim_invalid = false;
-    xplane::read_xplane_section(*cfg, d, &sim_invalid);
     boost::asio::io_context loop;
-    c.ok = daemon::PanelRuntime::build(*cfg, loop, {}, d) != nullptr && !sim_invalid;
+    c.ok = daemon::check_panel(*cfg, loop, d).runtime != nullptr && !d.has_errors();
   }
   c.lines = test::lines_of(d);
   return c;
@@ -63,7 +61,7 @@ TEST(InvalidFixture, SyntaxError) {
 
 TEST(InvalidFixture, UnknownTopKey) {
   expect_invalid("unknown-top-key", {"5:1: error: panel file: unknown key 'output' (did you mean 'outputs'?); valid "
-                                     "keys: animations, devices, inputs, outputs, panel, sim, stop_within or web"});
+                                     "keys: animations, devices, inputs, outputs, panel, share, sim, stop_within or web"});
 }
 
 TEST(InvalidFixture, UnknownInputKey) {

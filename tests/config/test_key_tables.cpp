@@ -16,7 +16,7 @@
 #include "daemon/families/families.hpp"
 #include "daemon/runtime/panel_runtime.hpp"
 #include "daemon/commands/schema/panel_schema.hpp"
-#include "links/xplane/udp/xplane_config.hpp"
+#include "daemon/validate/panel_check.hpp"
 #include "panel_text.hpp"
 
 namespace pb::config {
@@ -57,7 +57,7 @@ TEST(KeyTables, UnknownKeysListTheTablesKeysAndAFamilyTableImpliesDriver) {
   r.finish();
   EXPECT_EQ(test::lines_of(d),
             Lines{"p.yaml:3:1: error: devices.s: unknown key 'frequncy' (did you mean 'frequency'?); valid keys: "
-                  "address, bus, driver, frequency, invert, on_stop, oscillator, output_drive, outputs or "
+                  "address, bus, driver, frequency, invert, on_stop, oscillator, output_drive, outputs, reconnect or "
                   "reconnect_ms"});
 }
 
@@ -79,10 +79,8 @@ TEST(KeyTables, EveryKeyIsReadFromAValidPanel) {
     Diagnostics d;
     auto cfg = load_panel(p.string(), d);
     ASSERT_TRUE(cfg) << d.format();
-    bool sim_invalid = false;
-    xplane::read_xplane_section(*cfg, d, &sim_invalid);
     boost::asio::io_context loop;
-    EXPECT_TRUE(daemon::PanelRuntime::build(*cfg, loop, {}, d) && !sim_invalid) << p << "\n" << d.format();
+    EXPECT_TRUE(daemon::check_panel(*cfg, loop, d).ok) << p << "\n" << d.format();
   }
   set_key_observer(nullptr);
   std::vector<std::string> missing;

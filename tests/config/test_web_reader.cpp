@@ -38,18 +38,26 @@ TEST(WebSection, DefaultsToLoopback) {
 }
 
 TEST(WebSection, EveryKey) {
-  auto cfg = load("web: { listen: '0.0.0.0:9000', token_file: /var/lib/panelbridge/t.token, read_only: true }\n");
+  auto cfg = load("web: { listen: '0.0.0.0:9000', token_file: /var/lib/panelbridge/t.token, read_only: true, "
+                  "test_idle: 5 }\n");
   ASSERT_TRUE(cfg && cfg->web);
   EXPECT_EQ(cfg->web->host, "0.0.0.0");
   EXPECT_EQ(cfg->web->port, 9000);
   EXPECT_EQ(cfg->web->token_file.value_or(""), "/var/lib/panelbridge/t.token");
   EXPECT_TRUE(cfg->web->read_only);
+  EXPECT_EQ(cfg->web->test_idle, 5.0);
+  EXPECT_EQ(load("web: {}\n")->web->test_idle, 60.0);
+}
+
+TEST(WebSection, TestIdleIsARangeOfSeconds) {
+  EXPECT_EQ(load_lines(std::string(kDevices) + "web: { test_idle: 0 }\n"),
+            Lines{"p.yaml:9:19: error: web.test_idle: 0 is out of range; valid: from 1 to 3600"});
 }
 
 TEST(WebSection, UnknownKeySuggests) {
   EXPECT_EQ(load_lines(std::string(kDevices) + "web: { lisen: 8080 }\n"),
             Lines{"p.yaml:9:8: error: web: unknown key 'lisen' (did you mean 'listen'?); valid keys: listen, "
-                  "read_only or token_file"});
+                  "read_only, test_idle or token_file"});
 }
 
 TEST(WebSection, BadListenNamesWhatIsValid) {

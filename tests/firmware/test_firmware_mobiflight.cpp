@@ -26,6 +26,7 @@
 
 #include "links/xplane/udp/fake_xplane.hpp"
 #include "support/child_process.hpp"
+#include "support/skip_or_fail.hpp"
 
 extern char** environ;
 
@@ -154,8 +155,9 @@ struct FirmwareTest : ::testing::Test {
 
   void SetUp() override {
     if (std::string(PB_FIRMWARE_MISSING).size())
-      GTEST_SKIP() << "the firmware tests need Debian packages that are missing here: " << PB_FIRMWARE_MISSING
-                   << " (apt-get install gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev)";
+      PB_SKIP_OR_FAIL("the firmware tests need Debian packages that are missing here: "
+                      << PB_FIRMWARE_MISSING
+                      << " (apt-get install gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev)");
     dir = fs::temp_directory_path() / ("pb-fw-" + std::to_string(getpid()) + "-" +
                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir);
@@ -383,7 +385,7 @@ TEST_F(FirmwareTest, AfterASigkillTheBoardKeepsItsOutputsAndTheRestartHandshakes
   daemon->signal(SIGKILL);
   EXPECT_EQ(daemon->wait(), 128 + SIGKILL);
   daemon.reset();
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: nothing changes after the kill
   EXPECT_EQ(segment(), "  118.250") << "the board keeps what it shows";
   EXPECT_NEAR(duty(), 128.0 / 255.0, 0.01) << "and what it drives";
 

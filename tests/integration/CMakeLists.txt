@@ -10,3 +10,4 @@ add_subdirectory(xplane)
 # A MobiFlight board (its sim twin on a pty) under `panelbridge run` and `panelbridge monitor`.
 pb_test(NAME test_mobiflight_panel SOURCES test_mobiflight_panel.cpp LIBS pb_mobiflight_twin LABELS integration TIMEOUT 180)
 add_dependencies(test_mobiflight_panel panelbridge)
+add_subdirectory(share)

@@ -47,6 +47,17 @@ std::vector<nlohmann::json> read_lines(const fs::path& p) {
   return out;
 }
 
+// The same while the daemon still writes it: a line it is writing is not read yet.
+std::vector<nlohmann::json> read_lines_so_far(const fs::path& p) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_discarded()) out.push_back(std::move(j));
+  }
+  return out;
+}
+
 struct Rec {
   double t, value;
 };
@@ -190,10 +201,17 @@ TEST(RunBoundaries, SimReloadHoldsWithoutParkFlickerThenSigtermSlewsToPark) {
   auto cfg = w.write("p.yaml", sim_panel(engine));
   ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
   ASSERT_TRUE(wait_for_log(p, "device gauges online"));
-  std::this_thread::sleep_for(1500ms);  // 2100 rpm at 1500 rpm/s: settled at 1700 us
+  // 2100 rpm at 1500 rpm/s: settled at 1700 us (both outputs).
+  ASSERT_TRUE(eventually([&] {
+    const auto lines = read_lines_so_far(w.dir / "out.jsonl");
+    const auto s0 = writes_of(lines, "gauges", "servo.0"), s1 = writes_of(lines, "gauges", "servo.1");
+    return !s0.empty() && !s1.empty() && std::abs(s0.back().value - us(2100)) < 1e-6 &&
+           std::abs(s1.back().value - us(2100)) < 1e-6;
+  })) << p.err();
   w.write("p.yaml", sim_panel(engine));  // the same panel, read again
   p.signal(SIGHUP);
   ASSERT_TRUE(wait_for_log(p, "reloaded")) << p.err();
+  // The test's subject: for half a second after the reload nothing moves (no park flicker).
   std::this_thread::sleep_for(500ms);
   p.signal(SIGTERM);
   ASSERT_EQ(p.wait(), 0) << p.err();
@@ -231,8 +249,7 @@ std::string modbus_panel(int port) {
          "    driver: modbus\n"
          "    tcp: { host: 127.0.0.1, port: " + std::to_string(port) + " }\n"
          "    response_timeout_ms: 200\n"
-         "    backoff_initial_ms: 20\n"
-         "    backoff_max_ms: 200\n"
+         "    reconnect: { first_ms: 20, max_ms: 200 }\n"
          "    channels:\n"
          "      - { name: rpm, table: holding, address: 0, poll_hz: 50 }\n"
          "      - { name: missing, table: holding, address: 3, poll_hz: 50 }\n"
@@ -301,7 +318,17 @@ TEST(RunBoundaries, ModbusStartRefusedAddressServerRestartAndStop) {
   const SteadyTime killed = std::chrono::steady_clock::now();
   server->stop();
   ASSERT_TRUE(wait_for_log(p, "device plc offline", 2)) << p.err();  // the first: while connecting at start
-  std::this_thread::sleep_for(300ms);  // the park values are written to the (absent) device
+  // The park values are written to the (absent) device: wait until the park slew has stepped
+  // (the sim servo, fed by the same unit and stepped by the same timer as the needle, has
+  // written since the unit's values went stale).
+  ASSERT_TRUE(eventually([&] {
+    const auto lines = read_lines_so_far(w.dir / "out.jsonl");
+    const auto stale = freshness_times(lines, "sim/oil", "stale");
+    if (stale.empty()) return false;
+    for (const auto& r : writes_of(lines, "gauges", "servo.0"))
+      if (r.t > stale.back()) return true;
+    return false;
+  })) << p.err();
   server->clear();
   server->set_holding(0, {300});
   server->set_holding(5, {70});
@@ -387,6 +414,7 @@ TEST(RunBoundaries, ModbusSigkillThenRestartIsAColdStartFromWhatTheUnitHoldsNow)
     ASSERT_EQ(killed.wait(), 128 + SIGKILL);
   }
   const SteadyTime t0 = std::chrono::steady_clock::now();
+  // The test's subject: nothing happens after a kill (no park arrives later), so a while passes.
   std::this_thread::sleep_for(300ms);
   // Nothing parked: the unit holds the killed run's values.
   EXPECT_EQ(server->holding(20), 600);
@@ -457,6 +485,7 @@ TEST(RunBoundaries, ModbusReloadHoldsTheOutputsThenSigtermSlewsToPark) {
   p.signal(SIGHUP);
   ASSERT_TRUE(wait_for_log(p, "reloaded")) << p.err();
   ASSERT_TRUE(eventually([&] { return server->first_read_of(3, 0, hup).has_value(); }));
+  // The test's subject: the new driver reads and writes for a while and nothing moves.
   std::this_thread::sleep_for(300ms);
   const SteadyTime term = std::chrono::steady_clock::now();
   p.signal(SIGTERM);

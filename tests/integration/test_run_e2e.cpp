@@ -10,6 +10,8 @@
 
 #include "support/child_process.hpp"
 #include "support/recording_check.hpp"
+#include "support/skip_or_fail.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::test {
 namespace {
@@ -34,6 +36,32 @@ std::vector<Rec> read_records(const fs::path& p, const std::string& channel) {
     if (j["channel"] == channel) out.push_back({j["t"].get<double>(), j["channel"], j["value"].get<double>()});
   }
   return out;
+}
+
+// The values of `channel` written so far, read while the daemon runs (a line it is still writing
+// is not read yet).
+std::vector<double> values_so_far(const fs::path& p, const std::string& channel) {
+  std::vector<double> out;
+  std::ifstream in(p);
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("device") || j["channel"] != channel || !j.contains("value")) continue;
+    out.push_back(j["value"].get<double>());
+  }
+  return out;
+}
+
+// Waits (generously: a bound on a hang, not a timing check) until the last value written to
+// `channel` is `value`.
+bool wait_for_value(const fs::path& p, const std::string& channel, double value) {
+  return wait_until([&] {
+    const auto v = values_so_far(p, channel);
+    return !v.empty() && std::abs(v.back() - value) < 1e-6;
+  });
+}
+
+bool wait_for_log(const ChildProcess& p, const std::string& text) {
+  return wait_until([&] { return p.err().find(text) != std::string::npos; });
 }
 
 // When the stop began ({"stop":...}, the runtime's line), or a very late time if none.
@@ -117,7 +145,8 @@ TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
   ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
-  std::this_thread::sleep_for(500ms);
+  // The value is measured and written (the loop runs, SIGTERM is handled): then the stop.
+  ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();
   p.signal(SIGTERM);
   ASSERT_EQ(p.wait(), 0) << p.err();
   auto recs = read_records(w.dir / "out.jsonl", "servo.0");
@@ -131,7 +160,7 @@ TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
 // Disk full for --record (/dev/full: every write fails with ENOSPC): said once, naming the file
 // and the reason, and the panel runs on and stops as usual.
 TEST(RunE2E, ARecordFileThatCannotBeWrittenIsSaidOnceAndTheRunGoesOn) {
-  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  if (!std::filesystem::exists("/dev/full")) PB_SKIP_OR_FAIL("no /dev/full here");
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: sine, period: 1, min: 0, max: 3000 } } }", ""));
   ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--duration", "2.5", "--record", "/dev/full"});
@@ -164,10 +193,12 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }";
   auto cfg = w.write("p.yaml", panel(engine, ", slew: 100"));
   ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
-  std::this_thread::sleep_for(2000ms);  // 135 degrees at 100 deg/s: settled at 1500 us
+  // 135 degrees at 100 deg/s: settled at 1500 us.
+  ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", 1500.0)) << p.err();
   w.write("p.yaml", panel(engine, ", slew: 100", 1500));  // same angle is now 1250 us
   p.signal(SIGHUP);
-  std::this_thread::sleep_for(2000ms);
+  ASSERT_TRUE(wait_for_log(p, "reloaded")) << p.err();
+  ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", 1250.0)) << p.err();  // settled again
   p.signal(SIGTERM);
   ASSERT_EQ(p.wait(), 0) << p.err();
   auto recs = read_records(w.dir / "out.jsonl", "servo.0");
@@ -193,10 +224,10 @@ TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
   ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();  // running
   w.write("p.yaml", "panel: e2e\ndevices:\n  engine: { driver: sim, rate_hz: fast }\n");
   p.signal(SIGHUP);
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_for_log(p, "keeping the running panel")) << p.err();
   p.signal(SIGTERM);
   ASSERT_EQ(p.wait(), 0) << p.err();
   const auto err = p.err();

@@ -26,71 +26,71 @@ function(pb_kernel_test)
     RESOURCE_LOCK pb_kernel_vm)
 endfunction()
 
-add_executable(vm_hid_driver_test vm_hid_driver_test.cpp)
-set_target_properties(vm_hid_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_hid_driver_test PRIVATE pb_driver_hid GTest::gtest_main)
-pb_kernel_test(NAME hid_uhid_driver MODULES uhid hid-generic COMMAND $<TARGET_FILE:vm_hid_driver_test>)
+add_executable(test_vm_hid_driver test_vm_hid_driver.cpp)
+set_target_properties(test_vm_hid_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_hid_driver PRIVATE pb_driver_hid GTest::gtest_main)
+pb_kernel_test(NAME hid_uhid_driver MODULES uhid hid-generic COMMAND $<TARGET_FILE:test_vm_hid_driver>)
 
-add_executable(vm_hid_gadget_test vm_hid_gadget_test.cpp)
-set_target_properties(vm_hid_gadget_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_hid_gadget_test PRIVATE pb_driver_hid GTest::gtest_main)
+add_executable(test_vm_hid_gadget test_vm_hid_gadget.cpp)
+set_target_properties(test_vm_hid_gadget PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_hid_gadget PRIVATE pb_driver_hid GTest::gtest_main)
 pb_kernel_test(NAME hid_usb_gadget MODULES dummy_hcd libcomposite usb_f_hid usbhid hid-generic
-  COMMAND $<TARGET_FILE:vm_hid_gadget_test>)
+  COMMAND $<TARGET_FILE:test_vm_hid_gadget>)
 
-add_executable(vm_can_driver_test vm_can_driver_test.cpp)
-set_target_properties(vm_can_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_can_driver_test PRIVATE pb_driver_can GTest::gtest_main)
-pb_kernel_test(NAME can_vcan_driver MODULES can can_raw vcan COMMAND $<TARGET_FILE:vm_can_driver_test>)
+add_executable(test_vm_can_driver test_vm_can_driver.cpp)
+set_target_properties(test_vm_can_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_can_driver PRIVATE pb_driver_can GTest::gtest_main)
+pb_kernel_test(NAME can_vcan_driver MODULES can can_raw vcan COMMAND $<TARGET_FILE:test_vm_can_driver>)
 
 # PCA9685 on i2c-stub (a register file at 0x40 on an SMBus-only adapter): the driver's init
 # bytes, LED bytes and release read back; then the real daemon running a panel on it.
-add_executable(vm_pca9685_driver_test vm_pca9685_driver_test.cpp)
-set_target_properties(vm_pca9685_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_pca9685_driver_test PRIVATE pb_driver_pca9685 GTest::gtest_main)
+add_executable(test_vm_pca9685_driver test_vm_pca9685_driver.cpp)
+set_target_properties(test_vm_pca9685_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_pca9685_driver PRIVATE pb_driver_pca9685 GTest::gtest_main)
 pb_kernel_test(NAME pca9685_stub_driver MODULES i2c-dev i2c-stub chip_addr=0x40
-  COMMAND $<TARGET_FILE:vm_pca9685_driver_test>)
+  COMMAND $<TARGET_FILE:test_vm_pca9685_driver>)
 
-# `panelbridge run` in the VM, in one boot: the PCA9685 gauges panel (vm_pca9685_panel_test.cpp),
+# `panelbridge run` in the VM, in one boot: the PCA9685 gauges panel (test_vm_pca9685_panel.cpp),
 # and one panel on every kernel family through the boundaries of issue 13 (start, unplug and
-# back, CAN link down and up, reload, stop; vm_panel_boundaries_test.cpp: uhid, vcan, i2c-stub,
+# back, CAN link down and up, reload, stop; test_vm_panel_boundaries.cpp: uhid, vcan, i2c-stub,
 # a CDC-ACM Maestro, gpio-sim lamps and stepper lines), each checked by recording_check.
-add_executable(vm_panel_run_test vm_pca9685_panel_test.cpp vm_panel_boundaries_test.cpp)
-set_target_properties(vm_panel_run_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_panel_run_test PRIVATE pb_config pb_pca9685_pure pb_recording_check GTest::gtest)
-target_compile_definitions(vm_panel_run_test PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(vm_panel_run_test panelbridge)
+add_executable(test_vm_panel_run test_vm_pca9685_panel.cpp test_vm_panel_boundaries.cpp)
+set_target_properties(test_vm_panel_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_panel_run PRIVATE pb_config pb_pca9685_pure pb_recording_check GTest::gtest)
+target_compile_definitions(test_vm_panel_run PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_vm_panel_run panelbridge)
 pb_kernel_test(NAME panel_run MODULES i2c-dev i2c-stub chip_addr=0x40 uhid hid-generic can can_raw vcan gpio-sim
   dummy_hcd libcomposite usb_f_acm cdc_acm
-  COMMAND $<TARGET_FILE:vm_panel_run_test> $<TARGET_FILE:panelbridge>)
+  COMMAND $<TARGET_FILE:test_vm_panel_run> $<TARGET_FILE:panelbridge>)
 
 # Maestro: the serial command port over a real CDC-ACM gadget (/dev/ttyACM0 <-> /dev/ttyGS0),
 # and native USB (libusb) against a FunctionFS gadget that answers as a Micro Maestro 6.
-add_executable(vm_maestro_acm_test vm_maestro_acm_test.cpp)
-set_target_properties(vm_maestro_acm_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_maestro_acm_test PRIVATE pb_driver_maestro GTest::gtest_main)
+add_executable(test_vm_maestro_acm test_vm_maestro_acm.cpp)
+set_target_properties(test_vm_maestro_acm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_maestro_acm PRIVATE pb_driver_maestro GTest::gtest_main)
 pb_kernel_test(NAME maestro_acm_serial MODULES dummy_hcd libcomposite usb_f_acm cdc_acm
-  COMMAND $<TARGET_FILE:vm_maestro_acm_test>)
-add_executable(vm_maestro_ffs_test vm_maestro_ffs_test.cpp)
-set_target_properties(vm_maestro_ffs_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_maestro_ffs_test PRIVATE pb_driver_maestro GTest::gtest_main)
+  COMMAND $<TARGET_FILE:test_vm_maestro_acm>)
+add_executable(test_vm_maestro_ffs test_vm_maestro_ffs.cpp)
+set_target_properties(test_vm_maestro_ffs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_maestro_ffs PRIVATE pb_driver_maestro GTest::gtest_main)
 pb_kernel_test(NAME maestro_ffs_usb MODULES dummy_hcd libcomposite usb_f_fs
-  COMMAND $<TARGET_FILE:vm_maestro_ffs_test> --gtest_filter=*ControlRequestsAndDecodedVariables)
+  COMMAND $<TARGET_FILE:test_vm_maestro_ffs> --gtest_filter=*ControlRequestsAndDecodedVariables)
 pb_kernel_test(NAME maestro_ffs_usb_mini MODULES dummy_hcd libcomposite usb_f_fs
-  COMMAND $<TARGET_FILE:vm_maestro_ffs_test> --gtest_filter=*MiniMaestro12*)
+  COMMAND $<TARGET_FILE:test_vm_maestro_ffs> --gtest_filter=*MiniMaestro12*)
 
 # gpio: a gpio-sim chip made over configfs; pulls set and values read through its sysfs files;
 # encoder edges counted by the core's EncoderInput.
-add_executable(vm_gpio_driver_test vm_gpio_driver_test.cpp)
-set_target_properties(vm_gpio_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_gpio_driver_test PRIVATE pb_driver_gpio pb_core GTest::gtest_main)
-pb_kernel_test(NAME gpio_sim_driver MODULES gpio-sim COMMAND $<TARGET_FILE:vm_gpio_driver_test>)
+add_executable(test_vm_gpio_driver test_vm_gpio_driver.cpp)
+set_target_properties(test_vm_gpio_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_gpio_driver PRIVATE pb_driver_gpio pb_core GTest::gtest_main)
+pb_kernel_test(NAME gpio_sim_driver MODULES gpio-sim COMMAND $<TARGET_FILE:test_vm_gpio_driver>)
 
 # stepper: step/dir/enable lines on a gpio-sim chip; dir and enable levels read back from the
 # sim's value files, steps from the driver's counters (gpio-sim outputs cannot be watched).
-add_executable(vm_stepper_driver_test vm_stepper_driver_test.cpp)
-set_target_properties(vm_stepper_driver_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_stepper_driver_test PRIVATE pb_driver_stepper GTest::gtest_main)
-pb_kernel_test(NAME stepper_gpio_sim MODULES gpio-sim COMMAND $<TARGET_FILE:vm_stepper_driver_test>)
+add_executable(test_vm_stepper_driver test_vm_stepper_driver.cpp)
+set_target_properties(test_vm_stepper_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_stepper_driver PRIVATE pb_driver_stepper GTest::gtest_main)
+pb_kernel_test(NAME stepper_gpio_sim MODULES gpio-sim COMMAND $<TARGET_FILE:test_vm_stepper_driver>)
 
 # `panelbridge devices` against real kernel devices: a gpio-sim chip, the i2c-stub bus, vcan.
 pb_kernel_test(NAME devices_listing MODULES gpio-sim i2c-dev i2c-stub chip_addr=0x40 can vcan
@@ -98,7 +98,7 @@ pb_kernel_test(NAME devices_listing MODULES gpio-sim i2c-dev i2c-stub chip_addr=
 
 # A whole panel on a gpio-sim chip: switch and encoder pulls become datarefs, lamps driven from
 # a block's visibility and from a dataref threshold read back from the sim.
-add_executable(vm_gpio_panel_test vm_gpio_panel_test.cpp)
-set_target_properties(vm_gpio_panel_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-target_link_libraries(vm_gpio_panel_test PRIVATE pb_daemon GTest::gtest_main)
-pb_kernel_test(NAME gpio_sim_panel MODULES gpio-sim COMMAND $<TARGET_FILE:vm_gpio_panel_test>)
+add_executable(test_vm_gpio_panel test_vm_gpio_panel.cpp)
+set_target_properties(test_vm_gpio_panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_vm_gpio_panel PRIVATE pb_daemon GTest::gtest_main)
+pb_kernel_test(NAME gpio_sim_panel MODULES gpio-sim COMMAND $<TARGET_FILE:test_vm_gpio_panel>)

@@ -1,10 +1,11 @@
 # The systemd side, checked with the real tools (systemd-analyze, systemd-sysusers, cpack,
-# dpkg-deb). Shell scripts, one per rule; exit 77 = the tool is missing here (ctest: skipped).
+# dpkg-deb). Shell scripts, one per rule; exit 77 = the tool is missing here (ctest: skipped;
+# in CI, PB_CI=1, a failure: tests/support/skip_or_fail.sh).
 set(_pb_sd ${CMAKE_SOURCE_DIR}/systemd)
 set(_pb_here ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(pb_systemd_test name script)
-  add_test(NAME ${name} COMMAND sh ${_pb_here}/${script} ${ARGN})
+  add_test(NAME ${name} COMMAND sh ${CMAKE_SOURCE_DIR}/tests/support/skip_or_fail.sh sh ${_pb_here}/${script} ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "systemd" SKIP_RETURN_CODE 77 TIMEOUT 120)
 endfunction()
 

@@ -12,7 +12,9 @@
 #include "config/yaml_reader.hpp"
 #include "daemon/validate/check_datarefs.hpp"
 #include "daemon/commands/check/check_devices.hpp"
+#include "daemon/commands/check/check_share.hpp"
 #include "daemon/validate/check_warnings.hpp"
+#include "daemon/validate/panel_check.hpp"
 #include "daemon/commands/check/check_command.hpp"
 #include "daemon/families/families.hpp"
 #include "daemon/service/log.hpp"
@@ -38,13 +40,17 @@ bool check_one(const std::string& file, const CheckArgs& args, Diagnostics& diag
     parse_devices(partial, diags);
     return false;
   }
-  bool sim_invalid = false;
-  auto xplane = xplane::read_xplane_section(*panel, diags, &sim_invalid);
+  std::optional<xplane::XPlaneConfig> xplane;
+  std::optional<mqtt::ShareConfig> share;
+  std::vector<std::string> gives, takes;
   {
     boost::asio::io_context loop;  // never run: nothing is opened
-    auto rt = PanelRuntime::build(*panel, loop, {}, diags);
-    if (!rt || sim_invalid) return false;
-    add_check_warnings(*panel, *rt, xplane.has_value(), diags);
+    auto checked = check_panel(*panel, loop, diags);
+    if (!checked.runtime || diags.has_errors()) return false;
+    xplane = checked.xplane;
+    share = checked.share;
+    for (auto id : checked.runtime->shared_gives()) gives.push_back(checked.runtime->names().name(id));
+    for (auto id : checked.runtime->shared_takes()) takes.push_back(checked.runtime->names().name(id));
   }  // its drivers were never started; --devices opens its own
   if (args.datarefs)
     check_datarefs(*panel, *args.datarefs, {*args.datarefs, 0, 0}, diags);
@@ -53,7 +59,9 @@ bool check_one(const std::string& file, const CheckArgs& args, Diagnostics& diag
   if (args.strict) diags.warnings_to_errors();
   // --devices: only a valid file is opened (nothing is written to any device).
   if (diags.has_errors()) return false;
-  return !args.devices || check_devices(*panel, diags, opened);
+  if (!args.devices) return true;
+  const bool devices_ok = check_devices(*panel, diags, opened);
+  return (!share || check_share(*panel, *share, gives, takes, diags, opened)) && devices_ok;
 }
 
 // By file (in the order each first appears), then line and column: the panel read top to

@@ -18,5 +18,7 @@ std::string render_monitor_device(const RuntimeView& view, const config::PanelCo
 // `monitor --sim`: the X-Plane link alone (no device is opened) and the datarefs the panel
 // reads from the sim, live.
 int run_monitor_sim(const MonitorArgs& args);
+// `monitor --share`: the share link alone, watching what the panel gives and takes.
+int run_monitor_share(const MonitorArgs& args);
 
 }  // namespace pb::daemon

@@ -76,6 +76,7 @@ std::string render_monitor_device(const RuntimeView& v, const config::PanelConfi
 
 int run_monitor(const MonitorArgs& args) {
   if (args.sim) return run_monitor_sim(args);
+  if (args.share) return run_monitor_share(args);
   Diagnostics diags;
   const auto panel = config::load_panel(args.config, diags);
   if (!panel) {

@@ -1,5 +1,5 @@
 #pragma once
-// `panelbridge monitor`: one device's inputs, or what X-Plane sends, live. The command line (daemon/cli) fills these
+// `panelbridge monitor`: one device's inputs, what X-Plane sends, or what the share link carries, live. The command line (daemon/cli) fills these
 // arguments; the function returns the process exit code.
 #include <optional>
 #include <string>
@@ -10,6 +10,7 @@ struct MonitorArgs {
   std::string config;
   std::optional<std::string> device;  // show this device's channels
   bool sim = false;                   // show the datarefs that come from the sim
+  bool share = false;                 // show what the share link gives and takes
   std::optional<double> duration;
 };
 int run_monitor(const MonitorArgs& args);

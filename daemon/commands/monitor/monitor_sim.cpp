@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "daemon/service/log.hpp"
+#include "daemon/commands/monitor/live_loop.hpp"
 #include "daemon/commands/monitor/monitor.hpp"
 #include "daemon/console/terminal/screen_log.hpp"
 #include "daemon/host/sim_link_reporter.hpp"
@@ -117,46 +118,10 @@ int run_monitor_sim(const MonitorArgs& args) {
 
   SimMonitor monitor(loop, *cfg, std::move(names));
   if (auto err = monitor.start()) log::error("X-Plane link: " + *err);
-  const bool tty = isatty(STDOUT_FILENO) != 0;
-  ScreenLog screen_log(tty && ScreenLog::wanted_for_stdout());
-  const auto t0 = std::chrono::steady_clock::now();
-  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  auto draw = [&] {
-    if (tty) std::fputs("\x1b[H\x1b[J", stdout);
-    std::fputs((monitor.render(title, now()) + screen_log.render()).c_str(), stdout);
-    std::fflush(stdout);
-  };
-  boost::asio::steady_timer view(loop), stop(loop);
-  boost::asio::signal_set signals(loop, SIGINT, SIGTERM);
-  auto finish = [&] {
-    view.cancel();
-    signals.cancel();
-    monitor.stop();
-    draw();
-    loop.stop();
-  };
-  signals.async_wait([&](const boost::system::error_code& ec, int) {
-    if (!ec) finish();
-  });
-  if (args.duration) {
-    stop.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(*args.duration)));
-    stop.async_wait([&](const boost::system::error_code& ec) {
-      if (!ec) finish();
-    });
-  }
-  // A terminal redraws ten times a second; a pipe or file gets a line a second, and the whole
-  // table once, at the end.
-  std::function<void()> tick = [&] {
-    if (tty) draw();
-    else std::fputs(monitor.render_line(now()).c_str(), stdout), std::fflush(stdout);
-    view.expires_after(tty ? std::chrono::milliseconds(100) : std::chrono::seconds(1));
-    view.async_wait([&](const boost::system::error_code& ec) {
-      if (!ec) tick();
-    });
-  };
-  tick();
-  loop.run();
+  run_live(loop,
+           {[&](double t) { return monitor.render(title, t); }, [&](double t) { return monitor.render_line(t); },
+            [&] { monitor.stop(); }},
+           args.duration);
   return 0;
 }
 

@@ -9,6 +9,7 @@
 
 #include "config/panel_keys.hpp"
 #include "daemon/families/families.hpp"
+#include "links/mqtt/share_config.hpp"
 #include "links/xplane/udp/xplane_config.hpp"
 #include "io/number_text.hpp"
 
@@ -21,9 +22,10 @@ using config::KeyTable;
 using config::KeyType;
 using Json = nlohmann::ordered_json;
 
-// Tables a key names by id because their reader lives in another room (sim.xplane).
+// Tables a key names by id because their reader lives in another room (sim.xplane, share.mqtt).
 const KeyTable* table_by_id(std::string_view id) {
   if (id == "xplane") return &xplane::xplane_keys();
+  if (id == "share_mqtt") return &mqtt::share_mqtt_keys();
   throw std::logic_error("panelbridge bug: no key table with id '" + std::string(id) + "'");
 }
 

@@ -24,6 +24,8 @@ class ConsoleHost {
   virtual std::uint64_t reloads() const = 0;
   // The X-Plane link's state and counters for the page (null without a sim link).
   virtual nlohmann::json sim_link_json() const = 0;
+  // The share link's state, what it gives and takes (null without a share: section).
+  virtual nlohmann::json share_link_json() const = 0;
 };
 
 }  // namespace pb::daemon

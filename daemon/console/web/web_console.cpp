@@ -16,17 +16,8 @@ namespace pb::daemon {
 
 using nlohmann::json;
 
-namespace {
-double idle_seconds() {
-  // Test hook: PB_TEST_CONSOLE_IDLE=SECONDS shortens the 60 s idle end of the test mode (the
-  // rule itself is tested with made-up times: test_console_test_owners).
-  if (const char* env = std::getenv("PB_TEST_CONSOLE_IDLE")) return std::atof(env);
-  return WebConsole::kIdleSeconds;
-}
-}  // namespace
-
 WebConsole::WebConsole(ConsoleHost& host, Options options)
-    : host_(host), options_(std::move(options)), tests_(idle_seconds()) {}
+    : host_(host), options_(std::move(options)), tests_(options_.test_idle) {}
 
 WebConsole::~WebConsole() { stop(); }
 
@@ -168,6 +159,7 @@ std::string WebConsole::state_json() {
   }
   j["outputs"] = outputs;
   j["xplane"] = host_.sim_link_json();
+  j["share"] = host_.share_link_json();
   return j.dump();
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The web console of a running panel: the web::WebServer on the host's loop and what its
 // pages may see and do (web::ConsoleBackend): the state as JSON, the output test mode (one
-// owner per output, ended by the page, by the page closing, or after kIdleSeconds without a
+// owner per output, ended by the page, by the page closing, or after test_idle seconds without a
 // move), lamp tests, and saving edits of the panel file in place (console_save.cpp) followed
 // by the same reload as SIGHUP.
 #include <boost/asio/steady_timer.hpp>
@@ -23,13 +23,12 @@ struct WebConsoleOptions {
   std::uint16_t port = 8088;
   std::optional<std::string> token_file;
   bool read_only = false;
+  double test_idle = 60;  // seconds: a test with no move from its page this long ends by itself
   bool operator==(const WebConsoleOptions&) const = default;
 };
 
 class WebConsole final : public web::ConsoleBackend {
  public:
-  static constexpr double kIdleSeconds = 60;  // a test with no move this long ends by itself
-
   using Options = WebConsoleOptions;
   WebConsole(ConsoleHost& host, Options options);
   ~WebConsole() override;

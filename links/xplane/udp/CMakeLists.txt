@@ -7,8 +7,9 @@ add_library(pb_xplane_udp STATIC
   request_pacer.cpp
   dref_limiter.cpp
   liveness.cpp
+  text_elements.cpp
   beacon_tracker.cpp
   beacon_socket.cpp
   xplane_link.cpp)
 target_include_directories(pb_xplane_udp PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pb_xplane_udp PUBLIC pb_config pb_asio)
+target_link_libraries(pb_xplane_udp PUBLIC pb_config pb_asio pb_xplane_web_messages)

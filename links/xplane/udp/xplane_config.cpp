@@ -49,6 +49,29 @@ bool is_hostname(const std::string& s) {
   return label > 0 && prev != '-';
 }
 
+const config::KeyTable& web_keys() {
+  static const config::KeyTable t{
+      .id = "xplane_web",
+      .doc = "X-Plane's local Web API (12.1.1+): held commands, text datarefs, the aircraft that is loaded",
+      .keys = {{.name = "url", .type = config::KeyType::string,
+                .doc = "http://HOST:PORT of X-Plane's Web API (X-Plane serves it on its loopback, port 8086; "
+                       "another machine reaches it through a forwarded port)",
+                .required = true}}};
+  return t;
+}
+
+std::optional<web::WebApiConfig> parse_web_section(config::MapReader& r) {
+  if (!r.valid()) return std::nullopt;
+  std::optional<web::WebApiConfig> c;
+  if (auto url = r.string("url", config::Need::required)) {
+    std::string why;
+    c = web::parse_web_url(*url, &why);
+    if (!c) r.error("url", why);
+  }
+  r.finish();
+  return c;
+}
+
 }  // namespace
 
 std::optional<std::string> check_host(const std::string& host) {
@@ -94,6 +117,9 @@ const config::KeyTable& xplane_keys() {
           {.name = "datarefs", .type = KeyType::string,
            .doc = "X-Plane's DataRefs.txt (Resources/plugins/), relative to the panel file: `check` validates the "
                   "panel's datarefs against it"},
+          {.name = "web", .type = KeyType::table,
+           .doc = "X-Plane's local Web API beside UDP: held commands (hold: true), text datarefs, the aircraft",
+           .sub = &web_keys()},
       }};
   return t;
 }
@@ -128,6 +154,10 @@ std::optional<XPlaneConfig> parse_xplane_config(config::MapReader& r) {
   }
   if (auto v = r.integer("beacon_port")) c.beacon_port = static_cast<std::uint16_t>(*v);
   if (auto v = r.number("beacon_silence")) c.beacon_silence = *v;
+  if (r.has("web")) {
+    auto w = r.map("web");
+    c.web = parse_web_section(w);
+  }
   r.finish();
   if (r.diags().error_count() != errors_before) return std::nullopt;
   return c;

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "links/xplane/web/web_api_config.hpp"
+
 namespace pb {
 class Diagnostics;
 }
@@ -32,6 +34,9 @@ struct XPlaneConfig {
   // X-Plane's DataRefs.txt (Resources/plugins/ of the install), relative to the panel file:
   // `check` validates the panel's datarefs against it. The link does not read it.
   std::string datarefs;
+  // `web: { url: ... }`: X-Plane's local Web API as the link's second transport (held
+  // commands, text datarefs, the aircraft's ICAO); off without it.
+  std::optional<web::WebApiConfig> web;
 
   bool auto_discover() const { return host == "auto"; }
   // A reload keeps the running link when its settings are unchanged.

@@ -103,17 +103,5 @@ TEST(DatarefBus, ClaimBySameWriterTwiceIsFineAndReleaseFreesIt) {
   EXPECT_EQ(bus.writer_of(0), "b");
 }
 
-TEST(DatarefBus, SubscribersListTokensOncePerId) {
-  DatarefBus bus(3);
-  bus.subscribe(2, 10);
-  bus.subscribe(2, 11);
-  bus.subscribe(2, 10);
-  bus.subscribe(0, 11);
-  auto s = bus.subscribers(2);
-  EXPECT_EQ((std::vector<std::uint32_t>{s.begin(), s.end()}), (std::vector<std::uint32_t>{10, 11}));
-  EXPECT_EQ(bus.subscribers(1).size(), 0u);
-  EXPECT_EQ(bus.subscribers(99).size(), 0u);
-}
-
 }  // namespace
 }  // namespace pb

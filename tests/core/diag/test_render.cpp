@@ -7,8 +7,14 @@
 namespace pb {
 namespace {
 
+// The strings are built before the Diagnostic (its members moved in): a braced Diagnostic{..., "text"}
+// built them in place, and g++ 12 at -O3 took the clean-up path of a throwing std::string
+// constructor for a use of the already built where.file (-Wmaybe-uninitialized).
+Diagnostic diag_at(Severity severity, int line, int column, std::string message, std::string hint = {}) {
+  return {severity, {"p.yaml", line, column}, std::move(message), std::move(hint)};
+}
 Diagnostic error_at(int line, int column, std::string message, std::string hint = {}) {
-  return {Severity::error, {"p.yaml", line, column}, std::move(message), std::move(hint)};
+  return diag_at(Severity::error, line, column, std::move(message), std::move(hint));
 }
 
 const char* kText =
@@ -58,7 +64,7 @@ TEST(DiagRender, MultiLineMessageKeepsItsLinesBeforeTheSource) {
 }
 
 TEST(DiagRender, WarningsAndUnknownPlaces) {
-  Diagnostic w{Severity::warning, {"p.yaml", 1, 1}, "nothing writes it", "add an input"};
+  const Diagnostic w = diag_at(Severity::warning, 1, 1, "nothing writes it", "add an input");
   EXPECT_EQ(render(w, kText), "p.yaml:1:1: warning: nothing writes it\n    1 | panel: demo\n      | ^\nhint: add an input\n");
   // No line (a file-level error), a line past the end, no text: the header and the hint only.
   EXPECT_EQ(render(error_at(0, 0, "is a directory"), kText), "p.yaml: error: is a directory\n");

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "obj8_test_util.hpp"
+#include "support/skip_or_fail.hpp"
 
 namespace pb::obj8::test {
 namespace {
@@ -21,7 +22,9 @@ bool finite(const Mat4& m) {
 
 TEST(Obj8Corpus, EveryFileParsesAndEvaluatesToFiniteNumbers) {
   auto files = corpus_files();
-  if (files.empty()) GTEST_SKIP() << "no corpus: " << PB_SHARED_DIR << "/corpus/obj8 is absent or has no .obj files (configure with -DPB_SHARED_DIR=...)";
+  if (files.empty())
+    PB_SKIP_OR_FAIL("no corpus: " << PB_SHARED_DIR
+                                  << "/corpus/obj8 is absent or has no .obj files (configure with -DPB_SHARED_DIR=...)");
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> value(-1000, 1000);
   std::size_t animated = 0, commands = 0;

@@ -196,13 +196,13 @@ TEST(Commands, MonitorSimWithoutASimSectionListensWithHostAuto) {
 TEST(Commands, MonitorWithoutWhatToShowSaysSo) {
   ChildProcess p({panelbridge_binary(), "monitor", "--config", kDemo});
   EXPECT_EQ(p.wait(), 1);
-  EXPECT_EQ(p.err(), "panelbridge monitor: name a DEVICE of the panel, or --sim\n");
+  EXPECT_EQ(p.err(), "panelbridge monitor: name a DEVICE of the panel, or --sim, or --share\n");
 }
 
 TEST(Commands, MonitorOfADeviceAndTheSimAtOnceIsRefused) {
   ChildProcess p({panelbridge_binary(), "monitor", "--config", kDemo, "quadrant", "--sim"});
   EXPECT_EQ(p.wait(), 1);
-  EXPECT_EQ(p.err(), "panelbridge monitor: name a DEVICE or --sim, not both (each opens only what it shows)\n");
+  EXPECT_EQ(p.err(), "panelbridge monitor: name one of a DEVICE, --sim or --share (each opens only what it shows)\n");
 }
 
 TEST(Commands, CheckOpensNoDeviceSoAMissingHidrawPasses) {

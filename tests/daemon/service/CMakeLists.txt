@@ -1,6 +1,6 @@
 # The notifier and the logger: real AF_UNIX datagrams and a real stderr fd, no mocks.
-pb_test(NAME notifier_test SOURCES notifier_test.cpp LIBS pb_daemon)
-pb_test(NAME log_test SOURCES log_test.cpp LIBS pb_daemon)
+pb_test(NAME test_notifier SOURCES test_notifier.cpp LIBS pb_daemon)
+pb_test(NAME test_log SOURCES test_log.cpp LIBS pb_daemon)
 # The built daemon end to end (spawns build/bin/panelbridge on config/examples/demo.yaml).
-pb_test(NAME daemon_notify_test SOURCES daemon_notify_test.cpp LABELS integration TIMEOUT 120)
-add_dependencies(daemon_notify_test panelbridge)
+pb_test(NAME test_daemon_notify SOURCES test_daemon_notify.cpp LABELS integration TIMEOUT 120)
+add_dependencies(test_daemon_notify panelbridge)

@@ -23,7 +23,7 @@ CanSettings settings(const std::string& yaml) {
 }
 
 const char* kPanel =
-    "interface: vcan0\nreconnect_ms: [10, 20]\n"
+    "interface: vcan0\nreconnect: { first_ms: 10, max_ms: 20 }\n"
     "signals:\n"
     "  - { name: flaps, id: 0x120, start_bit: 0, length: 12, scale: 0.1 }\n"
     "  - { name: gear, id: 0x120, start_bit: 12, length: 1 }\n"
@@ -213,7 +213,7 @@ TEST(CanDriver, UnknownChannelsSayWhatIsValid) {
 }
 
 const char* kFrames =
-    "interface: vcan0\nreconnect_ms: [10, 20]\n"
+    "interface: vcan0\nreconnect: { first_ms: 10, max_ms: 20 }\n"
     "signals:\n"
     "  - { name: fuel, id: 0x200, start_bit: 0, length: 8, direction: output }\n"
     "  - { name: oil, id: 0x200, start_bit: 8, length: 8, direction: output }\n"

@@ -15,7 +15,7 @@ bool has(const Parsed& p, const std::string& text) { return test::has_message(p,
 
 TEST(CanSettings, FullEntry) {
   auto p = parse(
-      "driver: can\ninterface: vcan0\nfd: false\nreconnect_ms: [100, 2000]\n"
+      "driver: can\ninterface: vcan0\nfd: false\nreconnect: { first_ms: 100, max_ms: 2000 }\n"
       "signals:\n"
       "  - { name: flaps, id: 0x120, start_bit: 0, length: 12, scale: 0.1, min: 0, max: 40, timeout: 0.5 }\n"
       "  - { name: gear, id: 0x120, start_bit: 12, length: 1 }\n"
@@ -26,7 +26,7 @@ TEST(CanSettings, FullEntry) {
   const auto& s = *p.settings;
   EXPECT_EQ(s.interface, "vcan0");
   EXPECT_FALSE(s.fd);
-  EXPECT_EQ(s.reconnect_initial.count(), 100);
+  EXPECT_EQ(s.reconnect.first.count(), 100);
   ASSERT_EQ(s.frames.size(), 2u);
   EXPECT_EQ(s.frames[0].spec.id, (CanId{0x120, false}));
   EXPECT_EQ(s.frames[0].mask, 0x7FFu);

@@ -17,7 +17,7 @@ using drivers::Direction;
 
 GpioSettings settings() {
   Diagnostics d;
-  config::MapReader r(YAML::Load("chip: gpio-sim-missing\nreconnect_ms: [10, 20]\n"
+  config::MapReader r(YAML::Load("chip: gpio-sim-missing\nreconnect: { first_ms: 10, max_ms: 20 }\n"
                                  "inputs: { gear: 17, enc.a: 22 }\n"
                                  "matrix: { keys: { rows: [5, 6, 7], columns: [12, 13] } }\n"
                                  "outputs: { gear_lamp: 24 }\n"),

@@ -19,7 +19,7 @@ TEST(GpioSettings, FullEntry) {
       "driver: gpio\n"
       "chip: gpiochip0\n"
       "debounce: 5ms\n"
-      "reconnect_ms: [100, 2000]\n"
+      "reconnect: { first_ms: 100, max_ms: 2000 }\n"
       "inputs:\n"
       "  gear:   { line: 17, bias: pull-up, active_low: true }\n"
       "  enc.a:  { line: GPIO22, bias: pull-up, debounce: 0 }\n"
@@ -33,8 +33,8 @@ TEST(GpioSettings, FullEntry) {
   const auto& s = *p.settings;
   EXPECT_EQ(s.chip, "gpiochip0");
   EXPECT_EQ(s.debounce, 5000us);
-  EXPECT_EQ(s.reconnect_initial, 100ms);
-  EXPECT_EQ(s.reconnect_max, 2000ms);
+  EXPECT_EQ(s.reconnect.first, 100ms);
+  EXPECT_EQ(s.reconnect.max, 2000ms);
   EXPECT_EQ(s.consumer, "panelbridge");
   ASSERT_EQ(s.inputs.size(), 3u);
   EXPECT_EQ(s.inputs[0].channel, "gear");

@@ -13,7 +13,7 @@ Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devic
 
 TEST(HidSettings, FullMatchWithHexIds) {
   auto p = parse("driver: hid\nmatch: { vid: 0x068e, pid: 0x00f2, serial: \"A1\", usage_page: 0x01, usage: 4, interface: 0 }\n"
-                 "reconnect_ms: [100, 2000]\n");
+                 "reconnect: { first_ms: 100, max_ms: 2000 }\n");
   ASSERT_TRUE(p.settings) << p.messages;
   const auto& m = p.settings->match;
   EXPECT_EQ(m.vid, 0x068e);
@@ -22,8 +22,8 @@ TEST(HidSettings, FullMatchWithHexIds) {
   EXPECT_EQ(m.usage_page, 1);
   EXPECT_EQ(m.usage, 4);
   EXPECT_EQ(m.interface, 0);
-  EXPECT_EQ(p.settings->reconnect_initial.count(), 100);
-  EXPECT_EQ(p.settings->reconnect_max.count(), 2000);
+  EXPECT_EQ(p.settings->reconnect.first.count(), 100);
+  EXPECT_EQ(p.settings->reconnect.max.count(), 2000);
   EXPECT_EQ(describe(m), "vid 0x068e pid 0x00f2 serial \"A1\" usage_page 0x0001 usage 0x0004 interface 0");
 }
 
@@ -31,7 +31,7 @@ TEST(HidSettings, PathAloneIsEnough) {
   auto p = parse("match: { path: /dev/hidraw3 }\n");
   ASSERT_TRUE(p.settings) << p.messages;
   EXPECT_EQ(p.settings->match.path, "/dev/hidraw3");
-  EXPECT_EQ(p.settings->reconnect_initial.count(), 250);
+  EXPECT_EQ(p.settings->reconnect.first.count(), 250);
 }
 
 TEST(HidSettings, ReadEveryMsIsReadAndDefaultsToEachReportAsItComes) {
@@ -93,9 +93,10 @@ TEST(HidSettings, PidWithoutVid) {
 }
 
 TEST(HidSettings, ReconnectDelaysChecked) {
-  auto p = parse("match: { vid: 1 }\nreconnect_ms: [5000, 100]\n");
+  auto p = parse("match: { vid: 1 }\nreconnect: { first_ms: 5000, max_ms: 100 }\n");
   EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("first <= longest"), std::string::npos) << p.messages;
+  EXPECT_NE(p.messages.find("expected 10 <= first_ms <= max_ms <= 3600000, got first_ms 5000, max_ms 100"), std::string::npos)
+      << p.messages;
   auto q = parse("match: { vid: 1 }\nreconnect_ms: 100\n");
   EXPECT_FALSE(q.settings);
   EXPECT_NE(q.messages.find("[first, longest]"), std::string::npos) << q.messages;

@@ -18,7 +18,7 @@ TEST(MaestroSettings, SerialEntryWithEverything) {
   auto p = parse(
       "driver: maestro\nport: /dev/ttyACM0\ndevice_number: 12\nmodel: mini12\n"
       "channels:\n  servo.0: { speed: 20, acceleration: 5 }\n  servo.11: { speed: 0 }\n"
-      "poll: 250ms\nreconnect_ms: [100, 2000]\n");
+      "poll: 250ms\nreconnect: { first_ms: 100, max_ms: 2000 }\n");
   ASSERT_TRUE(p.settings) << p.messages;
   const auto& s = *p.settings;
   EXPECT_EQ(s.port, "/dev/ttyACM0");
@@ -31,8 +31,8 @@ TEST(MaestroSettings, SerialEntryWithEverything) {
   EXPECT_EQ(s.channels.at(11).speed, 0);
   EXPECT_FALSE(s.channels.at(11).acceleration);
   EXPECT_EQ(s.poll.count(), 250);
-  EXPECT_EQ(s.reconnect_initial.count(), 100);
-  EXPECT_EQ(s.reconnect_max.count(), 2000);
+  EXPECT_EQ(s.reconnect.first.count(), 100);
+  EXPECT_EQ(s.reconnect.max.count(), 2000);
 }
 
 TEST(MaestroSettings, UsbEntryDefaults) {

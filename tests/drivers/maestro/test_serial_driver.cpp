@@ -53,8 +53,8 @@ struct MaestroSerialDriver : ::testing::Test {
     s.port = pty.path;
     s.device_number = device_number;
     s.poll = poll;
-    s.reconnect_initial = 20ms;
-    s.reconnect_max = 100ms;
+    s.reconnect.first = 20ms;
+    s.reconnect.max = 100ms;
     return s;
   }
 

@@ -90,8 +90,8 @@ struct MobiFlightDriverTest : ::testing::Test {
     s.boot_wait = 500ms;
     s.reply_timeout = 300ms;
     s.keepalive = 60s;
-    s.reconnect_initial = 20ms;
-    s.reconnect_max = 100ms;
+    s.reconnect.first = 20ms;
+    s.reconnect.max = 100ms;
     return s;
   }
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
@@ -488,7 +488,7 @@ TEST_F(MobiFlightDriverTest, MatchFindsTheBoardBySerialAndLeavesTheOtherForItsDe
   s.by_id_dir = by_id.string();
   s.boot_wait = 500ms;
   s.reply_timeout = 300ms;
-  s.reconnect_initial = 20ms;
+  s.reconnect.first = 20ms;
   MobiFlightDriver drv_b("b", s);
   id(drv_b.bind_input("button.B"));
   drv_b.start(loop, rec);

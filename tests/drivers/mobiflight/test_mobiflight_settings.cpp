@@ -60,13 +60,13 @@ board:
   - { inputshifter: Sh1, pins: { latch: 14, clock: 15, data: 16 } }
   - { diginmux: Mux1, pins: { data: 50, select: [22, 23, 24, 25] }, channels: 8 }
   - { encoder: Hdg, pins: [A1, A2] }
-reconnect_ms: [100, 2000]
+reconnect: { first_ms: 100, max_ms: 2000 }
 )");
   ASSERT_TRUE(p.settings) << p.messages;
   const auto& s = *p.settings;
   EXPECT_EQ(s.match_serial, "SN-CB1-568");
   EXPECT_FALSE(s.port);
-  EXPECT_EQ(s.reconnect_initial.count(), 100);
+  EXPECT_EQ(s.reconnect.first.count(), 100);
   std::string why;
   auto c = desired_config(*s.board, "MobiFlight Mega", &why);
   ASSERT_TRUE(c) << why;
@@ -83,7 +83,7 @@ TEST(MobiFlightSettings, WithoutBoardTheBoardsOwnConfigIsUsed) {
   auto p = parse("driver: mobiflight\nport: /dev/ttyACM0\n");
   ASSERT_TRUE(p.settings) << p.messages;
   EXPECT_FALSE(p.settings->board);
-  EXPECT_EQ(p.settings->reconnect_initial.count(), 500);
+  EXPECT_EQ(p.settings->reconnect.first.count(), 500);
 }
 
 TEST(MobiFlightSettings, PortOrMatchAndUnknownKeys) {

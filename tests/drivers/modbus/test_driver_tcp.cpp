@@ -319,7 +319,7 @@ TEST_F(TcpDriver, TheFirstAnswerAfterAReconnectDeliversEveryInputEvenUnchanged) 
 // until they are found; each refused channel is reported once by unit, table, address and name,
 // stays unknown (no sample, no stale) and is asked again with backoff; the rest keeps its rate.
 TEST_F(TcpDriver, ARefusedMergedReadIsSplitUntilTheRefusedChannelsStandAlone) {
-  settings.backoff_max = 2000ms;  // the refused ones are asked at most every 2 s in the end
+  settings.reconnect.max = 2000ms;  // the refused ones are asked at most every 2 s in the end
   for (int a = 100; a < 108; ++a) {
     server->set_holding(a, {std::uint16_t(a)});
     settings.channels.push_back(input("r" + std::to_string(a), 1, Table::holding, a));

@@ -47,7 +47,7 @@ TEST(ModbusSettings, ReadsAFullDevice) {
       "devices:\n  io:\n    driver: modbus\n"
       "    rtu: {port: /dev/ttyUSB0, baud: 115200, parity: N, data_bits: 8, stop_bits: 2, rs485: true}\n"
       "    response_timeout_ms: 50\n    retries: 2\n    offline_after: 5\n"
-      "    backoff_initial_ms: 20\n    backoff_max_ms: 1000\n    merge_gap_registers: 4\n"
+      "    reconnect: { first_ms: 20, max_ms: 1000 }\n    merge_gap_registers: 4\n"
       "    units: [{id: 3, name: relays}, {id: 4}]\n"
       "    channels:\n"
       "      - {name: flaps, unit: 3, table: holding, address: 100, type: f32, word_order: CDAB, scale: 0.5, "

@@ -22,7 +22,7 @@ using drivers::DeviceState;
 
 Pca9685Settings settings(const std::string& extra = "") {
   Diagnostics d;
-  config::MapReader r(YAML::Load("bus: /dev/i2c-7\naddress: 0x40\nreconnect_ms: [10, 40]\n" + extra), "panel.yaml", d,
+  config::MapReader r(YAML::Load("bus: /dev/i2c-7\naddress: 0x40\nreconnect: { first_ms: 10, max_ms: 40 }\n" + extra), "panel.yaml", d,
                       "devices.servos");
   auto s = parse_pca9685_settings(r);
   EXPECT_TRUE(s) << d.format();
@@ -301,7 +301,7 @@ TEST(Pca9685Driver, StopDuringTheInitFinishesItThenSendsEveryChannel) {
   rig.driver.stop();
   EXPECT_EQ(rig.chip.regs[0x00], 0xA0);
   EXPECT_EQ(rig.chip.off(4), 410);
-  EXPECT_EQ(rig.events.states.back().second, "stopped");
+  EXPECT_EQ(rig.events.states.back().second, "pca9685 0x40 on /dev/i2c-7: stopped");
 }
 
 // A hung bus (a slave holding SDA low) holds each transfer for the adapter's timeout, about a
@@ -366,7 +366,7 @@ TEST(Pca9685Driver, StopOnAHungBusReturnsAfterItsBoundAndSaysTheParkValuesWereNo
   rig.driver.stop();
   EXPECT_EQ(rig.driver.state(), DeviceState::offline);
   EXPECT_EQ(rig.events.states.back().second,
-            "stopped; pca9685 0x40 on /dev/i2c-7: the bus did not take the park values within 1000 ms (a hung bus: "
+            "pca9685 0x40 on /dev/i2c-7: stopped; the bus did not take the park values within 1000 ms (a hung bus: "
             "check the wiring and the chip's power)");
   EXPECT_EQ(rig.driver.counters().errors, 1u);
   // The bus comes back: the park transfer, queued before stop() gave up, still goes out.

@@ -17,7 +17,7 @@ TEST(Pca9685Settings, FullEntry) {
   auto p = parse(
       "driver: pca9685\nbus: /dev/i2c-3\naddress: 0x41\nfrequency: 60\noscillator: 27000000\n"
       "output_drive: open_drain\ninvert: true\noutputs: [servo.4, servo.0..servo.2]\non_stop: release\n"
-      "reconnect_ms: [100, 2000]\n");
+      "reconnect: { first_ms: 100, max_ms: 2000 }\n");
   ASSERT_TRUE(p.settings) << p.messages;
   const auto& s = *p.settings;
   EXPECT_EQ(s.bus, "/dev/i2c-3");
@@ -29,8 +29,8 @@ TEST(Pca9685Settings, FullEntry) {
   EXPECT_TRUE(s.invert);
   EXPECT_EQ(s.outputs, (std::vector<unsigned>{0, 1, 2, 4}));
   EXPECT_EQ(s.on_stop, StopAction::release);
-  EXPECT_EQ(s.reconnect_initial.count(), 100);
-  EXPECT_EQ(s.reconnect_max.count(), 2000);
+  EXPECT_EQ(s.reconnect.first.count(), 100);
+  EXPECT_EQ(s.reconnect.max.count(), 2000);
 }
 
 TEST(Pca9685Settings, DefaultsAndABusNumber) {

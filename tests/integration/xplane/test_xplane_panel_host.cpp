@@ -194,7 +194,7 @@ TEST(XPlanePanelHost, ToggleAndEncoderFollowTheSimsValueAndDoNotEchoIt) {
       << "bus: " << host.on_loop([&](auto& rt) { return bus_value(rt, heading); }) << "\n" << diagnose(host, sim);
   ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return bus_value(rt, kLanding) == 1.0; }); }))
       << diagnose(host, sim);
-  std::this_thread::sleep_for(200ms);
+  std::this_thread::sleep_for(200ms);  // the test's subject: nothing is sent back in that time
   EXPECT_EQ(sim.drefs().size(), drefs_before) << "a value that came from the sim is not sent back";
   // One press of the toggle flips from the sim's 1 to 0; one detent up counts from 270.
   host.on_loop([](auto& rt) {
@@ -212,7 +212,8 @@ TEST(XPlanePanelHost, ToggleAndEncoderFollowTheSimsValueAndDoNotEchoIt) {
     return !d.empty() && std::any_of(d.begin() + static_cast<long>(drefs_before), d.end(),
                                      [](const auto& x) { return x.dataref == kLanding && x.value == 0.0f; });
   }));
-  // The sim's frames still carried the old values for a moment: they did not undo the press.
+  // The sim's frames still carried the old values for a moment: they did not undo the press
+  // (the test's subject: the state holds through that moment).
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kLanding); }), 0.0);
   EXPECT_EQ(host.on_loop([&](auto& rt) { return bus_value(rt, heading); }), 271.0);

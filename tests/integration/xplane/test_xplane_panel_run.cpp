@@ -41,12 +41,18 @@ struct Daemon {
 
 bool all_subscribed(const FakeXPlane& sim) { return subscribed_names(sim) == kSimDatarefs; }
 
+// The last value written to a gauges channel is `v` (read while the daemon runs).
+bool shows(const fs::path& out, const std::string& channel, double v) {
+  const auto recs = read_records(out, channel);
+  return !recs.empty() && recs.back().value == v;
+}
+
 TEST(XPlanePanelRun, SubscribesExactlyThePanelsSimDatarefsAtRateHz) {
   FakeXPlane sim;
   Daemon r;
   r.start(panel_yaml(sim.port()));
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
-  std::this_thread::sleep_for(300ms);  // nothing else follows
+  std::this_thread::sleep_for(300ms);  // the test's subject: nothing else follows in that time
   EXPECT_EQ(subscribed_names(sim), kSimDatarefs);
   for (const auto& [index, s] : sim.subscriptions()) EXPECT_EQ(s.freq, 30) << s.dataref;
   // Every request so far: a subscription of a sim dataref, each name once; the local dataref
@@ -71,7 +77,11 @@ TEST(XPlanePanelRun, SimValueReachesTheGaugeAsTheCalibratedValue) {
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
   const auto before = sim.data_packets_sent();
   ASSERT_TRUE(wait_until([&] { return sim.data_packets_sent() >= before + 20; }));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until([&] {
+    bool bat_on = false;
+    for (const auto& b : read_records(r.out, "lamp.bat")) bat_on = bat_on || b.value == 1.0;
+    return shows(r.out, "servo.asi", asi_us(120)) && shows(r.out, "servo.rpm", rpm_us(1750)) && bat_on;
+  })) << r.err();
   auto asi = r.stop("servo.asi");
   auto rpm = read_records(r.out, "servo.rpm");
   auto bat = read_records(r.out, "lamp.bat");
@@ -101,7 +111,8 @@ TEST(XPlanePanelRun, LocalSwitchSendsDrefAndButtonSendsCmnd) {
     for (const auto& d : sim.drefs()) dref = dref || (d.dataref == kLanding && d.value == 1.0f);
     return dref && !sim.commands().empty();
   })) << r.err();
-  std::this_thread::sleep_for(500ms);  // the button was released at 0.9 s: no second CMND
+  // The test's subject: the button is released at 0.9 s and no second CMND follows.
+  std::this_thread::sleep_for(500ms);
   r.stop();
   const auto drefs = sim.drefs();
   ASSERT_FALSE(drefs.empty());
@@ -116,7 +127,7 @@ TEST(XPlanePanelRun, ReloadUnsubscribesWhatWasRemovedAndSigtermUnsubscribesAll) 
   Daemon r;
   r.start(panel_yaml(sim.port()));
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
-  std::this_thread::sleep_for(1000ms);  // the gauge shows the sim's value
+  ASSERT_TRUE(wait_until([&] { return shows(r.out, "servo.asi", asi_us(120)); })) << r.err();  // the sim's value
   const auto rpm_index = *index_of(sim, kRpm);
   const auto asi_index = *index_of(sim, kAirspeed);
   PanelOptions without_rpm;
@@ -125,7 +136,8 @@ TEST(XPlanePanelRun, ReloadUnsubscribesWhatWasRemovedAndSigtermUnsubscribesAll) 
   r.p->signal(SIGHUP);
   ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == std::set<std::string>{kAirspeed, kBattery}; }))
       << r.err();
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until([&] { return r.err().find("reloaded") != std::string::npos; })) << r.err();
+  std::this_thread::sleep_for(300ms);  // the test's subject: no other unsubscription follows
   std::size_t rpm_unsubscribes = 0, other_unsubscribes = 0;
   for (const auto& q : sim.requests())
     if (q.freq == 0) ++(q.index == rpm_index ? rpm_unsubscribes : other_unsubscribes);
@@ -200,11 +212,15 @@ TEST(XPlanePanelRun, SilenceParksAndReturningDataSlewsBack) {
   o.asi_extra = ", slew: 600";  // degrees per second: 180 degrees in 0.3 s
   r.start(panel_yaml(sim.port(), o));
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(wait_until([&] {
+    return shows(r.out, "servo.asi", asi_us(120)) && shows(r.out, "servo.rpm", rpm_us(1750));
+  })) << r.err();
   sim.pause_data(true);
-  std::this_thread::sleep_for(2500ms);  // stale after 1 s, then 0.3 s to the park
+  // Stale after 1 s, then 0.3 s to the park.
+  ASSERT_TRUE(wait_until([&] { return shows(r.out, "servo.asi", asi_us(0)); })) << r.err();
   sim.pause_data(false);
-  std::this_thread::sleep_for(2500ms);  // resubscribed, data flows, 0.3 s back
+  // Resubscribed, data flows, 0.3 s back.
+  ASSERT_TRUE(wait_until([&] { return shows(r.out, "servo.asi", asi_us(120)); })) << r.err();
   auto asi = r.stop("servo.asi");
   auto rpm = read_records(r.out, "servo.rpm");
   const double value = asi_us(120), park = asi_us(0);
@@ -234,7 +250,7 @@ TEST(XPlanePanelRun, SurvivesAnXPlaneRestartThatForgetsEverySubscription) {
   Daemon r;
   r.start(panel_yaml(sim.port()));
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
-  std::this_thread::sleep_for(1000ms);
+  ASSERT_TRUE(wait_until([&] { return shows(r.out, "servo.asi", asi_us(120)); })) << r.err();
   std::set<std::int32_t> old_indices;
   for (const auto& [index, s] : sim.subscriptions()) old_indices.insert(index);
   sim.restart();
@@ -243,7 +259,7 @@ TEST(XPlanePanelRun, SurvivesAnXPlaneRestartThatForgetsEverySubscription) {
   for (const auto& [index, s] : sim.subscriptions()) EXPECT_EQ(old_indices.count(index), 0u) << "fresh index";
   const auto before = sim.data_packets_sent();
   ASSERT_TRUE(wait_until([&] { return sim.data_packets_sent() >= before + 20; }));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until([&] { return shows(r.out, "servo.asi", asi_us(60)); })) << r.err();
   auto asi = r.stop();
   const auto first = find_value(asi, asi_us(120), 0);
   ASSERT_NE(first, std::string::npos) << values_text(asi);
@@ -291,9 +307,9 @@ TEST(XPlanePanelRun, AfterASigkillTheKilledRunsStreamIsNotTakenForTheNextRunsVal
   ASSERT_TRUE(wait_until([&] { return sim.data_packets_sent() >= packets + 30; }));  // half a second of it
   sim.hold_requests(false);
   ASSERT_TRUE(wait_until([&] {
-    const auto asi = read_records(next.out, "servo.asi");
-    return !asi.empty() && asi.back().value == asi_us(120);
+    return shows(next.out, "servo.asi", asi_us(120)) && !read_records(next.out, "lamp.bat").empty();
   })) << next.err();
+  // The test's subject: the killed run's stream flows on meanwhile and is not taken.
   std::this_thread::sleep_for(300ms);
   const auto requests = sim.requests();
   for (std::size_t i = requests_before; i < requests.size(); ++i)
@@ -355,7 +371,9 @@ TEST(XPlanePanelRun, BadPacketsAndAForeignSenderNeverMoveAnOutput) {
   Daemon r;
   r.start(panel_yaml(sim.port()));
   ASSERT_TRUE(wait_until([&] { return all_subscribed(sim); })) << r.err();
-  std::this_thread::sleep_for(1000ms);
+  ASSERT_TRUE(wait_until([&] {
+    return shows(r.out, "servo.asi", asi_us(120)) && shows(r.out, "servo.rpm", rpm_us(1750));
+  })) << r.err();
   const auto asi = *index_of(sim, kAirspeed), rpm = *index_of(sim, kRpm);
   constexpr float kPoison = 50.0f;  // 1250 us on either gauge if it got through
   auto good = [&](std::vector<RrefPair> pairs) { return xplane::wire::encode_rref_response(pairs); };
@@ -389,7 +407,7 @@ TEST(XPlanePanelRun, BadPacketsAndAForeignSenderNeverMoveAnOutput) {
     }
     std::this_thread::sleep_for(25ms);
   }
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: what was sent moves nothing meanwhile
   auto asi_recs = r.stop("servo.asi");
   auto rpm_recs = read_records(r.out, "servo.rpm");
   ASSERT_FALSE(asi_recs.empty());

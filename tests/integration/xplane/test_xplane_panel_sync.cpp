@@ -7,6 +7,7 @@
 
 #include "support/child_process.hpp"
 #include "support/private_network.hpp"
+#include "support/skip_or_fail.hpp"
 #include "support/text_count.hpp"
 #include "support/recording_check.hpp"
 #include "xplane_panel_fixture.hpp"
@@ -76,7 +77,11 @@ TEST(XPlanePanelSync, ALeverAtRestReachesAnXPlaneThatAppearsAfterItsOnlySample) 
   FakeXPlane sim(o);
   sim.pause_beacons(true);  // X-Plane is not there yet
   Daemon r(panel(o.beacon_port));
-  std::this_thread::sleep_for(800ms);  // the lever's one sample is long gone (and TOGA pressed)
+  // The scenario's timeline, on the devices' clock from their start: the lever's one sample at
+  // 0 s and the TOGA press at 0.3 s are long gone when X-Plane appears 0.8 s later.
+  ASSERT_TRUE(wait_until([&] { return r.p->err().find("device quadrant online") != std::string::npos; }))
+      << r.p->err();
+  std::this_thread::sleep_for(800ms);
   EXPECT_EQ(throttle_drefs(sim), 0u);
   sim.pause_beacons(false);  // X-Plane starts
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) >= 1; })) << r.p->err();
@@ -91,11 +96,11 @@ TEST(XPlanePanelSync, ARestartedXPlaneLearnsTheLeverAgainAndNoCommandIsReplayed)
   sim.set_value(kAirspeed, 100.0f);
   Daemon r(panel(o.beacon_port));
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) >= 1 && sim.commands().size() == 1; })) << r.p->err();
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // a late DREF of the first link is not counted as the resend
   const auto before = throttle_drefs(sim);
   sim.restart();  // forgets everything; its next beacon says so
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) > before; })) << r.p->err();
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // the test's subject: no command is replayed meanwhile
   EXPECT_EQ(sim.commands().size(), 1u) << "the TOGA press is sent once, never again";
   r.stop();
 }
@@ -106,7 +111,7 @@ TEST(XPlanePanelSync, AReloadSendsTheLeverAgain) {
   FakeXPlane sim(o);
   Daemon r(panel(o.beacon_port));
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) >= 1; })) << r.p->err();
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // a late DREF before the reload is not counted as the resend
   const auto before = throttle_drefs(sim);
   r.p->signal(SIGHUP);
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) > before; })) << r.p->err();
@@ -121,9 +126,12 @@ TEST(XPlanePanelSync, AGaugeParksUntilItsDatarefsFirstAnswer) {
   sim.pause_data(true);  // subscribed, but no answer yet
   Daemon r(panel(o.beacon_port));
   ASSERT_TRUE(wait_until([&] { return !sim.subscriptions().empty(); })) << r.p->err();
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: no answer for a while, the gauge stays parked
   sim.pause_data(false);
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_until([&] {
+    const auto asi = read_records(r.out, "servo.asi");
+    return !asi.empty() && asi.back().value == 1500.0;
+  })) << r.p->err();
   r.stop();
   auto asi = read_records(r.out, "servo.asi");
   ASSERT_GE(asi.size(), 3u) << values_text(asi);
@@ -154,7 +162,7 @@ void start_with_lever_moving_at_4s(const FakeXPlane& sim, const std::string& hos
 // the lever is now (a lever at rest sends no second sample: without a resend the sim would
 // keep 0.4 for ever).
 TEST(XPlanePanelSync, ALinkDeadBothWaysParksAndTheLinkBackSendsTheLeverMovedMeanwhile) {
-  if (const auto why = enter_private_network(); !why.empty()) GTEST_SKIP() << why;
+  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_OR_FAIL(why);
   FakeXPlane sim;
   sim.set_value(kAirspeed, 100.0f);
   std::unique_ptr<Daemon> daemon;
@@ -162,6 +170,8 @@ TEST(XPlanePanelSync, ALinkDeadBothWaysParksAndTheLinkBackSendsTheLeverMovedMean
   ASSERT_NO_FATAL_FAILURE(start_with_lever_moving_at_4s(sim, "127.0.0.1", daemon, t0));
   Daemon& r = *daemon;
   ASSERT_EQ(set_loopback(false), "");
+  // The scenario's timeline (the test's subject): the link is down from 2 s to 6 s, and the
+  // lever moves at 4 s of the device's clock, inside the outage.
   std::this_thread::sleep_until(t0 + 6s);
   EXPECT_EQ(throttle_drefs(sim, 0.7f), 0u) << "nothing reached X-Plane while the link was down";
   const auto drefs_before = sim.drefs().size();
@@ -184,7 +194,7 @@ TEST(XPlanePanelSync, ALinkDeadBothWaysParksAndTheLinkBackSendsTheLeverMovedMean
 // says it once, naming the address, the reason and what to check (not once per packet: the
 // retries fail too), and once when sending works again; X-Plane then learns the lever.
 TEST(XPlanePanelSync, ARouteThatIsGoneIsSaidOnceAndTheLeverIsSentWhenItIsBack) {
-  if (const auto why = enter_private_network(); !why.empty()) GTEST_SKIP() << why;
+  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_OR_FAIL(why);
   const std::string address = "10.77.0.1";
   ASSERT_EQ(set_loopback_alias(address, true), "");
   FakeOptions o;
@@ -199,7 +209,9 @@ TEST(XPlanePanelSync, ARouteThatIsGoneIsSaidOnceAndTheLeverIsSentWhenItIsBack) {
   const std::string failing = "X-Plane link: cannot send to X-Plane at " + address + ":" + std::to_string(sim.port()) +
                               ": Network is unreachable; check sim: xplane: host and port in the panel file";
   ASSERT_TRUE(wait_until([&] { return r.p->err().find(failing) != std::string::npos; })) << r.p->err();
-  std::this_thread::sleep_until(t0 + 7s);  // stale at 1 s, resubscribing (failing) since
+  // The test's subject: the route stays gone until 7 s (stale at 1 s, resubscribing and failing
+  // since, the lever moving at 4 s), and the failure is said once in all that time.
+  std::this_thread::sleep_until(t0 + 7s);
   EXPECT_EQ(count_of(r.p->err(), "cannot send to X-Plane"), 1u) << r.p->err();
   const auto drefs_before = sim.drefs().size();
   ASSERT_EQ(set_loopback_alias(address, true), "");

@@ -9,6 +9,7 @@ target_link_libraries(pb_web_test_client PUBLIC pb_web)
 pb_test(NAME test_web_console SOURCES test_web_console.cpp LIBS pb_web_test_client pb_recording_check LABELS integration
         TIMEOUT 300)
 add_dependencies(test_web_console panelbridge)
+target_include_directories(test_web_console PRIVATE ${CMAKE_SOURCE_DIR}/tests/links/mqtt)  # the broker harness
 pb_test(NAME test_web_test_mode SOURCES test_web_test_mode.cpp LIBS pb_web_test_client pb_recording_check LABELS integration
         TIMEOUT 300)
 add_dependencies(test_web_test_mode panelbridge)

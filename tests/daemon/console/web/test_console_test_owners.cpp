@@ -45,8 +45,8 @@ TEST(TestOwners, LeavingAndClosingGiveBackOnlyThePagesOwnOutputs) {
 }
 
 TEST(TestOwners, ATestEndsAfterSixtySecondsWithNoMove) {
-  static_assert(WebConsole::kIdleSeconds == 60);
-  TestOwners t(WebConsole::kIdleSeconds);
+  EXPECT_EQ(WebConsoleOptions{}.test_idle, 60.0);  // the default of web: { test_idle }
+  TestOwners t(WebConsoleOptions{}.test_idle);
   t.move(0, 1, 100.0);
   t.move(1, 2, 100.0);
   EXPECT_EQ(t.next_idle(), 160.0);

@@ -10,7 +10,7 @@
 // mode gives the output back. The view with the servo in the test mode is the README's
 // screenshot (PB_CONSOLE_SCREENSHOT=FILE, see scripts/console-screenshot.sh; by default
 // BUILD/console.png).
-// Skipped, with the reason, only where Chromium is not installed.
+// Skipped, with the reason, only where Chromium is not installed (in CI, PB_CI=1, that fails).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -19,6 +19,7 @@
 #include <set>
 
 #include "devtools_client.hpp"
+#include "support/skip_or_fail.hpp"
 #include "web_fixture.hpp"
 
 namespace pb::test {
@@ -92,7 +93,7 @@ class BrowserTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto exe = HeadlessChromium::find();
-    if (!exe) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): the browser test cannot run";
+    if (!exe) PB_SKIP_OR_FAIL("chromium is not installed (apt-get install chromium): the browser test cannot run");
     daemon_ = std::make_unique<WebDaemon>(kBrowserPanel);
     ASSERT_NE(daemon_->port(), 0) << daemon_->log();
     browser_ = std::make_unique<HeadlessChromium>(*exe);

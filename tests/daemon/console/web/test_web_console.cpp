@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "support/recording_check.hpp"
+#include "mosquitto_broker.hpp"
 #include "web_fixture.hpp"
 
 namespace pb::test {
@@ -44,6 +45,23 @@ TEST(WebConsole, AnUnknownDatarefHasNoValue) {
   EXPECT_EQ(unknown["freshness"], "unknown");
   EXPECT_TRUE(unknown["value"].is_null()) << unknown.dump();
   EXPECT_FALSE(s["datarefs"][0]["value"].is_null());  // sim/test/rpm, measured
+}
+
+// With a share: section the page shows the share link: the broker, what the panel gives.
+TEST(WebConsole, TheSnapshotCarriesTheShareLink) {
+  PB_REQUIRE_MOSQUITTO();
+  mqtt::testing::MosquittoBroker broker;
+  ASSERT_TRUE(broker.start()) << broker.log();
+  std::string panel = kWebPanel;
+  panel += "share:\n  mqtt: { broker: \"127.0.0.1:" + std::to_string(broker.port()) + "\", publish: [sim/test/*] }\n";
+  WebDaemon d(panel);
+  ASSERT_NE(d.port(), 0) << d.log();
+  const auto s = d.wait_for([](const json& j) { return j.contains("share") && j["share"].value("connected", false); });
+  ASSERT_TRUE(s.contains("share") && s["share"].is_object()) << s.dump();
+  EXPECT_EQ(s["share"]["broker"], "127.0.0.1:" + std::to_string(broker.port()));
+  ASSERT_EQ(s["share"]["gives"].size(), 1u) << s.dump();
+  EXPECT_EQ(s["share"]["gives"][0]["name"], "sim/test/rpm");
+  EXPECT_TRUE(d.snapshot().contains("xplane"));
 }
 
 TEST(WebConsole, SnapshotAndPushesCarryTheRuntimesValues) {

@@ -54,7 +54,7 @@ struct TestModeFixture {
   WebDaemon d;
   WsClient ws;
   bool connected = false;
-  explicit TestModeFixture(std::vector<std::string> env = {}) : d(kWebPanel, {}, std::move(env)) {}
+  explicit TestModeFixture(const std::string& panel = kWebPanel) : d(panel) {}
   // Connected, the servo settled at its live 1500, then driven to `value` in the test mode.
   ::testing::AssertionResult drive(double value) {
     if (d.port() == 0) return ::testing::AssertionFailure() << d.log();
@@ -136,9 +136,9 @@ TEST(WebConsoleTestMode, ClosingThePageReturnsToTheLiveValueByTheSlew) {
 }
 
 TEST(WebConsoleTestMode, AnIdleTestReturnsToTheLiveValueByTheSlew) {
-  // The idle time shortened to 1 s (the 60 s rule itself: test_console_test_owners, with
-  // made-up times); this only waits for it to happen, it measures nothing.
-  TestModeFixture f({"PB_TEST_CONSOLE_IDLE=1"});
+  // The idle time shortened to 1 s by the panel's web: { test_idle: 1 } (the rule itself:
+  // test_console_test_owners, with made-up times); this only waits for it to happen.
+  TestModeFixture f(std::string(kWebPanel) + "web: { test_idle: 1 }\n");
   ASSERT_TRUE(f.drive(1900));
   EXPECT_TRUE(back_live(f.d.wait_for(back_live)));
   EXPECT_FALSE(f.ws.closed());  // the page is still there: the idle time ended it

@@ -16,8 +16,8 @@ inline ModbusSettings fast_settings(std::variant<TcpBus, RtuBus> bus) {
   ModbusSettings s;
   s.bus = std::move(bus);
   s.response_timeout = 200ms;
-  s.backoff_initial = 20ms;
-  s.backoff_max = 200ms;
+  s.reconnect.first = 20ms;
+  s.reconnect.max = 200ms;
   return s;
 }
 

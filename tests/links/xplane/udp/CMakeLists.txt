@@ -10,6 +10,7 @@ pb_test(NAME test_request_pacer SOURCES test_request_pacer.cpp LIBS pb_xplane_ud
 pb_test(NAME test_dref_limiter SOURCES test_dref_limiter.cpp LIBS pb_xplane_udp)
 pb_test(NAME test_liveness SOURCES test_liveness.cpp LIBS pb_xplane_udp)
 pb_test(NAME test_beacon_tracker SOURCES test_beacon_tracker.cpp LIBS pb_xplane_udp)
+pb_test(NAME test_text_elements SOURCES test_text_elements.cpp LIBS pb_xplane_udp)
 pb_test(NAME test_xplane_link SOURCES test_xplane_link.cpp LIBS pb_fake_xplane LABELS socket)
 pb_test(NAME test_xplane_link_recovery SOURCES test_xplane_link_recovery.cpp LIBS pb_fake_xplane LABELS socket)
 pb_test(NAME test_xplane_link_bad_packets SOURCES test_xplane_link_bad_packets.cpp LIBS pb_fake_xplane LABELS socket)

@@ -150,6 +150,15 @@ function render(s) {
     tr.append(cell(b.name), numCell(b.angle), cell(b.visible ? 'yes' : 'no'));
     return tr;
   }));
+  if (s.share) {
+    // The share link (MQTT): its state, what this panel gives (and who else gives it), what it
+    // takes and from whom.
+    const sh = s.share;
+    const gives = sh.gives.map(g => g.name + (g.also_given_by.length ? ` (also ${g.also_given_by.join(', ')})` : '')).join(', ');
+    const takes = sh.takes.map(t => `${t.name} from ${t.publisher || '?'}${t.fresh ? '' : ' (not fresh)'}`).join(', ');
+    $('share').textContent = `MQTT ${sh.state} · gives ${gives || 'nothing'} · takes ${takes || 'nothing'} · ` +
+      `published ${sh.published}, received ${sh.received}, refused ${sh.refused}, reconnects ${sh.reconnects}`;
+  }
   if (s.xplane) {
     const x = s.xplane;
     $('xplane').textContent = `${x.live ? 'live' : 'stale'} · sim ${x.host ?? 'not found yet'} · packets in ${x.packets_in}, values ${x.values_in}, ` +

@@ -2,7 +2,7 @@
 // (the same shapes the kernel makes: class links into the device tree, USB ancestors with
 // idVendor). The GPIO chip ioctl needs a real chip: tests/kernel runs `panelbridge devices`
 // in the VM for that.
-#include "daemon/commands/devices/device_discovery.hpp"
+#include "daemon/families/device_discovery.hpp"
 
 #include <boost/asio/io_context.hpp>
 #include "daemon/runtime/panel_runtime.hpp"

@@ -1,9 +1,11 @@
 #pragma once
-// Exponential backoff: initial, 2x, 4x, ... capped at max. Pure.
+// Exponential backoff: initial, 2x, 4x, ... capped at max. Pure. Every family that reopens a
+// device (DeviceLifecycle), the Modbus units that stop answering and the links that reconnect
+// (the X-Plane Web API) use it.
 #include <algorithm>
 #include <chrono>
 
-namespace pb::modbus {
+namespace pb {
 
 class Backoff {
  public:
@@ -23,4 +25,4 @@ class Backoff {
   Duration initial_, max_, next_;
 };
 
-}  // namespace pb::modbus
+}  // namespace pb

@@ -4,7 +4,7 @@
 // tables (rotate keys -> degrees -> calibrate -> us -> limits -> counts) for the replay's last
 // sample, and after exit the park value (servo.0) and the release of an `off_when_parked`
 // output (servo.1: full off).
-// usage: vm_panel_run_test PANELBRIDGE_BINARY (this file and vm_panel_boundaries_test.cpp)
+// usage: test_vm_panel_run PANELBRIDGE_BINARY (this file and test_vm_panel_boundaries.cpp)
 #include <execinfo.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -70,7 +70,7 @@ Expected expected_for(const config::PanelConfig& panel, const config::OutputSpec
 }
 
 TEST(Pca9685PanelRun, GaugesShowTheLastReplayedSampleThenPark) {
-  ASSERT_FALSE(g_panelbridge.empty()) << "usage: vm_panel_run_test PANELBRIDGE_BINARY";
+  ASSERT_FALSE(g_panelbridge.empty()) << "usage: test_vm_panel_run PANELBRIDGE_BINARY";
   const std::string bus = vmtest::find_i2c_stub_bus();
   ASSERT_FALSE(bus.empty()) << "no i2c-stub adapter";
   vmtest::I2cPeek peek(bus, 0x40);
@@ -114,7 +114,7 @@ TEST(Pca9685PanelRun, GaugesShowTheLastReplayedSampleThenPark) {
   bool reached = false;
   while (std::chrono::steady_clock::now() < end) {
     if (peek.pca9685_off(0) == rpm.last && peek.pca9685_off(1) == asi.last) {
-      std::this_thread::sleep_for(500ms);
+      std::this_thread::sleep_for(500ms);  // the test's subject: and they stay there
       reached = peek.pca9685_off(0) == rpm.last && peek.pca9685_off(1) == asi.last;
       if (reached) break;
     }
@@ -155,7 +155,7 @@ namespace {
 void print_backtrace(int sig) {
   void* frames[64];
   const int n = ::backtrace(frames, 64);
-  const char head[] = "\n*** vm_panel_run_test: fatal signal, backtrace:\n";
+  const char head[] = "\n*** test_vm_panel_run: fatal signal, backtrace:\n";
   [[maybe_unused]] auto w = ::write(2, head, sizeof head - 1);
   ::backtrace_symbols_fd(frames, n, 2);
   std::signal(sig, SIG_DFL);

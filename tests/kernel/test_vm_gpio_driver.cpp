@@ -87,7 +87,7 @@ GpioSettings settings(const std::string& chip) {
   const std::string yaml = "chip: " + chip +
                            "\n"
                            "debounce: 5ms\n"
-                           "reconnect_ms: [50, 200]\n"
+                           "reconnect: { first_ms: 50, max_ms: 200 }\n"
                            "inputs:\n"
                            "  gear:   { line: 0, bias: pull-up, active_low: true }\n"
                            "  flaps:  1\n"
@@ -144,7 +144,7 @@ TEST_F(GpioSimTest, StartStateThenPullChangesAreSamples) {
   sim_->pull(kFlaps, false);
   ASSERT_TRUE(run_until(loop_, [&] { return rec_.of(flaps).size() == 2; }));
   EXPECT_EQ(rec_.of(flaps).back(), 0);
-  run_for(loop_, 100ms);
+  run_for(loop_, 100ms);  // the test's subject: no repeat follows in that time
   EXPECT_EQ(rec_.of(gear).size(), 2u);  // one sample per change, no repeats
   EXPECT_EQ(rec_.of(flaps).size(), 2u);
   d.stop();
@@ -157,11 +157,12 @@ TEST_F(GpioSimTest, BounceShorterThanTheDebounceIsOneChange) {
   ASSERT_EQ(rec_.of(bouncy), std::vector<double>{0});
   // Contact bounce within the 150 ms window, ending closed.
   for (bool up : {true, false, true, false, true}) sim_->pull(kBouncy, up);
-  run_for(loop_, 400ms);
+  ASSERT_TRUE(run_until(loop_, [&] { return rec_.of(bouncy).size() >= 2; })) << "the bounce ended closed";
+  run_for(loop_, 400ms);  // the test's subject: one change, nothing after it
   EXPECT_EQ(rec_.of(bouncy), (std::vector<double>{0, 1}));
   // A bounce that ends where it began yields nothing.
   for (bool up : {false, true}) sim_->pull(kBouncy, up);
-  run_for(loop_, 400ms);
+  run_for(loop_, 400ms);  // the test's subject: nothing in that time
   EXPECT_EQ(rec_.of(bouncy), (std::vector<double>{0, 1}));
   d.stop();
 }
@@ -176,7 +177,8 @@ TEST_F(GpioSimTest, AnEdgeStormPastTheKernelsBufferEndsOnTheLinesLevel) {
   d.start(loop_, rec_);
   ASSERT_EQ(rec_.of(flaps), std::vector<double>{1});
   for (int k = 0; k < 101; ++k) sim_->pull(kFlaps, k % 2 == 1);
-  run_for(loop_, 300ms);
+  ASSERT_TRUE(run_until(loop_, [&] { return rec_.of(flaps).size() >= 2; }));
+  run_for(loop_, 300ms);  // the test's subject: it ends there, nothing follows
   EXPECT_EQ(rec_.of(flaps), (std::vector<double>{1, 0})) << "ends down, as the line";
   // And back up, one edge: followed as ever.
   sim_->pull(kFlaps, true);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/commands/devices/device_discovery.hpp"
+#include "daemon/families/device_discovery.hpp"
 #include "drivers/mobiflight/board_session.hpp"
 
 namespace pb::daemon {

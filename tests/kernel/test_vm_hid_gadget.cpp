@@ -42,8 +42,8 @@ TEST(HidDriverOnUsbGadget, MatchesByIdsSerialInterfaceAndReads) {
   s.match.interface = 0;
   s.match.usage_page = 0x01;
   s.match.usage = 0x04;
-  s.reconnect_initial = 50ms;
-  s.reconnect_max = 250ms;
+  s.reconnect.first = 50ms;
+  s.reconnect.max = 250ms;
   HidDriver drv("gadget", s);
   auto b3 = drv.bind_input("button.3");
   auto y = drv.bind_input("axis.Y.raw");

@@ -165,13 +165,14 @@ TEST_F(Pca9685OnStub, StopWithReleaseLeavesEveryBoundChannelFullOff) {
 }
 
 TEST_F(Pca9685OnStub, NoChipAtTheAddressIsOfflineNamingBusAndAddress) {
-  Pca9685Driver d("servos", settings("bus: " + bus_ + "\naddress: 0x41\nreconnect_ms: [20, 40]\n"));
+  Pca9685Driver d("servos", settings("bus: " + bus_ + "\naddress: 0x41\nreconnect: { first_ms: 20, max_ms: 40 }\n"));
   d.start(loop_, events_);
   EXPECT_EQ(d.state(), DeviceState::offline);
   // The init's first write finds no ACK on the worker; its report names the bus and address.
   ASSERT_TRUE(run_until(loop_, [&] { return !events_.last_reason.empty(); }, 5s));
   EXPECT_NE(events_.last_reason.find("pca9685 0x41 on " + bus_ + ": "), std::string::npos) << events_.last_reason;
-  loop_.run_for(150ms);  // retried with backoff, still not there
+  // Retried with backoff, still not there.
+  ASSERT_TRUE(run_until(loop_, [&] { return d.counters().errors >= 2u; }, 5s)) << events_.last_reason;
   EXPECT_EQ(d.state(), DeviceState::offline);
   EXPECT_GE(d.counters().errors, 2u) << "retries happened";
   d.stop();

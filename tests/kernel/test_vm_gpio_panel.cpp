@@ -58,7 +58,7 @@ class GpioPanel : public ::testing::Test {
     rt_ = PanelRuntime::build(*panel_, loop_, {}, diags);
     ASSERT_TRUE(rt_) << diags.format();
     rt_->start();
-    spin(50ms);
+    ASSERT_TRUE(until([&] { return rt_->status().devices_online == 2u; })) << rt_->status().line();
   }
   void TearDown() override {
     if (rt_) rt_->stop();
@@ -107,7 +107,7 @@ TEST_F(GpioPanel, EncoderDetentsStepTheHeadingBothWaysAndWrap) {
   chip_->pull(kEncA, true);
   spin(3ms);
   chip_->pull(kEncA, false);
-  spin(50ms);
+  spin(50ms);  // the test's subject: nothing follows the bounce in that time
   EXPECT_EQ(value("sim/heading"), 359.0);
 }
 
@@ -115,7 +115,7 @@ TEST_F(GpioPanel, ALowVoltsLampLightsBelowItsThresholdAndStopsDark) {
   auto& engine = dynamic_cast<sim::SimDriver&>(*rt_->device("engine"));
   engine.inject("volts", 28.0);
   ASSERT_TRUE(until([&] { return value("sim/volts") == 28.0; }));
-  spin(20ms);
+  spin(20ms);  // the test's subject: the lamp stays dark at 28 V
   EXPECT_EQ(chip_->value(kVoltsLamp), 0);
   engine.inject("volts", 23.5);
   ASSERT_TRUE(until([&] { return chip_->value(kVoltsLamp) == 1; }));

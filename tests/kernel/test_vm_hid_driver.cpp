@@ -82,8 +82,8 @@ HidSettings leonardo(const std::string& serial) {
   s.match.vid = leonardo_vid;
   s.match.pid = leonardo_pid;
   s.match.serial = serial;
-  s.reconnect_initial = 50ms;
-  s.reconnect_max = 200ms;
+  s.reconnect.first = 50ms;
+  s.reconnect.max = 200ms;
   return s;
 }
 
@@ -222,8 +222,8 @@ TEST(HidDriverInKernel, UnplugGoesOfflineReplugComesBackAndReReadsState) {
   s.match.vid = 0x0b05;
   s.match.pid = 0x4501;
   // Retries a minute apart: coming back within the test's limit needs the udev monitor.
-  s.reconnect_initial = 60s;
-  s.reconnect_max = 60s;
+  s.reconnect.first = 60s;
+  s.reconnect.max = 60s;
   HidDriver drv("pad", s);
   auto x = id(drv.bind_input("axis.X.raw"));
   auto led1 = id(drv.bind_output("led.1"));
@@ -295,7 +295,9 @@ TEST(HidDriverInKernel, AReportStormPastHidrawsBufferEndsOnTheDevicesState) {
   ASSERT_TRUE(run_until(loop, [&] { return drv.state() == DeviceState::online && rec.last(x).has_value(); }));
   const int asked = dev.get_reports();
   for (std::uint16_t k = 1; k <= 200; ++k) dev.input(joystick_report(0, 0x88, k, 0));
-  std::this_thread::sleep_for(300ms);  // the kernel has taken every report (and dropped the newer)
+  // The test's subject: the loop does not read for a while; the kernel has taken every report
+  // (and dropped the newer).
+  std::this_thread::sleep_for(300ms);
   ASSERT_TRUE(run_until(loop, [&] { return rec.last(x) == 200.0; })) << "the lever read " << rec.last(x).value_or(-1);
   EXPECT_GT(dev.get_reports(), asked) << "asked where the device is now";
   EXPECT_LE(rec.count(x), 66u) << "63 kept reports, the open's and the one asked";

@@ -1,7 +1,7 @@
 // The real daemon speaking sd_notify to a socket this test owns, as systemd would see it:
 // READY=1 once the panel runs, RELOADING=1 + MONOTONIC_USEC then READY=1 around SIGHUP,
-// STOPPING=1 on SIGTERM, WATCHDOG=1 from the loop, and no more pings once the loop stalls
-// (PB_TEST_STALL_AFTER). Runs build/bin/panelbridge on the shipped sim-only demo panel.
+// STOPPING=1 on SIGTERM, WATCHDOG=1 at half of WATCHDOG_USEC (no more pings once the loop
+// stalls: tests/daemon/host/test_watchdog_stall.cpp). Runs build/bin/panelbridge on the demo panel.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -150,25 +150,16 @@ TEST_F(DaemonNotify, NoWatchdogPingsWithoutWatchdogUsec) {
   }
 }
 
-TEST_F(DaemonNotify, WatchdogPingsStopWhenTheLoopStalls) {
-  // Pings every 0.5 s (half of WATCHDOG_USEC); the loop blocks for good after 2 s.
-  start({"WATCHDOG_USEC=1000000", "PB_TEST_STALL_AFTER=2"});
+TEST_F(DaemonNotify, WatchdogPingsComeEveryHalfOfWatchdogUsec) {
+  // Pings every 0.5 s (half of WATCHDOG_USEC). That they come from the loop itself, and stop
+  // when it stalls: tests/daemon/host/test_watchdog_stall.cpp.
+  start({"WATCHDOG_USEC=1000000"});
   ASSERT_TRUE(expect("READY=1"));
   int pings = 0;
-  bool silent = false;
-  // Bounded: if the pings never stop, the loop ends after 15 s and the test fails.
   const auto until = std::chrono::steady_clock::now() + 15s;
-  while (std::chrono::steady_clock::now() < until) {
-    auto msg = receive(3s);  // 6 ping periods of silence = the loop no longer runs
-    if (!msg) {
-      silent = true;
-      break;
-    }
-    if (*msg == "WATCHDOG=1") ++pings;
-  }
-  EXPECT_GE(pings, 2) << "the loop pinged before the stall";
-  EXPECT_TRUE(silent) << "WATCHDOG=1 kept coming after PB_TEST_STALL_AFTER";
-  EXPECT_NE(stderr_text().find("PB_TEST_STALL_AFTER"), std::string::npos) << stderr_text();
+  while (pings < 4 && std::chrono::steady_clock::now() < until)
+    if (auto msg = receive(2s); msg && *msg == "WATCHDOG=1") ++pings;
+  EXPECT_GE(pings, 4);
 }
 
 }  // namespace

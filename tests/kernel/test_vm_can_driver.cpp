@@ -74,7 +74,7 @@ class VcanTest : public ::testing::Test {
   static CanSettings settings() {
     Diagnostics d;
     auto yaml = YAML::Load(
-        "interface: vcan0\nreconnect_ms: [20, 100]\n"
+        "interface: vcan0\nreconnect: { first_ms: 20, max_ms: 100 }\n"
         "signals:\n"
         "  - { name: counter, id: 0x100, start_bit: 0, length: 16 }\n"
         "  - { name: qnh, id: 0x18FF0010, extended: true, start_bit: 7, length: 16, byte_order: motorola,\n"

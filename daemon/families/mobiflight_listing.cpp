@@ -1,4 +1,4 @@
-#include "daemon/commands/devices/mobiflight_listing.hpp"
+#include "daemon/families/mobiflight_listing.hpp"
 
 #include "drivers/mobiflight/board_channels.hpp"
 #include "drivers/mobiflight/board_probe.hpp"

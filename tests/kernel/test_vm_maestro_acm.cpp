@@ -88,8 +88,8 @@ TEST(MaestroOnAcmGadget, WritesExactBytesReadsAnswersAndFollowsUnplug) {
   s.port = "/dev/ttyACM0";
   s.channels[0] = {20, 5};
   s.poll = 300ms;
-  s.reconnect_initial = 100ms;
-  s.reconnect_max = 400ms;
+  s.reconnect.first = 100ms;
+  s.reconnect.max = 400ms;
   MaestroDriver drv("maestro", s);
   const auto servo0 = id(drv.bind_output("servo.0"));
   const auto pos0 = id(drv.bind_input("position.0"));

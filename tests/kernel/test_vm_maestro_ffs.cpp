@@ -77,8 +77,8 @@ TEST(MaestroOnFunctionFsGadget, ControlRequestsAndDecodedVariables) {
   s.channels[0] = {20, 5};
   s.channels[3] = {std::nullopt, 9};
   s.poll = 200ms;
-  s.reconnect_initial = 100ms;
-  s.reconnect_max = 500ms;
+  s.reconnect.first = 100ms;
+  s.reconnect.max = 500ms;
   MaestroDriver drv("maestro", s);
   const auto servo0 = id(drv.bind_output("servo.0"));
   const auto pos0 = id(drv.bind_input("position.0"));
@@ -151,8 +151,8 @@ TEST(MaestroOnFunctionFsGadget, MiniMaestro12ReadsServoSettingsAndChecksChannelC
   boost::asio::io_context loop;
   MaestroSettings s;
   s.poll = 200ms;
-  s.reconnect_initial = 100ms;
-  s.reconnect_max = 500ms;
+  s.reconnect.first = 100ms;
+  s.reconnect.max = 500ms;
   Recorder rec;
   {
     // Channel 12 does not exist on a Mini Maestro 12: found, but refused with the reason.

@@ -240,16 +240,16 @@ std::vector<std::uint8_t> stick(std::uint16_t x, std::uint16_t y) {
 std::string panel(const std::string& bus) {
   return "panel: vm-boundaries\n"
          "devices:\n"
-         "  stick: { driver: hid, match: { vid: 0x2341, pid: 0x8036, serial: PB-VMB }, reconnect_ms: [50, 200] }\n"
+         "  stick: { driver: hid, match: { vid: 0x2341, pid: 0x8036, serial: PB-VMB }, reconnect: { first_ms: 50, max_ms: 200 } }\n"
          "  bus:\n"
          "    driver: can\n"
          "    interface: vcan0\n"
-         "    reconnect_ms: [20, 100]\n"
+         "    reconnect: { first_ms: 20, max_ms: 100 }\n"
          "    signals:\n"
          "      - { name: thr, id: 0x300, start_bit: 0, length: 16, direction: output }\n"
          "      - { name: rud, id: 0x300, start_bit: 16, length: 16, direction: output }\n"
          "  servos: { driver: pca9685, bus: " + bus + ", address: 0x40, outputs: [servo.0] }\n"
-         "  trim: { driver: maestro, port: /dev/ttyACM0, model: mini12, poll: 60s, reconnect_ms: [100, 400] }\n"
+         "  trim: { driver: maestro, port: /dev/ttyACM0, model: mini12, poll: 60s, reconnect: { first_ms: 100, max_ms: 400 } }\n"
          "  needles: { driver: stepper, chip: pb-vm-steps, motors: { vsi: { step: 0, dir: 1, preset: x27.168, range: 30, home: never } } }\n"
          "  lamps: { driver: gpio, chip: pb-vm-lamps, outputs: { lamp: { line: 2 } } }\n"
          "  rec: { driver: sim, outputs: [servo, rud, lamp] }\n"
@@ -374,7 +374,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   ASSERT_TRUE(d.wait_log("device trim online")) << d.log();
   ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 4000.0; })) << d.log();  // 1000 us
   ASSERT_TRUE(eventually([&] { return pca.now() == counts(1000); })) << d.log();
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: no frame in that time
   EXPECT_EQ(can.frames.load(), 0) << "a frame went out with rud never measured";
   EXPECT_EQ(lamps.value(2), 0);
 
@@ -420,7 +420,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
   ASSERT_TRUE(d.wait_log("device bus online", 2)) << d.log();
   ASSERT_TRUE(eventually([&] { return can.frames.load() > before_down; }));
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // the test's subject: no second frame follows
   EXPECT_EQ(can.frames.load(), before_down + 1) << "one frame after the link came back";
   EXPECT_EQ(can.thr.last(), 800.0);
   EXPECT_EQ(can.rud.last(), 500.0);
@@ -429,7 +429,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   // left as it is (no reopen, nothing moves), the error named at FILE:LINE:COL.
   {
     std::string broken = panel(bus);
-    const std::string good = "reconnect_ms: [20, 100]";
+    const std::string good = "reconnect: { first_ms: 20, max_ms: 100 }";
     const auto at = broken.find(good);
     broken.replace(at, good.size(), "reconnect_ms: [20, fast]");
     const auto line = 1 + std::count(broken.begin(), broken.begin() + std::ptrdiff_t(at), '\n');
@@ -438,7 +438,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
     const auto bad_hup = Steady::now();
     d.signal(SIGHUP);
     ASSERT_TRUE(d.wait_log("keeping the running panel")) << d.log();
-    std::this_thread::sleep_for(1000ms);
+    std::this_thread::sleep_for(1000ms);  // the test's subject: nothing reopens or moves in that time
     EXPECT_NE(d.log().find(cfg + ":" + std::to_string(line) + ":"), std::string::npos) << d.log();
     EXPECT_EQ(count_of(d.log(), "device trim online"), trim_online) << "a device reopened on an invalid reload";
     EXPECT_EQ(count_of(d.log(), "offline"), offline) << "a device went offline on an invalid reload";
@@ -454,7 +454,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   d.signal(SIGHUP);
   ASSERT_TRUE(d.wait_log("reloaded")) << d.log();
   ASSERT_TRUE(d.wait_log("device trim online", 2)) << d.log();
-  std::this_thread::sleep_for(1500ms);  // past the reload's grace
+  std::this_thread::sleep_for(1500ms);  // the test's subject: nothing moves until past the reload's grace
   for (double v : pca.off0.since(hup)) EXPECT_EQ(v, counts(1800)) << "servo.0 moved during the reload";
   for (double v : maestro.target1.since(hup)) EXPECT_EQ(v, 7200.0) << "the Maestro moved during the reload";
   for (double v : can.thr.since(hup)) EXPECT_EQ(v, 800.0) << "thr moved during the reload";
@@ -466,7 +466,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   d.signal(SIGKILL);
   ASSERT_EQ(d.wait(), 128 + SIGKILL);
   const int frames_at_kill = can.frames.load();
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: nothing happens after the kill
   EXPECT_EQ(pca.now(), counts(1800)) << "the PCA9685 keeps the killed run's pulse";
   EXPECT_EQ(maestro.target1.last(), 7200.0) << "the Maestro keeps its target";
   EXPECT_EQ(can.frames.load(), frames_at_kill) << "a frame after the kill";
@@ -483,7 +483,7 @@ TEST(PanelBoundariesInKernel, EveryFamilyAtStartUnplugPeerRestartReloadSigkillRe
   ASSERT_TRUE(eventually([&] { return pca.now() == counts(1800); })) << d2.log();
   ASSERT_TRUE(eventually([&] { return maestro.target1.last() == 7200.0; })) << d2.log();
   ASSERT_TRUE(eventually([&] { return lamps.value(2) == 1; })) << d2.log();
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // the test's subject: nothing but these values in that time
   for (double v : can.thr.since(restarted)) EXPECT_TRUE(v == 0.0 || v == 800.0) << "thr " << v << " after the restart";
   for (double v : can.rud.since(restarted)) EXPECT_EQ(v, 500.0) << "rud has no park: nothing until it is measured";
   for (double v : pca.off0.since(restarted)) EXPECT_LE(v, counts(1800)) << "servo.0 past the measured value";

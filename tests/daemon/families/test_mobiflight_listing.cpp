@@ -1,7 +1,7 @@
 // `devices`' MobiFlight section over a sysfs tree the test builds (an Arduino Mega's ACM port,
 // a Pololu Maestro and an FTDI adapter) with the Mega's /dev node a sim twin's pty: the board's
 // identity, the match: and board: to paste; ports of other vendors are not asked.
-#include "daemon/commands/devices/mobiflight_listing.hpp"
+#include "daemon/families/mobiflight_listing.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -48,4 +48,8 @@ std::vector<FoundDevice> discover_can_interfaces(const DiscoveryRoots& roots = {
 // /dev/gpiochip*: label and line count, read through the gpio family's GpioChip (libgpiod).
 std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots = {});
 
+// One section of `devices`: "\nTITLE (N):", each found one with its snippet after a name
+// (NAME1, NAME2, ...; pasted under `devices:` it passes check), or `none` when there is none.
+std::string found_section(const char* title, const char* name, const std::vector<FoundDevice>& found, const char* none);
+
 }  // namespace pb::daemon

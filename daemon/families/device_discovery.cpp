@@ -1,4 +1,4 @@
-#include "daemon/commands/devices/device_discovery.hpp"
+#include "daemon/families/device_discovery.hpp"
 #include "diag/plural.hpp"
 
 #include <algorithm>
@@ -164,6 +164,15 @@ std::vector<FoundDevice> discover_gpio_chips(const DiscoveryRoots& roots) {
     }
     out.push_back(std::move(d));
   }
+  return out;
+}
+
+std::string found_section(const char* title, const char* name, const std::vector<FoundDevice>& found, const char* none) {
+  std::string out = "\n" + std::string(title) + " (" + std::to_string(found.size()) + "):\n";
+  int n = 0;
+  for (const auto& d : found)
+    out += "  " + d.path + "  " + d.description + "\n    " + name + std::to_string(++n) + ": " + d.suggestion + "\n";
+  if (found.empty()) out += "  " + std::string(none) + "\n";
   return out;
 }
 
