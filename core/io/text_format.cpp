@@ -10,7 +10,7 @@ namespace pb {
 
 namespace {
 
-constexpr std::string_view kConversions = "diuxXofFeEgG";
+constexpr std::string_view kConversions = "diuxXofFeEgGs";
 constexpr std::string_view kFlags = "-+ 0#";
 constexpr int kMaxWidth = 64;  // more than any display has characters
 
@@ -51,7 +51,7 @@ std::optional<NumberFormat> parse_number_format(std::string_view spec, std::stri
     if (why) *why = w;
     return std::nullopt;
   };
-  const std::string valid = "a printf format with one conversion such as %07.3f, %5.0f, %d or %04X";
+  const std::string valid = "a printf format with one conversion such as %07.3f, %5.0f, %d, %04X or %s";
   // The conversion: the first '%' not followed by another '%'.
   std::size_t at = std::string_view::npos;
   for (std::size_t i = 0; i < spec.size(); ++i) {
@@ -86,10 +86,18 @@ std::optional<NumberFormat> parse_number_format(std::string_view spec, std::stri
   if (i >= spec.size()) return fail("'" + std::string(spec) + "' ends inside its conversion; expected " + valid);
   const char c = spec[i];
   if (std::string_view("hlLqjzt").find(c) != std::string_view::npos)
-    return fail("length modifiers ('" + std::string(1, c) + "') are not needed: every value is a number; expected " + valid);
+    return fail("length modifiers ('" + std::string(1, c) +
+                "') are not needed: a value is a number, or a text (%s); expected " + valid);
   if (kConversions.find(c) == std::string_view::npos)
-    return fail("conversion '%" + std::string(1, c) + "' is not a number conversion; expected one of d i u x X o f F e E g G");
+    return fail("conversion '%" + std::string(1, c) +
+                "' is not supported; expected one of d i u x X o f F e E g G (a number) or s (a text dataref)");
   f.conversion = c;
+  if (f.text())
+    for (const char flag : f.flags)
+      if (flag != '-')
+        return fail("%s does not take the flag '" + std::string(1, flag) +
+                    "': a text takes '-' (left-justify), a width and a precision (the most bytes shown), e.g. %-8s "
+                    "or %.3s");
   if (!unescape_percent(spec.substr(i + 1), f.suffix))
     return fail("'" + std::string(spec) + "' has more than one conversion; a format shows one value");
   return f;
@@ -109,7 +117,7 @@ std::string printf_spec(const NumberFormat& f, bool as_integer) {
 }  // namespace
 
 std::string format_number(const NumberFormat& f, double value) {
-  if (!std::isfinite(value)) return format_unknown(f);
+  if (f.text() || !std::isfinite(value)) return format_unknown(f);
   char buf[160];
   int n = 0;
   if (f.integer()) {
@@ -134,7 +142,28 @@ std::string format_number(const NumberFormat& f, double value) {
   return f.prefix + std::string(buf, static_cast<std::size_t>(n)) + f.suffix;
 }
 
+std::string format_text(const NumberFormat& f, std::string_view text) {
+  if (!f.text()) return format_unknown(f);
+  // By hand, not snprintf: the bytes are the sim's, and a C string may have no NUL.
+  std::string field;
+  for (const char c : text) {
+    if (c == '\0') break;
+    if (f.precision >= 0 && field.size() >= static_cast<std::size_t>(f.precision)) break;
+    field += (c >= 0x20 && c <= 0x7E) ? c : '?';
+  }
+  const std::size_t width = static_cast<std::size_t>(f.width);
+  if (field.size() < width) {
+    const std::string pad(width - field.size(), ' ');
+    field = f.flags.find('-') != std::string::npos ? field + pad : pad + field;
+  }
+  return f.prefix + field + f.suffix;
+}
+
 std::string format_unknown(const NumberFormat& f) {
+  if (f.text()) {
+    const int dashes = f.width > 0 ? f.width : f.precision >= 0 ? f.precision : 4;
+    return f.prefix + std::string(static_cast<std::size_t>(dashes), '-') + f.suffix;
+  }
   const bool fraction = !f.integer() && f.precision > 0 && (f.conversion == 'f' || f.conversion == 'F');
   const int total = std::max(f.width, 4);
   std::string field;
@@ -183,6 +212,7 @@ std::optional<TextTemplate> parse_template(std::string_view text, std::string* w
     std::string_view body = text.substr(i + 1, close - i - 1);
     TemplateField field;
     std::string_view fmt = "%g";
+    std::optional<std::size_t> star_at;  // where a factor is
     if (auto colon = body.find(':'); colon != std::string_view::npos) {
       fmt = body.substr(colon + 1);
       body = body.substr(0, colon);
@@ -196,6 +226,7 @@ std::optional<TextTemplate> parse_template(std::string_view text, std::string* w
       if (factor.empty() || ec != std::errc() || end != factor.data() + factor.size() || !std::isfinite(v))
         return fail(i + 1 + star, "the factor after '*' must be a number, e.g. {sim/x*0.001:%07.3f}");
       field.factor = v;
+      star_at = i + 1 + star;
       body = body.substr(0, star);
     }
     while (!body.empty() && body.front() == ' ') body.remove_prefix(1);
@@ -205,6 +236,10 @@ std::optional<TextTemplate> parse_template(std::string_view text, std::string* w
     std::string fwhy;
     auto f = parse_number_format(fmt, &fwhy);
     if (!f) return fail(i + 1 + (fmt.data() - (text.data() + i + 1)), "field " + field.dataref + ": " + fwhy);
+    if (f->text() && star_at)
+      return fail(*star_at, "field " + field.dataref +
+                                ": a factor scales a number; a text (%s) is shown as it is: write {" + field.dataref +
+                                ":" + std::string(fmt) + "}");
     field.format = std::move(*f);
     flush();
     t.parts.push_back({"", t.fields.size()});
@@ -216,6 +251,13 @@ std::optional<TextTemplate> parse_template(std::string_view text, std::string* w
 }
 
 std::string render_template(const TextTemplate& t, std::span<const std::optional<double>> values) {
+  std::vector<FieldValue> v(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (values[i]) v[i] = *values[i];
+  return render_template(t, std::span<const FieldValue>(v));
+}
+
+std::string render_template(const TextTemplate& t, std::span<const FieldValue> values) {
   std::string out;
   for (const auto& p : t.parts) {
     if (!p.field) {
@@ -223,8 +265,13 @@ std::string render_template(const TextTemplate& t, std::span<const std::optional
       continue;
     }
     const auto& f = t.fields[*p.field];
-    const auto v = *p.field < values.size() ? values[*p.field] : std::nullopt;
-    out += v ? format_number(f.format, *v * f.factor) : format_unknown(f.format);
+    const FieldValue* v = *p.field < values.size() ? &values[*p.field] : nullptr;
+    if (const auto* text = v ? std::get_if<std::string>(v) : nullptr; text && f.format.text())
+      out += format_text(f.format, *text);
+    else if (const auto* number = v ? std::get_if<double>(v) : nullptr; number && !f.format.text())
+      out += format_number(f.format, *number * f.factor);
+    else
+      out += format_unknown(f.format);  // not known, or a number for a text (a text for a number)
   }
   return out;
 }

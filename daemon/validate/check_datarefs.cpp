@@ -16,7 +16,10 @@ class Checker {
 
   // `what` names the key ("inputs[0].to"); `own` is false for an .obj file's names (warnings:
   // the aircraft's file is not the user's to fix).
-  void check(const std::string& text, const SourcePos& at, const std::string& what, bool writes, bool own) {
+  // `shown_as_text`: a text output's field, where a whole byte[N] is a text (check_text_field
+  // says whether its format fits), not an array read without [i].
+  void check(const std::string& text, const SourcePos& at, const std::string& what, bool writes, bool own,
+             bool shown_as_text = false) {
     std::string why;
     const auto name = parse_dataref_name(text, &why);
     if (!name) return;  // reported by the loader
@@ -41,13 +44,34 @@ class Checker {
              what + ": index " + std::to_string(name->index) + " is past the end of " + base + ", a " + info->type +
                  " (indices 0 to " + std::to_string(info->array_size - 1) + ")",
              "");
-    } else if (name->index < 0 && info->array_size > 0) {
+    } else if (name->index < 0 && info->array_size > 0 && !(shown_as_text && info->type.starts_with("byte"))) {
       diags_.warning(at, what + ": " + base + " is an array (" + info->type + "); without [i] only its first element is used",
                      "name the element: " + base + "[0]");
     }
     if (writes && !info->writable)
       report(own, at, what + ": " + base + " is not writable (DataRefs.txt says n): X-Plane ignores what this input writes",
              "look for a writable dataref that does this, or a command (Commands.txt)");
+  }
+
+  // A text output's field: a byte[N] dataref (a text) takes %s, any other a number format;
+  // `length` (the bytes read over UDP) no more than N. `what` names the output.
+  void check_text_field(const TemplateField& field, const config::TextOutputSpec& out, const std::string& what) {
+    const SourcePos& at = out.format_pos;
+    const auto name = parse_dataref_name(field.dataref, nullptr);
+    if (!name) return;
+    const std::string base(name->base);
+    const auto* info = file_.find(base);
+    if (!info) return;  // check() says so
+    const bool bytes = info->type.starts_with("byte") && name->index < 0;
+    if (bytes && !field.format.text())
+      diags_.error(at, what + ": " + base + " is a text (" + info->type + " in DataRefs.txt); a number format shows only dashes",
+                   "show it with %s, e.g. format: \"%s\" (or one byte as a number: " + base + "[0])");
+    else if (!bytes && field.format.text())
+      diags_.error(at, what + ": " + field.dataref + " is a number (" + info->type + " in DataRefs.txt); %s shows a text dataref (byte[N])",
+                   "show it with a number format, e.g. \"%g\" or \"%07.3f\"");
+    else if (bytes && info->array_size > 0 && out.length > info->array_size)
+      diags_.error(out.length_pos.line > 0 ? out.length_pos : at, what + ": length " + std::to_string(out.length) + " is more than " + base + " holds (" + info->type + ")",
+                   "write length: " + std::to_string(info->array_size));
   }
 
  private:
@@ -102,6 +126,14 @@ void check_datarefs(const config::PanelConfig& panel, const std::string& path, c
     const auto& out = panel.outputs[i];
     if (out.source == config::OutputSource::dataref)
       checker.check(out.dataref, out.from_pos, "outputs[" + std::to_string(i) + "].from", false, true);
+  }
+  for (std::size_t i = 0; i < panel.text_outputs.size(); ++i) {
+    const auto& out = panel.text_outputs[i];
+    const std::string what = "outputs (" + out.label + ")";
+    for (const auto& field : out.text.fields) {
+      checker.check(field.dataref, out.format_pos, what, false, true, true);
+      checker.check_text_field(field, out, what);
+    }
   }
   for (const auto& a : panel.animations)
     if (a.model) check_animation(panel, a, checker);

@@ -2,7 +2,8 @@
 // `check --datarefs FILE` and `sim: { xplane: { datarefs: FILE } }`: the panel's datarefs
 // against X-Plane's DataRefs.txt. Errors: an unknown sim/ name (with "did you mean"), a write
 // (an input's to:) to a dataref X-Plane does not let anyone write, an index past an array's
-// end or on a dataref that is no array. Warnings: a whole array read without [i]; a name
+// end or on a dataref that is no array, a text output's
+// number format on a byte[N] (a text) or %s on a number, a `length:` past N. Warnings: a whole array read without [i]; a name
 // outside sim/ close to a sim/ one (other names are plugins' and not in the file); an .obj
 // file's unknown names (the aircraft's file, not the panel's).
 #include <string>

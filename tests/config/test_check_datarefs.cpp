@@ -22,7 +22,7 @@ TEST(DatarefsFile, ReadsXPlanesFormat) {
   ASSERT_TRUE(f);
   EXPECT_TRUE(d.empty()) << d.format();
   EXPECT_EQ(f->version(), "2 1208 Tue Nov 14 10:17:26 2023");
-  EXPECT_EQ(f->all().size(), 22u);
+  EXPECT_EQ(f->all().size(), 24u);
   const auto* t = f->find("sim/cockpit2/engine/actuators/throttle_ratio");
   ASSERT_TRUE(t);
   EXPECT_EQ(t->type, "float[16]");
@@ -112,6 +112,29 @@ TEST(CheckDatarefs, PluginDatarefsAreNotChecked) {
             Lines{"p.yaml:11:36: warning: inputs[1].to: sin/cockpit2/switches/landing_lights_on is not in DataRefs.txt "
                   "(did you mean 'sim/cockpit2/switches/landing_lights_on'?); a plugin's datarefs are not in "
                   "DataRefs.txt; if this is one, ignore this"});
+}
+
+// A byte[N] dataref is a text: %s, and no more than N bytes read; %s on a number is refused.
+TEST(CheckDatarefs, TextDatarefsTakePercentSAndNumbersDoNot) {
+  Diagnostics d;
+  auto cfg = load_panel_text(std::string(test::kDevices) +
+                                 "outputs:\n"
+                                 "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%d\" }\n"
+                                 "  - { from: sim/cockpit/radios/com1_freq_hz, to: gauges/lamp.0, format: \"%s\" }\n"
+                                 "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%s\", length: 41 }\n"
+                                 "  - { from: \"sim/aircraft/view/acf_tailnum[0]\", to: gauges/lamp.0, format: \"%d\" }\n"
+                                 "  - { to: gauges/lamp.0, format: \"{sim/aircraft/view/acf_tailnum:%-8s} {sim/cockpit/radios/com1_freq_hz}\" }\n",
+                             "p.yaml", d);
+  ASSERT_TRUE(cfg) << d.format();
+  daemon::check_datarefs(*cfg, kDir + "DataRefs.txt", {"p.yaml", 0, 0}, d);
+  EXPECT_EQ(test::lines_of(d),
+            (Lines{"p.yaml:10:71: error: outputs (%d -> gauges/lamp.0): sim/aircraft/view/acf_tailnum is a text (byte[40] in "
+                   "DataRefs.txt); a number format shows only dashes; show it with %s, e.g. format: \"%s\" (or one byte as a "
+                   "number: sim/aircraft/view/acf_tailnum[0])",
+                   "p.yaml:11:73: error: outputs (%s -> gauges/lamp.0): sim/cockpit/radios/com1_freq_hz is a number (int in "
+                   "DataRefs.txt); %s shows a text dataref (byte[N]); show it with a number format, e.g. \"%g\" or \"%07.3f\"",
+                   "p.yaml:12:85: error: outputs (%s -> gauges/lamp.0): length 41 is more than sim/aircraft/view/acf_tailnum "
+                   "holds (byte[40]); write length: 40"}));
 }
 
 }  // namespace

@@ -62,6 +62,18 @@ TEST(CheckWarnings, ACommandWithoutASimLink) {
                   "link)"});
 }
 
+// hold: true needs the Web API; over UDP the command fires once per press (issue 24).
+TEST(CheckWarnings, AHeldCommandWithoutTheWebApiFiresOnce) {
+  const std::string input = "inputs:\n  - { from: quadrant/button.3, command: sim/starters/engage_starter_1, hold: true }\n";
+  EXPECT_EQ(test::check_lines(kHead + kSim + input),  // sim 11-12, inputs 13-14
+            Lines{"p.yaml:14:78: warning: inputs[0].hold: sim/starters/engage_starter_1 cannot be held over UDP: X-Plane's "
+                  "UDP protocol fires a command once, so it fires once on each press; add web: { url: "
+                  "\"http://127.0.0.1:8086\" } under sim: xplane: (X-Plane's Web API, 12.1.4 or newer, holds it while the "
+                  "button is pressed)"});
+  EXPECT_EQ(test::check_lines(kHead + "sim:\n  xplane: { host: auto, web: { url: \"http://127.0.0.1:8086\" } }\n" + input),
+            Lines{});
+}
+
 TEST(CheckWarnings, ASwitchOrACommandOnAnAnalogAxis) {
   EXPECT_EQ(test::check_lines(kHead + kSim +
                               "inputs:\n"

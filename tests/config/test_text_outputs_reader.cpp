@@ -51,19 +51,40 @@ TEST(TextOutputsReader, TemplatesAndLines) {
   EXPECT_TRUE(cfg->datarefs->find("sim/hdg"));
 }
 
+// A text (byte) dataref: %s, its length read over UDP (default 40), in templates too.
+TEST(TextOutputsReader, ATextDatarefWithItsLength) {
+  Lines m;
+  auto cfg = load("  - { from: sim/aircraft/view/acf_ICAO, to: gauges/lamp.0, format: \"ICAO %-4s\", length: 8 }\n"
+                  "  - { to: gauges/lamp.0, format: \"NAV {sim/nav_id:%s} {sim/hdg:%03.0f}\" }\n",
+                  &m);
+  ASSERT_TRUE(cfg) << m.front();
+  ASSERT_EQ(cfg->text_outputs.size(), 2u);
+  EXPECT_TRUE(cfg->text_outputs[0].shows_text());
+  EXPECT_EQ(cfg->text_outputs[0].length, 8);
+  EXPECT_EQ(cfg->text_outputs[0].length_pos.line, 10);
+  EXPECT_TRUE(cfg->text_outputs[1].shows_text());
+  EXPECT_EQ(cfg->text_outputs[1].length, TextOutputSpec::kDefaultTextLength);
+  const std::vector<FieldValue> v{std::string("KBOS"), 7.0};
+  EXPECT_EQ(render_template(cfg->text_outputs[1].text, v), "NAV KBOS 007");
+}
+
 TEST(TextOutputsReader, WhatIsNotValidSaysWhereAndWhy) {
-  EXPECT_EQ(test::load_lines(panel("  - { from: sim/x, to: gauges/lamp.0, format: \"%s\" }\n")),
-            Lines{"p.yaml:10:47: error: outputs[0].format: conversion '%s' is not a number conversion; expected one of d i u x X o f F e E g G"});
+  EXPECT_EQ(test::load_lines(panel("  - { from: sim/x, to: gauges/lamp.0, format: \"%+s\" }\n")),
+            Lines{"p.yaml:10:47: error: outputs[0].format: %s does not take the flag '+': a text takes '-' (left-justify), a width and a precision (the most bytes shown), e.g. %-8s or %.3s"});
+  EXPECT_EQ(test::load_lines(panel("  - { from: sim/x, to: gauges/lamp.0, format: \"%d\", length: 8 }\n")),
+            Lines{"p.yaml:10:61: error: outputs[0].length: length is for a text dataref shown with %s (e.g. format: \"%s\"); this output shows numbers"});
+  EXPECT_EQ(test::load_lines(panel("  - { from: sim/x, to: gauges/lamp.0, format: \"%s\", calibrate: [[0, 0], [1, 2]] }\n")),
+            Lines{"p.yaml:10:64: error: outputs[0].calibrate: calibrate maps a number; a text dataref (%s) is shown as it is"});
   EXPECT_EQ(test::load_lines(panel("  - { to: gauges/lamp.0, format: \"ALT {sim/alt:%5.0f\" }\n")),
             Lines{"p.yaml:10:34: error: outputs[0].format: '{' without its '}' (a field is {DATAREF:FORMAT}; '{{' is a brace) (at character 5 of the format)"});
   EXPECT_EQ(test::load_lines(panel("  - { to: gauges/lamp.0, format: \"{not a dataref}\" }\n")),
             (Lines{"p.yaml:10:34: error: outputs[0].format: 'not a dataref' is not a dataref name: a dataref name has no spaces or control characters"}));
   EXPECT_EQ(test::load_lines(panel("  - { from: sim/x, to: gauges/lamp.0, format: \"%d\", slew: 5 }\n")),
-            Lines{"p.yaml:10:59: error: outputs[0].slew: slew is for numeric outputs; a text output (format:) takes from, to, format, calibrate and park (and shows dashes while a value is unknown or stale, never an old number)"});
+            Lines{"p.yaml:10:59: error: outputs[0].slew: slew is for numeric outputs; a text output (format:) takes from, to, format, calibrate, park and length (and shows dashes while a value is unknown or stale, never an old number)"});
   EXPECT_EQ(test::load_lines(panel("  - { to: gauges/lamp.0, format: \"{sim/x}\", calibrate: [[0, 0], [1, 2]] }\n")),
             Lines{"p.yaml:10:56: error: outputs[0].calibrate: calibrate goes with from: (a template scales a field with {DATAREF*FACTOR:FORMAT})"});
   EXPECT_EQ(test::load_lines(panel("  - { to: gauges/lamp.0, format: \"{sim/x}\", prak: x }\n")),
-            Lines{"p.yaml:10:45: error: outputs[0]: unknown key 'prak' (did you mean 'park'?); valid keys: calibrate, format, from, park or to"});
+            Lines{"p.yaml:10:45: error: outputs[0]: unknown key 'prak' (did you mean 'park'?); valid keys: calibrate, format, from, length, park or to"});
   EXPECT_EQ(test::load_lines(panel("  - { to: gauges/nope.0, format: \"{sim/x}\" }\n")).size(), 0u);  // channels are bound at build
 }
 

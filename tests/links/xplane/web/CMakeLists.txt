@@ -6,3 +6,5 @@ target_include_directories(pb_fake_web_api PUBLIC ${CMAKE_SOURCE_DIR}/tests/link
 target_link_libraries(pb_fake_web_api PUBLIC pb_beast nlohmann_json::nlohmann_json)
 
 pb_test(NAME test_fake_web_api SOURCES test_fake_web_api.cpp LIBS pb_fake_web_api LABELS socket)
+# The link against the stand-in.
+pb_test(NAME test_web_api_link SOURCES test_web_api_link.cpp LIBS pb_fake_web_api pb_xplane_web LABELS socket TIMEOUT 180)

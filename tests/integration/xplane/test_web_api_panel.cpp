@@ -1,0 +1,257 @@
+// The X-Plane link's second transport through the real binary (issue 24): the stand-in Web API
+// (tests/links/xplane/web/fake_web_api) beside the fake UDP X-Plane, both on 127.0.0.1. Held
+// commands begin on press and end on release, at stop, at a reload without their input; after
+// a dropped socket or an X-Plane restart (new ids) they are looked up again and nothing is begun
+// by itself. A v1 X-Plane, a 403 and an unknown command are said in the log. Texts come over
+// the Web API (base64) and over UDP element by element (one missing: dashes).
+#include <csignal>
+
+#include "fake_web_api.hpp"
+#include "support/child_process.hpp"
+#include "support/text_count.hpp"
+#include "xplane_panel_fixture.hpp"
+
+namespace pb::test::xp {
+namespace {
+
+using xplane::testing::FakeXPlane;
+using namespace xplane::web::testing;
+
+const std::string kStarter = "sim/starters/engage_starter_1";
+const std::string kIcao = "sim/aircraft/view/acf_ICAO";
+const std::string kNavId = "sim/cockpit2/radios/indicators/nav1_nav_id";
+
+Bytes bytes_of(const std::string& s, std::size_t size) {
+  Bytes b(s.begin(), s.end());
+  b.resize(size, 0);
+  return b;
+}
+
+// A panel whose key (switches/key) holds the starter; `key_steps` is its generator's
+// [[t, v], ...]; `extra` more YAML after the outputs.
+std::string panel(std::uint16_t udp_port, std::uint16_t web_port, const std::string& key_steps,
+                  const std::string& extra_inputs = "", const std::string& outputs = "") {
+  std::string y = "panel: web\n"
+                  "sim:\n"
+                  "  xplane:\n"
+                  "    host: 127.0.0.1\n"
+                  "    port: " + std::to_string(udp_port) + "\n"
+                  "    stale_after: 1\n";
+  if (web_port) y += "    web: { url: \"http://127.0.0.1:" + std::to_string(web_port) + "\" }\n";
+  y += "devices:\n"
+       "  switches:\n"
+       "    driver: sim\n"
+       "    channels:\n"
+       "      key: { generate: steps, steps: " + key_steps + " }\n"
+       "  display: { driver: sim, outputs: [lcd.icao, lcd.nav] }\n"
+       "inputs:\n"
+       "  - { from: switches/key, command: " + kStarter + ", hold: true }\n" + extra_inputs;
+  if (!outputs.empty()) y += "outputs:\n" + outputs;
+  return y;
+}
+
+struct WebRun {
+  Workdir w;
+  fs::path cfg, out;
+  std::unique_ptr<ChildProcess> p;
+  void start(const std::string& yaml) {
+    cfg = w.write("p.yaml", yaml);
+    out = w.dir / "p.jsonl";
+    p = std::make_unique<ChildProcess>(
+        std::vector<std::string>{panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+  }
+  void reload(const std::string& yaml) {
+    w.write("p.yaml", yaml);
+    p->signal(SIGHUP);
+  }
+  // The last text written to display/CHANNEL ("" before any).
+  std::string text(const std::string& channel) const {
+    std::ifstream in(out);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      auto j = nlohmann::json::parse(line, nullptr, false);
+      if (!j.is_discarded() && j.value("device", "") == "display" && j.value("channel", "") == channel &&
+          j.contains("text"))
+        last = j["text"].get<std::string>();
+    }
+    return last;
+  }
+  std::string err() const { return p->err(); }
+};
+
+std::size_t changes(const FakeWebApi& api, bool active, CommandCause cause) {
+  std::size_t n = 0;
+  for (const auto& c : api.command_changes()) n += c.name == kStarter && c.is_active == active && c.cause == cause;
+  return n;
+}
+
+TEST(WebApiPanel, PressBeginsTheCommandAndReleaseEndsIt) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter, "Engage starter #1");
+  WebRun r;
+  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.8, 1], [1.6, 0]]"));
+  ASSERT_TRUE(wait_until([&] { return changes(api, true, CommandCause::request) == 1; })) << r.err();
+  EXPECT_TRUE(api.command_active(kStarter));
+  ASSERT_TRUE(wait_until([&] { return changes(api, false, CommandCause::request) == 1; })) << r.err();
+  EXPECT_FALSE(api.command_active(kStarter));
+  const auto all = api.command_changes();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_TRUE(all[0].is_active);
+  EXPECT_FALSE(all[1].duration.has_value() && *all[1].duration > 0) << "a hold has no duration: it ends when released";
+  EXPECT_EQ(sim.commands().size(), 0u) << "a held command is not also fired over UDP";
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  EXPECT_EQ(api.command_changes().size(), 2u);
+}
+
+TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  WebRun r;
+  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  EXPECT_FALSE(api.command_active(kStarter));
+  // Ended by the daemon's own request, not only by X-Plane noticing the socket close.
+  EXPECT_EQ(changes(api, false, CommandCause::request), 1u) << r.err();
+}
+
+TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  WebRun r;
+  const auto held = panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]");
+  r.start(held);
+  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  r.reload(held);  // the same key, still held: no end, no second begin
+  ASSERT_TRUE(wait_until([&] { return count_of(r.err(), "reloaded") >= 1; })) << r.err();
+  std::this_thread::sleep_for(500ms);  // the test's subject: nothing follows the reload in that time
+  EXPECT_EQ(api.command_changes().size(), 1u) << r.err();
+  EXPECT_TRUE(api.command_active(kStarter));
+  std::string without = held;
+  without.replace(without.find("inputs:\n"), std::string::npos, "inputs: []\n");
+  r.reload(without);
+  ASSERT_TRUE(wait_until([&] { return !api.command_active(kStarter); })) << r.err();
+  EXPECT_EQ(changes(api, false, CommandCause::request), 1u);
+  EXPECT_NE(r.err().find(kStarter + " ended: the reloaded panel does not hold it"), std::string::npos) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunByItself) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  WebRun r;
+  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  const auto first_id = api.command_id(kStarter);
+  const auto lookups = api.request_count("commands");
+  api.restart();  // every hold released, new ids
+  ASSERT_NE(api.command_id(kStarter), first_id);
+  ASSERT_TRUE(wait_until([&] { return api.request_count("commands") > lookups && api.websocket_clients() == 1; }, 15s))
+      << r.err();
+  std::this_thread::sleep_for(1s);  // the test's subject: the key is still held, nothing is begun
+  EXPECT_FALSE(api.command_active(kStarter)) << r.err();
+  EXPECT_EQ(changes(api, true, CommandCause::request), 1u);
+  EXPECT_NE(r.err().find("must be released and pressed again"), std::string::npos) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+TEST(WebApiPanel, AV1XPlaneAForbiddenOneAndAnUnknownCommandAreSaidPlainly) {
+  {
+    FakeXPlane sim;
+    FakeWebApi api({.api_versions = {"v1"}});
+    api.add_command(kStarter);
+    WebRun r;
+    r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+    ASSERT_TRUE(wait_until([&] { return r.err().find("v1") != std::string::npos; })) << r.err();
+    EXPECT_NE(r.err().find("12.1.4"), std::string::npos) << "says which X-Plane holds commands\n" << r.err();
+    EXPECT_EQ(api.command_changes().size(), 0u);
+    r.p->signal(SIGTERM);
+    EXPECT_EQ(r.p->wait(), 0) << r.err();
+  }
+  {
+    FakeXPlane sim;
+    FakeWebApi api({.forbidden = true});
+    WebRun r;
+    r.start(panel(sim.port(), api.port(), "[[0, 0]]"));
+    ASSERT_TRUE(wait_until([&] { return r.err().find("Disable Incoming Traffic") != std::string::npos; })) << r.err();
+    std::this_thread::sleep_for(1500ms);  // the test's subject: said once per streak, not per retry
+    EXPECT_EQ(count_of(r.err(), "Disable Incoming Traffic"), 1u) << r.err();
+    r.p->signal(SIGTERM);
+    EXPECT_EQ(r.p->wait(), 0) << r.err();
+  }
+  {
+    FakeXPlane sim;
+    FakeWebApi api;  // the starter is not one of its commands
+    WebRun r;
+    r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+    ASSERT_TRUE(wait_until([&] { return count_of(r.err(), "X-Plane has no command " + kStarter) == 1; })) << r.err();
+    std::this_thread::sleep_for(700ms);  // the test's subject: the key pressed at 0.5 s begins nothing
+    EXPECT_EQ(api.command_changes().size(), 0u);
+    EXPECT_EQ(count_of(r.err(), "warning: input switches/key: " + kStarter + " not held: X-Plane has no command " + kStarter +
+                                    " (release the key and press it again once that is fixed)"),
+              1u)
+        << "the press says why nothing is held\n"
+        << r.err();
+    r.p->signal(SIGTERM);
+    EXPECT_EQ(r.p->wait(), 0) << r.err();
+  }
+}
+
+TEST(WebApiPanel, TextsComeOverTheWebApiAndTheAircraftIsShown) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  api.add_dataref(kIcao, {.value_type = "data", .value = bytes_of("C172", 40), .is_writable = false});
+  api.add_dataref(kNavId, {.value_type = "data", .value = bytes_of("BOS", 150), .is_writable = false});
+  WebRun r;
+  r.start(panel(sim.port(), api.port(), "[[0, 0]]", "",
+                "  - { from: " + kIcao + ", to: display/lcd.icao, format: \"%-6s|\" }\n"
+                "  - { to: display/lcd.nav, format: \"NAV {" + kNavId + ":%4s}\" }\n"));
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.icao") == "C172  |"; })) << r.err();
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV  BOS"; })) << r.err();
+  EXPECT_NE(r.err().find("aircraft C172 loaded"), std::string::npos) << r.err();
+  api.set_value(kIcao, bytes_of("SR22", 40));
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.icao") == "SR22  |"; })) << r.err();
+  EXPECT_TRUE(wait_until([&] { return r.err().find("aircraft SR22 loaded") != std::string::npos; })) << r.err();
+  // The Web API's socket lost: the texts are not known any more (dashes), then come back.
+  api.set_forbidden(true);
+  api.drop_connections();
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
+  api.set_forbidden(false);
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV  BOS"; }, 15s)) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+TEST(WebApiPanel, ATextOverUdpIsShownOnlyWhenEveryElementCame) {
+  FakeXPlane sim;
+  WebRun r;
+  // No Web API: the starter fires once over UDP (check warns); the text comes element by element.
+  r.start(panel(sim.port(), 0, "[[0, 0]]", "",
+                "  - { from: " + kNavId + ", to: display/lcd.nav, format: \"NAV %s\", length: 4 }\n"));
+  ASSERT_TRUE(wait_until([&] { return sim.subscriptions().size() == 4u; })) << r.err();
+  for (const auto& [index, s] : sim.subscriptions()) EXPECT_EQ(s.dataref.rfind(kNavId + "[", 0), 0u) << s.dataref;
+  sim.set_value(kNavId + "[0]", 'B');
+  sim.set_value(kNavId + "[1]", 'O');
+  sim.set_value(kNavId + "[2]", 'S');
+  // [3] never came: not known.
+  std::this_thread::sleep_for(500ms);  // the test's subject: three of four elements show nothing
+  EXPECT_TRUE(r.text("lcd.nav") == "" || r.text("lcd.nav") == "NAV ----") << r.text("lcd.nav");
+  sim.set_value(kNavId + "[3]", 0);
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV BOS"; })) << r.text("lcd.nav") << "\n" << r.err();
+  sim.pause_data(true);  // X-Plane silent: stale
+  ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+}  // namespace
+}  // namespace pb::test::xp
