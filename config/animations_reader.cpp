@@ -82,13 +82,16 @@ const KeyTable& either_animation_keys() {
   return t;
 }
 
-void read_animation(const std::string& name, const YAML::Node& node, const SourcePos& pos, PanelConfig& cfg,
-                    const std::string& yaml_text, Diagnostics& diags) {
+// One entry, read into `into`; `path` names it in messages ("animations.asi",
+// "aircraft.SR22.asi").
+void read_animation(const std::string& name, const std::string& path, const YAML::Node& node, const SourcePos& pos,
+                    PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags,
+                    std::vector<AnimationSpec>& into) {
   const bool has_anim = node.IsMap() && node["anim"], has_obj = node.IsMap() && node["obj"];
   const KeyTable* table = has_anim == has_obj ? &either_animation_keys()
                           : has_anim          ? &anim_animation_keys()
                                               : &obj_animation_keys();
-  MapReader a(node, cfg.file, diags, "animations." + name, table);
+  MapReader a(node, cfg.file, diags, path, table);
   if (!a.valid()) return;
   AnimationSpec spec;
   spec.name = name;
@@ -182,7 +185,41 @@ void read_animation(const std::string& name, const YAML::Node& node, const Sourc
     return;
   }
   spec.model = std::make_shared<const obj8::AnimModel>(std::move(*model));
-  cfg.animations.push_back(std::move(spec));
+  into.push_back(std::move(spec));
+}
+
+bool valid_animation_name(const std::string& name) {
+  return !name.empty() && name.find_first_of("./ ") == std::string::npos;
+}
+
+std::string animation_names(const PanelConfig& cfg) {
+  std::string names;
+  for (const auto& a : cfg.animations) names += (names.empty() ? "" : ", ") + a.name;
+  return names.empty() ? "none" : names;
+}
+
+// ICAO: { NAME: entry, ... }: each NAME one of animations:.
+void read_aircraft_entry(const std::string& icao, const YAML::Node& node, const SourcePos& pos, PanelConfig& cfg,
+                         const std::string& yaml_text, Diagnostics& diags) {
+  const std::string path = "aircraft." + icao;
+  if (!node.IsMap() || node.size() == 0) {
+    diags.error(pos, path + ": expected the animations this aircraft changes, NAME: { obj: FILE, block: {...} } (or "
+                            "{ anim: SNIPPET }), NAME one of animations: (" + animation_names(cfg) + ")");
+    return;
+  }
+  check_unique_keys(node, cfg.file, diags, path);
+  AircraftSpec a{icao, pos, {}};
+  for (const auto& kv : node) {
+    const std::string name = kv.first.Scalar();
+    const auto at = pos_of(kv.first, cfg.file);
+    if (!cfg.animation(name)) {
+      diags.error(at, path + ": no animation named '" + name + "' to replace; an aircraft's entry replaces one of "
+                             "animations: (" + animation_names(cfg) + ")");
+      continue;
+    }
+    read_animation(name, path + "." + name, kv.second, at, cfg, yaml_text, diags, a.animations);
+  }
+  cfg.aircraft.push_back(std::move(a));
 }
 
 }  // namespace
@@ -198,11 +235,32 @@ void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_t
   for (const auto& kv : node) {
     const std::string name = kv.first.Scalar();
     const auto pos = pos_of(kv.first, cfg.file);
-    if (name.empty() || name.find_first_of("./ ") != std::string::npos) {
+    if (!valid_animation_name(name)) {
       diags.error(pos, "animations: a name has no '.', '/' or spaces (outputs write NAME.rotation), got '" + name + "'");
       continue;
     }
-    read_animation(name, kv.second, pos, cfg, yaml_text, diags);
+    read_animation(name, "animations." + name, kv.second, pos, cfg, yaml_text, diags, cfg.animations);
+  }
+}
+
+void read_aircraft(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags) {
+  auto node = top.node("aircraft");
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsMap()) {
+    top.error("aircraft", "expected a mapping of ICAO: { NAME: { obj: FILE, block: {...} } }, ICAO as X-Plane's "
+                          "acf_ICAO says it (C172, SR22, B738)");
+    return;
+  }
+  check_unique_keys(node, cfg.file, diags, "aircraft");
+  for (const auto& kv : node) {
+    const std::string icao = kv.first.Scalar();
+    const auto pos = pos_of(kv.first, cfg.file);
+    if (icao.empty() || icao.size() > 39 || icao.find_first_of(" \t") != std::string::npos) {
+      diags.error(pos, "aircraft: '" + icao + "' is not an ICAO type as acf_ICAO holds it (1 to 39 characters, no "
+                       "spaces: C172, SR22, B738)");
+      continue;
+    }
+    read_aircraft_entry(icao, kv.second, pos, cfg, yaml_text, diags);
   }
 }
 

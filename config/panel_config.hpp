@@ -159,6 +159,14 @@ struct TextOutputSpec {
   bool shows_text() const;  // some field is %s
 };
 
+// `aircraft: { ICAO: { NAME: animation entry } }`: while X-Plane's acf_ICAO is ICAO, these
+// entries replace the animations of the same name (every OBJ read and checked at load).
+struct AircraftSpec {
+  std::string icao;
+  SourcePos pos;
+  std::vector<AnimationSpec> animations;  // each names an entry of PanelConfig::animations
+};
+
 struct PanelConfig {
   std::string file;
   std::string panel;
@@ -171,6 +179,7 @@ struct PanelConfig {
   std::optional<WebSpec> web;               // `web:`, the console
   std::vector<InputSpec> inputs;
   std::vector<AnimationSpec> animations;
+  std::vector<AircraftSpec> aircraft;        // per-aircraft replacements of animations (optional)
   std::vector<OutputSpec> outputs;
   std::vector<TextOutputSpec> text_outputs;  // the outputs with `format:`
   std::shared_ptr<DatarefTable> datarefs;   // every name the panel mentions, interned

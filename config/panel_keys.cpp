@@ -62,6 +62,13 @@ const KeyTable& panel_keys() {
            .doc = "NAME: { anim: SNIPPET } or NAME: { obj: FILE, block: {...} }",
            .schema = R"j({"type": "object", "propertyNames": {"pattern": "^[^./ ]+$"},
                          "additionalProperties": {"$ref": "#/definitions/animation"}})j"},
+          {.name = "aircraft", .type = KeyType::custom,
+           .doc = "ICAO: { NAME: animation entry }: while X-Plane's acf_ICAO is ICAO, these entries replace the "
+                  "animations of the same name (optional)",
+           .schema = R"j({"type": "object", "propertyNames": {"pattern": "^[^ \\t]{1,39}$"},
+                         "additionalProperties": {"type": "object", "minProperties": 1,
+                           "propertyNames": {"pattern": "^[^./ ]+$"},
+                           "additionalProperties": {"$ref": "#/definitions/animation"}}})j"},
           {.name = "outputs", .type = KeyType::custom,
            .doc = "block values or datarefs -> device channels; with format: datarefs as text on a display",
            .schema = R"j({"type": "array", "items": {"anyOf": [{"$ref": "#/definitions/output"},

@@ -176,6 +176,7 @@ std::optional<PanelConfig> load_panel_text(const std::string& text, const std::s
   read_devices(top, cfg, diags);
   read_sim(top, cfg);
   read_animations(top, cfg, text, diags);
+  read_aircraft(top, cfg, text, diags);
   read_inputs(top, cfg, diags);
   read_outputs(top, cfg, diags);
   read_share(top, cfg);

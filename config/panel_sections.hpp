@@ -8,6 +8,8 @@ namespace pb::config {
 void read_inputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 // yaml_text: the file's text, to place OBJ8 diagnostics of `anim:` snippets.
 void read_animations(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
+// `aircraft:` (after animations:, whose names its entries replace).
+void read_aircraft(MapReader& top, PanelConfig& cfg, const std::string& yaml_text, Diagnostics& diags);
 void read_outputs(MapReader& top, PanelConfig& cfg, Diagnostics& diags);
 void read_web(MapReader& top, PanelConfig& cfg);  // web_reader.cpp
 // An `outputs:` entry with `format:` (text_outputs_reader.cpp).

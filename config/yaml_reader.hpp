@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "config/section_keys.hpp"
@@ -125,5 +126,24 @@ std::optional<double> to_number(const YAML::Node& n, const std::string& file, Di
                                 const std::string& what);
 std::optional<std::string> to_string(const YAML::Node& n, const std::string& file, Diagnostics& d,
                                      const std::string& what);
+
+// A section the panel may leave out (`sim: xplane:`, `share: mqtt:`), read by a link's own
+// `parse(MapReader&) -> std::optional<Config>`: nullopt without the section; with it, nullopt
+// and *invalid when it has any error (each reported into diags).
+template <class Parse>
+auto read_optional_section(const std::optional<YAML::Node>& node, const std::string& file, Diagnostics& diags,
+                           const std::string& path, const KeyTable& keys, Parse parse, bool* invalid)
+    -> decltype(parse(std::declval<MapReader&>())) {
+  *invalid = false;
+  if (!node) return std::nullopt;
+  const auto errors = diags.error_count();
+  MapReader reader(*node, file, diags, path, &keys);
+  auto cfg = parse(reader);
+  if (!cfg || diags.error_count() > errors) {
+    *invalid = true;
+    return std::nullopt;
+  }
+  return cfg;
+}
 
 }  // namespace pb::config

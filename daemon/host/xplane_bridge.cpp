@@ -42,7 +42,7 @@ std::optional<std::string> XPlaneBridge::start() {
 std::string XPlaneBridge::state_text() const {
   std::string s = reporter_.text();
   if (web_) s += "; Web API " + web_->state_text();
-  if (!aircraft_.empty()) s += "; aircraft " + aircraft_;
+  if (aircraft_known_) s += "; aircraft " + (aircraft_.empty() ? std::string("with no ICAO type") : aircraft_);
   return s;
 }
 
@@ -61,7 +61,7 @@ nlohmann::json XPlaneBridge::status_json() const {
   j["dropped"] = c.dropped_foreign + c.dropped_wrong_header + c.dropped_truncated + c.dropped_oversized +
                  c.dropped_malformed + c.dropped_unknown_index;
   j["send_errors"] = c.send_errors;
-  j["aircraft"] = aircraft_.empty() ? nlohmann::json(nullptr) : nlohmann::json(aircraft_);
+  j["aircraft"] = aircraft_known_ ? nlohmann::json(aircraft_) : nlohmann::json(nullptr);
   if (web_) {
     const auto w = web_->counters();
     nlohmann::json held = nlohmann::json::array();
@@ -133,8 +133,8 @@ void XPlaneBridge::set_texts(PanelRuntime& runtime) {
   element_slots_.clear();
   for (const auto& t : runtime.sim_texts()) texts_.push_back({t.name, *runtime.names().find(t.name), t.length});
   // The aircraft comes with the Web API (one value on its socket, the UDP subscriptions stay
-  // exactly the panel's) or when the panel shows it.
-  if (web_ && std::none_of(texts_.begin(), texts_.end(), [](const Text& t) { return t.name == kAircraftIcao; }))
+  // exactly the panel's), or over UDP when the panel's animations follow it (aircraft:).
+  if ((web_ || runtime.follows_aircraft()) && std::none_of(texts_.begin(), texts_.end(), [](const Text& t) { return t.name == kAircraftIcao; }))
     texts_.push_back({kAircraftIcao, kNoDataref, kAircraftIcaoLength});
   std::vector<std::string> names;
   for (std::uint32_t t = 0; t < texts_.size(); ++t) {
@@ -147,6 +147,7 @@ void XPlaneBridge::set_texts(PanelRuntime& runtime) {
   const bool flowing = web_ ? web_->connected() : link_->live();
   for (std::uint32_t t = 0; t < texts_.size(); ++t)
     if (auto it = known.find(texts_[t].name); flowing && it != known.end()) on_text(t, it->second);
+  runtime.set_aircraft(aircraft_known_ ? std::optional<std::string>(aircraft_) : std::nullopt);
 }
 
 std::vector<std::string> XPlaneBridge::held_commands_of(const PanelRuntime& runtime) const {
@@ -211,10 +212,12 @@ void XPlaneBridge::on_text(std::size_t t, std::string_view value) {
   auto& text = texts_[t];
   text.value = std::string(value);
   text.whole = true;
-  if (text.name == kAircraftIcao && value != aircraft_) {
+  if (text.name == kAircraftIcao && (!aircraft_known_ || value != aircraft_)) {
     aircraft_ = std::string(value);
+    aircraft_known_ = true;
     log::notice("X-Plane: aircraft " + (aircraft_.empty() ? std::string("with no ICAO type (acf_ICAO is empty)") : aircraft_) +
                 " loaded");
+    if (runtime_) runtime_->set_aircraft(aircraft_);
   }
   if (runtime_ && text.id != kNoDataref) runtime_->on_sim_text(text.id, value);
 }
@@ -224,8 +227,11 @@ void XPlaneBridge::texts_lost() {
     t.whole = false;
     if (t.udp) t.udp->reset();
   }
-  aircraft_.clear();  // X-Plane may come back with another one
-  if (runtime_) runtime_->on_sim_texts_outage();
+  aircraft_known_ = false;  // X-Plane may come back with another one
+  if (runtime_) {
+    runtime_->on_sim_texts_outage();
+    runtime_->set_aircraft(std::nullopt);
+  }
 }
 
 void XPlaneBridge::holds_lost() {

@@ -46,7 +46,6 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   // Its state and counters for the web console's page.
   nlohmann::json status_json() const;
   // The loaded aircraft's acf_ICAO; "" while not known (never read, or lost with the link).
-  const std::string& aircraft() const { return aircraft_; }
 
   // SimLink
   void write_dataref(const std::string& name, double value) override;
@@ -105,6 +104,7 @@ class XPlaneBridge final : public SimLink, public xplane::LinkListener {
   // Held commands: how many buttons hold each (it ends when the last lets go).
   std::map<std::string, int> held_;
   std::string aircraft_;
+  bool aircraft_known_ = false;  // acf_ICAO came whole since the texts were last lost
   std::string web_problem_;  // the Web API's last problem, shown until it connects again
 };
 

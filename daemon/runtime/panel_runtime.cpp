@@ -303,6 +303,7 @@ void PanelRuntime::follow_sim(Input& in, double value) {
 void PanelRuntime::on_sim_value(DatarefId id, double value) {
   if (id < follower_.size() && follower_[id] != kNone) return follow_sim(*inputs_[follower_[id]], value);
   if (id >= sim_sourced_.size() || !sim_sourced_[id] || is_text(id)) return;  // only what the sim owns
+  if (awaiting_values_) arrived_after_switch(id);
   if (bus_.set(id, value)) schedule_propagate();
   if (fresh_.measured(id)) freshened(id);
 }

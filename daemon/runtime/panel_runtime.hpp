@@ -198,6 +198,12 @@ class PanelRuntime {
   // The values of one X-Plane packet: applied, then evaluated and written once, at once (the
   // latency is per packet, not per frame).
   void on_sim_values(std::span<const std::pair<DatarefId, double>> values);
+  // The aircraft X-Plane has loaded (its acf_ICAO), or nullopt while it is not known. With
+  // `aircraft:`, the outputs whose animation changes with it rest at park until each sim value
+  // they read has come again (runtime_aircraft.cpp); an aircraft the panel does not list uses
+  // the default animations.
+  void set_aircraft(const std::optional<std::string>& icao);
+  bool follows_aircraft() const { return !panel_->aircraft.empty(); }
   void on_sim_state(bool live, std::string_view why);
   // Sends the value of every fresh local dataref to the sim (when the link becomes live, after
   // a resubscribe, an X-Plane restart, a reload). Unknown and stale ones are not sent.
@@ -281,6 +287,7 @@ class PanelRuntime {
   void tick();
   void stop_progress(double t);   // while stopping: all parked? then release, then done
   double source_value(const Output& out) const;
+  void arrived_after_switch(DatarefId id);  // a sim value an output waits for since the aircraft changed
   void record_outputs(double t) const;  // the recording's header: each output's park, rate, deps
   void record_freshness(DatarefId id) const;
 
@@ -333,6 +340,13 @@ class PanelRuntime {
   std::string last_error_;
   SimLink* link_ = nullptr;
   ShareSink* share_ = nullptr;
+  // `aircraft:`: which entry is loaded (its index in cfg.aircraft), kAircraftUnlisted, or
+  // kAircraftUnknown; per dataref, whether an output waits for its next sim value.
+  static constexpr int kAircraftUnknown = -2, kAircraftUnlisted = -1;
+  int aircraft_ = kAircraftUnknown;
+  std::vector<char> awaiting_value_;
+  std::size_t awaiting_count_ = 0;
+  bool awaiting_values_ = false;  // some output waits: checked first on the sim's hot path
   std::vector<DatarefId> gives_, takes_;         // shared, by index
   std::vector<std::uint32_t> give_of_;           // per dataref id: its index in gives_, or kNone
   std::vector<FreshnessTable::SourceId> take_sources_;  // per take: a source of its own

@@ -116,12 +116,15 @@ struct PanelRuntime::Builder {
   Diagnostics& diags;
   std::map<std::string, std::uint32_t> device_index;  // device name -> devices_
   std::set<DatarefId> local;                            // written by a local input
+  // Per aircraft of cfg.aircraft: the animations it replaces, name -> index in animations_.
+  std::vector<std::map<std::string, std::uint32_t>> aircraft_animations;
 
   void devices();
   std::uint32_t bind_input(const config::ChannelRef& ref, std::uint32_t input, std::uint32_t role);
   void inputs();
   void animations();
   void sim_datarefs_of(const std::vector<DatarefId>& read);
+  Output::Variant variant(const config::OutputSpec& spec, std::uint32_t animation) const;
   void outputs();
   std::unique_ptr<Output> output(const config::OutputSpec& spec);
   void text_outputs();
@@ -230,6 +233,17 @@ void PanelRuntime::Builder::animations() {
     a->base = obj8::append_model(*rt.model_, *spec.model);
     rt.animations_.push_back(std::move(a));
   }
+  // Every aircraft's replacements are in the one model too: a switch evaluates nothing anew.
+  for (const auto& aircraft : cfg.aircraft) {
+    auto& by_name = aircraft_animations.emplace_back();
+    for (const auto& spec : aircraft.animations) {
+      auto a = std::make_unique<Animation>();
+      a->spec = &spec;
+      a->base = obj8::append_model(*rt.model_, *spec.model);
+      by_name[spec.name] = static_cast<std::uint32_t>(rt.animations_.size());
+      rt.animations_.push_back(std::move(a));
+    }
+  }
   rt.evaluator_ = std::make_unique<obj8::Evaluator>(*rt.model_);
   rt.outputs_of_block_.resize(rt.model_->blocks.size());
   rt.bus_.resize(rt.names_->size());
@@ -243,6 +257,29 @@ void PanelRuntime::Builder::sim_datarefs_of(const std::vector<DatarefId>& read) 
     if (id >= rt.sim_sourced_.size()) rt.sim_sourced_.resize(id + 1, 0);
     rt.sim_sourced_[id] = 1;
   }
+}
+
+// What an output reads of animation `a`: its block, axis (the output's, else the block's own),
+// the rotation query and the datarefs that move it.
+PanelRuntime::Output::Variant PanelRuntime::Builder::variant(const config::OutputSpec& spec, std::uint32_t a) const {
+  Output::Variant v;
+  v.animation = a;
+  v.block = rt.animations_[a]->block();
+  if (spec.axis) v.axis = *spec.axis;
+  else if (auto ax = spec.source == config::OutputSource::translation ? obj8::moving_translation_axis(*rt.model_, v.block)
+                                                                     : rt.evaluator_->default_axis(v.block))
+    v.axis = *ax;
+  v.rotation = rt.evaluator_->rotation_query(v.block, v.axis);
+  v.deps = output_deps(*rt.model_, spec, v.block, v.axis);
+  return v;
+}
+
+// Every dataref any of the output's animations reads (each aircraft's too).
+static std::vector<DatarefId> every_dep(const PanelRuntime::Output& out) {
+  if (out.variants.empty()) return out.deps;
+  std::set<DatarefId> all;
+  for (const auto& v : out.variants) all.insert(v.deps.begin(), v.deps.end());
+  return {all.begin(), all.end()};
 }
 
 // One output: its chain, what it reads, its device channel; nullptr when it cannot be built.
@@ -267,17 +304,24 @@ std::unique_ptr<PanelRuntime::Output> PanelRuntime::Builder::output(const config
     out->dataref = rt.names_->intern(spec.dataref);
     out->deps = {out->dataref};
   } else {
-    for (std::uint32_t i = 0; i < rt.animations_.size(); ++i)
-      if (rt.animations_[i]->spec->name == spec.animation) out->animation = i;
-    const auto& anim = *rt.animations_[out->animation];
-    out->block = anim.block();
-    if (spec.axis) out->axis = *spec.axis;
-    else if (auto ax = spec.source == config::OutputSource::translation
-                           ? obj8::moving_translation_axis(*rt.model_, out->block)
-                           : rt.evaluator_->default_axis(out->block))
-      out->axis = *ax;
-    out->rotation = rt.evaluator_->rotation_query(out->block, out->axis);
-    out->deps = output_deps(*rt.model_, spec, out->block, out->axis);
+    std::uint32_t animation = kNone;
+    for (std::uint32_t i = 0; i < cfg.animations.size(); ++i)
+      if (rt.animations_[i]->spec->name == spec.animation) animation = i;
+    out->variants.push_back(variant(spec, animation));
+    out->variant_of.assign(cfg.aircraft.size(), 0);
+    for (std::size_t k = 0; k < cfg.aircraft.size(); ++k)
+      if (auto it = aircraft_animations[k].find(spec.animation); it != aircraft_animations[k].end()) {
+        out->variant_of[k] = static_cast<std::uint32_t>(out->variants.size());
+        out->variants.push_back(variant(spec, it->second));
+      }
+    out->use(0);
+    if (out->variants.size() == 1) {
+      out->variants.clear();  // no aircraft changes it
+      out->variant_of.clear();
+    } else {
+      out->variant = kNone;  // the default's fields stand in, unused: at park until the aircraft is known
+      out->awaiting_aircraft = true;
+    }
   }
   auto it = device_index.find(spec.to.device);
   if (it == device_index.end()) return nullptr;
@@ -288,7 +332,7 @@ std::unique_ptr<PanelRuntime::Output> PanelRuntime::Builder::output(const config
   }
   out->device = it->second;
   out->channel = std::get<drivers::ChannelId>(r);
-  for (auto id : out->deps) out->sim_dependent = out->sim_dependent || !local.count(id);
+  for (auto id : every_dep(*out)) out->sim_dependent = out->sim_dependent || !local.count(id);
   return out;
 }
 
@@ -296,9 +340,13 @@ void PanelRuntime::Builder::outputs() {
   for (const auto& spec : cfg.outputs) {
     auto out = output(spec);
     if (!out) continue;
-    sim_datarefs_of(out->deps);
+    sim_datarefs_of(every_dep(*out));
     const auto index = static_cast<std::uint32_t>(rt.outputs_.size());
-    if (out->animation != kNone) rt.outputs_of_block_[out->block].push_back(index);
+    if (out->variants.empty() && out->animation != kNone) rt.outputs_of_block_[out->block].push_back(index);
+    for (const auto& v : out->variants) {
+      auto& of = rt.outputs_of_block_[v.block];
+      if (std::find(of.begin(), of.end(), index) == of.end()) of.push_back(index);
+    }
     rt.outputs_.push_back(std::move(out));
   }
 }
@@ -323,7 +371,8 @@ void PanelRuntime::Builder::text_datarefs() {
   rt.text_length_.assign(rt.names_->size(), 0);
   const auto shown_as_numbers = rt.text_->number_datarefs();
   std::set<DatarefId> numbers(shown_as_numbers.begin(), shown_as_numbers.end());
-  for (const auto& out : rt.outputs_) numbers.insert(out->deps.begin(), out->deps.end());
+  for (const auto& out : rt.outputs_)
+    for (auto id : every_dep(*out)) numbers.insert(id);
   for (const auto& [id, length] : rt.text_->text_datarefs()) {
     const auto& name = rt.names_->name(id);
     const auto* spec = text_output_showing(id);
@@ -379,9 +428,10 @@ void PanelRuntime::Builder::index() {
   rt.text_length_.resize(n, 0);
   rt.texts_.resize(n);
   rt.readers_.resize(n);
+  rt.awaiting_value_.assign(n, 0);
   for (std::uint32_t o = 0; o < rt.outputs_.size(); ++o) {
     const auto& out = *rt.outputs_[o];
-    for (auto id : out.deps) rt.readers_.add(id, {DatarefReaders::Kind::output, out.animation == kNone, o});
+    for (auto id : every_dep(out)) rt.readers_.add(id, {DatarefReaders::Kind::output, out.animation == kNone, o});
   }
   for (std::uint32_t i = 0; i < rt.text_->size(); ++i)
     for (auto id : rt.text_->fields(i)) rt.readers_.add(id, {DatarefReaders::Kind::text, true, i});

@@ -43,7 +43,7 @@ void PanelRuntime::update_output(Output& out, double t) {
 }
 
 void PanelRuntime::rest_or_track(Output& out, double t) {
-  out.waiting = stopping_ || !fresh_.all_fresh(out.deps);
+  out.waiting = stopping_ || out.awaiting_aircraft || !fresh_.all_fresh(out.deps);
   if (!out.waiting) return;  // unparked in update_output(), once the fresh target is set
   rest(out, t);
 }

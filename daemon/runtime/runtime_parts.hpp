@@ -128,6 +128,32 @@ struct PanelRuntime::Output {
   std::optional<double> release_at;           // parked and still: when release() is due
   bool under_test = false;                    // the console drives it (runtime_console.cpp)
   double test_value = 0;                      // device units, while under_test
+  // `aircraft:`: the animation it reads per aircraft. variants[0] is the default, one more per
+  // aircraft that replaces its animation; variant_of[k] is aircraft k's (cfg.aircraft order).
+  // Empty for an output no aircraft changes. The variant in use is copied into animation,
+  // block, axis, rotation and deps, so the hot path reads one set of fields.
+  struct Variant {
+    std::uint32_t animation = kNone;
+    obj8::BlockIndex block = obj8::kNoBlock;
+    obj8::Vec3 axis;
+    obj8::RotationQuery rotation;
+    std::vector<DatarefId> deps;
+  };
+  std::vector<Variant> variants;
+  std::vector<std::uint32_t> variant_of;
+  std::uint32_t variant = kNone;              // in use; kNone: the aircraft is not known
+  // Rests at park: the aircraft is not known yet, or a sim value it reads has not come since
+  // the aircraft changed (no value computed with another aircraft's animation is shown).
+  bool awaiting_aircraft = false;
+  void use(std::uint32_t v) {
+    const auto& x = variants[v];
+    variant = v;
+    animation = x.animation;
+    block = x.block;
+    axis = x.axis;
+    rotation = x.rotation;
+    deps = x.deps;
+  }
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 

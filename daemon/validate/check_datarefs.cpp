@@ -91,7 +91,8 @@ SourcePos command_pos(const config::AnimationSpec& a, const obj8::Command& c, co
   return a.snippet_pos;
 }
 
-void check_animation(const config::PanelConfig& panel, const config::AnimationSpec& a, Checker& checker) {
+void check_animation(const config::PanelConfig& panel, const config::AnimationSpec& a, const std::string& what,
+                     Checker& checker) {
   const auto& m = *a.model;
   std::set<DatarefId> seen;
   // The selected block and its ancestors: every command that moves what the outputs read.
@@ -99,7 +100,7 @@ void check_animation(const config::PanelConfig& panel, const config::AnimationSp
     for (auto ci : m.blocks[b].commands) {
       const auto& c = m.commands[ci];
       if (c.dataref == kNoDataref || !seen.insert(c.dataref).second) continue;
-      checker.check(panel.datarefs->name(c.dataref), command_pos(a, c, panel.file), "animations." + a.name, false,
+      checker.check(panel.datarefs->name(c.dataref), command_pos(a, c, panel.file), what, false,
                     a.source_file == panel.file);
     }
 }
@@ -136,7 +137,10 @@ void check_datarefs(const config::PanelConfig& panel, const std::string& path, c
     }
   }
   for (const auto& a : panel.animations)
-    if (a.model) check_animation(panel, a, checker);
+    if (a.model) check_animation(panel, a, "animations." + a.name, checker);
+  for (const auto& aircraft : panel.aircraft)
+    for (const auto& a : aircraft.animations)
+      if (a.model) check_animation(panel, a, "aircraft." + aircraft.icao + "." + a.name, checker);
 }
 
 }  // namespace pb::daemon

@@ -155,11 +155,23 @@ void held_commands_without_web_api(const config::PanelConfig& panel, Diagnostics
   }
 }
 
+// aircraft: without the X-Plane link: nothing says which aircraft is loaded.
+void aircraft_without_sim(const config::PanelConfig& panel, Diagnostics& diags) {
+  if (panel.aircraft.empty()) return;
+  diags.warning(panel.aircraft.front().pos,
+                "aircraft: the animations of " + panel.aircraft.front().icao +
+                    (panel.aircraft.size() > 1 ? " and the others" : "") +
+                    " follow the aircraft X-Plane has loaded, and the panel has no sim: section: the outputs they "
+                    "change rest at park",
+                "add sim: { xplane: { host: auto } } (the X-Plane link tells the aircraft, acf_ICAO)");
+}
+
 void add_check_warnings(const config::PanelConfig& panel, const PanelRuntime& runtime, bool sim_link, bool web_api,
                         Diagnostics& diags) {
   if (!sim_link) {
     unfed_outputs(panel, runtime, diags);
     commands_without_sim(panel, diags);
+    aircraft_without_sim(panel, diags);
   } else if (!web_api) {
     held_commands_without_web_api(panel, diags);
   }

@@ -305,16 +305,8 @@ std::optional<ShareConfig> parse_share_config(config::MapReader& r) {
 }
 
 std::optional<ShareConfig> read_share_section(const config::PanelConfig& panel, Diagnostics& diags, bool* invalid) {
-  *invalid = false;
-  if (!panel.share_mqtt) return std::nullopt;
-  const auto errors = diags.error_count();
-  config::MapReader reader(*panel.share_mqtt, panel.file, diags, "share.mqtt", &share_mqtt_keys());
-  auto cfg = parse_share_config(reader);
-  if (!cfg || diags.error_count() > errors) {
-    *invalid = true;
-    return std::nullopt;
-  }
-  return cfg;
+  return config::read_optional_section(panel.share_mqtt, panel.file, diags, "share.mqtt", share_mqtt_keys(),
+                                       parse_share_config, invalid);
 }
 
 }  // namespace pb::mqtt

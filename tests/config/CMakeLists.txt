@@ -3,7 +3,7 @@
 # JSON Schema (config/panel.schema.json) against all of them.
 set(_pb_config_units test_yaml_reader test_yaml_syntax test_yaml_edit test_web_reader test_panel_loader test_panel_file
                       test_inputs_reader test_animations_reader test_outputs_reader test_text_outputs_reader
-                      test_yaml_limits test_panel_limits)
+                      test_yaml_limits test_panel_limits test_aircraft_reader)
 foreach(unit IN LISTS _pb_config_units)
   pb_test(NAME ${unit} SOURCES ${unit}.cpp LIBS pb_config)
 endforeach()

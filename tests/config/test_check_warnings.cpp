@@ -74,6 +74,17 @@ TEST(CheckWarnings, AHeldCommandWithoutTheWebApiFiresOnce) {
             Lines{});
 }
 
+TEST(CheckWarnings, AircraftWithoutASimLink) {
+  EXPECT_EQ(test::check_lines(kHead +
+                              "animations:\n  asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 90 0 1 sim/a\\nANIM_end\" }\n"
+                              "aircraft:\n  SR22:\n    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 90 0 2 sim/a\\nANIM_end\" }\n"
+                              "inputs:\n  - { from: quadrant/axis.Z, to: sim/a }\n"
+                              "outputs:\n  - { from: asi.rotation, to: gauges/n }\n"),
+            Lines{"p.yaml:14:3: warning: aircraft: the animations of SR22 follow the aircraft X-Plane has loaded, and the "
+                  "panel has no sim: section: the outputs they change rest at park; add sim: { xplane: { host: auto } } "
+                  "(the X-Plane link tells the aircraft, acf_ICAO)"});
+}
+
 TEST(CheckWarnings, ASwitchOrACommandOnAnAnalogAxis) {
   EXPECT_EQ(test::check_lines(kHead + kSim +
                               "inputs:\n"

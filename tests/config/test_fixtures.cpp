@@ -61,7 +61,7 @@ TEST(InvalidFixture, SyntaxError) {
 
 TEST(InvalidFixture, UnknownTopKey) {
   expect_invalid("unknown-top-key", {"5:1: error: panel file: unknown key 'output' (did you mean 'outputs'?); valid "
-                                     "keys: animations, devices, inputs, outputs, panel, share, sim, stop_within or web"});
+                                     "keys: aircraft, animations, devices, inputs, outputs, panel, share, sim, stop_within or web"});
 }
 
 TEST(InvalidFixture, UnknownInputKey) {

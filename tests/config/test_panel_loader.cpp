@@ -27,7 +27,7 @@ TEST(PanelLoader, YamlSyntaxErrorAtItsPosition) {
 TEST(PanelLoader, NotAMapping) {
   // Every top-level key is listed, and the file is said to be what it is.
   const std::string keys = "a panel file is a mapping with the keys panel, stop_within, devices, sim, inputs, "
-                           "animations, outputs, share, web; start with panel: NAME and devices: at the left margin, see "
+                           "animations, aircraft, outputs, share, web; start with panel: NAME and devices: at the left margin, see "
                            "config/examples/demo.yaml";
   EXPECT_EQ(load_lines("- a\n"),
             Lines{"p.yaml:1:1: error: this file is a list (it starts with '-' or '['), not a mapping; " + keys});
@@ -59,7 +59,7 @@ TEST(PanelLoader, InvalidPanelName) {
 TEST(PanelLoader, UnknownTopLevelKeySuggests) {
   EXPECT_EQ(load_lines(std::string(kDevices) + "outptus: []\n"),
             Lines{"p.yaml:9:1: error: panel file: unknown key 'outptus' (did you mean 'outputs'?); valid keys: "
-                  "animations, devices, inputs, outputs, panel, share, sim, stop_within or web"});
+                  "aircraft, animations, devices, inputs, outputs, panel, share, sim, stop_within or web"});
 }
 
 TEST(PanelLoader, DuplicateTopLevelKey) {
@@ -136,7 +136,7 @@ TEST(PanelLoader, EveryErrorOfTheFileInOneRun) {
             (Lines{"p.yaml:10:11: error: inputs[0].from: no device named 'quadrnt' (did you mean 'quadrant'?); devices: "
                    "quadrant, gauges",
                    "p.yaml:15:13: error: outputs[0].limits: expected [low, high] in device units with low < high",
-                   "p.yaml:16:1: error: panel file: unknown key 'extra'; valid keys: animations, devices, inputs, "
+                   "p.yaml:16:1: error: panel file: unknown key 'extra'; valid keys: aircraft, animations, devices, inputs, "
                    "outputs, panel, share, sim, stop_within or web"}));
   EXPECT_FALSE(ok);
 }

@@ -47,8 +47,7 @@ target_include_directories(pb_fuzz_web_console PRIVATE ${CMAKE_SOURCE_DIR})
 
 pb_fuzz_target(NAME mqtt_payload SOURCES fuzz_mqtt_payload.cpp LIBS pb_mqtt_wire)
 # X-Plane's Web API answers (REST bodies, WebSocket messages, base64) through the link's parsers.
-pb_fuzz_target(NAME webapi_messages SOURCES fuzz_webapi_messages.cpp ${CMAKE_SOURCE_DIR}/links/xplane/web/web_messages.cpp
-               LIBS nlohmann_json::nlohmann_json)
+pb_fuzz_target(NAME webapi_messages SOURCES fuzz_webapi_messages.cpp LIBS pb_xplane_web_messages)
 
 # `cmake --build build-fuzz --target pb_fuzzers` builds every target above (and only those).
 get_property(_pb_fuzz_targets GLOBAL PROPERTY PB_FUZZ_TARGETS)

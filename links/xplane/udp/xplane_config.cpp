@@ -164,16 +164,8 @@ std::optional<XPlaneConfig> parse_xplane_config(config::MapReader& r) {
 }
 
 std::optional<XPlaneConfig> read_xplane_section(const config::PanelConfig& panel, Diagnostics& diags, bool* invalid) {
-  *invalid = false;
-  if (!panel.xplane) return std::nullopt;
-  const auto errors = diags.error_count();
-  config::MapReader reader(*panel.xplane, panel.file, diags, "sim.xplane", &xplane_keys());
-  auto cfg = parse_xplane_config(reader);
-  if (!cfg || diags.error_count() > errors) {
-    *invalid = true;
-    return std::nullopt;
-  }
-  return cfg;
+  return config::read_optional_section(panel.xplane, panel.file, diags, "sim.xplane", xplane_keys(),
+                                       parse_xplane_config, invalid);
 }
 
 }  // namespace pb::xplane

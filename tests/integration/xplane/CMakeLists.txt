@@ -29,6 +29,6 @@ pb_test(NAME test_xplane_no_allocation SOURCES test_xplane_no_allocation.cpp LIB
         LABELS integration TIMEOUT 120)
 # The Web API transport through the real binary (issue 24): held commands, texts, the aircraft.
 pb_test(NAME test_web_api_panel SOURCES test_web_api_panel.cpp
-        LIBS pb_fake_xplane pb_fake_web_api nlohmann_json::nlohmann_json LABELS integration TIMEOUT 240)
+        LIBS pb_fake_xplane pb_fake_web_api pb_recording_check nlohmann_json::nlohmann_json LABELS integration TIMEOUT 240)
 target_include_directories(test_web_api_panel PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_dependencies(test_web_api_panel panelbridge)

@@ -8,6 +8,7 @@
 
 #include "fake_web_api.hpp"
 #include "support/child_process.hpp"
+#include "support/recording_check.hpp"
 #include "support/text_count.hpp"
 #include "xplane_panel_fixture.hpp"
 
@@ -251,6 +252,55 @@ TEST(WebApiPanel, ATextOverUdpIsShownOnlyWhenEveryElementCame) {
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
   r.p->signal(SIGTERM);
   EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+// acf_ICAO over UDP (8 elements), and the animations an aircraft replaces: the C172's scale,
+// then the SR22's; at park before the aircraft is known and between the two.
+void set_icao(FakeXPlane& sim, const std::string& icao) {
+  for (int i = 0; i < 8; ++i)
+    sim.set_value(kIcao + "[" + std::to_string(i) + "]", i < static_cast<int>(icao.size()) ? icao[i] : 0);
+}
+
+std::vector<double> servo_values(const fs::path& out) {
+  std::vector<double> v;
+  for (const auto& r : read_records(out, "servo.asi")) v.push_back(r.value);
+  return v;
+}
+
+TEST(WebApiPanel, AnAircraftSwitchMovesOnlyByTheNewAircraftsAnimation) {
+  FakeXPlane sim;
+  sim.set_value(kAirspeed, 100.0f);
+  Workdir w;
+  const auto cfg = w.write("p.yaml",
+                           "panel: acft\n"
+                           "sim:\n  xplane: { host: 127.0.0.1, port: " + std::to_string(sim.port()) + ", stale_after: 1 }\n"
+                           "devices:\n  gauges: { driver: sim, outputs: [servo.asi] }\n"
+                           "animations:\n"
+                           "  asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 200 " + kAirspeed + "\\nANIM_end\" }\n"
+                           "aircraft:\n"
+                           "  SR22:\n"
+                           "    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 400 " + kAirspeed + "\\nANIM_end\" }\n"
+                           "outputs:\n"
+                           "  - { from: asi.rotation, to: gauges/servo.asi, calibrate: [[0, 1000], [300, 2000]], park: 0 }\n");
+  const auto out = w.dir / "p.jsonl";
+  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+  // The airspeed flows, the aircraft is not known: at park (1000 us).
+  ASSERT_TRUE(wait_until([&] { return sim.subscriptions().size() == 9u; })) << p.err();
+  std::this_thread::sleep_for(500ms);  // the test's subject: the airspeed alone moves nothing
+  EXPECT_EQ(servo_values(out), std::vector<double>{1000.0}) << p.err();
+  set_icao(sim, "C172");  // not listed: the default scale, 100 kts -> 150 degrees
+  ASSERT_TRUE(wait_until([&] { return !servo_values(out).empty() && servo_values(out).back() == 1500.0; })) << p.err();
+  const auto before = servo_values(out).size();
+  set_icao(sim, "SR22");  // 100 kts -> 75 degrees
+  ASSERT_TRUE(wait_until([&] { return servo_values(out).back() == 1250.0; })) << p.err();
+  const auto after = servo_values(out);
+  for (std::size_t i = before; i < after.size(); ++i) EXPECT_NE(after[i], 1500.0) << "the C172's value after the switch";
+  // (A park write between the two is not required: the airspeed that came in the packet that
+  // completed the new ICAO was measured in the same X-Plane frame, after the switch.)
+  EXPECT_NE(p.err().find("X-Plane: aircraft SR22 loaded"), std::string::npos) << p.err();
+  p.signal(SIGTERM);
+  EXPECT_EQ(p.wait(), 0) << p.err();
+  EXPECT_EQ(recording::describe(recording::check_recording_file(out.string())), "");
 }
 
 }  // namespace

@@ -162,7 +162,11 @@ function render(s) {
   if (s.xplane) {
     const x = s.xplane;
     $('xplane').textContent = `${x.live ? 'live' : 'stale'} · sim ${x.host ?? 'not found yet'} · packets in ${x.packets_in}, values ${x.values_in}, ` +
-      `DREF out ${x.drefs_out}, CMND out ${x.cmnds_out}, dropped ${x.dropped}, send errors ${x.send_errors}, resubscribes ${x.resubscribes}`;
+      `DREF out ${x.drefs_out}, CMND out ${x.cmnds_out}, dropped ${x.dropped}, send errors ${x.send_errors}, resubscribes ${x.resubscribes}` +
+      (x.aircraft ? ` · aircraft ${x.aircraft}` : '') +
+      // The Web API (held commands, texts): its state, what it holds now, its last problem.
+      (x.web ? ` · Web API ${x.web.state}` + (x.web.held.length ? ` · holding ${x.web.held.join(', ')}` : '') +
+                (x.web.problem ? ` · ${x.web.problem}` : '') : '');
   }
 
   const key = s.outputs.map(o => o.kind + o.to).join('|') + s.inputs.map(i => i.from.join(',') + i.to).join('|') + s.reloads;
