@@ -15,8 +15,6 @@ namespace {
 constexpr double kTextRateHz = 5;
 // The ICAO designator has at most 4 letters; 8 bytes hold it with room.
 constexpr int kAircraftIcaoLength = 8;
-// The Web API comes back by itself: first after half a second, then at most every 10 s.
-const config::Reconnect kWebReconnect{std::chrono::milliseconds(500), std::chrono::milliseconds(10000)};
 }  // namespace
 
 XPlaneBridge::XPlaneBridge(boost::asio::io_context& loop, xplane::XPlaneConfig config)

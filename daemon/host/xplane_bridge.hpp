@@ -23,6 +23,8 @@ namespace pb::daemon {
 
 // The dataref that names the aircraft: its ICAO type designator ("C172", "B738").
 inline constexpr const char* kAircraftIcao = "sim/aircraft/view/acf_ICAO";
+// The Web API comes back by itself: first after half a second, then at most every 10 s.
+inline const config::Reconnect kWebReconnect{std::chrono::milliseconds(500), std::chrono::milliseconds(10000)};
 
 class XPlaneBridge final : public SimLink, public xplane::LinkListener {
  public:

@@ -54,3 +54,8 @@ target_link_libraries(bench_share PRIVATE pb_daemon PkgConfig::LIBMOSQUITTO)
 target_include_directories(bench_share PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/links/mqtt)
 set_target_properties(bench_share PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_definitions(bench_share PRIVATE PB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# A held command's round trip over the Web API beside UDP's CMND (issue 24).
+# build/bin/bench_web_api [rounds]
+add_executable(bench_web_api bench_web_api.cpp)
+target_link_libraries(bench_web_api PRIVATE pb_fake_web_api pb_xplane_web pb_xplane_udp)
+set_target_properties(bench_web_api PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -120,6 +120,26 @@ TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
   EXPECT_EQ(changes(api, false, CommandCause::request), 1u) << r.err();
 }
 
+TEST(WebApiPanel, AKeyWhoseDeviceGoesOfflineIsEndedAndNotBegunAgainWhenItIsBack) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  WebRun r;
+  // The key is held from 0.5 s; its device drops out at 1.2 s for 0.8 s and comes back held.
+  std::string yaml = panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]");
+  yaml.replace(yaml.find("  display:"), 0, "    faults: [{ kind: dropout, at: 1.2, duration: 0.8 }]\n");
+  r.start(yaml);
+  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(wait_until([&] { return !api.command_active(kStarter); })) << r.err();
+  EXPECT_EQ(changes(api, false, CommandCause::request), 1u) << "ended by the daemon when the device went offline";
+  ASSERT_TRUE(wait_until([&] { return count_of(r.err(), "device switches online") >= 2; })) << r.err();
+  std::this_thread::sleep_for(700ms);  // the test's subject: back and still held, nothing is begun
+  EXPECT_FALSE(api.command_active(kStarter)) << r.err();
+  EXPECT_EQ(changes(api, true, CommandCause::request), 1u) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
 TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
   FakeXPlane sim;
   FakeWebApi api;
@@ -159,6 +179,26 @@ TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunB
   std::this_thread::sleep_for(1s);  // the test's subject: the key is still held, nothing is begun
   EXPECT_FALSE(api.command_active(kStarter)) << r.err();
   EXPECT_EQ(changes(api, true, CommandCause::request), 1u);
+  EXPECT_NE(r.err().find("must be released and pressed again"), std::string::npos) << r.err();
+  r.p->signal(SIGTERM);
+  EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+TEST(WebApiPanel, ADroppedSocketReleasesTheKeyAndTheReconnectBeginsNothing) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  WebRun r;
+  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  const auto upgrades = api.request_count("websocket");
+  api.drop_connections();  // as a pulled cable: X-Plane lets go of the command
+  ASSERT_TRUE(wait_until([&] { return changes(api, false, CommandCause::disconnect) == 1; })) << r.err();
+  ASSERT_TRUE(wait_until([&] { return api.request_count("websocket") > upgrades && api.websocket_clients() == 1; }, 15s))
+      << r.err();
+  std::this_thread::sleep_for(1s);  // the test's subject: connected again, the key still down, nothing begun
+  EXPECT_FALSE(api.command_active(kStarter));
+  EXPECT_EQ(changes(api, true, CommandCause::request), 1u) << r.err();
   EXPECT_NE(r.err().find("must be released and pressed again"), std::string::npos) << r.err();
   r.p->signal(SIGTERM);
   EXPECT_EQ(r.p->wait(), 0) << r.err();
@@ -252,6 +292,25 @@ TEST(WebApiPanel, ATextOverUdpIsShownOnlyWhenEveryElementCame) {
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
   r.p->signal(SIGTERM);
   EXPECT_EQ(r.p->wait(), 0) << r.err();
+}
+
+TEST(WebApiPanel, MonitorSimShowsTheWebApiTheAircraftAndTheTexts) {
+  FakeXPlane sim;
+  FakeWebApi api;
+  api.add_command(kStarter);
+  api.add_dataref(kIcao, {.value_type = "data", .value = bytes_of("C172", 40), .is_writable = false});
+  api.add_dataref(kNavId, {.value_type = "data", .value = bytes_of("BOS", 150), .is_writable = false});
+  WebRun r;
+  const auto cfg = r.w.write("p.yaml", panel(sim.port(), api.port(), "[[0, 0]]", "",
+                                             "  - { to: display/lcd.nav, format: \"NAV {" + kNavId + ":%4s}\" }\n"));
+  ChildProcess p({panelbridge_binary(), "monitor", "--config", cfg.string(), "--sim", "--duration", "3"});
+  ASSERT_EQ(p.wait(), 0) << p.err();
+  const auto out = p.out();
+  const std::string at = "127.0.0.1:" + std::to_string(api.port());
+  EXPECT_NE(out.find("\nWEB API   connected to " + at + " (X-Plane 12.4.0, API v3)\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("\nAIRCRAFT  C172\n"), std::string::npos) << out;
+  EXPECT_NE(out.find(kNavId + "  \"BOS\""), std::string::npos) << out;
+  EXPECT_EQ(p.err().find("device "), std::string::npos) << "no device opened\n" << p.err();
 }
 
 // acf_ICAO over UDP (8 elements), and the animations an aircraft replaces: the C172's scale,
