@@ -78,7 +78,18 @@ struct WebRun {
     return last;
   }
   std::string err() const { return p->err(); }
+  void stop() {  // SIGTERM: exits 0
+    p->signal(SIGTERM);
+    EXPECT_EQ(p->wait(), 0) << err();
+  }
 };
+
+// The stand-in's tables for the text tests: the starter, the aircraft (C172) and NAV1's id.
+void add_texts(FakeWebApi& api) {
+  api.add_command(kStarter);
+  api.add_dataref(kIcao, {.value_type = "data", .value = bytes_of("C172", 40), .is_writable = false});
+  api.add_dataref(kNavId, {.value_type = "data", .value = bytes_of("BOS", 150), .is_writable = false});
+}
 
 std::size_t changes(const FakeWebApi& api, bool active, CommandCause cause) {
   std::size_t n = 0;
@@ -101,8 +112,7 @@ TEST(WebApiPanel, PressBeginsTheCommandAndReleaseEndsIt) {
   EXPECT_TRUE(all[0].is_active);
   EXPECT_FALSE(all[1].duration.has_value() && *all[1].duration > 0) << "a hold has no duration: it ends when released";
   EXPECT_EQ(sim.commands().size(), 0u) << "a held command is not also fired over UDP";
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
   EXPECT_EQ(api.command_changes().size(), 2u);
 }
 
@@ -113,8 +123,7 @@ TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
   WebRun r;
   r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
   EXPECT_FALSE(api.command_active(kStarter));
   // Ended by the daemon's own request, not only by X-Plane noticing the socket close.
   EXPECT_EQ(changes(api, false, CommandCause::request), 1u) << r.err();
@@ -136,8 +145,7 @@ TEST(WebApiPanel, AKeyWhoseDeviceGoesOfflineIsEndedAndNotBegunAgainWhenItIsBack)
   std::this_thread::sleep_for(700ms);  // the test's subject: back and still held, nothing is begun
   EXPECT_FALSE(api.command_active(kStarter)) << r.err();
   EXPECT_EQ(changes(api, true, CommandCause::request), 1u) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
@@ -159,8 +167,7 @@ TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
   ASSERT_TRUE(wait_until([&] { return !api.command_active(kStarter); })) << r.err();
   EXPECT_EQ(changes(api, false, CommandCause::request), 1u);
   EXPECT_NE(r.err().find(kStarter + " ended: the reloaded panel does not hold it"), std::string::npos) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunByItself) {
@@ -180,8 +187,7 @@ TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunB
   EXPECT_FALSE(api.command_active(kStarter)) << r.err();
   EXPECT_EQ(changes(api, true, CommandCause::request), 1u);
   EXPECT_NE(r.err().find("must be released and pressed again"), std::string::npos) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, ADroppedSocketReleasesTheKeyAndTheReconnectBeginsNothing) {
@@ -200,8 +206,7 @@ TEST(WebApiPanel, ADroppedSocketReleasesTheKeyAndTheReconnectBeginsNothing) {
   EXPECT_FALSE(api.command_active(kStarter));
   EXPECT_EQ(changes(api, true, CommandCause::request), 1u) << r.err();
   EXPECT_NE(r.err().find("must be released and pressed again"), std::string::npos) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, AV1XPlaneAForbiddenOneAndAnUnknownCommandAreSaidPlainly) {
@@ -214,8 +219,7 @@ TEST(WebApiPanel, AV1XPlaneAForbiddenOneAndAnUnknownCommandAreSaidPlainly) {
     ASSERT_TRUE(wait_until([&] { return r.err().find("v1") != std::string::npos; })) << r.err();
     EXPECT_NE(r.err().find("12.1.4"), std::string::npos) << "says which X-Plane holds commands\n" << r.err();
     EXPECT_EQ(api.command_changes().size(), 0u);
-    r.p->signal(SIGTERM);
-    EXPECT_EQ(r.p->wait(), 0) << r.err();
+    r.stop();
   }
   {
     FakeXPlane sim;
@@ -225,8 +229,7 @@ TEST(WebApiPanel, AV1XPlaneAForbiddenOneAndAnUnknownCommandAreSaidPlainly) {
     ASSERT_TRUE(wait_until([&] { return r.err().find("Disable Incoming Traffic") != std::string::npos; })) << r.err();
     std::this_thread::sleep_for(1500ms);  // the test's subject: said once per streak, not per retry
     EXPECT_EQ(count_of(r.err(), "Disable Incoming Traffic"), 1u) << r.err();
-    r.p->signal(SIGTERM);
-    EXPECT_EQ(r.p->wait(), 0) << r.err();
+    r.stop();
   }
   {
     FakeXPlane sim;
@@ -241,17 +244,14 @@ TEST(WebApiPanel, AV1XPlaneAForbiddenOneAndAnUnknownCommandAreSaidPlainly) {
               1u)
         << "the press says why nothing is held\n"
         << r.err();
-    r.p->signal(SIGTERM);
-    EXPECT_EQ(r.p->wait(), 0) << r.err();
+    r.stop();
   }
 }
 
 TEST(WebApiPanel, TextsComeOverTheWebApiAndTheAircraftIsShown) {
   FakeXPlane sim;
   FakeWebApi api;
-  api.add_command(kStarter);
-  api.add_dataref(kIcao, {.value_type = "data", .value = bytes_of("C172", 40), .is_writable = false});
-  api.add_dataref(kNavId, {.value_type = "data", .value = bytes_of("BOS", 150), .is_writable = false});
+  add_texts(api);
   WebRun r;
   r.start(panel(sim.port(), api.port(), "[[0, 0]]", "",
                 "  - { from: " + kIcao + ", to: display/lcd.icao, format: \"%-6s|\" }\n"
@@ -268,8 +268,7 @@ TEST(WebApiPanel, TextsComeOverTheWebApiAndTheAircraftIsShown) {
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
   api.set_forbidden(false);
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV  BOS"; }, 15s)) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, ATextOverUdpIsShownOnlyWhenEveryElementCame) {
@@ -290,16 +289,13 @@ TEST(WebApiPanel, ATextOverUdpIsShownOnlyWhenEveryElementCame) {
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV BOS"; })) << r.text("lcd.nav") << "\n" << r.err();
   sim.pause_data(true);  // X-Plane silent: stale
   ASSERT_TRUE(wait_until([&] { return r.text("lcd.nav") == "NAV ----"; })) << r.err();
-  r.p->signal(SIGTERM);
-  EXPECT_EQ(r.p->wait(), 0) << r.err();
+  r.stop();
 }
 
 TEST(WebApiPanel, MonitorSimShowsTheWebApiTheAircraftAndTheTexts) {
   FakeXPlane sim;
   FakeWebApi api;
-  api.add_command(kStarter);
-  api.add_dataref(kIcao, {.value_type = "data", .value = bytes_of("C172", 40), .is_writable = false});
-  api.add_dataref(kNavId, {.value_type = "data", .value = bytes_of("BOS", 150), .is_writable = false});
+  add_texts(api);
   WebRun r;
   const auto cfg = r.w.write("p.yaml", panel(sim.port(), api.port(), "[[0, 0]]", "",
                                              "  - { to: display/lcd.nav, format: \"NAV {" + kNavId + ":%4s}\" }\n"));
