@@ -129,11 +129,11 @@ void XPlaneBridge::set_texts(PanelRuntime& runtime) {
     if (t.whole) known.emplace(t.name, t.value);
   texts_.clear();
   element_slots_.clear();
-  for (const auto& t : runtime.sim_texts()) texts_.push_back({t.name, *runtime.names().find(t.name), t.length});
+  for (const auto& t : runtime.sim_texts()) texts_.push_back({.name = t.name, .id = *runtime.names().find(t.name), .length = t.length, .udp = {}, .value = {}});
   // The aircraft comes with the Web API (one value on its socket, the UDP subscriptions stay
   // exactly the panel's), or over UDP when the panel's animations follow it (aircraft:).
   if ((web_ || runtime.follows_aircraft()) && std::none_of(texts_.begin(), texts_.end(), [](const Text& t) { return t.name == kAircraftIcao; }))
-    texts_.push_back({kAircraftIcao, kNoDataref, kAircraftIcaoLength});
+    texts_.push_back({.name = kAircraftIcao, .id = kNoDataref, .length = kAircraftIcaoLength, .udp = {}, .value = {}});
   std::vector<std::string> names;
   for (std::uint32_t t = 0; t < texts_.size(); ++t) {
     names.push_back(texts_[t].name);

@@ -468,7 +468,7 @@ std::unique_ptr<PanelRuntime> PanelRuntime::build(const config::PanelConfig& pan
   rt->panel_ = std::make_shared<const config::PanelConfig>(panel);
   rt->names_ = rt->panel_->datarefs;
   const auto errors = diags.error_count();
-  Builder b{*rt, *rt->panel_, diags, {}, {}};
+  Builder b{*rt, *rt->panel_, diags, {}, {}, {}};
   b.devices();
   b.inputs();
   b.animations();
