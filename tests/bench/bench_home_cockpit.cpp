@@ -37,18 +37,11 @@
 #include "daemon/runtime/panel_runtime.hpp"
 #include "daemon/host/xplane_bridge.hpp"
 #include "fake_xplane.hpp"
+#include "thread_cpu.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double thread_cpu_seconds(pthread_t t) {
-  clockid_t id;
-  if (pthread_getcpuclockid(t, &id) != 0) return 0;
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
 
 std::string n(int i) { return std::to_string(i); }
 

@@ -33,19 +33,12 @@
 #include "drivers/sim/sim_driver.hpp"
 #include "links/mqtt/share_config.hpp"
 #include "mosquitto_broker.hpp"
+#include "thread_cpu.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-double thread_cpu_seconds(pthread_t t) {
-  clockid_t id;
-  if (pthread_getcpuclockid(t, &id) != 0) return 0;
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
 
 double percentile_us(std::vector<double>& v, double p) {
   if (v.empty()) return 0;

@@ -28,6 +28,7 @@
 
 #include "links/xplane/udp/xplane_link.hpp"
 #include "fake_xplane.hpp"
+#include "thread_cpu.hpp"
 
 namespace {
 
@@ -36,14 +37,6 @@ using Clock = std::chrono::steady_clock;
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
-}
-
-double thread_cpu_seconds(pthread_t t) {
-  clockid_t id;
-  if (pthread_getcpuclockid(t, &id) != 0) return 0;
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 // Runs on the link's thread only.

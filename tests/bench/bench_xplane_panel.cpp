@@ -56,19 +56,12 @@
 #include "drivers/sim/output_recorder.hpp"
 #include "links/xplane/udp/xplane_wire.hpp"
 #include "fake_xplane.hpp"
+#include "thread_cpu.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
-
-double thread_cpu_seconds(pthread_t t) {
-  clockid_t id;
-  if (pthread_getcpuclockid(t, &id) != 0) return 0;
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
 
 double percentile_us(std::vector<std::int64_t>& v, double p) {
   if (v.empty()) return 0;
