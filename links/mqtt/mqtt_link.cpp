@@ -235,6 +235,11 @@ void MqttLink::Impl::on_connack(int rc) {
     return;
   }
   phase_ = Phase::announcing;
+  // The log callback is for why a connection fails (its OpenSSL and socket errors, before a
+  // session). With it set, libmosquitto formats a debug line (vsnprintf and malloc) for every
+  // PUBLISH sent and received: under bench_share a third of the link's instructions. The
+  // client is made anew for every connection, with the callback set again.
+  mosquitto_log_callback_set(client_.get(), nullptr);
   session_started_ = Clock::now();
   echo_missing_ = false;
   backoff_.reset();
