@@ -14,9 +14,10 @@
 #      (and the unit and integration tests when step 3 was skipped). Its summary is printed last,
 #      then the tests it skipped.
 # Every tree it configures gets -DPB_WERROR=ON: warnings are errors here (a user's build only
-# warns). PB_CI=1 is exported: a test whose prerequisite is missing (a package of
-# scripts/packages.txt, ../shared beside the checkout, root for a network namespace) fails
-# instead of skipping (tests/support/skip_or_fail.hpp, tests/support/skip_or_fail.sh). After
+# warns). PB_CI=1 is exported: a test whose prerequisite this script provides is missing (a
+# package of scripts/packages.txt) fails instead of skipping; what only the machine can give
+# (../shared beside the checkout, root allowed a network namespace) skips loudly
+# (tests/support/skip_or_fail.hpp, tests/support/skip_or_fail.sh). After
 # every test run, the tests it skipped are listed with their reasons and counted
 # (scripts/skipped-tests.sh).
 # Compiling the tests once, not in both trees, saves a quarter of the whole on 2 cores: the

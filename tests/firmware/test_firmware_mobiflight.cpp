@@ -154,10 +154,13 @@ struct FirmwareTest : ::testing::Test {
   std::unique_ptr<ChildProcess> daemon;
 
   void SetUp() override {
-    if (std::string(PB_FIRMWARE_MISSING).size())
+    // The firmware's source is ../shared's (the machine's); the packages are .ci/run's.
+    const std::string missing = PB_FIRMWARE_MISSING;
+    if (missing.find("the firmware source") != std::string::npos)
+      PB_SKIP_LOUDLY("the firmware tests build the MobiFlight firmware from ../shared, which is missing here: " << missing);
+    if (!missing.empty())
       PB_SKIP_OR_FAIL("the firmware tests need Debian packages that are missing here: "
-                      << PB_FIRMWARE_MISSING
-                      << " (apt-get install gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev)");
+                      << missing << " (apt-get install gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev)");
     dir = fs::temp_directory_path() / ("pb-fw-" + std::to_string(getpid()) + "-" +
                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir);

@@ -23,7 +23,7 @@ bool finite(const Mat4& m) {
 TEST(Obj8Corpus, EveryFileParsesAndEvaluatesToFiniteNumbers) {
   auto files = corpus_files();
   if (files.empty())
-    PB_SKIP_OR_FAIL("no corpus: " << PB_SHARED_DIR
+    PB_SKIP_LOUDLY("no corpus: " << PB_SHARED_DIR
                                   << "/corpus/obj8 is absent or has no .obj files (configure with -DPB_SHARED_DIR=...)");
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> value(-1000, 1000);

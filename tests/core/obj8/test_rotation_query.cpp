@@ -31,7 +31,7 @@ std::size_t expect_queries_match(const AnimModel& model, const Evaluator& ev) {
 
 TEST(RotationQuery, ReadsWhatRotationAboutComputesOnEveryCorpusFile) {
   const auto files = corpus_files();
-  if (files.empty()) PB_SKIP_OR_FAIL("no corpus at " << PB_SHARED_DIR << "/corpus/obj8 (configure with -DPB_SHARED_DIR=...)");
+  if (files.empty()) PB_SKIP_LOUDLY("no corpus at " << PB_SHARED_DIR << "/corpus/obj8 (configure with -DPB_SHARED_DIR=...)");
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> value(-500, 500);
   std::size_t checked = 0;

@@ -168,7 +168,7 @@ TEST(Obj8BlockNames, RealXPlane2BlenderExport) {
                            "/corpus/obj8/xplane2blender/tests/animation/fixtures/nested_bones/"
                            "test_4_Armature_multiple_arms_child_bones_on_each.obj";
   std::ifstream in(path, std::ios::binary);
-  if (!in) PB_SKIP_OR_FAIL("no corpus file " << path);
+  if (!in) PB_SKIP_LOUDLY("no corpus file " << path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Scene s(text);
   ASSERT_TRUE(s.ok()) << s.messages();

@@ -83,7 +83,7 @@ TEST(SimLinkVisible, MonitorSimMarksValuesStaleWhenTheSimGoesSilent) {
 // only its loopback): every send fails at once. The monitor's X-PLANE line says what fails,
 // the log says it once, with what to check.
 TEST(SimLinkVisible, MonitorSimSaysWhenNothingCanBeSentToXPlane) {
-  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_OR_FAIL(why);
+  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_LOUDLY(why);
   Workdir w;
   std::string yaml = panel_yaml(49000);
   const auto at = yaml.find("host: 127.0.0.1");

@@ -162,7 +162,7 @@ void start_with_lever_moving_at_4s(const FakeXPlane& sim, const std::string& hos
 // the lever is now (a lever at rest sends no second sample: without a resend the sim would
 // keep 0.4 for ever).
 TEST(XPlanePanelSync, ALinkDeadBothWaysParksAndTheLinkBackSendsTheLeverMovedMeanwhile) {
-  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_OR_FAIL(why);
+  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_LOUDLY(why);
   FakeXPlane sim;
   sim.set_value(kAirspeed, 100.0f);
   std::unique_ptr<Daemon> daemon;
@@ -194,7 +194,7 @@ TEST(XPlanePanelSync, ALinkDeadBothWaysParksAndTheLinkBackSendsTheLeverMovedMean
 // says it once, naming the address, the reason and what to check (not once per packet: the
 // retries fail too), and once when sending works again; X-Plane then learns the lever.
 TEST(XPlanePanelSync, ARouteThatIsGoneIsSaidOnceAndTheLeverIsSentWhenItIsBack) {
-  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_OR_FAIL(why);
+  if (const auto why = enter_private_network(); !why.empty()) PB_SKIP_LOUDLY(why);
   const std::string address = "10.77.0.1";
   ASSERT_EQ(set_loopback_alias(address, true), "");
   FakeOptions o;

@@ -103,7 +103,7 @@ TEST(UdevInstall, ASecondInstallReplacesTheFileWhole) {
 }
 
 TEST(UdevInstall, WithoutRootItSaysToRunItAsRootAndWritesNothing) {
-  if (::geteuid() != 0 || ::access("/usr/bin/setpriv", X_OK) != 0) PB_SKIP_OR_FAIL("needs root and setpriv to drop it");
+  if (::geteuid() != 0 || ::access("/usr/bin/setpriv", X_OK) != 0) PB_SKIP_LOUDLY("needs root and setpriv to drop it");
   TempDir t;
   const auto cfg = t.write("yoke.yaml", kPanel);
   fs::permissions(t.dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
