@@ -4,6 +4,10 @@
 #     `bench_runtime --count R 256` for R = 200 and 400, collecting only inside inject (the
 #     sample's whole path: input shaping, bus, evaluation, output chain, device write); the
 #     difference of the two runs over the 51,200 more samples, so start-up cancels out;
+#   - instructions per X-Plane value: callgrind of `bench_xplane_panel --count F 2000` for F = 10
+#     and 20 frames, collecting only inside the link's on_datagram (UDP receive, RREF parse,
+#     bridge, bus, evaluation, output chain, device write), the difference over the 20,000 values;
+#   - a table of where they go, stage by stage (each stage counted the same way on its own);
 #   - loop wake-ups a second of the home cockpit (bench_home_cockpit's panel, default settings):
 #     epoll_wait calls of its busiest thread (the loop) under `strace -f`, over that thread's
 #     first to last call.
@@ -11,6 +15,7 @@
 #
 #   bash scripts/counted-figures.sh [BUILD_DIR]    (default build-rel; any build type counts,
 #                                                   Release is what the goals are for)
+#   STAGES=0 bash scripts/counted-figures.sh ...   (the four figures only, without the table)
 # Needs valgrind and strace (apt-get install valgrind strace).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,20 +27,40 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   echo "counted-figures: no build in $build; make one: cmake -S $root -B $build -G Ninja -DCMAKE_BUILD_TYPE=Release" >&2
   exit 2
 fi
-cmake --build "$build" --target bench_runtime bench_home_cockpit >/dev/null
+cmake --build "$build" --target bench_runtime bench_xplane_panel bench_home_cockpit >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-collected() {  # instructions callgrind collected inside inject for R rounds of 256 samples
-  valgrind --tool=callgrind --toggle-collect='*inject*' --callgrind-out-file="$tmp/cg.$1" \
-    "$build/bin/bench_runtime" --count "$1" 256 >/dev/null 2>"$tmp/cg.$1.log"
-  sed -n 's/^summary: //p' "$tmp/cg.$1"
+# Instructions callgrind collected inside the functions PATTERN names (their callees included),
+# per unit, as the difference of two runs: per_unit PATTERN UNITS_BETWEEN BENCH ARGS_A -- ARGS_B
+per_unit() {
+  pattern=$1 units=$2 bench=$3; shift 3
+  a=""; b=""; into=a
+  for arg in "$@"; do
+    if [ "$arg" = "--" ]; then into=b; continue; fi
+    if [ $into = a ]; then a="$a $arg"; else b="$b $arg"; fi
+  done
+  for side in a b; do
+    eval "args=\$$side"
+    # shellcheck disable=SC2086  # the arguments are words
+    valgrind --tool=callgrind --toggle-collect="$pattern" --callgrind-out-file="$tmp/cg.$side" \
+      "$build/bin/$bench" $args >/dev/null 2>"$tmp/cg.$side.log" ||
+      { echo "counted-figures: $bench$args failed under valgrind:" >&2; tail -5 "$tmp/cg.$side.log" >&2; exit 1; }
+  done
+  ia=$(sed -n 's/^summary: //p' "$tmp/cg.a"); ib=$(sed -n 's/^summary: //p' "$tmp/cg.b")
+  echo $(( (${ib:-0} - ${ia:-0}) / units ))
 }
-i200=$(collected 200)
-i400=$(collected 400)
-per_sample=$(( (i400 - i200) / (200 * 256) ))
 
-strace -f -tt -e trace=epoll_wait -o "$tmp/strace" "$build/bin/bench_home_cockpit" 5 0 >"$tmp/home" 2>&1
+# The batched sample: R = 200 and 400 rounds of 256 samples (51,200 samples between them, and
+# the sparse load's 1,600 single-sample wake-ups, as the issue counted).
+sample() { per_unit "$1" 51200 bench_runtime --count 200 256 -- --count 400 256; }
+# The X-Plane value: 10 and 20 frames of 2,000 values (20,000 values between them).
+value() { per_unit "$1" 20000 bench_xplane_panel --count 10 2000 -- --count 20 2000; }
+
+per_sample=$(sample '*inject*')
+per_value=$(value '*on_datagram*')
+
+strace -f -tt -e trace=epoll_wait -o "$tmp/strace" "$build/bin/bench_home_cockpit" 5 >"$tmp/home" 2>&1
 wakeups=$(awk '{ n[$1]++; t = $2; split(t, h, ":"); s = h[1] * 3600 + h[2] * 60 + h[3];
                  if (!($1 in first)) first[$1] = s; last[$1] = s }
                END { best = 0; for (p in n) if (n[p] > best) { best = n[p]; span = last[p] - first[p] }
@@ -47,5 +72,27 @@ echo
 echo "| figure | counted | goal |"
 echo "|---|---|---|"
 echo "| instructions per batched sample (256 x 1 kHz path), callgrind | $per_sample | <= 300 |"
+echo "| instructions per X-Plane value (RREF answer -> engine -> output write, 2,000 at a frame), callgrind | $per_value | <= 250 |"
 echo "| home cockpit: loop wake-ups a second (epoll_wait, strace -f) | $wakeups | <= 200 |"
 echo "| home cockpit: loop thread CPU (timed, under strace: an upper bound) | $cpu % | <= 0.3 % |"
+[ "${STAGES:-1}" = 0 ] && exit 0
+
+# Where they go: each stage's instructions, its callees included (so a stage's rows below it are
+# parts of it), per sample and per value. STAGES=0 skips these (a minute per row).
+rt=PanelRuntime
+echo
+echo "| stage (inclusive) | per batched sample | per X-Plane value |"
+echo "|---|---|---|"
+on_samples=$(sample "pb::daemon::$rt::on_samples(*")
+on_sim_values=$(value "pb::daemon::$rt::on_sim_values(*")
+echo "| whole path | $per_sample | $per_value |"
+echo "| the device's or the link's part (sim driver's delivery; UDP receive, RREF parse, bridge) | $((per_sample - on_samples)) | $((per_value - on_sim_values)) |"
+echo "| the runtime (on_samples; on_sim_values) | $on_samples | $on_sim_values |"
+echo "| - input shaping and publish (PanelRuntime::on_sample_at) | $(sample "pb::daemon::$rt::on_sample_at(*") | - |"
+echo "| -- shaping (AxisInput::on_sample) | $(sample 'pb::AxisInput::on_sample(*') | - |"
+echo "| -- publish: bus, freshness, the sim (PanelRuntime::publish) | $(sample "pb::daemon::$rt::publish(*") | - |"
+echo "| - propagation (PanelRuntime::propagate) | $(sample "pb::daemon::$rt::propagate()") | $(value "pb::daemon::$rt::propagate()") |"
+echo "| -- evaluation (Evaluator::evaluate_changed) | $(sample 'pb::obj8::Evaluator::evaluate_changed(*') | $(value 'pb::obj8::Evaluator::evaluate_changed(*') |"
+echo "| -- output's target and rest (PanelRuntime::update_output) | $(sample "pb::daemon::$rt::update_output(*") | $(value "pb::daemon::$rt::update_output(*") |"
+echo "| -- output chain and device write (PanelRuntime::drive) | $(sample "pb::daemon::$rt::drive(*") | $(value "pb::daemon::$rt::drive(*") |"
+echo "| --- device write (SimDriver::write) | $(sample 'pb::sim::SimDriver::write(*') | $(value 'pb::sim::SimDriver::write(*') |"

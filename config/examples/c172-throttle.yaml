@@ -10,8 +10,9 @@ panel: c172-throttle
 devices:
   quadrant:                  # the throttle lever and the landing-light switch
     driver: sim
-    # read_every_ms: 10        # on a real 1 kHz USB throttle (driver: hid): its reports read in
-                               # bursts, a tenth of the wake-ups, at most 10 ms later
+    # read_every_ms: 8         # the default (here and on a real 1 kHz USB throttle, driver: hid):
+                               # its reports read in bursts, an eighth of the wake-ups, at most
+                               # 8 ms later; 0 reads each report as it comes
     channels:
       axis.Z:   { generate: sine, period: 4, min: 0, max: 1023 }
       button.3: { generate: square, period: 6 }

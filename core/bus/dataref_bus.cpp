@@ -13,23 +13,6 @@ void DatarefBus::resize(std::size_t n) {
   writers_.resize(n);
 }
 
-bool DatarefBus::set(DatarefId id, double v) {
-  if (std::isnan(v)) {
-    ++nan_rejected_;
-    return false;
-  }
-  if (v == 0.0) v = 0.0;  // -0.0 == 0.0: store the one zero
-  if (id >= values_.size()) resize(static_cast<std::size_t>(id) + 1);
-  // Compare bit-identical values only; -0.0 is already folded, NaN never stored.
-  if (values_[id] == v) return false;
-  values_[id] = v;
-  if (!in_changed_[id]) {
-    in_changed_[id] = 1;
-    changed_.push_back(id);
-  }
-  return true;
-}
-
 void DatarefBus::clear_changed() {
   for (DatarefId id : changed_) in_changed_[id] = 0;
   changed_.clear();

@@ -19,6 +19,7 @@
 //
 // Allocation: set()/get()/changed()/clear_changed() allocate nothing as long as the id is
 // below size(); set() on a larger id grows the bus (allowed, but it allocates: resize at load).
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -40,7 +41,7 @@ class DatarefBus {
 
   // Stores v; returns true when the stored value changed (and then id joins changed()).
   // NaN: rejected, returns false, nan_rejected() counts it.
-  bool set(DatarefId id, double v);
+  [[gnu::always_inline]] bool set(DatarefId id, double v);
   double get(DatarefId id) const { return id < values_.size() ? values_[id] : 0.0; }
   std::span<const double> values() const { return values_; }
 
@@ -67,5 +68,23 @@ class DatarefBus {
   std::vector<std::optional<std::string>> writers_;
   std::uint64_t nan_rejected_ = 0;
 };
+
+// Inline: every sample and every sim value is stored here (issue 28: a call less on the path).
+inline bool DatarefBus::set(DatarefId id, double v) {
+  if (std::isnan(v)) {
+    ++nan_rejected_;
+    return false;
+  }
+  if (v == 0.0) v = 0.0;  // -0.0 == 0.0: store the one zero
+  if (id >= values_.size()) resize(static_cast<std::size_t>(id) + 1);
+  // Compare bit-identical values only; -0.0 is already folded, NaN never stored.
+  if (values_[id] == v) return false;
+  values_[id] = v;
+  if (!in_changed_[id]) {
+    in_changed_[id] = 1;
+    changed_.push_back(id);
+  }
+  return true;
+}
 
 }  // namespace pb

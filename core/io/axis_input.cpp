@@ -71,6 +71,9 @@ AxisInput::AxisInput(AxisParams p) : p_(std::move(p)) {
     p_.centre.reset();
   }
   if (!p_.centre) p_.deadzone = 0;
+  const bool no_deadzones = !has_range_ || (!p_.centre && p_.deadzone_ends[0] == 0 && p_.deadzone_ends[1] == 0);
+  const bool linear_curve = !p_.curve.table && (p_.curve.exponent == 1.0 || !has_range_);
+  calibrate_only_ = !p_.invert && no_deadzones && linear_curve;
   epsilon_ = p_.settle_epsilon > 0 ? p_.settle_epsilon : (has_range_ ? 1e-6 * (hi_ - lo_) : 1e-6);
 }
 
@@ -106,6 +109,7 @@ double AxisInput::apply_curve(double v) const {
 
 double AxisInput::shape(double raw) const {
   double v = p_.calibrate.eval(raw);
+  if (calibrate_only_) return v;
   if (p_.invert) v = lo_ + hi_ - v;
   v = deadzones(v);
   return apply_curve(v);
@@ -158,7 +162,7 @@ std::optional<double> AxisInput::advance(double t) {
   return report(just_settled);
 }
 
-std::optional<double> AxisInput::report(bool force) {
+inline std::optional<double> AxisInput::report(bool force) {
   const double out = output_;
   if (out == reported_) return std::nullopt;
   bool landmark = force || (has_range_ && (out == lo_ || out == hi_)) || (p_.centre && out == *p_.centre);

@@ -100,13 +100,16 @@ class AxisInput {
   const AxisParams& params() const { return p_; }
 
  private:
-  std::optional<double> report(bool force);  // force: bypass min_change
+  [[gnu::always_inline]] std::optional<double> report(bool force);  // force: bypass min_change (inlined: per sample)
   double deadzones(double v) const;
   double apply_curve(double v) const;
 
   AxisParams p_;
   double lo_ = 0, hi_ = 0;  // calibrated range (meaningful when has_range_)
   bool has_range_ = false;
+  // Nothing after calibrate changes a value (no invert, no deadzone, a linear curve): the
+  // common lever's whole shaping is its table, and shape() skips the rest (issue 28).
+  bool calibrate_only_ = false;
   double epsilon_ = 1e-6;
   double raw_ = 0, target_ = 0, output_ = 0, reported_ = 0;
   double last_t_ = 0;

@@ -30,6 +30,21 @@ class InputRoles {
   bool held_ = false;
 };
 
+// Inline: once per sample (issue 28).
+inline InputRoles::Step InputRoles::on_sample(std::uint32_t role, double value) {
+  Step s;
+  if (role < seen_.size() && !held_ && !seen_[role]) {
+    seen_[role] = 1;
+    s.completes = --unseen_ == 0;
+  }
+  s.press = value != 0;
+  if (role < pressed_.size()) {
+    s.edge = s.press && !pressed_[role];
+    pressed_[role] = s.press;
+  }
+  return s;
+}
+
 // A toggle that follows the sim (a click in the 3-D cockpit flips the same dataref) has no
 // position of its own: only a press changes it. Its other reports (the idle value at start, a
 // release) must not overwrite the sim's state.

@@ -46,7 +46,9 @@
 // timer while settling(); advance() returns the device value to write when it changed.
 // Time t is monotonic seconds; a t earlier than the last is taken as no time passed.
 // Non-finite targets are ignored (counted). No allocation after construction.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -137,5 +139,89 @@ class OutputChain {
   std::uint64_t clamps_ = 0;
   std::uint64_t rejected_ = 0;
 };
+
+// Inline: the per-sample steps (a target, a move, a device value) are on every output's write
+// (issue 28: a call less each on the path).
+
+inline double OutputChain::park_target() const { return p_.park && rest_ == Rest::parked ? *p_.park : hold_; }
+
+inline double OutputChain::goal() const {
+  if (rest_ != Rest::tracking) return park_target();
+  return has_target_ ? target_ : position_;
+}
+
+
+inline double OutputChain::to_device(double from_units) {
+  double d = p_.calibrate.eval(from_units);
+  last_clamped_ = false;
+  if (p_.limits) {
+    const double c = std::clamp(d, (*p_.limits)[0], (*p_.limits)[1]);
+    last_clamped_ = c != d;
+    d = c;
+  }
+  return d;
+}
+
+inline void OutputChain::move_to(double t) {
+  double dt = 0;
+  if (std::isfinite(t)) {
+    if (time_known_) dt = std::max(0.0, t - last_t_);
+    last_t_ = time_known_ ? std::max(last_t_, t) : t;
+    time_known_ = true;
+  }
+  if (!known_) return;
+  if (excess_ != 0) {
+    // First the way the table cannot express, at the device rate; what is left of dt moves
+    // the position (so the device never moves faster than max_device_rate()).
+    const double step = *device_rate_ * dt;
+    if (std::fabs(excess_) > step) {
+      excess_ -= std::copysign(step, excess_);
+      return;
+    }
+    dt -= std::fabs(excess_) / *device_rate_;
+    excess_ = 0;
+  }
+  const double g = goal();
+  if (p_.slew <= 0) {
+    position_ = g;
+    return;
+  }
+  const double max_step = p_.slew * dt;
+  const double d = g - position_;
+  if (std::fabs(d) <= max_step) position_ = g;
+  else position_ += d > 0 ? max_step : -max_step;
+}
+
+inline void OutputChain::set_target(double v, double t) {
+  if (!std::isfinite(v)) {
+    ++rejected_;
+    return;
+  }
+  move_to(t);  // the slew so far ran toward the old target
+  // The deadband keeps a tracking needle still; a resting one only records where to go.
+  if (rest_ == Rest::tracking && has_target_ && std::fabs(v - target_) < p_.deadband) return;
+  target_ = v;
+  has_target_ = true;
+  if (!known_ && rest_ == Rest::tracking) {
+    // Nothing to slew from: the first target is where the device goes.
+    position_ = v;
+    known_ = true;
+  }
+}
+
+
+inline bool OutputChain::settling() const { return known_ && (position_ != goal() || excess_ != 0); }
+
+
+inline std::optional<double> OutputChain::advance(double t) {
+  move_to(t);
+  if (!known_) return std::nullopt;
+  device_ = to_device(position_) + excess_;
+  if (ever_written_ && device_ == written_) return std::nullopt;
+  if (last_clamped_) ++clamps_;
+  ever_written_ = true;
+  written_ = device_;
+  return device_;
+}
 
 }  // namespace pb

@@ -33,18 +33,6 @@ std::optional<PiecewiseLinear> PiecewiseLinear::make(std::vector<Point> points, 
   return PiecewiseLinear(std::move(points));
 }
 
-double PiecewiseLinear::eval(double x) const {
-  if (points_.empty()) return x;
-  if (!(x > points_.front().x)) return points_.front().y;  // also NaN -> first point: clamped
-  if (x >= points_.back().x) return points_.back().y;
-  // First point with p.x > x; x lies in [prev.x, p.x).
-  auto it = std::upper_bound(points_.begin(), points_.end(), x, [](double v, const Point& p) { return v < p.x; });
-  const Point& b = *it;
-  const Point& a = *(it - 1);
-  double f = (x - a.x) / (b.x - a.x);
-  return a.y + f * (b.y - a.y);
-}
-
 double PiecewiseLinear::x_min() const { return points_.empty() ? -kInf : points_.front().x; }
 double PiecewiseLinear::x_max() const { return points_.empty() ? kInf : points_.back().x; }
 

@@ -16,7 +16,8 @@
 // 2 points, the table from y back to x (used to know where a device is in `from` units when
 // it reports its position in device units). The identity inverts to the identity.
 //
-// eval() is a binary search and a lerp: no allocation.
+// eval() is a search (a scan up to 8 points, binary beyond) and a lerp: no allocation.
+#include <algorithm>
 #include <optional>
 #include <span>
 #include <string>
@@ -61,5 +62,24 @@ class PiecewiseLinear {
   explicit PiecewiseLinear(std::vector<Point> points) : points_(std::move(points)) {}
   std::vector<Point> points_;  // empty = identity
 };
+
+// Inline: every sample and every output write goes through a table (issue 28).
+inline double PiecewiseLinear::eval(double x) const {
+  if (points_.empty()) return x;
+  if (!(x > points_.front().x)) return points_.front().y;  // also NaN -> first point: clamped
+  if (x >= points_.back().x) return points_.back().y;
+  // The first point with p.x > x; x lies in [prev.x, p.x). Calibration tables are short (two
+  // points, most of them): a scan costs fewer instructions there than a binary search.
+  const Point* first = points_.data();
+  const Point* b = first + 1;
+  if (points_.size() <= 8) {
+    while (!(x < b->x)) ++b;  // the last point's x > x (checked above): the scan stops there
+  } else {
+    b = &*std::upper_bound(points_.begin(), points_.end(), x, [](double v, const Point& p) { return v < p.x; });
+  }
+  const Point& a = *(b - 1);
+  double f = (x - a.x) / (b->x - a.x);
+  return a.y + f * (b->y - a.y);
+}
 
 }  // namespace pb

@@ -105,12 +105,18 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
   std::uint32_t* stamp = seed_epoch_.data();
   const std::uint32_t epoch = epoch_;
   std::size_t n_seeds = 0;
-  for (DatarefId id : changed)
-    for (BlockIndex b : blocks_reading(id))
-      if (stamp[b] != epoch) {
+  // blocks_reading(), by hand: one call less per changed dataref (issue 28).
+  const std::uint32_t* reader_begin = t.reader_begin.data();
+  const BlockIndex* readers = t.readers.data();
+  const std::size_t n_ids = t.reader_begin.empty() ? 0 : t.reader_begin.size() - 1;
+  for (DatarefId id : changed) {
+    if (id >= n_ids) continue;
+    for (std::uint32_t r = reader_begin[id]; r < reader_begin[id + 1]; ++r)
+      if (const BlockIndex b = readers[r]; stamp[b] != epoch) {
         stamp[b] = epoch;
         seeds[n_seeds++] = b;
       }
+  }
   // Often in order already: a sim packet's or an input batch's datarefs come in the order they
   // were subscribed or bound, which is often the file's order of the blocks that read them. The
   // check is one pass; the sort it saves was a fifth of this function in a 2,000-dataref X-Plane

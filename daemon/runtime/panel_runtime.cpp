@@ -88,11 +88,18 @@ void PanelRuntime::start() {
 }
 
 void PanelRuntime::on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when) {
-  if (ch >= d.routes.size()) return;
-  d.set_raw(ch, value);
+  on_sample_at(d, ch, value, seconds_since_epoch(when));
+}
+
+double PanelRuntime::seconds_since_epoch(drivers::Clock::time_point when) const {
   // The device's own time stamp: filters see when the value was measured, and the hot path
   // reads no clock.
-  const double t = std::chrono::duration<double>(when - options_.epoch).count();
+  return std::chrono::duration<double>(when - options_.epoch).count();
+}
+
+void PanelRuntime::on_sample_at(Device& d, drivers::ChannelId ch, double value, double t) {
+  if (ch >= d.routes.size()) return;
+  d.set_raw(ch, value);
   for (const auto& route : d.routes[ch]) {
     Input& in = *inputs_[route.input];
     in.raw = value;
@@ -129,10 +136,11 @@ void PanelRuntime::on_samples(Device& d, std::span<const drivers::Sample> batch,
   // (an axis's value is its latest; a switch or an encoder needs every edge).
   for (std::uint32_t i = 0; i < batch.size(); ++i)
     if (batch[i].channel < d.last_in_batch.size()) d.last_in_batch[batch[i].channel] = i;
+  const double t = seconds_since_epoch(when);  // one time stamp, the batch's
   for (std::uint32_t i = 0; i < batch.size(); ++i) {
     const auto ch = batch[i].channel;
     if (ch < d.foldable.size() && d.foldable[ch] && d.last_in_batch[ch] != i) continue;
-    on_sample(d, ch, batch[i].value, when);
+    on_sample_at(d, ch, batch[i].value, t);
   }
 }
 
@@ -206,7 +214,8 @@ void PanelRuntime::publish(Input& in, double value) {
   // What the panel holds itself is measured by every change of it.
   if (in.held) measured(in);
   if (!bus_.set(in.dataref, value)) return;
-  if (fresh_.fresh(in.dataref)) send_to_sim(in);  // a value nobody measured is never sent
+  // A value nobody measured is never sent (and with no link and no share there is nobody to send to).
+  if ((link_ || share_) && fresh_.fresh(in.dataref)) send_to_sim(in);
   schedule_propagate();
 }
 
@@ -347,17 +356,7 @@ void PanelRuntime::on_sim_texts_outage() {
       if (is_text(id)) outage_of(id);
 }
 
-void PanelRuntime::touch(std::uint32_t o) {
-  if (touched_flag_[o]) return;
-  touched_flag_[o] = 1;
-  touched_.push_back(o);
-}
-
-void PanelRuntime::schedule_propagate() {
-  if (batch_depth_ > 0) {
-    propagate_wanted_ = true;  // the batch's end propagates
-    return;
-  }
+void PanelRuntime::post_propagate() {
   if (propagate_posted_ || !started_) return;
   propagate_posted_ = true;
   boost::asio::post(*loop_, [this, alive = alive_] {

@@ -248,6 +248,8 @@ class PanelRuntime {
   struct Builder;  // build(), by what it builds (runtime_build.cpp)
   PanelRuntime();
   void on_sample(Device& d, drivers::ChannelId ch, double value, drivers::Clock::time_point when);
+  void on_sample_at(Device& d, drivers::ChannelId ch, double value, double t);  // t: seconds since the epoch
+  double seconds_since_epoch(drivers::Clock::time_point when) const;
   void on_samples(Device& d, std::span<const drivers::Sample> batch, drivers::Clock::time_point when);
   // While a batch is applied, propagation waits for its end; then it runs once, at once.
   struct Batch {
@@ -269,8 +271,10 @@ class PanelRuntime {
   void follow_sim(Input& in, double value);
   void send_to_sim(Input& in);
   void wire_freshness();          // build(): sources, and which outputs read which dataref
-  void touch(std::uint32_t output);
-  void schedule_propagate();
+  // Once per sample or per output on the fast path: inlined where they are called (issue 28).
+  [[gnu::always_inline]] void touch(std::uint32_t output);
+  [[gnu::always_inline]] void schedule_propagate();
+  void post_propagate();  // schedule_propagate() outside a batch
   void propagate();
   void update_output(Output& out, double t);
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
@@ -352,5 +356,19 @@ class PanelRuntime {
   std::vector<FreshnessTable::SourceId> take_sources_;  // per take: a source of its own
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
 };
+
+inline void PanelRuntime::touch(std::uint32_t o) {
+  if (touched_flag_[o]) return;
+  touched_flag_[o] = 1;
+  touched_.push_back(o);
+}
+
+inline void PanelRuntime::schedule_propagate() {
+  if (batch_depth_ > 0) {
+    propagate_wanted_ = true;  // the batch's end propagates
+    return;
+  }
+  post_propagate();
+}
 
 }  // namespace pb::daemon

@@ -13,7 +13,7 @@
 //         interface: 0         # USB interface number
 //         path: /dev/hidraw3   # one node (unstable across replugs: prefer ids)
 //       reconnect_ms: [250, 5000]   # first and longest retry delay while offline
-//       read_every_ms: 10           # a streaming device read at most every 10 ms (default 0)
+//       read_every_ms: 8            # a streaming device read at most every 8 ms (the default; 0: each report at once)
 //
 // When several devices match, the first by hidraw path is used.
 #include <chrono>
@@ -43,7 +43,7 @@ std::string describe(const HidMatch& m);
 struct HidSettings {
   HidMatch match;
   config::Reconnect reconnect{std::chrono::milliseconds(250), std::chrono::milliseconds(5000)};
-  std::chrono::milliseconds read_every{0};  // 0: each report as it comes
+  std::chrono::milliseconds read_every{0};  // 0: each report as it comes (the YAML default: config::kReadEveryDefault)
 };
 
 // The keys of a `driver: hid` device (config/section_keys.hpp).

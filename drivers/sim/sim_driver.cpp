@@ -183,19 +183,19 @@ void SimDriver::come_back(double t) {
   }
 }
 
-void SimDriver::deliver(ChannelId id, double value, drivers::Clock::time_point when) {
+inline void SimDriver::deliver(ChannelId id, double value, double t) {
   ++counters_.samples_in;
   if (batching_) {  // a tick or an injected batch: delivered together at its end
     batch_.push_back({id, value});
-    batch_time_ = when;
+    batch_t_ = t;  // converted once, at the batch's end
     return;
   }
-  events_->on_sample(id, value, when);
+  events_->on_sample(id, value, at(t));
 }
 
 void SimDriver::deliver_batch() {
   batching_ = false;
-  if (!batch_.empty()) events_->on_samples(batch_, batch_time_);
+  if (!batch_.empty()) events_->on_samples(batch_, at(batch_t_));
   batch_.clear();
 }
 
@@ -211,7 +211,7 @@ void SimDriver::emit(Input& in, double value, double t) {
     if (in.sent && value == in.last) return;
     in.last = value;
     in.sent = true;
-    deliver(id, value, at(t));
+    deliver(id, value, t);
     return;
   }
   if (const FaultSpec* f = nullptr; in_fault(FaultKind::stuck, in.name, t, &f)) {
@@ -229,11 +229,11 @@ void SimDriver::emit(Input& in, double value, double t) {
     auto delayed = std::make_shared<boost::asio::steady_timer>(*loop_, std::chrono::duration_cast<drivers::Clock::duration>(
                                                                             std::chrono::duration<double>(f->amount)));
     delayed->async_wait([this, id, value, delayed, alive = alive_](const boost::system::error_code& ec) {
-      if (!ec && *alive && state_ == DeviceState::online) deliver(id, value, drivers::Clock::now());
+      if (!ec && *alive && state_ == DeviceState::online) deliver(id, value, now());
     });
     return;
   }
-  deliver(id, value, at(t));
+  deliver(id, value, t);
 }
 
 void SimDriver::tick() {

@@ -93,7 +93,7 @@ class SimDriver final : public drivers::Driver {
   std::optional<double> next_due(double t) const;  // the next moment after t anything changes
   void arm();
   void emit(Input& in, double value, double t);
-  void deliver(drivers::ChannelId id, double value, drivers::Clock::time_point when);
+  [[gnu::always_inline]] void deliver(drivers::ChannelId id, double value, double t);  // t: seconds since the epoch; per sample: inlined
   void deliver_batch();  // what deliver() collected while batching_
   drivers::Clock::time_point at(double t) const;  // run time -> clock time
   bool in_fault(FaultKind kind, const std::string& channel, double t, const FaultSpec** which = nullptr) const;
@@ -118,7 +118,7 @@ class SimDriver final : public drivers::Driver {
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);
   bool batching_ = false;
   std::vector<drivers::Sample> batch_;  // reserved for every input at start(): no allocation
-  drivers::Clock::time_point batch_time_{};
+  double batch_t_ = 0;  // the batch's time (seconds since the epoch)
   ReadPacer pacer_{0};      // read_every_ms (the HID key's twin)
   bool sampled_ = false;    // sample() has run: catching up starts from last_sample_
   double last_sample_ = 0;

@@ -1,5 +1,6 @@
 #include "drivers/sim/sim_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -71,6 +72,14 @@ std::optional<double> next_change(const GeneratorSpec& g, double t, double devic
     return std::nullopt;
   }
   if (g.kind == GeneratorKind::ramp && !g.repeat && g.period > 0 && t >= g.period) return std::nullopt;
+  // A square wave changes only at its edges: a switch flipped every few seconds wakes the loop
+  // then, as a real GPIO line's edge does, not at the device rate (issue 28: two such devices
+  // were 200 of a home cockpit's wake-ups a second). A microsecond after the edge, so the
+  // value computed there is the new one whatever the rounding of t / period.
+  if (g.kind == GeneratorKind::square && g.period > 0) {
+    const double half_cycles = std::floor(2 * (t / g.period + g.phase)) + 1;
+    return std::max((half_cycles / 2 - g.phase) * g.period, t) + 1e-6;
+  }
   const double rate = g.rate_hz > 0 ? g.rate_hz : device_rate_hz;
   return t + 1.0 / rate;
 }

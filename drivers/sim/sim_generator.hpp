@@ -10,7 +10,8 @@ double generate(const GeneratorSpec& g, double t);
 // A generator whose value never changes needs no timer: the loop stays idle (CPU ~0).
 bool is_static(const GeneratorSpec& g);
 // When the value may next change after t: nullopt if never (no timer needed), the next step
-// time for steps, one sample period later for the continuous kinds.
+// time for steps, just after the next edge for a square wave, one sample period later for the
+// continuous kinds.
 std::optional<double> next_change(const GeneratorSpec& g, double t, double device_rate_hz);
 // Deterministic noise in [-1, 1] for (seed, n): the same run gives the same numbers.
 double unit_noise(unsigned seed, unsigned long long n);

@@ -42,7 +42,7 @@ struct SimSettings {
   std::map<std::string, GeneratorSpec> inputs;  // input channels (declared)
   std::vector<std::string> outputs;             // declared outputs; empty: any name is accepted
   double rate_hz = 100;                         // generator sample rate
-  std::chrono::milliseconds read_every{0};      // read_every_ms, as a HID device's; 0: each sample at once
+  std::chrono::milliseconds read_every{0};      // read_every_ms, as a HID device's; 0: each sample at once (YAML default: config::kReadEveryDefault)
   std::optional<std::string> replay;            // JSON lines {"t":S,"channel":C,"value":V}
   std::optional<std::string> record;            // JSON lines of output writes
   std::vector<FaultSpec> faults;

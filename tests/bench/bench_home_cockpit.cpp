@@ -16,9 +16,10 @@
 // nothing, as the HID driver does. Measured: the loop thread's CPU (CLOCK_THREAD_CPUTIME_ID) over the run, as % of one core,
 // and what it handled. Release build:
 //   cmake -S . -B build-rel -G Ninja -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel --target bench_home_cockpit
-//   build-rel/bin/bench_home_cockpit [seconds=20] [read_every_ms=0]
+//   build-rel/bin/bench_home_cockpit [seconds=20] [read_every_ms]
 // read_every_ms: the quadrant's key of that name (its reports drained every N ms, as a HID
-// device so set is): the quadrant's reads per second are printed beside the CPU.
+// device so set is; absent: the key's default, 8): the quadrant's reads per second are printed
+// beside the CPU.
 // Goal: <= 0.3 % of one core.
 #include <pthread.h>
 #include <time.h>
@@ -56,7 +57,8 @@ std::string panel_yaml(std::uint16_t port, int read_every_ms) {
                   "sim:\n"
                   "  xplane: { host: 127.0.0.1, port: " + n(port) + ", rate_hz: 30, stale_after: 5 }\n"
                   "devices:\n"
-                  "  quadrant:\n    driver: sim\n    rate_hz: 1000\n    read_every_ms: " + n(read_every_ms) + "\n    channels:\n";
+                  "  quadrant:\n    driver: sim\n    rate_hz: 1000\n" +
+       (read_every_ms >= 0 ? "    read_every_ms: " + n(read_every_ms) + "\n" : std::string()) + "    channels:\n";
   for (int i = 0; i < 4; ++i)
     y += "      axis." + n(i) + ": { generate: sine, period: 20, phase: 0." + n(2 * i) + ", min: 0, max: 1023, rate_hz: 1000, resolution: 1 }\n";
   for (int i = 0; i < 16; ++i) y += "      button." + n(i + 1) + ": { generate: square, period: " + n(3 + i) + " }\n";
@@ -101,7 +103,7 @@ std::string panel_yaml(std::uint16_t port, int read_every_ms) {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
-  const int read_every_ms = argc > 2 ? std::atoi(argv[2]) : 0;
+  const int read_every_ms = argc > 2 ? std::atoi(argv[2]) : -1;  // -1: the key absent, its default
   pb::xplane::testing::FakeOptions fo;
   fo.frame_hz = 30;
   pb::xplane::testing::FakeXPlane sim(fo);
@@ -171,7 +173,8 @@ int main(int argc, char** argv) {
   loop.join();
 
   std::printf("bench_home_cockpit: 40 inputs (4 levers sampled at 1 kHz, 16 buttons, 2 encoders, 16 switches), "
-              "20 outputs, %zu sim datarefs at 30 Hz, quadrant read_every_ms %d, %.1f s\n", datarefs, read_every_ms, wall);
+              "20 outputs, %zu sim datarefs at 30 Hz, quadrant read_every_ms %s, %.1f s\n", datarefs,
+              read_every_ms >= 0 ? std::to_string(read_every_ms).c_str() : "default", wall);
   std::printf("| measure | value | goal |\n|---|---|---|\n");
   std::printf("| input samples delivered | %.0f /s | |\n", static_cast<double>(s1 - s0) / wall);
   std::printf("| sim values received | %.0f /s | |\n", static_cast<double>(v1 - v0) / wall);

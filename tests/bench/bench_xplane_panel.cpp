@@ -23,6 +23,7 @@
 //
 //   build/bin/bench_xplane_panel [--datarefs 2000] [--rate 60] [--seconds 10] [--fifo 0|1]
 //                                [--changing-every M]
+//   build/bin/bench_xplane_panel --count FRAMES [DATAREFS]   (instruction counts: see count_mode)
 // --changing-every M: only every M-th dataref changes (the others stay 0), as in a real sim's
 // frame, where most datarefs hold still; the default 1 changes all of them every frame.
 // Targets: <= 5 % of one core, p99 <= 200 us.
@@ -194,6 +195,17 @@ Baseline run_bare(int datarefs, double rate, double seconds) {
   return b;
 }
 
+// The generated panel, loaded from a file as the daemon loads one; nothing (and the reason on
+// stderr) when it does not load.
+std::optional<pb::config::PanelConfig> load_bench_panel(int datarefs, std::uint16_t port, double rate, pb::Diagnostics& diags) {
+  const fs::path file = fs::temp_directory_path() / ("pb-bench-panel-" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(file) << panel_yaml(datarefs, port, rate);
+  auto panel = pb::config::load_panel(file.string(), diags);
+  fs::remove(file);
+  if (!panel) std::fprintf(stderr, "%s", diags.format().c_str());
+  return panel;
+}
+
 Result run_once(int datarefs, double rate, double seconds, bool fifo, bool record, int every) {
   Result res;
   pb::xplane::testing::FakeOptions fo;
@@ -203,15 +215,9 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   fo.fifo_priority = fifo ? 10 : 0;
   pb::xplane::testing::FakeXPlane sim(fo);
 
-  const fs::path file = fs::temp_directory_path() / ("pb-bench-panel-" + std::to_string(getpid()) + ".yaml");
-  std::ofstream(file) << panel_yaml(datarefs, sim.port(), rate);
   pb::Diagnostics diags;
-  auto panel = pb::config::load_panel(file.string(), diags);
-  fs::remove(file);
-  if (!panel) {
-    std::fprintf(stderr, "%s", diags.format().c_str());
-    return res;
-  }
+  auto panel = load_bench_panel(datarefs, sim.port(), rate, diags);
+  if (!panel) return res;
   bool invalid = false;
   auto xcfg = pb::xplane::read_xplane_section(*panel, diags, &invalid);
   boost::asio::io_context io;
@@ -326,9 +332,70 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   return res;
 }
 
+// --count FRAMES, for callgrind: no timing, no second thread of the bench's own. Once every
+// dataref is subscribed the bench sends FRAMES frames (every
+// value new in each, packed 183 pairs a packet as X-Plane packs them) from the fake's socket and
+// runs the loop on this thread until each frame is in (the fake's own frames never start). Two runs' difference over the values
+// between them is the instructions per value, start-up and subscription cancelled out:
+//   valgrind --tool=callgrind --toggle-collect='*on_datagram*' bench_xplane_panel --count F
+int count_mode(int datarefs, int frames) {
+  using namespace pb;
+  xplane::testing::FakeXPlane sim;
+  sim.pause_data(true);  // every value the loop sees is one of the counted frames'
+  Diagnostics diags;
+  auto panel = load_bench_panel(datarefs, sim.port(), 60, diags);
+  if (!panel) return 1;
+  bool invalid = false;
+  auto xcfg = xplane::read_xplane_section(*panel, diags, &invalid);
+  boost::asio::io_context io;
+  daemon::PanelRuntime::Options ro;
+  ro.epoch = Clock::now();
+  ro.sim_link = true;
+  auto rt = daemon::PanelRuntime::build(*panel, io, ro, diags);
+  if (!rt || !xcfg) {
+    std::fprintf(stderr, "%s", diags.format().c_str());
+    return 1;
+  }
+  daemon::XPlaneBridge bridge(io, *xcfg);
+  rt->start();
+  if (auto why = bridge.start()) {
+    std::fprintf(stderr, "%s\n", why->c_str());
+    return 1;
+  }
+  bridge.attach(*rt);
+  auto work = boost::asio::make_work_guard(io);
+  const auto give_up = Clock::now() + std::chrono::minutes(5);  // valgrind is slow
+  while (sim.subscriptions().size() < static_cast<std::size_t>(datarefs) && Clock::now() < give_up)
+    io.run_for(std::chrono::milliseconds(50));
+  const auto subs = sim.subscriptions();
+  if (subs.size() != static_cast<std::size_t>(datarefs)) {
+    std::fprintf(stderr, "only %zu of %d subscriptions reached the fake sim\n", subs.size(), datarefs);
+    return 1;
+  }
+  auto values_in = [&] { return bridge.link().counters().values_in; };
+  std::uint64_t expected = values_in();
+  std::vector<xplane::wire::RrefPair> pairs;
+  for (int f = 0; f < frames; ++f) {
+    pairs.clear();
+    for (const auto& [index, sub] : subs) pairs.push_back({index, static_cast<float>(f + 1)});
+    for (std::size_t i = 0; i < pairs.size(); i += 183)
+      sim.send_to_client(xplane::wire::encode_rref_response(
+          std::span(pairs).subspan(i, std::min<std::size_t>(183, pairs.size() - i))));
+    expected += pairs.size();
+    while (values_in() < expected && Clock::now() < give_up) io.run_one_for(std::chrono::milliseconds(200));
+  }
+  std::printf("count mode: %d frames of %d values, %llu values in\n", frames, datarefs,
+              static_cast<unsigned long long>(values_in()));
+  rt->stop();
+  bridge.stop();
+  return values_in() >= expected ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && !std::strcmp(argv[1], "--count"))
+    return count_mode(argc > 3 ? std::atoi(argv[3]) : 2000, argc > 2 ? std::atoi(argv[2]) : 20);
   int datarefs = 2000;
   double rate = 60;
   double seconds = 10;

@@ -34,13 +34,18 @@ TEST(HidSettings, PathAloneIsEnough) {
   EXPECT_EQ(p.settings->reconnect.first.count(), 250);
 }
 
-TEST(HidSettings, ReadEveryMsIsReadAndDefaultsToEachReportAsItComes) {
+// Absent, a streaming device is read every 8 ms (issue 28: an eighth of a 1 kHz device's
+// wake-ups, no report waiting past 10 ms); 0 still reads each report as it comes.
+TEST(HidSettings, ReadEveryMsIsReadAndDefaultsToEightMs) {
   auto p = parse("match: { vid: 0x068e }\nread_every_ms: 10\n");
   ASSERT_TRUE(p.settings) << p.messages;
   EXPECT_EQ(p.settings->read_every.count(), 10);
   auto d = parse("match: { vid: 0x068e }\n");
   ASSERT_TRUE(d.settings) << d.messages;
-  EXPECT_EQ(d.settings->read_every.count(), 0);
+  EXPECT_EQ(d.settings->read_every.count(), 8);
+  auto z = parse("match: { vid: 0x068e }\nread_every_ms: 0\n");
+  ASSERT_TRUE(z.settings) << z.messages;
+  EXPECT_EQ(z.settings->read_every.count(), 0);
 }
 
 // Past 50 ms a 1 kHz device overflows hidraw's 63 kept reports: refused, at its line and

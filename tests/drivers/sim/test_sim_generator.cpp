@@ -1,6 +1,8 @@
 // The sim device's generators: pure functions of time.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "drivers/sim/sim_generator.hpp"
 
 namespace pb::sim {
@@ -31,6 +33,30 @@ TEST(SimGenerator, SquareIsMinThenMax) {
   EXPECT_EQ(generate(g, 1.99), 0);
   EXPECT_EQ(generate(g, 2), 10);
   EXPECT_EQ(generate(g, 4.5), 0);
+}
+
+// A square wave wakes the loop only at its edges (as a GPIO line's edge would), just after each,
+// so the value there is already the new one; following next_change from the start visits every
+// edge once and sees the value flip at each (with a phase too, and many periods in, where
+// t / period rounds).
+TEST(SimGenerator, SquareWakesJustAfterEachEdgeAndNowhereElse) {
+  for (const double phase : {0.0, 0.3}) {
+    auto g = gen(GeneratorKind::square);  // period 4: an edge every 2 s
+    g.phase = phase;
+    double t = 0;
+    double value = generate(g, t);
+    for (int edge = 0; edge < 2000; ++edge) {
+      const auto next = next_change(g, t, 1000);
+      ASSERT_TRUE(next.has_value());
+      const double expected_edge = (std::floor(2 * (t / 4 + phase)) + 1) / 2;  // in cycles
+      EXPECT_NEAR(*next, (expected_edge - phase) * 4, 2e-6) << "edge " << edge << ", phase " << phase;
+      EXPECT_GT(*next, t);
+      EXPECT_NE(generate(g, *next), value) << "the value flips at edge " << edge << ", phase " << phase;
+      EXPECT_EQ(generate(g, *next - 2e-6), value) << "and not before it";
+      value = generate(g, *next);
+      t = *next;
+    }
+  }
 }
 
 TEST(SimGenerator, RampRepeatsOrHolds) {

@@ -80,8 +80,11 @@ TEST(XPlanePanelHost, SimValueLandsOnTheBusAndTheGaugeIsWrittenCalibrated) {
   HostThread host(w.write("p.yaml", panel_yaml(sim.port())));
   ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == kSimDatarefs; })) << diagnose(host, sim);
   ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return rt.status().sim_live; }); })) << diagnose(host, sim);
-  ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(120); }); }))
-      << diagnose(host, sim);
+  // Both: the two subscriptions may reach the fake in different frames, so their first values
+  // may come in different packets.
+  ASSERT_TRUE(wait_until([&] {
+    return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(120) && gauge(rt, "servo.rpm") == rpm_us(1750); });
+  })) << diagnose(host, sim);
   EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kAirspeed); }), 120.0);
   EXPECT_EQ(host.on_loop([](auto& rt) { return bus_value(rt, kRpm); }), 1750.0);
   EXPECT_EQ(host.on_loop([](auto& rt) { return gauge(rt, "servo.rpm"); }), rpm_us(1750));
