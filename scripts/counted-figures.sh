@@ -9,8 +9,8 @@
 #     bridge, bus, evaluation, output chain, device write), the difference over the 20,000 values;
 #   - a table of where they go, stage by stage (each stage counted the same way on its own);
 #   - loop wake-ups a second of the home cockpit (bench_home_cockpit's panel, default settings):
-#     epoll_wait calls of its busiest thread (the loop) under `strace -f`, over that thread's
-#     first to last call.
+#     epoll_wait calls of its loop thread under `strace -f`, inside the bench's measuring
+#     window (it prints the thread and the window).
 # The bench programs print their times themselves; those swing with the machine, these do not.
 #
 #   bash scripts/counted-figures.sh [BUILD_DIR]    (default build-rel; any build type counts,
@@ -61,10 +61,18 @@ per_sample=$(sample '*inject*')
 per_value=$(value '*on_datagram*')
 
 strace -f -tt -e trace=epoll_wait -o "$tmp/strace" "$build/bin/bench_home_cockpit" 5 >"$tmp/home" 2>&1
-wakeups=$(awk '{ n[$1]++; t = $2; split(t, h, ":"); s = h[1] * 3600 + h[2] * 60 + h[3];
-                 if (!($1 in first)) first[$1] = s; last[$1] = s }
-               END { best = 0; for (p in n) if (n[p] > best) { best = n[p]; span = last[p] - first[p] }
-                     if (span > 0) printf "%.0f", best / span; else print 0 }' "$tmp/strace")
+# The loop thread's epoll_wait calls inside the bench's measuring window (it prints both: the
+# fake X-Plane in the same process has a loop of its own that wakes as often).
+window=$(sed -n 's/^strace window: loop thread \([0-9]*\) from \([0-9:.]*\) to \([0-9:.]*\)$/\1 \2 \3/p' "$tmp/home")
+[ -n "$window" ] || { echo "counted-figures: bench_home_cockpit printed no strace window:" >&2; tail -5 "$tmp/home" >&2; exit 1; }
+wakeups=$(echo "$window" | awk -v f="$tmp/strace" '
+  function secs(t,  h) { split(t, h, ":"); return h[1] * 3600 + h[2] * 60 + h[3] }
+  { tid = $1; from = secs($2); to = secs($3)
+    while ((getline line < f) > 0) {
+      split(line, w, " ")
+      if (w[1] == tid && line ~ /epoll_wait\(/ && line !~ /resumed>/) { s = secs(w[2]); if (s >= from && s <= to) n++ }
+    }
+    if (to > from) printf "%.0f", n / (to - from); else print 0 }')
 cpu=$(sed -n 's/^| loop thread CPU | \([0-9.]*\) %.*/\1/p' "$tmp/home")
 
 echo "The fast path, counted ($build, $(date -u +%F))"

@@ -22,6 +22,8 @@
 // beside the CPU.
 // Goal: <= 0.3 % of one core.
 #include <pthread.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <time.h>
 
 #include <boost/asio/executor_work_guard.hpp>
@@ -34,6 +36,7 @@
 #include <future>
 #include <string>
 #include <thread>
+#include <atomic>
 
 #include "daemon/runtime/panel_runtime.hpp"
 #include "daemon/host/xplane_bridge.hpp"
@@ -99,6 +102,17 @@ std::string panel_yaml(std::uint16_t port, int read_every_ms) {
   return y;
 }
 
+// Now as HH:MM:SS.uuuuuu of the local time, as `strace -tt` prints it.
+std::string wall_clock_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  tm local{};
+  localtime_r(&ts.tv_sec, &local);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02d:%02d:%02d.%06ld", local.tm_hour, local.tm_min, local.tm_sec, ts.tv_nsec / 1000);
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,7 +148,11 @@ int main(int argc, char** argv) {
   bridge.attach(*rt);
   rt->start();
   auto work = boost::asio::make_work_guard(io);
-  std::thread loop([&] { io.run(); });
+  std::atomic<long> loop_tid{0};
+  std::thread loop([&] {
+    loop_tid = syscall(SYS_gettid);
+    io.run();
+  });
   auto on_loop = [&](auto f) {
     std::promise<decltype(f())> p;
     boost::asio::post(io, [&] { p.set_value(f()); });
@@ -155,6 +173,7 @@ int main(int argc, char** argv) {
   const auto [s0, w0, v0, r0] = on_loop(counters);
   const double cpu0 = thread_cpu_seconds(loop.native_handle());
   const auto t0 = Clock::now();
+  const std::string from = wall_clock_now();
   // In flight: the needles' values move (X-Plane sends them at 30 Hz whether they move or not).
   for (auto t = t0; t < t0 + std::chrono::duration<double>(seconds); t = Clock::now()) {
     const double at = std::chrono::duration<double>(t - t0).count();
@@ -163,6 +182,7 @@ int main(int argc, char** argv) {
   }
   const double cpu = thread_cpu_seconds(loop.native_handle()) - cpu0;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::string to = wall_clock_now();
   const auto [s1, w1, v1, r1] = on_loop(counters);
   on_loop([&] {
     rt->stop();
@@ -181,5 +201,8 @@ int main(int argc, char** argv) {
   std::printf("| output writes | %.0f /s | |\n", static_cast<double>(w1 - w0) / wall);
   std::printf("| quadrant reads (loop wake-ups) | %.0f /s | |\n", static_cast<double>(r1 - r0) / wall);
   std::printf("| loop thread CPU | %.3f %% of one core | <= 0.3 %% |\n", 100.0 * cpu / wall);
+  // For scripts/counted-figures.sh: which thread is the loop and when the window was, in the
+  // form `strace -tt` stamps its lines (the fake X-Plane's thread wakes as often as the loop).
+  std::printf("strace window: loop thread %ld from %s to %s\n", loop_tid.load(), from.c_str(), to.c_str());
   return 0;
 }
