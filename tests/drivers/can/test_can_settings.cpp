@@ -8,13 +8,11 @@
 namespace pb::can {
 namespace {
 
-using Parsed = test::ParsedSettings<CanSettings>;
-Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.ped", parse_can_settings); }
+const test::SettingsFamily family{"devices.ped", parse_can_settings};
 
-bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
 
 TEST(CanSettings, FullEntry) {
-  auto p = parse(
+  const auto s = family.accept(
       "driver: can\ninterface: vcan0\nfd: false\nreconnect: { first_ms: 100, max_ms: 2000 }\n"
       "signals:\n"
       "  - { name: flaps, id: 0x120, start_bit: 0, length: 12, scale: 0.1, min: 0, max: 40, timeout: 0.5 }\n"
@@ -22,8 +20,6 @@ TEST(CanSettings, FullEntry) {
       "  - { name: qnh, id: 0x18FF0010, extended: true, mask: 0x1FFFFF00, start_bit: 15, length: 16,\n"
       "      byte_order: motorola, signed: true, offset: 900, dlc: 4, direction: output, period: 1 }\n"
       "canaerospace: { node_id: 10, from_node: 3, timeout: 1.5, period: 0.1 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& s = *p.settings;
   EXPECT_EQ(s.interface, "vcan0");
   EXPECT_FALSE(s.fd);
   EXPECT_EQ(s.reconnect.first.count(), 100);
@@ -48,89 +44,71 @@ TEST(CanSettings, FullEntry) {
   EXPECT_FALSE(find_signal(s, "nope"));
 }
 
-TEST(CanSettings, InterfaceIsRequired) {
-  auto p = parse("driver: can\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "missing required key 'interface'")) << p.messages;
-}
-
-TEST(CanSettings, OverlapIsReportedAtTheLaterSignal) {
-  auto p = parse(
-      "interface: can0\n"
-      "signals:\n"
-      "  - { name: a, id: 0x100, start_bit: 0, length: 12 }\n"
-      "  - { name: b, id: 0x100, start_bit: 8, length: 8 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:4:5: error: devices.ped.signals[1]: signal 'b' overlaps signal 'a' at bit 11")) << p.messages;
-}
-
-TEST(CanSettings, BitsPastTheFrame) {
-  auto p = parse(
-      "interface: can0\n"
-      "signals:\n"
-      "  - { name: a, id: 0x100, dlc: 2, start_bit: 7, length: 16, byte_order: motorola }\n"
-      "  - { name: b, id: 0x101, dlc: 2, start_bit: 12, length: 8 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:4:5: error: devices.ped.signals[1]: signal 'b' (start bit 12, length 8) runs past the frame's 2 bytes (bits 0..15)"))
-      << p.messages;
-  EXPECT_FALSE(has(p, "signal 'a'")) << p.messages;
-}
-
 TEST(CanSettings, StandardIdRangeAndFdLengths) {
-  auto p = parse("interface: can0\nsignals: [{ name: a, id: 0x800, start_bit: 0, length: 8 }]\n");
+  auto p = family.parse("interface: can0\nsignals: [{ name: a, id: 0x800, start_bit: 0, length: 8 }]\n");
   EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "devices.ped.signals[0].id")) << p.messages;
-  p = parse("interface: can0\nsignals: [{ name: a, id: 0x10, dlc: 64, start_bit: 500, length: 8 }]\n");
-  EXPECT_TRUE(has(p, "64 needs fd: true")) << p.messages;
-  p = parse("interface: can0\nfd: true\nsignals: [{ name: a, id: 0x10, dlc: 64, start_bit: 500, length: 8 }]\n");
+  EXPECT_TRUE(test::has_message(p, "devices.ped.signals[0].id")) << p.messages;
+  p = family.parse("interface: can0\nsignals: [{ name: a, id: 0x10, dlc: 64, start_bit: 500, length: 8 }]\n");
+  EXPECT_TRUE(test::has_message(p, "64 needs fd: true")) << p.messages;
+  p = family.parse("interface: can0\nfd: true\nsignals: [{ name: a, id: 0x10, dlc: 64, start_bit: 500, length: 8 }]\n");
   EXPECT_TRUE(p.settings) << p.messages;
 }
 
-TEST(CanSettings, OneLengthPerFrameAndUniqueNames) {
-  auto p = parse(
-      "interface: can0\n"
-      "signals:\n"
-      "  - { name: a, id: 0x100, dlc: 8, start_bit: 0, length: 8 }\n"
-      "  - { name: a, id: 0x100, dlc: 4, start_bit: 8, length: 8 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "dlc 4 differs from the 8 given by signal 'a'")) << p.messages;
-  EXPECT_TRUE(has(p, "signal name 'a' is already used")) << p.messages;
-}
-
 TEST(CanSettings, TimeoutOnlyOnInputsPeriodOnlyOnOutputs) {
-  auto p = parse("interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, length: 8, direction: output, timeout: 1 }]\n");
-  EXPECT_TRUE(has(p, "only input signals go stale")) << p.messages;
-  p = parse("interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, length: 8, period: 1 }]\n");
-  EXPECT_TRUE(has(p, "only output signals are sent")) << p.messages;
-}
-
-TEST(CanSettings, UnknownKeysAndChoicesSuggest) {
-  auto p = parse("interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, lenght: 8, byte_order: big }]\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "length")) << p.messages;
-  EXPECT_TRUE(has(p, "intel")) << p.messages;
-  p = parse("interface: can0\ncanaerospace: { node_id: 300 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "devices.ped.canaerospace.node_id")) << p.messages;
-}
-
-TEST(CanSettings, ProfileNamesAreReserved) {
-  auto p = parse("interface: can0\nsignals: [{ name: canaerospace.heading, id: 1, start_bit: 0, length: 8 }]\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "are the CANaerospace profile's channels")) << p.messages;
+  auto p = family.parse("interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, length: 8, direction: output, timeout: 1 }]\n");
+  EXPECT_TRUE(test::has_message(p, "only input signals go stale")) << p.messages;
+  p = family.parse("interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, length: 8, period: 1 }]\n");
+  EXPECT_TRUE(test::has_message(p, "only output signals are sent")) << p.messages;
 }
 
 TEST(CanSettings, MultiplexerPages) {
-  auto p = parse(
+  const auto s = family.accept(
       "interface: can0\n"
       "signals:\n"
       "  - { name: page, id: 0x200, start_bit: 0, length: 8, multiplexer: true }\n"
       "  - { name: x, id: 0x200, start_bit: 8, length: 16, mux: 1 }\n"
       "  - { name: y, id: 0x200, start_bit: 8, length: 16, mux: 2 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_EQ(p.settings->frames.size(), 1u);
-  EXPECT_EQ(p.settings->frames[0].spec.signals[2].mux_value, 2u);
+  EXPECT_EQ(s.frames.size(), 1u);
+  EXPECT_EQ(s.frames[0].spec.signals[2].mux_value, 2u);
 }
+
+// Each entry refused, with the texts its messages must hold.
+const std::vector<test::Refusal> kRefusals = {
+    {.name = "InterfaceIsRequired", .yaml = "driver: can\n", .contains = {"missing required key 'interface'"}},
+    {.name = "OverlapIsReportedAtTheLaterSignal",
+     .yaml = "interface: can0\n"
+             "signals:\n"
+             "  - { name: a, id: 0x100, start_bit: 0, length: 12 }\n"
+             "  - { name: b, id: 0x100, start_bit: 8, length: 8 }\n",
+     .contains = {"panel.yaml:4:5: error: devices.ped.signals[1]: signal 'b' overlaps signal 'a' at bit 11"}},
+    {.name = "BitsPastTheFrame",
+     .yaml = "interface: can0\n"
+             "signals:\n"
+             "  - { name: a, id: 0x100, dlc: 2, start_bit: 7, length: 16, byte_order: motorola }\n"
+             "  - { name: b, id: 0x101, dlc: 2, start_bit: 12, length: 8 }\n",
+     .contains = {"panel.yaml:4:5: error: devices.ped.signals[1]: signal 'b' (start bit 12, length 8) runs past the "
+                  "frame's 2 bytes (bits 0..15)"},
+     .lacks = {"signal 'a'"}},
+    {.name = "OneLengthPerFrameAndUniqueNames",
+     .yaml = "interface: can0\n"
+             "signals:\n"
+             "  - { name: a, id: 0x100, dlc: 8, start_bit: 0, length: 8 }\n"
+             "  - { name: a, id: 0x100, dlc: 4, start_bit: 8, length: 8 }\n",
+     .contains = {"dlc 4 differs from the 8 given by signal 'a'", "signal name 'a' is already used"}},
+    {.name = "UnknownKeysAndChoicesSuggest",
+     .yaml = "interface: can0\nsignals: [{ name: a, id: 1, start_bit: 0, lenght: 8, byte_order: big }]\n",
+     .contains = {"length", "intel"}},
+    {.name = "CanaerospaceNodeIdRange",
+     .yaml = "interface: can0\ncanaerospace: { node_id: 300 }\n",
+     .contains = {"devices.ped.canaerospace.node_id"}},
+    {.name = "ProfileNamesAreReserved",
+     .yaml = "interface: can0\nsignals: [{ name: canaerospace.heading, id: 1, start_bit: 0, length: 8 }]\n",
+     .contains = {"are the CANaerospace profile's channels"}},
+};
+
+class CanRefuses : public ::testing::TestWithParam<test::Refusal> {};
+TEST_P(CanRefuses, Entry) { family.expect_refused(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(CanSettings, CanRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
 
 }  // namespace
 }  // namespace pb::can

@@ -11,11 +11,10 @@ namespace {
 
 using namespace std::chrono_literals;
 
-using Parsed = test::ParsedSettings<GpioSettings>;
-Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.pi", parse_gpio_settings); }
+const test::SettingsFamily family{"devices.pi", parse_gpio_settings};
 
 TEST(GpioSettings, FullEntry) {
-  auto p = parse(
+  const auto s = family.accept(
       "driver: gpio\n"
       "chip: gpiochip0\n"
       "debounce: 5ms\n"
@@ -29,8 +28,6 @@ TEST(GpioSettings, FullEntry) {
       "outputs:\n"
       "  gear_lamp: { line: 24, active_low: false }\n"
       "  warn: { line: GPIO25, active_low: true, open_drain: true }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& s = *p.settings;
   EXPECT_EQ(s.chip, "gpiochip0");
   EXPECT_EQ(s.debounce, 5000us);
   EXPECT_EQ(s.reconnect.first, 100ms);
@@ -64,99 +61,62 @@ TEST(GpioSettings, FullEntry) {
 }
 
 TEST(GpioSettings, ActiveHighMatrixPullsColumnsDown) {
-  auto p = parse("chip: 0\nmatrix:\n  k: { rows: [1], columns: [2], active_low: false, idle_rows: driven }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_EQ(p.settings->matrices[0].idle_rows, IdleRows::driven);
-  EXPECT_EQ(p.settings->matrices[0].bias, Bias::pull_down);
-  EXPECT_EQ(p.settings->matrices[0].scan_hz, 100);
+  const auto s = family.accept("chip: 0\nmatrix:\n  k: { rows: [1], columns: [2], active_low: false, idle_rows: driven }\n");
+  EXPECT_EQ(s.matrices[0].idle_rows, IdleRows::driven);
+  EXPECT_EQ(s.matrices[0].bias, Bias::pull_down);
+  EXPECT_EQ(s.matrices[0].scan_hz, 100);
 }
 
-TEST(GpioSettings, MissingChip) {
-  auto p = parse("driver: gpio\ninputs: { a: 1 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages, "panel.yaml:1:1: error: devices.pi: missing required key 'chip'\n");
-}
+// Each entry refused, with all its messages to the letter (or the texts they must hold).
+const std::vector<test::Refusal> kRefusals = {
+    {.name = "MissingChip",
+     .yaml = "driver: gpio\ninputs: { a: 1 }\n",
+     .exactly = "panel.yaml:1:1: error: devices.pi: missing required key 'chip'\n"},
+    {.name = "UnknownBiasNamesTheValidOnes",
+     .yaml = "chip: gpiochip0\ninputs:\n  gear: { line: 17, bias: pullup }\n",
+     .exactly = "panel.yaml:3:27: error: devices.pi.inputs.gear.bias: unknown value 'pullup' (did you mean 'pull-up'?); "
+                "valid: as-is, disable, pull-up or pull-down\n"},
+    {.name = "DurationWithoutUnit",
+     .yaml = "chip: gpiochip0\ndebounce: 5\noutputs: { lamp: 3 }\n",
+     .exactly = "panel.yaml:2:11: error: devices.pi.debounce: a duration needs a unit (us, ms or s), e.g. 5ms; got '5'\n"},
+    {.name = "BadLineAtItsListItem",
+     .yaml = "chip: gpiochip0\nmatrix:\n  keys: { rows: [5, -6], columns: [12] }\n",
+     .exactly = "panel.yaml:3:21: error: devices.pi.matrix.keys.rows[1]: expected a line offset 0..65535 or a line name, "
+                "got '-6'\n"},
+    {.name = "LineUsedTwiceNamesTheFirstUse",
+     .yaml = "chip: gpiochip0\ninputs:\n  gear: 17\noutputs:\n  lamp: { line: 17 }\n",
+     .exactly = "panel.yaml:5:9: error: devices.pi.outputs.lamp: line 17 is already used by devices.pi.inputs.gear; a line "
+                "serves one channel\n"},
+    {.name = "ChannelDeclaredTwice",
+     .yaml = "chip: gpiochip0\ninputs:\n  gear: 17\noutputs:\n  gear: 18\n",
+     .exactly = "panel.yaml:5:3: error: devices.pi.outputs.gear: channel 'gear' is already declared by "
+                "devices.pi.inputs.gear\n"},
+    {.name = "MatrixKeyNameCollidesWithAnInput",
+     .yaml = "chip: gpiochip0\ninputs:\n  keys.0.1: 4\nmatrix:\n  keys: { rows: [5], columns: [6, 7] }\n",
+     .contains = {"panel.yaml:5:3: error: devices.pi.matrix.keys: channel 'keys.0.1' is already declared by "
+                  "devices.pi.inputs.keys.0.1"}},
+    {.name = "UnknownKeySuggestsTheClosest",
+     .yaml = "chip: gpiochip0\ninputs:\n  gear: { line: 17, active_lo: true }\n",
+     .contains = {"panel.yaml:3:", "active_low"}},
+    {.name = "ScanRateOutOfRange",
+     .yaml = "chip: gpiochip0\nmatrix:\n  keys: { rows: [5], columns: [6], scan_hz: 0 }\n",
+     .exactly = "panel.yaml:3:45: error: devices.pi.matrix.keys.scan_hz: 0 is out of range; valid: from 1 to 2000\n"},
+    {.name = "MatrixNeedsRowsAndColumns",
+     .yaml = "chip: gpiochip0\nmatrix:\n  keys: { rows: [] }\n",
+     .exactly = "panel.yaml:3:17: error: devices.pi.matrix.keys.rows: expected a list of lines, e.g. [5, 6, 7]\n"
+                "panel.yaml:3:9: error: devices.pi.matrix.keys: missing required key 'columns'\n"},
+    {.name = "ADeviceWithoutLines",
+     .yaml = "chip: gpiochip0\n",
+     .exactly = "panel.yaml:1:7: error: devices.pi: a gpio device declares at least one of inputs:, matrix: or outputs:\n"},
+    {.name = "ChannelNameWithASlash",
+     .yaml = "chip: gpiochip0\ninputs:\n  a/b: 3\n",
+     .exactly = "panel.yaml:3:3: error: devices.pi.inputs.a/b: a channel name is not empty and has no '/' or spaces, got "
+                "'a/b'\n"},
+};
 
-TEST(GpioSettings, UnknownBiasNamesTheValidOnes) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  gear: { line: 17, bias: pullup }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:3:27: error: devices.pi.inputs.gear.bias: unknown value 'pullup' (did you mean 'pull-up'?); valid: "
-            "as-is, disable, pull-up or pull-down\n");
-}
-
-TEST(GpioSettings, DurationWithoutUnit) {
-  auto p = parse("chip: gpiochip0\ndebounce: 5\noutputs: { lamp: 3 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:2:11: error: devices.pi.debounce: a duration needs a unit (us, ms or s), e.g. 5ms; got '5'\n");
-}
-
-TEST(GpioSettings, BadLineAtItsListItem) {
-  auto p = parse("chip: gpiochip0\nmatrix:\n  keys: { rows: [5, -6], columns: [12] }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:3:21: error: devices.pi.matrix.keys.rows[1]: expected a line offset 0..65535 or a line name, got '-6'\n");
-}
-
-TEST(GpioSettings, LineUsedTwiceNamesTheFirstUse) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  gear: 17\noutputs:\n  lamp: { line: 17 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:5:9: error: devices.pi.outputs.lamp: line 17 is already used by devices.pi.inputs.gear; a line serves "
-            "one channel\n");
-}
-
-TEST(GpioSettings, ChannelDeclaredTwice) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  gear: 17\noutputs:\n  gear: 18\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:5:3: error: devices.pi.outputs.gear: channel 'gear' is already declared by devices.pi.inputs.gear\n");
-}
-
-TEST(GpioSettings, MatrixKeyNameCollidesWithAnInput) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  keys.0.1: 4\nmatrix:\n  keys: { rows: [5], columns: [6, 7] }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("panel.yaml:5:3: error: devices.pi.matrix.keys: channel 'keys.0.1' is already declared by "
-                            "devices.pi.inputs.keys.0.1"),
-            std::string::npos)
-      << p.messages;
-}
-
-TEST(GpioSettings, UnknownKeySuggestsTheClosest) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  gear: { line: 17, active_lo: true }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("panel.yaml:3:"), std::string::npos) << p.messages;
-  EXPECT_NE(p.messages.find("active_low"), std::string::npos) << p.messages;
-}
-
-TEST(GpioSettings, ScanRateOutOfRange) {
-  auto p = parse("chip: gpiochip0\nmatrix:\n  keys: { rows: [5], columns: [6], scan_hz: 0 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages, "panel.yaml:3:45: error: devices.pi.matrix.keys.scan_hz: 0 is out of range; valid: from 1 to 2000\n");
-}
-
-TEST(GpioSettings, MatrixNeedsRowsAndColumns) {
-  auto p = parse("chip: gpiochip0\nmatrix:\n  keys: { rows: [] }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:3:17: error: devices.pi.matrix.keys.rows: expected a list of lines, e.g. [5, 6, 7]\n"
-            "panel.yaml:3:9: error: devices.pi.matrix.keys: missing required key 'columns'\n");
-}
-
-TEST(GpioSettings, ADeviceWithoutLines) {
-  auto p = parse("chip: gpiochip0\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:1:7: error: devices.pi: a gpio device declares at least one of inputs:, matrix: or outputs:\n");
-}
-
-TEST(GpioSettings, ChannelNameWithASlash) {
-  auto p = parse("chip: gpiochip0\ninputs:\n  a/b: 3\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_EQ(p.messages,
-            "panel.yaml:3:3: error: devices.pi.inputs.a/b: a channel name is not empty and has no '/' or spaces, got 'a/b'\n");
-}
+class GpioRefuses : public ::testing::TestWithParam<test::Refusal> {};
+TEST_P(GpioRefuses, Entry) { family.expect_refused(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(GpioSettings, GpioRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
 
 }  // namespace
 }  // namespace pb::gpio

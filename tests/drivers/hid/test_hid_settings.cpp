@@ -8,105 +8,65 @@
 namespace pb::hid {
 namespace {
 
-using Parsed = test::ParsedSettings<HidSettings>;
-Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.stick", parse_hid_settings); }
+const test::SettingsFamily family{"devices.stick", parse_hid_settings};
 
 TEST(HidSettings, FullMatchWithHexIds) {
-  auto p = parse("driver: hid\nmatch: { vid: 0x068e, pid: 0x00f2, serial: \"A1\", usage_page: 0x01, usage: 4, interface: 0 }\n"
-                 "reconnect: { first_ms: 100, max_ms: 2000 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& m = p.settings->match;
+  const auto s = family.accept(
+      "driver: hid\nmatch: { vid: 0x068e, pid: 0x00f2, serial: \"A1\", usage_page: 0x01, usage: 4, interface: 0 }\n"
+      "reconnect: { first_ms: 100, max_ms: 2000 }\n");
+  const auto& m = s.match;
   EXPECT_EQ(m.vid, 0x068e);
   EXPECT_EQ(m.pid, 0x00f2);
   EXPECT_EQ(m.serial, "A1");
   EXPECT_EQ(m.usage_page, 1);
   EXPECT_EQ(m.usage, 4);
   EXPECT_EQ(m.interface, 0);
-  EXPECT_EQ(p.settings->reconnect.first.count(), 100);
-  EXPECT_EQ(p.settings->reconnect.max.count(), 2000);
+  EXPECT_EQ(s.reconnect.first.count(), 100);
+  EXPECT_EQ(s.reconnect.max.count(), 2000);
   EXPECT_EQ(describe(m), "vid 0x068e pid 0x00f2 serial \"A1\" usage_page 0x0001 usage 0x0004 interface 0");
 }
 
 TEST(HidSettings, PathAloneIsEnough) {
-  auto p = parse("match: { path: /dev/hidraw3 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_EQ(p.settings->match.path, "/dev/hidraw3");
-  EXPECT_EQ(p.settings->reconnect.first.count(), 250);
+  const auto s = family.accept("match: { path: /dev/hidraw3 }\n");
+  EXPECT_EQ(s.match.path, "/dev/hidraw3");
+  EXPECT_EQ(s.reconnect.first.count(), 250);
 }
 
 TEST(HidSettings, ReadEveryMsIsReadAndDefaultsToEachReportAsItComes) {
-  auto p = parse("match: { vid: 0x068e }\nread_every_ms: 10\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_EQ(p.settings->read_every.count(), 10);
-  auto d = parse("match: { vid: 0x068e }\n");
-  ASSERT_TRUE(d.settings) << d.messages;
-  EXPECT_EQ(d.settings->read_every.count(), 0);
+  const auto s = family.accept("match: { vid: 0x068e }\nread_every_ms: 10\n");
+  EXPECT_EQ(s.read_every.count(), 10);
+  EXPECT_EQ(family.accept("match: { vid: 0x068e }\n").read_every.count(), 0);
 }
 
-// Past 50 ms a 1 kHz device overflows hidraw's 63 kept reports: refused, at its line and
-// column, with the valid range.
-TEST(HidSettings, ReadEveryMsPastFiftyIsRefusedWithTheValidRange) {
-  auto p = parse("match: { vid: 0x068e }\nread_every_ms: 100\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("panel.yaml:2:16"), std::string::npos) << p.messages;
-  EXPECT_NE(p.messages.find("devices.stick.read_every_ms: 100 is out of range; valid: from 0 to 50"), std::string::npos)
-      << p.messages;
-}
+// Each entry refused, with the texts its messages must hold.
+const std::vector<test::Refusal> kRefusals = {
+    // Past 50 ms a 1 kHz device overflows hidraw's 63 kept reports: refused, at its line and
+    // column, with the valid range.
+    {.name = "ReadEveryMsPastFiftyIsRefusedWithTheValidRange",
+     .yaml = "match: { vid: 0x068e }\nread_every_ms: 100\n",
+     .contains = {"panel.yaml:2:16", "devices.stick.read_every_ms: 100 is out of range; valid: from 0 to 50"}},
+    {.name = "MissingMatchIsAnError", .yaml = "driver: hid\n", .contains = {"missing required key 'match'"}},
+    {.name = "MatchWithoutVidOrPathSaysWhatIsNeeded",
+     .yaml = "match: { serial: X }\n",
+     .contains = {"panel.yaml:1:", "match needs vid"}},
+    {.name = "VidOutOfRange", .yaml = "match: { vid: 0x10000 }\n", .contains = {"devices.stick.match.vid", "out of range"}},
+    {.name = "UnknownMatchKeySuggestsTheClosest",
+     .yaml = "match: { vid: 1, seriel: X }\n",
+     .contains = {"unknown key 'seriel'", "serial"}},
+    {.name = "PathMustBeAHidrawNode", .yaml = "match: { path: /dev/ttyACM0 }\n", .contains = {"expected a hidraw node"}},
+    {.name = "PidWithoutVid", .yaml = "match: { pid: 2, path: /dev/hidraw0 }\n", .contains = {"pid needs vid"}},
+    {.name = "ReconnectDelaysChecked",
+     .yaml = "match: { vid: 1 }\nreconnect: { first_ms: 5000, max_ms: 100 }\n",
+     .contains = {"expected 10 <= first_ms <= max_ms <= 3600000, got first_ms 5000, max_ms 100"}},
+    {.name = "ReconnectMsIsAPair", .yaml = "match: { vid: 1 }\nreconnect_ms: 100\n", .contains = {"[first, longest]"}},
+    {.name = "UnknownDeviceKeyIsAnError",
+     .yaml = "match: { vid: 1 }\nreconect_ms: [1, 2]\n",
+     .contains = {"unknown key 'reconect_ms'"}},
+};
 
-TEST(HidSettings, MissingMatchIsAnError) {
-  auto p = parse("driver: hid\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("missing required key 'match'"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, MatchWithoutVidOrPathSaysWhatIsNeeded) {
-  auto p = parse("match: { serial: X }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("panel.yaml:1:"), std::string::npos) << p.messages;
-  EXPECT_NE(p.messages.find("match needs vid"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, VidOutOfRange) {
-  auto p = parse("match: { vid: 0x10000 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("devices.stick.match.vid"), std::string::npos) << p.messages;
-  EXPECT_NE(p.messages.find("out of range"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, UnknownMatchKeySuggestsTheClosest) {
-  auto p = parse("match: { vid: 1, seriel: X }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("unknown key 'seriel'"), std::string::npos) << p.messages;
-  EXPECT_NE(p.messages.find("serial"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, PathMustBeAHidrawNode) {
-  auto p = parse("match: { path: /dev/ttyACM0 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("expected a hidraw node"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, PidWithoutVid) {
-  auto p = parse("match: { pid: 2, path: /dev/hidraw0 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("pid needs vid"), std::string::npos) << p.messages;
-}
-
-TEST(HidSettings, ReconnectDelaysChecked) {
-  auto p = parse("match: { vid: 1 }\nreconnect: { first_ms: 5000, max_ms: 100 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("expected 10 <= first_ms <= max_ms <= 3600000, got first_ms 5000, max_ms 100"), std::string::npos)
-      << p.messages;
-  auto q = parse("match: { vid: 1 }\nreconnect_ms: 100\n");
-  EXPECT_FALSE(q.settings);
-  EXPECT_NE(q.messages.find("[first, longest]"), std::string::npos) << q.messages;
-}
-
-TEST(HidSettings, UnknownDeviceKeyIsAnError) {
-  auto p = parse("match: { vid: 1 }\nreconect_ms: [1, 2]\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_NE(p.messages.find("unknown key 'reconect_ms'"), std::string::npos) << p.messages;
-}
+class HidRefuses : public ::testing::TestWithParam<test::Refusal> {};
+TEST_P(HidRefuses, Entry) { family.expect_refused(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(HidSettings, HidRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
 
 }  // namespace
 }  // namespace pb::hid

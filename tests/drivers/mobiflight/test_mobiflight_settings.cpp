@@ -9,9 +9,7 @@
 namespace pb::mobiflight {
 namespace {
 
-using Parsed = test::ParsedSettings<MobiFlightSettings>;
-Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.mega", parse_mobiflight_settings); }
-bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
+const test::SettingsFamily family{"devices.mega", parse_mobiflight_settings};
 
 const char* kIssueExample = R"(driver: mobiflight
 port: /dev/serial/by-id/usb-Arduino__www.arduino.cc__0042_85734323430351F0B1E1-if00
@@ -27,9 +25,7 @@ board:
 )";
 
 TEST(MobiFlightSettings, TheIssuesExampleBecomesTheFirmwaresConfigText) {
-  auto p = parse(kIssueExample);
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& s = *p.settings;
+  const auto s = family.accept(kIssueExample);
   EXPECT_EQ(s.port, "/dev/serial/by-id/usb-Arduino__www.arduino.cc__0042_85734323430351F0B1E1-if00");
   ASSERT_TRUE(s.board);
   ASSERT_EQ(s.board->size(), 8u);
@@ -48,7 +44,7 @@ TEST(MobiFlightSettings, TheIssuesExampleBecomesTheFirmwaresConfigText) {
 }
 
 TEST(MobiFlightSettings, MatchBySerialAndTheOtherKinds) {
-  auto p = parse(R"(driver: mobiflight
+  const auto s = family.accept(R"(driver: mobiflight
 match: { serial: SN-CB1-568 }
 board:
   - { stepper: St2, pins: [33, 34], speed: 600, accel: 1200, idle_off: true, backlash: 3 }
@@ -62,8 +58,6 @@ board:
   - { encoder: Hdg, pins: [A1, A2] }
 reconnect: { first_ms: 100, max_ms: 2000 }
 )");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& s = *p.settings;
   EXPECT_EQ(s.match_serial, "SN-CB1-568");
   EXPECT_FALSE(s.port);
   EXPECT_EQ(s.reconnect.first.count(), 100);
@@ -80,27 +74,29 @@ reconnect: { first_ms: 100, max_ms: 2000 }
 }
 
 TEST(MobiFlightSettings, WithoutBoardTheBoardsOwnConfigIsUsed) {
-  auto p = parse("driver: mobiflight\nport: /dev/ttyACM0\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_FALSE(p.settings->board);
-  EXPECT_EQ(p.settings->reconnect.first.count(), 500);
+  const auto s = family.accept("driver: mobiflight\nport: /dev/ttyACM0\n");
+  EXPECT_FALSE(s.board);
+  EXPECT_EQ(s.reconnect.first.count(), 500);
 }
 
 TEST(MobiFlightSettings, PortOrMatchAndUnknownKeys) {
-  auto none = parse("driver: mobiflight\n");
+  auto none = family.parse("driver: mobiflight\n");
   EXPECT_FALSE(none.settings);
-  EXPECT_TRUE(has(none, "panel.yaml:1:1: error: devices.mega: a mobiflight device needs `port:`")) << none.messages;
-  auto both = parse("driver: mobiflight\nport: /dev/ttyACM0\nmatch: { serial: SN-1 }\n");
-  EXPECT_TRUE(has(both, "panel.yaml:3:8: error: devices.mega.match: names the board by its serial; with `port:`")) << both.messages;
-  auto typo = parse("driver: mobiflight\nprot: /dev/ttyACM0\nmatch: { serail: SN-1 }\n");
-  EXPECT_TRUE(has(typo, "panel.yaml:2:1: error: devices.mega: unknown key 'prot' (did you mean 'port'?)")) << typo.messages;
-  EXPECT_TRUE(has(typo, "panel.yaml:3:10: error: devices.mega.match: unknown key 'serail' (did you mean 'serial'?)")) << typo.messages;
-  auto relative = parse("driver: mobiflight\nport: ttyACM0\n");
-  EXPECT_TRUE(has(relative, "panel.yaml:2:7: error: devices.mega.port: expected a device path")) << relative.messages;
+  EXPECT_TRUE(test::has_message(none, "panel.yaml:1:1: error: devices.mega: a mobiflight device needs `port:`")) << none.messages;
+  auto both = family.parse("driver: mobiflight\nport: /dev/ttyACM0\nmatch: { serial: SN-1 }\n");
+  EXPECT_TRUE(test::has_message(both, "panel.yaml:3:8: error: devices.mega.match: names the board by its serial; with `port:`")) << both.messages;
+  auto typo = family.parse("driver: mobiflight\nprot: /dev/ttyACM0\nmatch: { serail: SN-1 }\n");
+  EXPECT_TRUE(test::has_message(typo, "panel.yaml:2:1: error: devices.mega: unknown key 'prot' (did you mean 'port'?)")) << typo.messages;
+  EXPECT_TRUE(test::has_message(typo, "panel.yaml:3:10: error: devices.mega.match: unknown key 'serail' (did you mean 'serial'?)")) << typo.messages;
+  auto relative = family.parse("driver: mobiflight\nport: ttyACM0\n");
+  EXPECT_TRUE(test::has_message(relative, "panel.yaml:2:7: error: devices.mega.port: expected a device path")) << relative.messages;
 }
 
-TEST(MobiFlightSettings, BoardEntriesSayWhatIsWrongWhere) {
-  auto p = parse(R"(driver: mobiflight
+// Each entry refused, with the texts its messages must hold: every bad board entry at its own
+// line and column.
+const std::vector<test::Refusal> kRefusals = {
+    {.name = "BoardEntriesSayWhatIsWrongWhere",
+     .yaml = R"(driver: mobiflight
 port: /dev/ttyACM0
 board:
   - { buton: Btn1, pin: 22 }
@@ -112,54 +108,50 @@ board:
   - { button: "a.b", pin: 7 }
   - { stepper: St1, pins: [1, 2], mode: half }
   - { segment: Com1, pins: { data: 40, clk: 41 } }
-)");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:4:5: error: devices.mega.board[0]: a board entry starts with its kind and name, e.g. { button: Btn1, pin: 22 }; kinds: button, encoder, analog, output, servo, stepper, segment, lcd, outputshifter, inputshifter, diginmux (did you mean 'button'?)")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:5:26: error: devices.mega.board[1].pin: expected a pin number 0..255 or A0..A15, got 'B3'")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:6:30: error: devices.mega.board[2]: unknown key 'pull'")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:7:14: error: devices.mega.board[3].servo: an entry is one device, but it names output L1 and servo S1")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:8:28: error: devices.mega.board[4].pins: expected the two pins [a, b]")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:9:42: error: devices.mega.board[5].columns: a 40x4 LCD takes 160 characters per update; the firmware's 96-byte command buffer takes at most 89 (e.g. 20x4)")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:10:15: error: devices.mega.board[6].button: 'a.b' has '.'")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:11:41: error: devices.mega.board[7].mode: mode half takes four pins")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:12:28: error: devices.mega.board[8].pins: missing required key 'cs'")) << p.messages;
-}
-
-TEST(MobiFlightSettings, TwoDevicesOnOnePinOrWithOneNameAreErrors) {
-  auto p = parse(R"(driver: mobiflight
+)",
+     .contains = {"panel.yaml:4:5: error: devices.mega.board[0]: a board entry starts with its kind and name, e.g. { button: Btn1, pin: 22 }; kinds: button, encoder, analog, output, servo, stepper, segment, lcd, outputshifter, inputshifter, diginmux (did you mean 'button'?)",
+                  "panel.yaml:5:26: error: devices.mega.board[1].pin: expected a pin number 0..255 or A0..A15, got 'B3'",
+                  "panel.yaml:6:30: error: devices.mega.board[2]: unknown key 'pull'",
+                  "panel.yaml:7:14: error: devices.mega.board[3].servo: an entry is one device, but it names output L1 and servo S1",
+                  "panel.yaml:8:28: error: devices.mega.board[4].pins: expected the two pins [a, b]",
+                  "panel.yaml:9:42: error: devices.mega.board[5].columns: a 40x4 LCD takes 160 characters per update; the firmware's 96-byte command buffer takes at most 89 (e.g. 20x4)",
+                  "panel.yaml:10:15: error: devices.mega.board[6].button: 'a.b' has '.'",
+                  "panel.yaml:11:41: error: devices.mega.board[7].mode: mode half takes four pins",
+                  "panel.yaml:12:28: error: devices.mega.board[8].pins: missing required key 'cs'"}},
+    {.name = "TwoDevicesOnOnePinOrWithOneNameAreErrors",
+     .yaml = R"(driver: mobiflight
 port: /dev/ttyACM0
 board:
   - { button: Btn1, pin: 22 }
   - { output: Led1, pin: 22 }
   - { button: Btn1, pin: 23 }
-)");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:5:5: error: devices.mega.board: pin 22 of output Led1 is already used by button Btn1")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:6:5: error: devices.mega.board: two button devices named 'Btn1' (line 4)")) << p.messages;
-}
-
-TEST(MobiFlightSettings, RangesNameWhatIsValid) {
-  auto p = parse(R"(driver: mobiflight
+)",
+     .contains = {"panel.yaml:5:5: error: devices.mega.board: pin 22 of output Led1 is already used by button Btn1",
+                  "panel.yaml:6:5: error: devices.mega.board: two button devices named 'Btn1' (line 4)"}},
+    {.name = "RangesNameWhatIsValid",
+     .yaml = R"(driver: mobiflight
 port: /dev/ttyACM0
 board:
   - { encoder: Enc1, pins: [24, 26], type: 5 }
   - { analog: Pot1, pin: A0, sensitivity: 300 }
   - { segment: Com1, pins: { data: 40, clk: 41, cs: 42 }, digits: 9 }
   - { lcd: Lcd1, address: 0x90, columns: 16, lines: 2 }
-)");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:4:44: error: devices.mega.board[0].type: 5 is out of range; valid: from 0 to 4")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:5:43: error: devices.mega.board[1].sensitivity: 300 is out of range")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:6:67: error: devices.mega.board[2].digits: 9 is out of range")) << p.messages;
-  EXPECT_TRUE(has(p, "panel.yaml:7:27: error: devices.mega.board[3].address: 0x90 is out of range")) << p.messages;
-}
+)",
+     .contains = {"panel.yaml:4:44: error: devices.mega.board[0].type: 5 is out of range; valid: from 0 to 4",
+                  "panel.yaml:5:43: error: devices.mega.board[1].sensitivity: 300 is out of range",
+                  "panel.yaml:6:67: error: devices.mega.board[2].digits: 9 is out of range",
+                  "panel.yaml:7:27: error: devices.mega.board[3].address: 0x90 is out of range"}},
+};
+
+class MobiFlightRefuses : public ::testing::TestWithParam<test::Refusal> {};
+TEST_P(MobiFlightRefuses, Entry) { family.expect_refused(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(MobiFlightSettings, MobiFlightRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
 
 TEST(MobiFlightSettings, AnAnalogPinTheBoardDoesNotHave) {
-  auto p = parse("driver: mobiflight\nport: /dev/ttyACM0\nboard:\n  - { analog: Pot1, pin: A12 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
+  const auto s = family.accept("driver: mobiflight\nport: /dev/ttyACM0\nboard:\n  - { analog: Pot1, pin: A12 }\n");
   std::string why;
-  EXPECT_TRUE(desired_config(*p.settings->board, "MobiFlight Mega", &why));
-  EXPECT_FALSE(desired_config(*p.settings->board, "MobiFlight Uno", &why));
+  EXPECT_TRUE(desired_config(*s.board, "MobiFlight Mega", &why));
+  EXPECT_FALSE(desired_config(*s.board, "MobiFlight Uno", &why));
   EXPECT_EQ(why, "analog Pot1 (line 4): pin A12 is not on a 'MobiFlight Uno' board; give its pin number");
 }
 

@@ -114,67 +114,12 @@ TEST(ModbusSettings, SameAddressInAnotherUnitOrTableIsFine) {
   EXPECT_TRUE(p.settings) << p.diags.format();
 }
 
-TEST(ModbusSettings, AddressOutOfRange) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: holding, address: 70000}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "70000") + ": error: devices.io.channels[0].address: 70000 is out of range; valid: from 0 to 65535");
-}
-
-TEST(ModbusSettings, ChannelSpanMustFitBelow65536) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: holding, address: 65534, type: f64}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "65534") + ": error: devices.io.channels[0].address: a f64 needs 4 registers, 65534..65537 "
-                                "ends past 65535; valid: 0..65532");
-}
-
-TEST(ModbusSettings, UnknownTypeListsTheValidOnes) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: holding, address: 1, type: u24}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "u24") + ": error: devices.io.channels[0].type: unknown value 'u24' (did you mean 'u64'?); "
-                              "valid: bool, u16, s16, u32, s32, f32, u64, s64 or f64");
-}
-
-TEST(ModbusSettings, UnknownTableListsTheValidOnes) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: holdings, address: 1}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "holdings") + ": error: devices.io.channels[0].table: unknown value 'holdings' (did you mean "
-                                   "'holding'?); valid: coil, discrete, input or holding");
-}
-
 TEST(ModbusSettings, UnknownWordOrderListsTheValidOnes) {
   const auto p = parse(kHead + "    channels:\n      - {name: a, table: holding, address: 1, type: u32, word_order: ADCB}\n");
   ASSERT_EQ(p.diags.items().size(), 1u);
   EXPECT_EQ(p.diags.items()[0].where.line, 6);
   EXPECT_NE(p.diags.items()[0].message.find("valid: ABCD, CDAB, BADC or DCBA"), std::string::npos);
   EXPECT_EQ(p.diags.items()[0].format().substr(0, at(p, 6, "ADCB").size()), at(p, 6, "ADCB"));
-}
-
-TEST(ModbusSettings, OutputOnAReadOnlyTable) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: input, address: 1, direction: output}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "output") + ": error: devices.io.channels[0].direction: the input table is read-only; "
-                                 "outputs use holding or coil");
-}
-
-TEST(ModbusSettings, UnitNotDeclared) {
-  const auto p = parse(kHead + "    units: [{id: 1}, {id: 2}]\n    channels:\n"
-                               "      - {name: a, unit: 3, table: holding, address: 1}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(), at(p, 7, "3,") + ": error: devices.io.channels[0].unit: unit 3 is not "
-                                                          "declared in units; declared: 1, 2");
-}
-
-TEST(ModbusSettings, RtuUnitIdRange) {
-  const auto p = parse("devices:\n  io:\n    rtu: {port: /dev/ttyUSB0}\n    channels:\n"
-                       "      - {name: a, unit: 0, table: holding, address: 1}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 5, "0,") + ": error: devices.io.channels[0].unit: 0 is out of range; valid: from 1 to 247");
 }
 
 TEST(ModbusSettings, NeedsExactlyOneBus) {
@@ -203,18 +148,60 @@ TEST(ModbusSettings, DuplicateChannelName) {
   EXPECT_NE(p.diags.items()[0].message.find("'a' is already the name of devices.io.channels[0]"), std::string::npos);
 }
 
-TEST(ModbusSettings, TypeOnACoilMustBeBool) {
-  const auto p = parse(kHead + "    channels:\n      - {name: a, table: coil, address: 1, type: u16}\n");
-  ASSERT_EQ(p.diags.items().size(), 1u);
-  EXPECT_EQ(p.diags.items()[0].format(),
-            at(p, 6, "u16") + ": error: devices.io.channels[0].type: a single bit (coil) has type bool, got u16");
-}
-
 TEST(ModbusSettings, PollRateOnAnOutputIsAnError) {
   const auto p = parse(kHead + "    channels:\n      - {name: a, table: coil, address: 1, direction: output, poll_hz: 5}\n");
   ASSERT_EQ(p.diags.items().size(), 1u);
   EXPECT_EQ(p.diags.items()[0].where.line, 6);
 }
+
+// An entry with one error: the message to the letter, after the FILE:LINE:COL of `needle` on
+// `line`.
+struct OneError {
+  std::string name;
+  std::string yaml;
+  int line = 0;
+  std::string needle;
+  std::string message;  // ": error: ..."
+};
+
+const std::vector<OneError> kOneError = {
+    {"AddressOutOfRange", kHead + "    channels:\n      - {name: a, table: holding, address: 70000}\n", 6, "70000",
+     ": error: devices.io.channels[0].address: 70000 is out of range; valid: from 0 to 65535"},
+    {"ChannelSpanMustFitBelow65536", kHead + "    channels:\n      - {name: a, table: holding, address: 65534, type: f64}\n",
+     6, "65534",
+     ": error: devices.io.channels[0].address: a f64 needs 4 registers, 65534..65537 ends past 65535; valid: 0..65532"},
+    {"UnknownTypeListsTheValidOnes", kHead + "    channels:\n      - {name: a, table: holding, address: 1, type: u24}\n",
+     6, "u24",
+     ": error: devices.io.channels[0].type: unknown value 'u24' (did you mean 'u64'?); valid: bool, u16, s16, u32, s32, "
+     "f32, u64, s64 or f64"},
+    {"UnknownTableListsTheValidOnes", kHead + "    channels:\n      - {name: a, table: holdings, address: 1}\n", 6,
+     "holdings",
+     ": error: devices.io.channels[0].table: unknown value 'holdings' (did you mean 'holding'?); valid: coil, discrete, "
+     "input or holding"},
+    {"OutputOnAReadOnlyTable", kHead + "    channels:\n      - {name: a, table: input, address: 1, direction: output}\n",
+     6, "output",
+     ": error: devices.io.channels[0].direction: the input table is read-only; outputs use holding or coil"},
+    {"UnitNotDeclared",
+     kHead + "    units: [{id: 1}, {id: 2}]\n    channels:\n      - {name: a, unit: 3, table: holding, address: 1}\n", 7,
+     "3,", ": error: devices.io.channels[0].unit: unit 3 is not declared in units; declared: 1, 2"},
+    {"RtuUnitIdRange",
+     "devices:\n  io:\n    rtu: {port: /dev/ttyUSB0}\n    channels:\n      - {name: a, unit: 0, table: holding, address: 1}\n",
+     5, "0,", ": error: devices.io.channels[0].unit: 0 is out of range; valid: from 1 to 247"},
+    {"TypeOnACoilMustBeBool", kHead + "    channels:\n      - {name: a, table: coil, address: 1, type: u16}\n", 6, "u16",
+     ": error: devices.io.channels[0].type: a single bit (coil) has type bool, got u16"},
+};
+
+class ModbusOneError : public ::testing::TestWithParam<OneError> {};
+
+TEST_P(ModbusOneError, AtItsLineAndColumn) {
+  const auto& c = GetParam();
+  const auto p = parse(c.yaml);
+  ASSERT_EQ(p.diags.items().size(), 1u);
+  EXPECT_EQ(p.diags.items()[0].format(), at(p, c.line, c.needle) + c.message);
+}
+
+INSTANTIATE_TEST_SUITE_P(ModbusSettings, ModbusOneError, ::testing::ValuesIn(kOneError),
+                         [](const auto& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace pb::modbus

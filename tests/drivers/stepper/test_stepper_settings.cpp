@@ -10,19 +10,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-using Parsed = test::ParsedSettings<StepperSettings>;
-Parsed parse(const std::string& yaml) { return test::parse_settings(yaml, "devices.steppers", parse_stepper_settings); }
-
-bool has(const Parsed& p, const std::string& text) { return test::has_message(p, text); }
+const test::SettingsFamily family{"devices.steppers", parse_stepper_settings};
 
 TEST(StepperSettings, TheBriefsEntry) {
-  auto p = parse(
+  const auto s = family.accept(
       "driver: stepper\nchip: gpiochip0\nmotors:\n"
       "  asi: { step: 17, dir: 27, enable: 22, preset: x27.168 }\n"
       "  rpm: { step: 5, dir: 6, steps_per_degree: 3, range: 315, max_speed: 600, accel: 3000,\n"
       "         backlash: 0.5, home: at-start, idle_off: 1s, reverse: false, enable: GPIO13, enable_active: low }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& s = *p.settings;
   EXPECT_EQ(s.chip, "gpiochip0");
   ASSERT_EQ(s.motors.size(), 2u);
   const auto& asi = s.motors[0];
@@ -47,9 +42,8 @@ TEST(StepperSettings, TheBriefsEntry) {
 }
 
 TEST(StepperSettings, KeysBesideAPresetOverrideIt) {
-  auto p = parse("chip: 0\nmotors:\n  a: { step: 1, dir: 2, preset: x25.168, range: 270, max_speed: 100, home: never }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& a = p.settings->motors[0];
+  const auto s = family.accept("chip: 0\nmotors:\n  a: { step: 1, dir: 2, preset: x25.168, range: 270, max_speed: 100, home: never }\n");
+  const auto& a = s.motors[0];
   EXPECT_EQ(a.range_steps(), 810);
   EXPECT_DOUBLE_EQ(a.max_speed, 100);
   EXPECT_DOUBLE_EQ(a.home_speed, 100);  // the preset's 200 capped at max_speed
@@ -57,9 +51,8 @@ TEST(StepperSettings, KeysBesideAPresetOverrideIt) {
 }
 
 TEST(StepperSettings, DegreesToStepsClampAndRound) {
-  auto p = parse("chip: 0\nmotors:\n  a: { step: 1, dir: 2, preset: x27.168 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  const auto& a = p.settings->motors[0];
+  const auto s = family.accept("chip: 0\nmotors:\n  a: { step: 1, dir: 2, preset: x27.168 }\n");
+  const auto& a = s.motors[0];
   EXPECT_EQ(a.to_steps(0), 0);
   EXPECT_EQ(a.to_steps(10.2), 31);
   EXPECT_EQ(a.to_steps(315), 945);
@@ -68,69 +61,42 @@ TEST(StepperSettings, DegreesToStepsClampAndRound) {
 }
 
 TEST(StepperSettings, DurationsInSecondsOrMilliseconds) {
-  auto p = parse("chip: 0\nmotors:\n  a: { step: 1, dir: 2, enable: 3, preset: x27.168, idle_off: 250ms }\n"
-                 "  b: { step: 4, dir: 5, enable: 6, preset: x27.168, idle_off: 2.5 }\n");
-  ASSERT_TRUE(p.settings) << p.messages;
-  EXPECT_EQ(p.settings->motors[0].idle_off, 250ms);
-  EXPECT_EQ(p.settings->motors[1].idle_off, 2500ms);
+  const auto s = family.accept(
+      "chip: 0\nmotors:\n  a: { step: 1, dir: 2, enable: 3, preset: x27.168, idle_off: 250ms }\n"
+      "  b: { step: 4, dir: 5, enable: 6, preset: x27.168, idle_off: 2.5 }\n");
+  EXPECT_EQ(s.motors[0].idle_off, 250ms);
+  EXPECT_EQ(s.motors[1].idle_off, 2500ms);
 }
 
-TEST(StepperSettings, WithoutPresetTheMechanicsAreRequired) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  rpm: { step: 5, dir: 6, range: 315 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:3:")) << p.messages;
-  EXPECT_TRUE(has(p, "devices.steppers.motors.rpm")) << p.messages;
-  EXPECT_TRUE(has(p, "steps_per_degree")) << p.messages;
-  EXPECT_TRUE(has(p, "max_speed")) << p.messages;
-}
+// Each entry refused, with the texts its messages must hold.
+const std::vector<test::Refusal> kRefusals = {
+    {.name = "WithoutPresetTheMechanicsAreRequired",
+     .yaml = "chip: gpiochip0\nmotors:\n  rpm: { step: 5, dir: 6, range: 315 }\n",
+     .contains = {"panel.yaml:3:", "devices.steppers.motors.rpm", "steps_per_degree", "max_speed"}},
+    {.name = "UnknownPresetListsTheValidOnes",
+     .yaml = "chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27 }\n",
+     .contains = {"panel.yaml:3:", "x27.168", "x25.168"}},
+    {.name = "UnknownMotorKeySuggestsTheClosest",
+     .yaml = "chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168, backlsh: 1 }\n",
+     .contains = {"unknown key 'backlsh' (did you mean 'backlash'?)",
+                  "idle_off"}},  // every key is among the valid ones
+    {.name = "ALineUsedTwiceNamesBothMotors",
+     .yaml = "chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168 }\n"
+             "  rpm: { step: 5, dir: 17, preset: x27.168 }\n",
+     .contains = {"panel.yaml:4:", "rpm.dir: line 17 is already used by asi.step"}},
+    {.name = "IdleOffNeedsAnEnableLine",
+     .yaml = "chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168, idle_off: 1s }\n",
+     .contains = {"idle_off", "enable"}},
+    {.name = "BadValuesSayWhatIsValid",
+     .yaml = "chip: gpiochip0\nmotors:\n  a: { step: 1, dir: 2, enable: 3, preset: x27.168, idle_off: soon, home: always }\n",
+     .contains = {"expected a duration such as 1s, 500ms", "at-start", "never"}},
+    {.name = "ChipAndMotorsAreRequired", .yaml = "driver: stepper\n", .contains = {"chip", "motors"}},
+    {.name = "AtLeastOneMotorIsRequired", .yaml = "chip: 0\nmotors: {}\n", .contains = {"at least one motor"}},
+};
 
-TEST(StepperSettings, UnknownPresetListsTheValidOnes) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:3:")) << p.messages;
-  EXPECT_TRUE(has(p, "x27.168")) << p.messages;
-  EXPECT_TRUE(has(p, "x25.168")) << p.messages;
-}
-
-TEST(StepperSettings, UnknownMotorKeySuggestsTheClosest) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168, backlsh: 1 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "unknown key 'backlsh' (did you mean 'backlash'?)")) << p.messages;
-  EXPECT_TRUE(has(p, "idle_off")) << p.messages;  // every key is among the valid ones
-}
-
-TEST(StepperSettings, ALineUsedTwiceNamesBothMotors) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168 }\n"
-                 "  rpm: { step: 5, dir: 17, preset: x27.168 }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "panel.yaml:4:")) << p.messages;
-  EXPECT_TRUE(has(p, "rpm.dir: line 17 is already used by asi.step")) << p.messages;
-}
-
-TEST(StepperSettings, IdleOffNeedsAnEnableLine) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  asi: { step: 17, dir: 27, preset: x27.168, idle_off: 1s }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "idle_off")) << p.messages;
-  EXPECT_TRUE(has(p, "enable")) << p.messages;
-}
-
-TEST(StepperSettings, BadValuesSayWhatIsValid) {
-  auto p = parse("chip: gpiochip0\nmotors:\n  a: { step: 1, dir: 2, enable: 3, preset: x27.168, idle_off: soon, home: always }\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "expected a duration such as 1s, 500ms")) << p.messages;
-  EXPECT_TRUE(has(p, "at-start")) << p.messages;
-  EXPECT_TRUE(has(p, "never")) << p.messages;
-}
-
-TEST(StepperSettings, ChipAndMotorsAreRequired) {
-  auto p = parse("driver: stepper\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "chip")) << p.messages;
-  EXPECT_TRUE(has(p, "motors")) << p.messages;
-  p = parse("chip: 0\nmotors: {}\n");
-  EXPECT_FALSE(p.settings);
-  EXPECT_TRUE(has(p, "at least one motor")) << p.messages;
-}
+class StepperRefuses : public ::testing::TestWithParam<test::Refusal> {};
+TEST_P(StepperRefuses, Entry) { family.expect_refused(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(StepperSettings, StepperRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
 
 }  // namespace
 }  // namespace pb::stepper
