@@ -4,10 +4,12 @@
 
 #include <cmath>
 
+#include "support/io_stage.hpp"
+
 namespace pb {
 namespace {
 
-PiecewiseLinear table(std::vector<Point> pts) { return *PiecewiseLinear::make(std::move(pts)); }
+using test::table;
 
 // A pot read 0..1000 calibrated to 0..1.
 AxisParams throttle() {
@@ -24,11 +26,7 @@ AxisParams yoke() {
   return p;
 }
 
-AxisInput make(const AxisParams& p) {
-  auto err = AxisInput::validate(p);
-  EXPECT_FALSE(err) << *err;
-  return AxisInput(p);
-}
+AxisInput make(const AxisParams& p) { return test::validated<AxisInput>(p); }
 
 TEST(AxisInput, FirstSampleIsReportedAndRawKept) {
   auto a = make(throttle());

@@ -4,16 +4,14 @@
 
 #include <cmath>
 
+#include "support/io_stage.hpp"
+
 namespace pb {
 namespace {
 
-PiecewiseLinear table(std::vector<Point> pts) { return *PiecewiseLinear::make(std::move(pts)); }
+using test::table;
 
-EncoderInput make(EncoderParams p) {
-  auto err = EncoderInput::validate(p);
-  EXPECT_FALSE(err) << *err;
-  return EncoderInput(std::move(p));
-}
+EncoderInput make(EncoderParams p) { return test::validated<EncoderInput>(std::move(p)); }
 
 // Drives the two lines one Gray-code transition at a time, as an edge-event driver would.
 struct Knob {

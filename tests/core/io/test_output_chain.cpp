@@ -5,15 +5,41 @@
 #include <cmath>
 #include <random>
 
+#include "support/io_stage.hpp"
+
 namespace pb {
 namespace {
 
-PiecewiseLinear table(std::vector<Point> pts) { return *PiecewiseLinear::make(std::move(pts)); }
+using test::table;
 
-OutputChain make(OutputParams p) {
-  auto err = OutputChain::validate(p);
-  EXPECT_FALSE(err) << *err;
-  return OutputChain(std::move(p));
+OutputChain make(OutputParams p) { return test::validated<OutputChain>(std::move(p)); }
+
+// OutputParams named as a test gives them (the calibration as its table's points); what is not
+// named is OutputParams' default.
+struct Params {
+  double slew = 0.0;
+  double deadband = 0.0;
+  std::vector<Point> calibrate = {};
+  std::optional<std::array<double, 2>> limits = std::nullopt;
+  std::optional<double> park = std::nullopt;
+};
+
+OutputChain chain(Params c) {
+  OutputParams p;
+  p.slew = c.slew;
+  p.deadband = c.deadband;
+  if (!c.calibrate.empty()) p.calibrate = table(std::move(c.calibrate));
+  p.limits = c.limits;
+  p.park = c.park;
+  return make(std::move(p));
+}
+
+// A chain that has written its first target, at t = 0.
+OutputChain started(Params c, double first) {
+  auto out = chain(std::move(c));
+  out.set_target(first, 0);
+  out.advance(0);
+  return out;
 }
 
 TEST(OutputChain, WithoutSlewTheTargetIsWrittenAtOnce) {
@@ -33,17 +59,13 @@ TEST(OutputChain, NothingIsWrittenBeforeAnyPositionIsKnown) {
 }
 
 TEST(OutputChain, FirstTargetWithUnknownPositionIsWrittenAsIs) {
-  OutputParams p;
-  p.slew = 1;
-  auto out = make(p);
+  auto out = chain({.slew = 1});
   out.set_target(100, 0);
   EXPECT_EQ(out.advance(0), 100);
 }
 
 TEST(OutputChain, SlewLimitsTheRateInFromUnits) {
-  OutputParams p;
-  p.slew = 10;
-  auto out = make(p);
+  auto out = chain({.slew = 10});
   out.set_position(0);
   out.set_target(10, 0);
   EXPECT_EQ(out.advance(0), 0);  // resync: where it is
@@ -55,10 +77,8 @@ TEST(OutputChain, SlewLimitsTheRateInFromUnits) {
 }
 
 TEST(OutputChain, SlewIsAppliedBeforeCalibration) {
-  OutputParams p;
-  p.slew = 90;                                          // degrees per second
-  p.calibrate = table({{0, 1000}, {90, 1200}, {180, 2000}});  // degrees -> microseconds
-  auto out = make(p);
+  // degrees per second; degrees -> microseconds
+  auto out = chain({.slew = 90, .calibrate = {{0, 1000}, {90, 1200}, {180, 2000}}});
   out.set_position(0);
   out.set_target(180, 0);
   out.advance(0);
@@ -87,11 +107,7 @@ TEST(OutputChain, SlewIsNeverExceededOverRandomTargets) {
 }
 
 TEST(OutputChain, LimitsAreNeverCrossed) {
-  OutputParams p;
-  p.calibrate = table({{-100, 500}, {0, 1500}, {100, 2500}});
-  p.limits = {{900, 2100}};
-  p.slew = 300;
-  auto out = make(p);
+  auto out = chain({.slew = 300, .calibrate = {{-100, 500}, {0, 1500}, {100, 2500}}, .limits = {{900, 2100}}});
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> target(-1000, 1000), gap(0, 0.05);
   double t = 0;
@@ -109,11 +125,7 @@ TEST(OutputChain, LimitsAreNeverCrossed) {
 }
 
 TEST(OutputChain, ClampsAreCounted) {
-  OutputParams p;
-  p.limits = {{0, 10}};
-  auto out = make(p);
-  out.set_target(5, 0);
-  out.advance(0);
+  auto out = started({.limits = {{0, 10}}}, 5);
   EXPECT_EQ(out.clamp_count(), 0u);
   out.set_target(50, 0.1);
   EXPECT_EQ(out.advance(0.1), 10);
@@ -122,11 +134,7 @@ TEST(OutputChain, ClampsAreCounted) {
 }
 
 TEST(OutputChain, DeadbandIgnoresSmallTargetChanges) {
-  OutputParams p;
-  p.deadband = 0.5;
-  auto out = make(p);
-  out.set_target(10, 0);
-  out.advance(0);
+  auto out = started({.deadband = 0.5}, 10);
   out.set_target(10.4, 0.1);
   EXPECT_FALSE(out.advance(0.1));
   out.set_target(9.6, 0.2);
@@ -136,10 +144,7 @@ TEST(OutputChain, DeadbandIgnoresSmallTargetChanges) {
 }
 
 TEST(OutputChain, ParkSlewsToTheParkValueAndUnparkSlewsBack) {
-  OutputParams p;
-  p.slew = 100;
-  p.park = 0;
-  auto out = make(p);
+  auto out = chain({.slew = 100, .park = 0});
   EXPECT_DOUBLE_EQ(out.position(), 0);  // starts parked where stop left it
   out.set_target(100, 0);
   out.advance(0);
@@ -160,20 +165,13 @@ TEST(OutputChain, ParkSlewsToTheParkValueAndUnparkSlewsBack) {
 // Parked some time after the last advance: the slew toward the old target stops at the value
 // last written, it takes no step toward it after the outage (issue 13's checker saw one).
 TEST(OutputChain, ParkTurnsAtTheLastValueWrittenNotWhereTheOldSlewWouldBeNow) {
-  OutputParams p;
-  p.slew = 100;
-  p.park = 0;
-  auto out = make(p);
-  out.set_target(100, 0);
-  out.advance(0);
+  auto out = started({.slew = 100, .park = 0}, 100);
   EXPECT_DOUBLE_EQ(*out.advance(0.5), 50);
   out.park(0.6);  // no advance since 0.5: the device shows 50
   EXPECT_FALSE(out.advance(0.6));  // still 50: not 60
   EXPECT_DOUBLE_EQ(*out.advance(0.7), 40);
   // The same for hold (on_stale: hold, a reload's grace): it stays at what the device shows.
-  auto held = make(p);
-  held.set_target(100, 0);
-  held.advance(0);
+  auto held = started({.slew = 100, .park = 0}, 100);
   held.advance(0.5);
   held.hold(0.6);
   EXPECT_FALSE(held.advance(0.9));
@@ -193,23 +191,13 @@ TEST(OutputChain, ParkWithoutParkValueHolds) {
 }
 
 TEST(OutputChain, ParkValueGoesThroughCalibrationAndLimits) {
-  OutputParams p;
-  p.calibrate = table({{0, 1000}, {100, 2000}});
-  p.limits = {{1100, 1900}};
-  p.park = 0;
-  auto out = make(p);
-  out.set_target(50, 0);
-  out.advance(0);
+  auto out = started({.calibrate = {{0, 1000}, {100, 2000}}, .limits = {{1100, 1900}}, .park = 0}, 50);
   out.park(1);
   EXPECT_EQ(out.advance(1), 1100);  // park 0 -> 1000 us -> limited to 1100
 }
 
 TEST(OutputChain, SetPositionThenSlewFromThere) {
-  OutputParams p;
-  p.slew = 10;
-  auto out = make(p);
-  out.set_target(0, 0);
-  out.advance(0);
+  auto out = started({.slew = 10}, 0);
   out.set_position(50);  // after a reconnect the device reports 50
   EXPECT_EQ(out.advance(0), 50);
   EXPECT_DOUBLE_EQ(*out.advance(1), 40);
@@ -217,10 +205,7 @@ TEST(OutputChain, SetPositionThenSlewFromThere) {
 }
 
 TEST(OutputChain, SetDevicePositionUsesTheInverseCalibration) {
-  OutputParams p;
-  p.slew = 10;
-  p.calibrate = table({{0, 1000}, {100, 2000}});
-  auto out = make(p);
+  auto out = chain({.slew = 10, .calibrate = {{0, 1000}, {100, 2000}}});
   ASSERT_TRUE(out.set_device_position(1500));
   EXPECT_DOUBLE_EQ(out.position(), 50);
   out.set_target(60, 0);
@@ -229,9 +214,7 @@ TEST(OutputChain, SetDevicePositionUsesTheInverseCalibration) {
 }
 
 TEST(OutputChain, SetDevicePositionFailsWithoutAnInverse) {
-  OutputParams p;
-  p.calibrate = table({{0, 1000}, {50, 1500}, {100, 1000}});
-  auto out = make(p);
+  auto out = chain({.calibrate = {{0, 1000}, {50, 1500}, {100, 1000}}});
   EXPECT_FALSE(out.set_device_position(1200));
   EXPECT_FALSE(out.position_known());
 }
@@ -240,13 +223,7 @@ TEST(OutputChain, ADeviceValueBeyondTheTableIsSlewedBackInDeviceUnitsFirst) {
   // The console's test mode left a servo at 2100 us, past the table's 2000 us end: the chain
   // does not jump to 2000, it comes back at its device rate (100 units/s x 10 us/unit =
   // 1000 us/s), then slews on in from units toward its target.
-  OutputParams p;
-  p.slew = 100;
-  p.calibrate = table({{0, 1000}, {100, 2000}});
-  p.limits = {{900, 2100}};
-  auto out = make(p);
-  out.set_target(50, 0);
-  out.advance(0);
+  auto out = started({.slew = 100, .calibrate = {{0, 1000}, {100, 2000}}, .limits = {{900, 2100}}}, 50);
   ASSERT_TRUE(out.set_device_position(2100));
   EXPECT_DOUBLE_EQ(out.position(), 100);  // the nearest end of the table
   EXPECT_DOUBLE_EQ(out.device_excess(), 100);
@@ -286,32 +263,20 @@ TEST(OutputChain, ABeyondTheTableValueIsHeldWithinTheLimitsAndWithoutASlewJumps)
 }
 
 TEST(OutputChain, ResumeFromDeviceSlewsBackWhereTheTableHasNoInverse) {
-  OutputParams p;
-  p.slew = 10;
-  p.calibrate = table({{0, 1000}, {50, 1500}, {100, 1000}});
-  auto out = make(p);
-  out.set_target(50, 0);
-  out.advance(0);  // at 1500
+  auto out = started({.slew = 10, .calibrate = {{0, 1000}, {50, 1500}, {100, 1000}}}, 50);  // at 1500
   out.resume_from_device(1300);  // the device was driven to 1300 from outside
   EXPECT_DOUBLE_EQ(out.position(), 50);
   EXPECT_DOUBLE_EQ(*out.advance(0), 1300);
   EXPECT_DOUBLE_EQ(*out.advance(0.5), 1350);  // 10 units/s x 10 us/unit
   EXPECT_DOUBLE_EQ(*out.advance(2), 1500);
   EXPECT_FALSE(out.settling());
-  OutputParams q;
-  q.calibrate = table({{0, 1000}, {100, 1000}});  // flat: no device rate
-  q.slew = 10;
-  auto flat = make(q);
-  flat.set_target(10, 0);
-  flat.advance(0);
+  auto flat = started({.slew = 10, .calibrate = {{0, 1000}, {100, 1000}}}, 10);  // flat: no device rate
   flat.resume_from_device(1200);
   EXPECT_DOUBLE_EQ(flat.device_excess(), 0);
 }
 
 TEST(OutputChain, TimeGoingBackwardsMovesNothing) {
-  OutputParams p;
-  p.slew = 10;
-  auto out = make(p);
+  auto out = chain({.slew = 10});
   out.set_position(0);
   out.set_target(100, 1.0);
   out.advance(1.0);
@@ -320,10 +285,7 @@ TEST(OutputChain, TimeGoingBackwardsMovesNothing) {
 }
 
 TEST(OutputChain, ParkAndUnparkBypassTheDeadband) {
-  OutputParams p;
-  p.deadband = 5;
-  p.park = 10;
-  auto out = make(p);
+  auto out = chain({.deadband = 5, .park = 10});
   out.set_target(12, 0);  // within the deadband of nothing: the first target is accepted
   EXPECT_EQ(out.advance(0), 12);
   out.park(1);
@@ -333,9 +295,7 @@ TEST(OutputChain, ParkAndUnparkBypassTheDeadband) {
 }
 
 TEST(OutputChain, TimerDrivenSettlingReachesTheTargetExactly) {
-  OutputParams p;
-  p.slew = 7;
-  auto out = make(p);
+  auto out = chain({.slew = 7});
   out.set_position(0);
   out.set_target(10, 0);
   double t = 0;
@@ -372,12 +332,7 @@ TEST(OutputChain, AChainParkedBeforeItHadAPositionWritesNothingUntilUnparked) {
 }
 
 TEST(OutputChain, HoldStaysWhereItIsWhateverTheParkValue) {
-  OutputParams p;
-  p.slew = 100;
-  p.park = 0;
-  auto out = make(p);
-  out.set_target(50, 0);
-  out.advance(0);
+  auto out = started({.slew = 100, .park = 0}, 50);
   out.advance(1);
   ASSERT_DOUBLE_EQ(out.position(), 50);
   out.hold(1);
@@ -394,10 +349,7 @@ TEST(OutputChain, HoldStaysWhereItIsWhateverTheParkValue) {
 TEST(OutputChain, TheFirstTargetAfterAParkIgnoresTheDeadband) {
   // The target from before an outage must not survive it: 10.5 is within the deadband of the
   // old 10 but is what was measured afterwards, so that is where the needle goes.
-  OutputParams p;
-  p.deadband = 1;
-  p.park = 0;
-  auto out = make(p);
+  auto out = chain({.deadband = 1, .park = 0});
   out.set_target(10, 0);
   EXPECT_EQ(out.advance(0), 10);
   out.park(1);
@@ -410,12 +362,7 @@ TEST(OutputChain, TheFirstTargetAfterAParkIgnoresTheDeadband) {
 }
 
 TEST(OutputChain, ArriveEndsASlewAtOnce) {
-  OutputParams p;
-  p.slew = 10;
-  p.park = 0;
-  auto out = make(p);
-  out.set_target(100, 0);
-  out.advance(0);
+  auto out = started({.slew = 10, .park = 0}, 100);
   out.advance(20);
   out.park(20);
   EXPECT_DOUBLE_EQ(*out.advance(21), 90);
@@ -428,12 +375,7 @@ TEST(OutputChain, ParkingTurnsBackFromTheLastWrittenPosition) {
   // Between two ticks the slew would have moved on toward a target that is no longer true;
   // parked at that moment, the needle turns back from where it was last written, not after
   // one more step away from park.
-  OutputParams p;
-  p.slew = 100;
-  p.park = 0;
-  auto out = make(p);
-  out.set_target(100, 0);
-  out.advance(0);
+  auto out = started({.slew = 100, .park = 0}, 100);
   EXPECT_DOUBLE_EQ(*out.advance(0.2), 20);
   out.park(0.3);  // the value went stale at 0.3; the last write was 20 at 0.2
   EXPECT_DOUBLE_EQ(*out.advance(0.35), 15);

@@ -2,14 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "support/io_stage.hpp"
+
 namespace pb {
 namespace {
 
-SwitchInput make(SwitchParams p) {
-  auto err = SwitchInput::validate(p);
-  EXPECT_FALSE(err) << *err;
-  return SwitchInput(std::move(p));
-}
+SwitchInput make(SwitchParams p) { return test::validated<SwitchInput>(std::move(p)); }
 
 TEST(SwitchInput, MomentaryIsOnWhilePressed) {
   SwitchParams p;
