@@ -14,6 +14,29 @@
 
 namespace pb::daemon {
 
+// The engine panel of the runtime tests: engine/rpm -> sim/rpm[0] -> the rpm needle on
+// gauges/servo.0 (park 0; %SLEW% is where a test puts its slew), engine/oil -> sim/oil.
+// `generate` is how the engine's channels report (none: only what a test injects; silent:
+// nothing until a sample is given, a joystick at rest); `oil_animation` and `oil_output` are
+// the oil gauge's lines ("" for no animation).
+inline std::string engine_panel(const std::string& generate, const std::string& oil_animation,
+                                const std::string& oil_output) {
+  return "panel: t\n"
+         "devices:\n"
+         "  engine: { driver: sim, channels: { rpm: { generate: " + generate + " }, oil: { generate: " + generate +
+         " } } }\n"
+         "  gauges: { driver: sim }\n"
+         "inputs:\n"
+         "  - { from: engine/rpm, to: \"sim/rpm[0]\" }\n"
+         "  - { from: engine/oil, to: sim/oil }\n"
+         "animations:\n"
+         "  rpm: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\\nANIM_end\" }\n" +
+         oil_animation +
+         "outputs:\n"
+         "  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }\n" +
+         oil_output;
+}
+
 struct Fixture : ::testing::Test {
   using milliseconds = std::chrono::milliseconds;
   boost::asio::io_context loop;
@@ -39,6 +62,14 @@ struct Fixture : ::testing::Test {
     auto r = PanelRuntime::build(*panel, loop, o, diags);
     EXPECT_TRUE(r) << diags.format();
     return r;
+  }
+  // A reload as the daemon does it: the next runtime for `text`, built, given this one's
+  // positions, not started (nullptr, the test failed, when it does not build).
+  std::unique_ptr<PanelRuntime> handed_over(const std::string& text, bool sim_link = false) {
+    auto positions = rt->handover();
+    auto next = make(text, sim_link);
+    if (next) next->adopt_positions(positions);
+    return next;
   }
   // The guarantee over everything recorded so far ("" when it holds).
   std::string guarantee() { return recording::describe(recording::check_recording(recorder->lines())); }

@@ -13,20 +13,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const char* kPanel = R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: none }, oil: { generate: none } } }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-  - { from: engine/oil, to: sim/oil }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-  oil: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 100 0 100 sim/oil\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
-  - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }
-)";
+const std::string kPanel = engine_panel(
+    "none", "  oil: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 100 0 100 sim/oil\\nANIM_end\" }\n",
+    "  - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }\n");
 
 TEST_F(Fixture, SampleReachesItsOutputThroughEngineAndCalibration) {
   build(kPanel);

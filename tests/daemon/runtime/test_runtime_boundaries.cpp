@@ -15,19 +15,8 @@ using namespace std::chrono_literals;
 
 // rpm -> a needle with park (servo.0) and one without (servo.1); `silent` channels report
 // nothing until a sample is given (a joystick at rest).
-const char* kPanel = R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: silent }, oil: { generate: silent } } }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-  - { from: engine/oil, to: sim/oil }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
-  - { from: sim/oil, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]] }
-)";
+const std::string kPanel =
+    engine_panel("silent", "", "  - { from: sim/oil, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]] }\n");
 
 std::string panel_with(const std::string& extra) {
   std::string p = kPanel;
@@ -232,10 +221,8 @@ TEST_F(Fixture, AReloadedOutputHoldsWhereItWasUntilItsInputIsMeasured) {
   build(kPanel);
   sim("engine").inject("rpm", 1750);
   spin(20ms);
-  auto positions = rt->handover();
-  auto next = make(panel_with(""));
+  auto next = handed_over(panel_with(""));
   ASSERT_TRUE(next);
-  next->adopt_positions(positions);
   const auto before = writes("servo.0").size();
   rt = std::move(next);
   rt->start();
@@ -251,10 +238,8 @@ TEST_F(Fixture, AReloadedOutputWhoseInputNeverComesParksAfterTheGrace) {
   build(kPanel);
   sim("engine").inject("rpm", 1750);
   spin(20ms);
-  auto positions = rt->handover();
-  auto next = make(panel_with(""));
+  auto next = handed_over(panel_with(""));
   ASSERT_TRUE(next);
-  next->adopt_positions(positions);
   rt = std::move(next);
   rt->start();
   const double started = rt->now();

@@ -6,8 +6,7 @@
 
 #include <boost/asio/io_context.hpp>
 
-#include "daemon/runtime/panel_runtime.hpp"
-#include "drivers/sim/sim_driver.hpp"
+#include "runtime_fixture.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -30,33 +29,13 @@ outputs:
   - { from: sim/xp/alt, to: display/segment.Alt2, format: "%5.0f", park: "" }
 )";
 
-struct TextFixture : ::testing::Test {
-  boost::asio::io_context loop;
-  std::shared_ptr<sim::OutputRecorder> recorder = std::make_shared<sim::OutputRecorder>();
-  std::unique_ptr<PanelRuntime> rt;
-  std::optional<config::PanelConfig> panel;
-
-  std::unique_ptr<PanelRuntime> make(bool sim_link = false) {
-    Diagnostics diags;
-    if (!panel) panel = config::load_panel_text(kPanel, "t.yaml", diags);
-    EXPECT_TRUE(panel) << diags.format();
-    PanelRuntime::Options o;
-    o.recorder = recorder;
-    o.sim_link = sim_link;
-    auto r = PanelRuntime::build(*panel, loop, o, diags);
-    EXPECT_TRUE(r) << diags.format();
-    return r;
-  }
+struct TextFixture : Fixture {
+  std::unique_ptr<PanelRuntime> make(bool sim_link = false) { return Fixture::make(kPanel, sim_link); }
   void start(bool sim_link = false) {
     rt = make(sim_link);
     rt->start();
     spin(20ms);
   }
-  void spin(std::chrono::milliseconds d) {
-    loop.restart();
-    loop.run_for(d);
-  }
-  sim::SimDriver& sim(const char* name) { return dynamic_cast<sim::SimDriver&>(*rt->device(name)); }
   std::vector<std::string> texts(const std::string& channel) {
     std::vector<std::string> out;
     for (const auto& r : recorder->records())
@@ -131,9 +110,7 @@ TEST_F(TextFixture, AReloadKeepsTheDisplayWhileTheNewValuesCome) {
   spin(20ms);
   ASSERT_EQ(texts("segment.Alt").back(), " 4500");
   const auto before = texts("segment.Alt").size();
-  auto positions = rt->handover();
-  auto next = make(true);
-  next->adopt_positions(positions);
+  auto next = handed_over(kPanel, true);
   rt = std::move(next);
   rt->start();
   spin(20ms);

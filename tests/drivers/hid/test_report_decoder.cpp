@@ -3,26 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include "parsed_device.hpp"
 #include "real_descriptors.hpp"
 
 namespace pb::hid {
 namespace {
 
-struct Device {
-  ReportDescriptor d;
-  std::vector<ChannelDef> channels;
-  explicit Device(const std::vector<std::uint8_t>& bytes) {
-    auto r = parse_report_descriptor(bytes);
-    EXPECT_TRUE(r.descriptor) << r.error;
-    if (r.descriptor) d = *r.descriptor;
-    channels = build_channels(d);
-  }
-  std::uint32_t ch(const char* name) const {
-    int i = find_channel(channels, name);
-    EXPECT_GE(i, 0) << name;
-    return std::uint32_t(i < 0 ? 0 : i);
-  }
-};
+using test::Device;
 
 TEST(ReportDecoder, ArduinoJoystickLibraryReport) {
   Device dev(testdata::arduino_joystick_library);

@@ -3,31 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include "parsed_device.hpp"
 #include "real_descriptors.hpp"
 
 namespace pb::hid {
 namespace {
 
-struct Device {
-  ReportDescriptor d;
-  std::vector<ChannelDef> channels;
-  explicit Device(const std::vector<std::uint8_t>& bytes) {
-    auto r = parse_report_descriptor(bytes);
-    EXPECT_TRUE(r.descriptor) << r.error;
-    if (r.descriptor) d = *r.descriptor;
-    channels = build_channels(d);
-  }
-  std::uint32_t ch(const char* name) const {
-    int i = find_channel(channels, name, false);
-    EXPECT_GE(i, 0) << name;
-    return std::uint32_t(i < 0 ? 0 : i);
-  }
-};
+using test::Device;
 
 using Bytes = std::vector<std::uint8_t>;
 
 TEST(ReportEncoder, AsusLedsCoalesceIntoOneReport) {
-  Device dev(testdata::asus_gamepad);
+  Device dev(testdata::asus_gamepad, /*input=*/false);
   ReportEncoder enc(dev.d, dev.channels);
   EXPECT_TRUE(enc.set(dev.ch("led.2"), 1.0));
   EXPECT_TRUE(enc.set(dev.ch("led.4"), 0.7));
@@ -44,14 +31,14 @@ TEST(ReportEncoder, AsusLedsCoalesceIntoOneReport) {
 }
 
 TEST(ReportEncoder, InputChannelsAreNotWritable) {
-  Device dev(testdata::asus_gamepad);
+  Device dev(testdata::asus_gamepad, /*input=*/false);
   ReportEncoder enc(dev.d, dev.channels);
   EXPECT_FALSE(enc.set(std::uint32_t(find_channel(dev.channels, "axis.X", true)), 1.0));
   EXPECT_TRUE(enc.take_dirty().empty());
 }
 
 TEST(ReportEncoder, UnnumberedReportsStartWithZero) {
-  Device dev(testdata::boot_keyboard);
+  Device dev(testdata::boot_keyboard, /*input=*/false);
   ReportEncoder enc(dev.d, dev.channels);
   ASSERT_TRUE(enc.set(dev.ch("led.2"), 1));  // Caps Lock
   auto out = enc.take_dirty();
@@ -60,7 +47,7 @@ TEST(ReportEncoder, UnnumberedReportsStartWithZero) {
 }
 
 TEST(ReportEncoder, MultiBitFieldsScaleClampAndRound) {
-  Device dev(testdata::saitek_gamepad);
+  Device dev(testdata::saitek_gamepad, /*input=*/false);
   ReportEncoder enc(dev.d, dev.channels);
   ASSERT_TRUE(enc.set(dev.ch("usage.0x000f.0x0050.raw"), 1000.4));  // 16 bits at bit 16
   ASSERT_TRUE(enc.set(dev.ch("usage.0x000f.0x0053"), 0.5));         // 0..10 -> 5
@@ -73,7 +60,7 @@ TEST(ReportEncoder, MultiBitFieldsScaleClampAndRound) {
 }
 
 TEST(ReportEncoder, AllReturnsEveryOutputReportForResend) {
-  Device dev(testdata::saitek_gamepad);
+  Device dev(testdata::saitek_gamepad, /*input=*/false);
   ReportEncoder enc(dev.d, dev.channels);
   auto all = enc.all();
   ASSERT_EQ(all.size(), 1u);

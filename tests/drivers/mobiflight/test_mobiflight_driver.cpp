@@ -97,6 +97,15 @@ struct MobiFlightDriverTest : ::testing::Test {
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
     return test::run_loop_until(loop, done, limit, 2ms);
   }
+  // Runs the loop until `drv` is online (a failure, with the last reason, after 5 s).
+  ::testing::AssertionResult online(const MobiFlightDriver& drv) {
+    if (run_until([&] { return drv.state() == DeviceState::online; })) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "not online: " << rec.last_reason();
+  }
+  ::testing::AssertionResult start_online(MobiFlightDriver& drv) {
+    drv.start(loop, rec);
+    return online(drv);
+  }
   void settle(std::chrono::milliseconds d) {
     loop.restart();
     loop.run_for(d);
@@ -111,7 +120,7 @@ TEST_F(MobiFlightDriverTest, PowerOnReadsTheBoardsOwnConfigThenItsInputsAndUploa
   drv.write(led, 1);  // before start: kept, sent once the board is ready
   drv.start(loop, rec);
   EXPECT_EQ(drv.state(), DeviceState::offline);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(online(drv));
   EXPECT_NE(rec.last_reason().find("board SN-TWN-001 (MobiFlight Mega 'MobiFlight Mega', firmware 3.1.1) on " + twin.link() +
                                    ", config as it was"),
             std::string::npos)
@@ -151,8 +160,7 @@ TEST_F(MobiFlightDriverTest, UploadsTheBoardEntriesOnlyWhenTheyDiffer) {
   settle(20ms);
   twin.clear_received();
   MobiFlightDriver again("mega", s);
-  again.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return again.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(again));
   EXPECT_NE(rec.last_reason().find("config as it was"), std::string::npos);
   EXPECT_TRUE(twin.received(13).empty());  // nothing uploaded: it holds the same devices
   EXPECT_TRUE(twin.received(11).empty());
@@ -169,8 +177,7 @@ TEST_F(MobiFlightDriverTest, ALongConfigGoesInChunksOfWholeEntries) {
   }
   s.board = entries(yaml);
   MobiFlightDriver drv("mega", s);
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   const auto chunks = twin.received(11);
   ASSERT_EQ(chunks.size(), 2u);
   for (const auto& c : chunks) EXPECT_LE(c.size(), 94u);
@@ -201,8 +208,7 @@ TEST_F(MobiFlightDriverTest, EveryInputKind) {
   const auto pot = id(drv.bind_input("analog.Pot1"));
   const auto sh = id(drv.bind_input("inputshifter.Sh1.12"));
   const auto mux = id(drv.bind_input("diginmux.Mux1.15"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   EXPECT_EQ(rec.values(enc), (std::vector<double>{0.0}));  // counted from 0, delivered at ready
   twin.turn("Enc1", 3);
   twin.turn("Enc1", -1, true);  // fast: still one detent
@@ -225,8 +231,7 @@ TEST_F(MobiFlightDriverTest, TextOutputsAndNumbersOnDisplays) {
   const auto seg = id(drv.bind_text_output("segment.Com1"));
   const auto line1 = id(drv.bind_text_output("lcd.Lcd1.1"));
   const auto line2 = id(drv.bind_text_output("lcd.Lcd1.2"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   drv.write_text(seg, "118.250");
   drv.write_text(line1, "COM1 118.250");
   drv.write_text(line2, "NAV1 113,90");
@@ -242,8 +247,7 @@ TEST_F(MobiFlightDriverTest, UnplugParksReplugRewritesEverything) {
   MobiFlightDriver drv("mega", settings(twin));
   const auto led = id(drv.bind_output("output.Led1"));
   const auto enc = id(drv.bind_input("encoder.Enc1"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   drv.write(led, 1);
   twin.turn("Enc1", 2);
   ASSERT_TRUE(run_until([&] { return twin.received(2).size() == 1 && rec.values(enc).size() == 3; }));
@@ -254,7 +258,7 @@ TEST_F(MobiFlightDriverTest, UnplugParksReplugRewritesEverything) {
   settle(100ms);        // a few reopen attempts against a missing node
   EXPECT_EQ(drv.state(), DeviceState::offline);
   twin.replug();
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(online(drv));
   ASSERT_TRUE(run_until([&] { return twin.received(2).size() == 2; }));
   EXPECT_EQ(twin.received(2).back(), "2,0,128");   // the latest value, written again
   EXPECT_EQ(rec.values(enc).back(), 2.0);          // the count goes on from where it was
@@ -267,14 +271,13 @@ TEST_F(MobiFlightDriverTest, ABoardResetMidRunGoesOfflineThenComesBackWithItsOut
   MobiFlightDriver drv("mega", settings(twin));
   const auto servo = id(drv.bind_output("servo.Servo1"));
   const auto btn = id(drv.bind_input("button.Btn1"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   drv.write(servo, 90);
   ASSERT_TRUE(run_until([&] { return twin.received(4).size() == 1; }));
   const int opens = twin.opens();
   twin.reboot();  // its reset button: "17,OK;" unasked
   ASSERT_TRUE(run_until([&] { return rec.saw(DeviceState::offline, "restarted (boot message while ready)"); })) << rec.last_reason();
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(online(drv));
   ASSERT_TRUE(run_until([&] { return twin.received(4).size() == 2; }));
   EXPECT_EQ(twin.received(4).back(), "4,0,90");
   EXPECT_EQ(twin.opens(), opens);                  // the port stayed open
@@ -292,8 +295,7 @@ TEST_F(MobiFlightDriverTest, AFullPortKeepsOnlyTheLatestValuePerOutputAndNeverBl
   MobiFlightDriver drv("mega", settings(twin));
   const auto led = id(drv.bind_output("output.Led1"));
   const auto servo = id(drv.bind_output("servo.Servo1"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   twin.set_reading(false);
   constexpr int kSets = 100000;
   for (int i = 0; i < kSets; ++i) {
@@ -325,8 +327,7 @@ TEST_F(MobiFlightDriverTest, HandOverKeepsThePortOpenNoResetNoUpload) {
   s.board = entries("  - { button: Btn1, pin: 22 }\n  - { output: Led1, pin: 13 }\n");
   auto first = std::make_unique<MobiFlightDriver>("mega", s);
   const auto led = id(first->bind_output("output.Led1"));
-  first->start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return first->state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(*first));
   first->write(led, 1);
   ASSERT_TRUE(run_until([&] { return twin.received(2).size() == 1; }));
   const int opens = twin.opens(), boots = twin.boots();
@@ -351,8 +352,7 @@ TEST_F(MobiFlightDriverTest, HandOverKeepsThePortOpenNoResetNoUpload) {
 TEST_F(MobiFlightDriverTest, AHandOverNobodyClaimsClosesThePort) {
   BoardTwin twin(loop, twin_options("1.22.Btn1:"));
   MobiFlightDriver drv("mega", settings(twin));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   drv.hand_over();
   EXPECT_EQ(SessionPool::of(loop).size(), 1u);
   ASSERT_TRUE(run_until([&] { return !twin.port_open(); }));
@@ -365,7 +365,7 @@ TEST_F(MobiFlightDriverTest, ASessionParkedOnOneLoopIsNotSeenByAnotherAndClosesW
   {
     MobiFlightDriver drv("mega", settings(twin));
     drv.start(loop, rec);
-    ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+    ASSERT_TRUE(online(drv));
     auto moved = std::make_unique<BoardSession>(*other, twin.link(), SessionTiming{});
     // A board session the other loop's pool holds for 10 s, then the loop is destroyed early.
     SessionPool::of(*other).park(std::move(moved), 10s);
@@ -383,8 +383,7 @@ TEST_F(MobiFlightDriverTest, StopSendsTheParkValuesThenClosesThePort) {
   MobiFlightDriver drv("mega", settings(twin));
   const auto led = id(drv.bind_output("output.Led1"));
   const auto servo = id(drv.bind_output("servo.Servo1"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   drv.write(led, 1);
   drv.write(servo, 120);
   ASSERT_TRUE(run_until([&] { return twin.received(4).size() == 1; }));
@@ -403,8 +402,7 @@ TEST_F(MobiFlightDriverTest, GarbageMalformedAndOverlongLinesAreDroppedAndCounte
   BoardTwin twin(loop, twin_options("1.22.Btn1:"));
   MobiFlightDriver drv("mega", settings(twin));
   const auto btn = id(drv.bind_input("button.Btn1"));
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   const auto before = drv.counters().dropped;
   twin.send_raw(std::string("\x01\xfe\xff garbage;\r\n", 14));
   twin.send_raw("7,Btn1;\r\n");          // a button without its state
@@ -439,8 +437,7 @@ TEST_F(MobiFlightDriverTest, ABoardThatStopsAnsweringIsLostAfterTwoKeepalives) {
   auto s = settings(twin);
   s.keepalive = 50ms;
   MobiFlightDriver drv("mega", s);
-  drv.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv));
   ASSERT_TRUE(run_until([&] { return twin.received(9).size() >= 3; }));  // keepalives answered
   EXPECT_EQ(drv.state(), DeviceState::online);
   twin.set_silent(true);
@@ -491,8 +488,7 @@ TEST_F(MobiFlightDriverTest, MatchFindsTheBoardBySerialAndLeavesTheOtherForItsDe
   s.reconnect.first = 20ms;
   MobiFlightDriver drv_b("b", s);
   id(drv_b.bind_input("button.B"));
-  drv_b.start(loop, rec);
-  ASSERT_TRUE(run_until([&] { return drv_b.state() == DeviceState::online; })) << rec.last_reason();
+  ASSERT_TRUE(start_online(drv_b));
   EXPECT_NE(rec.last_reason().find("board SN-BBB-002"), std::string::npos);
   EXPECT_EQ(a.received(9).size(), 1u);  // asked who it is, then left alone...
   EXPECT_TRUE(a.received(12).empty());
