@@ -2,6 +2,7 @@
 // Helpers of the config tests: load a panel from text and get its diagnostics as the lines
 // `panelbridge check` prints (FILE:LINE:COL: error: MESSAGE), so each test states the exact
 // message a user sees.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,14 @@ inline Lines load_lines(const std::string& text, bool* ok = nullptr) {
   auto cfg = load_panel_text(text, "p.yaml", d);
   if (ok) *ok = cfg.has_value();
   return lines_of(d);
+}
+
+// The panel `text` loads to, as file "p.yaml", its diagnostics in `d`. One that does not load
+// throws with them: gtest fails the test there and stops it, as ASSERT_TRUE(cfg) would.
+inline PanelConfig loaded(const std::string& text, Diagnostics& d) {
+  auto cfg = load_panel_text(text, "p.yaml", d);
+  if (!cfg) throw std::runtime_error("the panel did not load:\n" + d.format());
+  return *std::move(cfg);
 }
 
 }  // namespace pb::config::test

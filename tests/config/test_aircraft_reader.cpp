@@ -19,22 +19,20 @@ std::string panel(const std::string& aircraft) { return std::string(test::kDevic
 
 TEST(AircraftReader, EachAircraftReplacesNamedAnimations) {
   Diagnostics d;
-  auto cfg = load_panel_text(panel("  SR22:\n"
-                                   "    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 400 sim/asi_sr22\\nANIM_end\" }\n"
-                                   "  B738:\n"
-                                   "    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 500 sim/asi\\nANIM_end\" }\n"
-                                   "    rpm: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 100 sim/n1\\nANIM_end\" }\n"),
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  ASSERT_EQ(cfg->aircraft.size(), 2u);
-  EXPECT_EQ(cfg->aircraft[0].icao, "SR22");
-  EXPECT_EQ(cfg->aircraft[0].pos.line, 13);
-  ASSERT_EQ(cfg->aircraft[0].animations.size(), 1u);
-  EXPECT_EQ(cfg->aircraft[0].animations[0].name, "asi");
-  ASSERT_TRUE(cfg->aircraft[0].animations[0].model);
-  EXPECT_EQ(cfg->aircraft[1].animations.size(), 2u);
-  EXPECT_TRUE(cfg->datarefs->find("sim/asi_sr22")) << "an aircraft's datarefs are the panel's too (subscribed)";
-  EXPECT_EQ(cfg->animations.size(), 2u) << "the defaults stay";
+  const auto cfg = test::loaded(panel("  SR22:\n"
+      "    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 400 sim/asi_sr22\\nANIM_end\" }\n"
+      "  B738:\n"
+      "    asi: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 500 sim/asi\\nANIM_end\" }\n"
+      "    rpm: { anim: \"ANIM_begin\\nANIM_rotate 0 0 -1 0 300 0 100 sim/n1\\nANIM_end\" }\n"), d);
+  ASSERT_EQ(cfg.aircraft.size(), 2u);
+  EXPECT_EQ(cfg.aircraft[0].icao, "SR22");
+  EXPECT_EQ(cfg.aircraft[0].pos.line, 13);
+  ASSERT_EQ(cfg.aircraft[0].animations.size(), 1u);
+  EXPECT_EQ(cfg.aircraft[0].animations[0].name, "asi");
+  ASSERT_TRUE(cfg.aircraft[0].animations[0].model);
+  EXPECT_EQ(cfg.aircraft[1].animations.size(), 2u);
+  EXPECT_TRUE(cfg.datarefs->find("sim/asi_sr22")) << "an aircraft's datarefs are the panel's too (subscribed)";
+  EXPECT_EQ(cfg.animations.size(), 2u) << "the defaults stay";
 }
 
 TEST(AircraftReader, WhatIsNotValidSaysWhereAndWhatIs) {

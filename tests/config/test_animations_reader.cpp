@@ -143,13 +143,11 @@ const char* kTwoBlockSnippet =
 
 TEST(AnimationsReader, SnippetBlockLinesAreThePanelFilesLines) {
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) + "animations:\n" + kTwoBlockSnippet +
-                                 "    block: { line: 15 }\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
+  const auto cfg = test::loaded(std::string(test::kDevices) + "animations:\n" + kTwoBlockSnippet +
+      "    block: { line: 15 }\n", d);
   EXPECT_TRUE(d.empty()) << d.format();
-  EXPECT_EQ(cfg->animations[0].block, 1u);
-  EXPECT_EQ(cfg->animations[0].model->blocks[1].line, 15);  // the model's lines are the file's
+  EXPECT_EQ(cfg.animations[0].block, 1u);
+  EXPECT_EQ(cfg.animations[0].model->blocks[1].line, 15);  // the model's lines are the file's
   // Without a selector the list names the file's lines.
   EXPECT_EQ(animations(kTwoBlockSnippet),
             Lines{"p.yaml:11:5: error: animations.g: 2 blocks; choose one with block: { name: ... } or block: { line: "
@@ -161,11 +159,9 @@ TEST(AnimationsReader, SnippetLineFromTheSnippetsStartStillWorksWithAWarning) {
   // Line 4 of the snippet is file line 15; no block stands at file line 4: the snippet's count
   // is used, and the warning says the line to write. The file's line wins where both could apply.
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) + "animations:\n" + kTwoBlockSnippet +
-                                 "    block: { line: 4 }\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  EXPECT_EQ(cfg->animations[0].block, 1u);
+  const auto cfg = test::loaded(std::string(test::kDevices) + "animations:\n" + kTwoBlockSnippet +
+      "    block: { line: 4 }\n", d);
+  EXPECT_EQ(cfg.animations[0].block, 1u);
   EXPECT_EQ(test::lines_of(d), Lines{"p.yaml:18:12: warning: animations.g.block: line 4 counts from the snippet's "
                                      "start, but block lines count in the panel file; write line: 15"});
 }
@@ -173,12 +169,10 @@ TEST(AnimationsReader, SnippetLineFromTheSnippetsStartStillWorksWithAWarning) {
 TEST(AnimationsReader, QuotedSnippetLinesCountInTheSnippet) {
   // A quoted snippet stands on one file line: its own lines are the only ones it has.
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) +
-                                 "animations:\n  g: { anim: \"ANIM_begin\\nANIM_end\\nANIM_begin\\nANIM_hide 0 1 "
-                                 "sim/x\\nANIM_end\", block: { line: 3 } }\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  EXPECT_EQ(cfg->animations[0].block, 1u);
+  const auto cfg = test::loaded(std::string(test::kDevices) +
+      "animations:\n  g: { anim: \"ANIM_begin\\nANIM_end\\nANIM_begin\\nANIM_hide 0 1 "
+      "sim/x\\nANIM_end\", block: { line: 3 } }\n", d);
+  EXPECT_EQ(cfg.animations[0].block, 1u);
 }
 
 TEST(AnimationsReader, BlockByTheExportersName) {

@@ -102,12 +102,10 @@ TEST(CheckDatarefs, PluginDatarefsAreNotChecked) {
   // laminar/c172/... is a plugin's (not in DataRefs.txt); a name outside sim/ close to a sim/
   // one is a warning.
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) +
-                                 "inputs:\n  - { from: quadrant/axis.Z, to: laminar/c172/throttle }\n"
-                                 "  - { from: quadrant/button.3, to: sin/cockpit2/switches/landing_lights_on }\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  daemon::check_datarefs(*cfg, kDir + "DataRefs.txt", {"p.yaml", 0, 0}, d);
+  const auto cfg = test::loaded(std::string(test::kDevices) +
+      "inputs:\n  - { from: quadrant/axis.Z, to: laminar/c172/throttle }\n"
+      "  - { from: quadrant/button.3, to: sin/cockpit2/switches/landing_lights_on }\n", d);
+  daemon::check_datarefs(cfg, kDir + "DataRefs.txt", {"p.yaml", 0, 0}, d);
   EXPECT_EQ(test::lines_of(d),
             Lines{"p.yaml:11:36: warning: inputs[1].to: sin/cockpit2/switches/landing_lights_on is not in DataRefs.txt "
                   "(did you mean 'sim/cockpit2/switches/landing_lights_on'?); a plugin's datarefs are not in "
@@ -117,16 +115,14 @@ TEST(CheckDatarefs, PluginDatarefsAreNotChecked) {
 // A byte[N] dataref is a text: %s, and no more than N bytes read; %s on a number is refused.
 TEST(CheckDatarefs, TextDatarefsTakePercentSAndNumbersDoNot) {
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) +
-                                 "outputs:\n"
-                                 "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%d\" }\n"
-                                 "  - { from: sim/cockpit/radios/com1_freq_hz, to: gauges/lamp.0, format: \"%s\" }\n"
-                                 "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%s\", length: 41 }\n"
-                                 "  - { from: \"sim/aircraft/view/acf_tailnum[0]\", to: gauges/lamp.0, format: \"%d\" }\n"
-                                 "  - { to: gauges/lamp.0, format: \"{sim/aircraft/view/acf_tailnum:%-8s} {sim/cockpit/radios/com1_freq_hz}\" }\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  daemon::check_datarefs(*cfg, kDir + "DataRefs.txt", {"p.yaml", 0, 0}, d);
+  const auto cfg = test::loaded(std::string(test::kDevices) +
+      "outputs:\n"
+      "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%d\" }\n"
+      "  - { from: sim/cockpit/radios/com1_freq_hz, to: gauges/lamp.0, format: \"%s\" }\n"
+      "  - { from: sim/aircraft/view/acf_tailnum, to: gauges/lamp.0, format: \"%s\", length: 41 }\n"
+      "  - { from: \"sim/aircraft/view/acf_tailnum[0]\", to: gauges/lamp.0, format: \"%d\" }\n"
+      "  - { to: gauges/lamp.0, format: \"{sim/aircraft/view/acf_tailnum:%-8s} {sim/cockpit/radios/com1_freq_hz}\" }\n", d);
+  daemon::check_datarefs(cfg, kDir + "DataRefs.txt", {"p.yaml", 0, 0}, d);
   EXPECT_EQ(test::lines_of(d),
             (Lines{"p.yaml:10:71: error: outputs (%d -> gauges/lamp.0): sim/aircraft/view/acf_tailnum is a text (byte[40] in "
                    "DataRefs.txt); a number format shows only dashes; show it with %s, e.g. format: \"%s\" (or one byte as a "

@@ -104,12 +104,10 @@ TEST(InputsReader, EncoderSettings) {
 
 TEST(InputsReader, EncoderTypedValues) {
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) +
-                                 "inputs:\n  - encoder: { up: quadrant/button.3, down: quadrant/axis.Z, transitions: 2,"
-                                 " step: 0.5, min: -10, max: 10, wrap: yes }\n    to: sim/e\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  const auto& e = cfg->inputs.at(0).encoder;
+  const auto cfg = test::loaded(std::string(test::kDevices) +
+      "inputs:\n  - encoder: { up: quadrant/button.3, down: quadrant/axis.Z, transitions: 2,"
+      " step: 0.5, min: -10, max: 10, wrap: yes }\n    to: sim/e\n", d);
+  const auto& e = cfg.inputs.at(0).encoder;
   EXPECT_FALSE(e.a);
   EXPECT_EQ(e.up->text(), "quadrant/button.3");
   EXPECT_EQ(e.down->text(), "quadrant/axis.Z");
@@ -133,12 +131,10 @@ TEST(InputsReader, MultiPositionNeedsTwoPositions) {
 
 TEST(InputsReader, MultiPositionDefaultValuesAreTheIndices) {
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(test::kDevices) +
-                                 "inputs:\n  - positions: [quadrant/axis.Z, quadrant/button.3, gauges/x]\n"
-                                 "    none: -1\n    to: sim/m\n",
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  const auto& in = cfg->inputs.at(0);
+  const auto cfg = test::loaded(std::string(test::kDevices) +
+      "inputs:\n  - positions: [quadrant/axis.Z, quadrant/button.3, gauges/x]\n"
+      "    none: -1\n    to: sim/m\n", d);
+  const auto& in = cfg.inputs.at(0);
   EXPECT_EQ(in.kind, InputKind::multi);
   EXPECT_EQ(in.from.size(), 3u);
   EXPECT_EQ(in.values, (std::vector<double>{0, 1, 2}));

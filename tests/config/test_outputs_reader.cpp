@@ -191,19 +191,16 @@ TEST(OutputsReader, OnStaleChoice) {
 
 TEST(OutputsReader, ThresholdLampAndOffWhenParked) {
   Diagnostics d;
-  auto cfg = load_panel_text(
-      panel("  - { from: 'sim/volts', to: gauges/lamp.0, threshold: 24, lit_when: below, hysteresis: 0.5 }\n"
-            "  - { from: rpm.rotation, to: gauges/servo.0, off_when_parked: true }\n"),
-      "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  ASSERT_EQ(cfg->outputs.size(), 2u);
-  ASSERT_TRUE(cfg->outputs[0].threshold);
-  EXPECT_EQ(*cfg->outputs[0].threshold, 24.0);
-  EXPECT_TRUE(cfg->outputs[0].lit_below);
-  EXPECT_EQ(cfg->outputs[0].hysteresis, 0.5);
-  EXPECT_FALSE(cfg->outputs[0].off_when_parked);
-  EXPECT_TRUE(cfg->outputs[1].off_when_parked);
-  EXPECT_FALSE(cfg->outputs[1].threshold);
+  const auto cfg = test::loaded(panel("  - { from: 'sim/volts', to: gauges/lamp.0, threshold: 24, lit_when: below, hysteresis: 0.5 }\n"
+      "  - { from: rpm.rotation, to: gauges/servo.0, off_when_parked: true }\n"), d);
+  ASSERT_EQ(cfg.outputs.size(), 2u);
+  ASSERT_TRUE(cfg.outputs[0].threshold);
+  EXPECT_EQ(*cfg.outputs[0].threshold, 24.0);
+  EXPECT_TRUE(cfg.outputs[0].lit_below);
+  EXPECT_EQ(cfg.outputs[0].hysteresis, 0.5);
+  EXPECT_FALSE(cfg.outputs[0].off_when_parked);
+  EXPECT_TRUE(cfg.outputs[1].off_when_parked);
+  EXPECT_FALSE(cfg.outputs[1].threshold);
 }
 
 TEST(OutputsReader, OffDelayNeedsOffWhenParked) {
@@ -235,15 +232,13 @@ TEST(OutputsReader, UnknownDeviceInToSuggests) {
 
 TEST(OutputsReader, FromFormsTypedValues) {
   Diagnostics d;
-  auto cfg = load_panel_text(panel("  - { from: rpm.rotation, to: gauges/servo.0, on_stale: hold }\n"
-                                   "  - { from: 'rpm.rotation about [1, 0, 0]', to: gauges/servo.1 }\n"
-                                   "  - { from: rpm.translation.y, to: gauges/t.y }\n"
-                                   "  - { from: lamp.visible, to: gauges/lamp.0 }\n"
-                                   "  - { from: 'sim/x[2]', to: gauges/lamp.1 }\n"),
-                             "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  ASSERT_EQ(cfg->outputs.size(), 5u);
-  const auto& o = cfg->outputs;
+  const auto cfg = test::loaded(panel("  - { from: rpm.rotation, to: gauges/servo.0, on_stale: hold }\n"
+      "  - { from: 'rpm.rotation about [1, 0, 0]', to: gauges/servo.1 }\n"
+      "  - { from: rpm.translation.y, to: gauges/t.y }\n"
+      "  - { from: lamp.visible, to: gauges/lamp.0 }\n"
+      "  - { from: 'sim/x[2]', to: gauges/lamp.1 }\n"), d);
+  ASSERT_EQ(cfg.outputs.size(), 5u);
+  const auto& o = cfg.outputs;
   EXPECT_EQ(o[0].source, OutputSource::rotation);
   EXPECT_FALSE(o[0].axis);  // the block's own axis, found when the runtime is built
   EXPECT_TRUE(o[0].hold_when_stale);

@@ -91,10 +91,9 @@ TEST(PanelLoader, DuplicateDeviceName) {
 
 TEST(PanelLoader, SimSectionKeys) {
   Diagnostics d;
-  auto cfg = load_panel_text(std::string(kDevices) + "sim: { xplane: { host: 127.0.0.1 } }\n", "p.yaml", d);
-  ASSERT_TRUE(cfg) << d.format();
-  ASSERT_TRUE(cfg->xplane);
-  EXPECT_EQ((*cfg->xplane)["host"].Scalar(), "127.0.0.1");
+  const auto cfg = test::loaded(std::string(kDevices) + "sim: { xplane: { host: 127.0.0.1 } }\n", d);
+  ASSERT_TRUE(cfg.xplane);
+  EXPECT_EQ((*cfg.xplane)["host"].Scalar(), "127.0.0.1");
   EXPECT_EQ(load_lines(std::string(kDevices) + "sim: { xplan: {} }\n"),
             Lines{"p.yaml:9:8: error: sim: unknown key 'xplan' (did you mean 'xplane'?); valid keys: xplane"});
 }

@@ -27,6 +27,8 @@
 #include "links/xplane/udp/fake_xplane.hpp"
 #include "support/child_process.hpp"
 #include "support/skip_or_fail.hpp"
+#include "support/test_dir.hpp"
+#include "support/wait_until.hpp"
 
 extern char** environ;
 
@@ -37,12 +39,7 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 bool wait_until(const std::function<bool()>& cond, std::chrono::milliseconds limit = 60s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return cond();
+  return test::wait_until(cond, limit, 20ms);
 }
 
 // The simulated board: mf_board_sim, spoken to line by line.
@@ -161,8 +158,7 @@ struct FirmwareTest : ::testing::Test {
     if (!missing.empty())
       PB_SKIP_OR_FAIL("the firmware tests need Debian packages that are missing here: "
                       << missing << " (apt-get install gcc-avr avr-libc arduino-core-avr simavr libsimavr-dev libelf-dev)");
-    dir = fs::temp_directory_path() / ("pb-fw-" + std::to_string(getpid()) + "-" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = test::test_dir_path("pb-fw");
     fs::create_directories(dir);
     link = (dir / "usb-Arduino_Mega_2560-if00").string();
     xp = std::make_unique<xplane::testing::FakeXPlane>();

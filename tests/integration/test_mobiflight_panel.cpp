@@ -14,6 +14,7 @@
 
 #include "drivers/mobiflight/twin/board_twin.hpp"
 #include "support/child_process.hpp"
+#include "support/test_dir.hpp"
 
 namespace pb::test {
 namespace {
@@ -22,8 +23,7 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 struct TwinBoard : ::testing::Test {
-  fs::path dir = fs::temp_directory_path() / ("pb-mf-panel-" + std::to_string(::getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path dir = test::test_dir_path("pb-mf-panel");
   boost::asio::io_context loop;
   std::unique_ptr<mobiflight::BoardTwin> twin;
   std::thread thread;

@@ -18,6 +18,8 @@
 #include "support/recording_check.hpp"
 #include "support/test_server.hpp"
 #include "support/text_count.hpp"
+#include "support/test_dir.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::test {
 namespace {
@@ -27,15 +29,8 @@ namespace fs = std::filesystem;
 using SteadyTime = std::chrono::steady_clock::time_point;
 using modbus::testing::TestServer;
 
-struct Workdir {
-  fs::path dir = fs::temp_directory_path() / ("pb-bound-" + std::to_string(getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Workdir() { fs::create_directories(dir); }
-  ~Workdir() { fs::remove_all(dir); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return dir / name;
-  }
+struct Workdir : TestDir {
+  Workdir() : TestDir("pb-bound") {}
 };
 
 // The lines of a recording, parsed.
@@ -108,12 +103,7 @@ bool wait_for_log(const ChildProcess& p, const std::string& text, std::size_t co
 }
 
 bool eventually(const std::function<bool()>& pred, std::chrono::seconds limit = 30s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
+  return wait_until(pred, limit, 10ms);
 }
 
 // ---- sim ------------------------------------------------------------------------------------

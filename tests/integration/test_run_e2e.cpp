@@ -12,6 +12,7 @@
 #include "support/recording_check.hpp"
 #include "support/skip_or_fail.hpp"
 #include "support/wait_until.hpp"
+#include "support/test_dir.hpp"
 
 namespace pb::test {
 namespace {
@@ -79,15 +80,8 @@ void expect_guarantee(const fs::path& p) {
   EXPECT_EQ(recording::describe(recording::check_recording_file(p.string())), "") << p;
 }
 
-struct Workdir {
-  fs::path dir = fs::temp_directory_path() / ("pb-e2e-" + std::to_string(getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Workdir() { fs::create_directories(dir); }
-  ~Workdir() { fs::remove_all(dir); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return dir / name;
-  }
+struct Workdir : TestDir {
+  Workdir() : TestDir("pb-e2e") {}
 };
 
 // The gauge: rpm 0..3500 is 0..270 degrees (extrapolated past the ends, R3), the table maps

@@ -29,9 +29,11 @@
 #include <thread>
 #include <vector>
 
+#include "usb_gadget.hpp"
+
 namespace pb::testing {
 
-[[noreturn]] inline void gadget_fail(const std::string& what) { throw std::runtime_error(what + ": " + std::strerror(errno)); }
+[[noreturn]] inline void gadget_fail(const std::string& what) { configfs::fail(what); }
 
 // The configfs part both share: a gadget with one function in one configuration.
 class ConfigfsGadget {
@@ -64,34 +66,10 @@ class ConfigfsGadget {
   void unplug() { put("UDC", "\n"); }
 
  private:
-  static std::string hex(std::uint16_t v) {
-    char b[8];
-    std::snprintf(b, sizeof b, "0x%04x", v);
-    return b;
-  }
-  static void mk(const std::string& path) {
-    for (std::size_t i = 1; i <= path.size(); ++i)
-      if (i == path.size() || path[i] == '/') {
-        const auto p = path.substr(0, i);
-        if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) gadget_fail("mkdir " + p);
-      }
-  }
-  void put(const std::string& file, const std::string& value) {
-    std::ofstream f(dir_ + "/" + file, std::ios::binary);
-    f << value;
-    f.close();
-    if (!f) gadget_fail("write " + dir_ + "/" + file);
-  }
-  static std::string first_udc() {
-    DIR* d = ::opendir("/sys/class/udc");
-    if (!d) gadget_fail("opendir /sys/class/udc (is dummy_hcd loaded?)");
-    std::string name;
-    while (dirent* e = ::readdir(d))
-      if (e->d_name[0] != '.') name = e->d_name;
-    ::closedir(d);
-    if (name.empty()) throw std::runtime_error("no USB device controller in /sys/class/udc");
-    return name;
-  }
+  static std::string hex(std::uint16_t v) { return configfs::hex(v); }
+  static void mk(const std::string& path) { configfs::mk(path); }
+  void put(const std::string& file, const std::string& value) { configfs::put(dir_, file, value); }
+  static std::string first_udc() { return configfs::first_udc(); }
 
   std::string dir_, function_;
 };

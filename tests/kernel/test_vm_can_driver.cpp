@@ -23,6 +23,7 @@
 #include "config/yaml_reader.hpp"
 #include "drivers/can/can_driver.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::can {
 namespace {
@@ -116,10 +117,7 @@ class VcanTest : public ::testing::Test {
   Recorder events_;
 };
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r));
-  return std::holds_alternative<ChannelId>(r) ? std::get<ChannelId>(r) : 0;
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 TEST_F(VcanTest, ValuesArriveAndForeignIdsAreFilteredInTheKernel) {
   CanDriver d("can", settings());

@@ -17,6 +17,7 @@
 #include "drivers/hid/hid_enumeration.hpp"
 #include "uhid_device.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::hid {
 namespace {
@@ -62,10 +63,7 @@ bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done,
   return test::run_loop_until(loop, done, limit, 20ms);
 }
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << (std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : "");
-  return std::holds_alternative<ChannelId>(r) ? std::get<ChannelId>(r) : 0;
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 // uhid creates the hidraw node asynchronously: wait until enumeration sees it.
 bool wait_for_serial(const std::string& serial) {

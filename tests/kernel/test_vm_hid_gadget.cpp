@@ -13,6 +13,7 @@
 #include "drivers/hid/hid_enumeration.hpp"
 #include "usb_gadget.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::hid {
 namespace {
@@ -21,11 +22,7 @@ using namespace std::chrono_literals;
 using drivers::ChannelId;
 using drivers::DeviceState;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<ChannelId, double>> samples;
-  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
-  void on_state(DeviceState, std::string_view) override {}
-};
+using Recorder = pb::test::DriverRecorder;
 
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::seconds limit = 30s) {
   return test::run_loop_until(loop, done, limit, 20ms);

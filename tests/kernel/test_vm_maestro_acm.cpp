@@ -15,6 +15,8 @@
 
 #include "drivers/maestro/maestro_driver.hpp"
 #include "maestro_gadgets.hpp"
+#include "support/bytes_peer.hpp"
+#include "support/driver_events.hpp"
 #include "support/run_loop.hpp"
 
 namespace pb::maestro {
@@ -25,15 +27,7 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 using Bytes = std::vector<std::uint8_t>;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<ChannelId, double>> samples;
-  std::string reason;
-  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
-  void on_state(DeviceState s, std::string_view r) override {
-    reason = r;
-    std::printf("state %s: %s\n", drivers::to_string(s), reason.c_str());
-  }
-};
+using Recorder = pb::test::LoggingRecorder;
 
 int open_raw(const char* path) {
   const int fd = ::open(path, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
@@ -48,40 +42,22 @@ int open_raw(const char* path) {
 struct Peer {
   boost::asio::io_context& loop;
   int gs = -1;
-  Bytes got;
-  bool read_bytes(std::size_t n, std::chrono::milliseconds limit = 10000ms) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (got.size() < n && std::chrono::steady_clock::now() < end) {
-      loop.restart();
-      loop.run_for(10ms);
-      std::uint8_t buf[256];
-      for (ssize_t r; (r = ::read(gs, buf, sizeof buf)) > 0;) got.insert(got.end(), buf, buf + r);
-    }
-    return got.size() >= n;
-  }
-  Bytes take(std::size_t n) {
-    EXPECT_TRUE(read_bytes(n)) << "got only " << got.size() << " of " << n << " bytes";
-    Bytes out(got.begin(), got.begin() + std::min(n, got.size()));
-    got.erase(got.begin(), got.begin() + out.size());
-    return out;
-  }
+  test::BytesPeer bytes{loop, gs, 10ms, 10000ms};
+  Bytes take(std::size_t n) { return bytes.take(n); }
   void answer(const Bytes& b) { ASSERT_EQ(::write(gs, b.data(), b.size()), ssize_t(b.size())); }
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 10000ms) {
     return test::run_loop_until(loop, done, limit, 10ms);
   }
 };
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << std::get<std::string>(r);
-  return std::get<ChannelId>(r);
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 TEST(MaestroOnAcmGadget, WritesExactBytesReadsAnswersAndFollowsUnplug) {
   pb::testing::AcmGadget gadget(0x1ffb, 0x008a, "00012345");
   ASSERT_TRUE(pb::testing::wait_for_path("/dev/ttyACM0", 100)) << "cdc_acm made no /dev/ttyACM0";
   ASSERT_TRUE(pb::testing::wait_for_path("/dev/ttyGS0", 100));
   boost::asio::io_context loop;
-  Peer peer{loop, open_raw("/dev/ttyGS0"), {}};
+  Peer peer{loop, open_raw("/dev/ttyGS0")};
   ASSERT_GE(peer.gs, 0);
 
   MaestroSettings s;
@@ -132,7 +108,7 @@ TEST(MaestroOnAcmGadget, WritesExactBytesReadsAnswersAndFollowsUnplug) {
   ASSERT_TRUE(pb::testing::wait_for_path("/dev/ttyGS0", 100));
   peer.gs = open_raw("/dev/ttyGS0");
   ASSERT_GE(peer.gs, 0);
-  peer.got.clear();
+  peer.bytes.got.clear();
   ASSERT_TRUE(peer.run_until([&] { return drv.state() != DeviceState::offline; }, 15000ms)) << rec.reason;
   EXPECT_EQ(peer.take(12), (Bytes{0x87, 0x00, 0x14, 0x00, 0x89, 0x00, 0x05, 0x00, 0x84, 0x00, 0x00, 0x00}));
   EXPECT_EQ(drv.counters().reconnects, 1u);

@@ -12,6 +12,7 @@
 
 #include "drivers/maestro/maestro_driver.hpp"
 #include "maestro_gadgets.hpp"
+#include "support/driver_events.hpp"
 #include "support/run_loop.hpp"
 
 namespace pb::maestro {
@@ -22,24 +23,13 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 using pb::testing::SetupRecord;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<ChannelId, double>> samples;
-  std::string reason;
-  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
-  void on_state(DeviceState s, std::string_view r) override {
-    reason = r;
-    std::printf("state %s: %s\n", drivers::to_string(s), reason.c_str());
-  }
-};
+using Recorder = pb::test::LoggingRecorder;
 
 bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done, std::chrono::milliseconds limit = 15000ms) {
   return test::run_loop_until(loop, done, limit, 10ms);
 }
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << std::get<std::string>(r);
-  return std::get<ChannelId>(r);
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 std::string show(const SetupRecord& r) {
   char b[64];

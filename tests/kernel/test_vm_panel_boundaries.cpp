@@ -43,6 +43,7 @@
 #include "support/text_count.hpp"
 #include "tests/kernel/i2c_stub.hpp"
 #include "uhid_device.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb {
 namespace {
@@ -64,12 +65,7 @@ std::string read_file(const std::string& path) {
 }
 
 bool eventually(const std::function<bool()>& pred, std::chrono::seconds limit = 30s) {
-  const auto end = Steady::now() + limit;
-  while (Steady::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
+  return test::wait_until(pred, limit, 10ms);
 }
 
 // What a peer received, per value, with the time it came: one track per observed quantity.

@@ -17,6 +17,7 @@
 #include "drivers/stepper/stepper_driver.hpp"
 #include "gpio_sim_chip.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -35,11 +36,7 @@ class SimChip : public test::GpioSimChip {
   SimChip() : GpioSimChip("pbstepper", kLabel, 8) {}
 };
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<DeviceState, std::string>> states;
-  void on_sample(ChannelId, double, drivers::Clock::time_point) override {}
-  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
-};
+using Recorder = pb::test::DriverRecorder;
 
 StepperSettings settings(const std::string& chip, const std::string& motors) {
   Diagnostics d;

@@ -20,6 +20,47 @@
 
 namespace pb::testing {
 
+// The configfs files every gadget writes (the Maestro gadgets of maestro_gadgets.hpp too).
+namespace configfs {
+
+[[noreturn]] inline void fail(const std::string& what) { throw std::runtime_error(what + ": " + std::strerror(errno)); }
+
+inline std::string hex(std::uint16_t v) {
+  char b[8];
+  std::snprintf(b, sizeof b, "0x%04x", v);
+  return b;
+}
+
+// mkdir -p
+inline void mk(const std::string& path) {
+  for (std::size_t i = 1; i <= path.size(); ++i)
+    if (i == path.size() || path[i] == '/') {
+      const auto p = path.substr(0, i);
+      if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) fail("mkdir " + p);
+    }
+}
+
+inline void put(const std::string& dir, const std::string& file, const std::string& value) {
+  std::ofstream f(dir + "/" + file, std::ios::binary);
+  f << value;
+  f.close();
+  if (!f) fail("write " + dir + "/" + file);
+}
+
+// The (only) USB device controller, dummy_hcd's.
+inline std::string first_udc() {
+  DIR* d = ::opendir("/sys/class/udc");
+  if (!d) fail("opendir /sys/class/udc (is dummy_hcd loaded?)");
+  std::string name;
+  while (dirent* e = ::readdir(d))
+    if (e->d_name[0] != '.') name = e->d_name;
+  ::closedir(d);
+  if (name.empty()) throw std::runtime_error("no USB device controller in /sys/class/udc");
+  return name;
+}
+
+}  // namespace configfs
+
 class UsbHidGadget {
  public:
   UsbHidGadget(std::string name, std::uint16_t vid, std::uint16_t pid, std::string serial,
@@ -60,36 +101,11 @@ class UsbHidGadget {
   }
 
  private:
-  [[noreturn]] static void fail(const std::string& what) { throw std::runtime_error(what + ": " + std::strerror(errno)); }
-  static std::string hex(std::uint16_t v) {
-    char b[8];
-    std::snprintf(b, sizeof b, "0x%04x", v);
-    return b;
-  }
-  static void mk(const std::string& path) {
-    std::string p;
-    for (std::size_t i = 1; i <= path.size(); ++i)
-      if (i == path.size() || path[i] == '/') {
-        p = path.substr(0, i);
-        if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) fail("mkdir " + p);
-      }
-  }
-  void put(const std::string& file, const std::string& value) {
-    std::ofstream f(dir_ + "/" + file, std::ios::binary);
-    f << value;
-    f.close();
-    if (!f) fail("write " + dir_ + "/" + file);
-  }
-  static std::string first_udc() {
-    DIR* d = ::opendir("/sys/class/udc");
-    if (!d) fail("opendir /sys/class/udc (is dummy_hcd loaded?)");
-    std::string name;
-    while (dirent* e = ::readdir(d))
-      if (e->d_name[0] != '.') name = e->d_name;
-    ::closedir(d);
-    if (name.empty()) throw std::runtime_error("no USB device controller in /sys/class/udc");
-    return name;
-  }
+  [[noreturn]] static void fail(const std::string& what) { configfs::fail(what); }
+  static std::string hex(std::uint16_t v) { return configfs::hex(v); }
+  static void mk(const std::string& path) { configfs::mk(path); }
+  void put(const std::string& file, const std::string& value) { configfs::put(dir_, file, value); }
+  static std::string first_udc() { return configfs::first_udc(); }
 
   std::string dir_;
   std::string udc_;

@@ -6,6 +6,8 @@
 
 #include <boost/asio/io_context.hpp>
 #include "daemon/runtime/panel_runtime.hpp"
+#include "fake_sysfs.hpp"
+#include "support/test_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,8 +24,7 @@ struct FakeSysfs : ::testing::Test {
   fs::path root;
   DiscoveryRoots roots;
   void SetUp() override {
-    root = fs::temp_directory_path() / ("pb-discovery-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root = test::test_dir_path("pb-discovery");
     fs::remove_all(root);
     roots = {(root / "sys").string(), (root / "dev").string()};
     fs::create_directories(root / "dev");
@@ -45,10 +46,7 @@ struct FakeSysfs : ::testing::Test {
     EXPECT_TRUE(rt) << text << diags.format();
     EXPECT_EQ(diags.items().size(), 0u) << text << diags.format();
   }
-  void file(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text << "\n";
-  }
+  void file(const fs::path& p, const std::string& text) { test::sysfs_file(p, text); }
   // A USB device with one interface holding `tty`, linked from /sys/class/tty like the kernel does.
   void usb_tty(const std::string& tty, const std::string& vid, const std::string& pid, const std::string& product,
                const std::string& serial) {
@@ -58,13 +56,7 @@ struct FakeSysfs : ::testing::Test {
     file(usb / "product", product);
     file(usb / "manufacturer", "Maker");
     if (!serial.empty()) file(usb / "serial", serial);
-    auto intf = usb / "1-1:1.0";
-    fs::create_directories(intf / "driver");
-    auto ttydir = intf / "tty" / tty;
-    fs::create_directories(ttydir);
-    fs::create_directory_symlink(intf, ttydir / "device");
-    fs::create_directories(root / "sys/class/tty");
-    fs::create_directory_symlink(ttydir, root / "sys/class/tty" / tty);
+    test::sysfs_usb_tty(root, usb, tty);
   }
 };
 

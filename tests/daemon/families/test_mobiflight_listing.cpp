@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "drivers/mobiflight/twin/board_twin.hpp"
+#include "fake_sysfs.hpp"
+#include "support/test_dir.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -21,27 +23,17 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 struct Listing : ::testing::Test {
-  fs::path root = fs::temp_directory_path() / ("pb-mf-listing-" + std::to_string(::getpid()) + "-" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path root = test::test_dir_path("pb-mf-listing");
   DiscoveryRoots roots{(root / "sys").string(), (root / "dev").string()};
   Listing() { fs::create_directories(root / "dev/serial/by-id"); }
   ~Listing() override { fs::remove_all(root); }
-  void file(const fs::path& p, const std::string& text) {
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text << "\n";
-  }
+  void file(const fs::path& p, const std::string& text) { test::sysfs_file(p, text); }
   void usb_tty(const std::string& bus, const std::string& tty, const std::string& vid, const std::string& by_id) {
     auto usb = root / "sys/devices/pci0000:00/usb1" / bus;
     file(usb / "idVendor", vid);
     file(usb / "idProduct", "0042");
     file(usb / "product", "Board");
-    auto intf = usb / (bus + ":1.0");
-    fs::create_directories(intf / "driver");
-    auto ttydir = intf / "tty" / tty;
-    fs::create_directories(ttydir);
-    fs::create_directory_symlink(intf, ttydir / "device");
-    fs::create_directories(root / "sys/class/tty");
-    fs::create_directory_symlink(ttydir, root / "sys/class/tty" / tty);
+    test::sysfs_usb_tty(root, usb, tty);
     fs::create_symlink("../../" + tty, root / "dev/serial/by-id" / by_id);
   }
 };

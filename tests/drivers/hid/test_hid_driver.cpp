@@ -1,6 +1,7 @@
 // The HID driver without a device (on the build machine: no matching hidraw node). What it does
 // with a device is tested against the real kernel in tests/kernel/vm_hid_driver_test.cpp.
 #include "drivers/hid/hid_driver.hpp"
+#include "support/driver_events.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +11,7 @@
 namespace pb::hid {
 namespace {
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<drivers::DeviceState, std::string>> states;
-  void on_sample(drivers::ChannelId, double, drivers::Clock::time_point) override {}
-  void on_state(drivers::DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
-};
+using Recorder = pb::test::DriverRecorder;
 
 HidSettings absent() {
   HidSettings s;

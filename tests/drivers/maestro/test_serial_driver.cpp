@@ -18,6 +18,8 @@
 #include "drivers/maestro/maestro_driver.hpp"
 #include "support/pty.hpp"
 #include "support/run_loop.hpp"
+#include "support/bytes_peer.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::maestro {
 namespace {
@@ -27,15 +29,7 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 using Bytes = std::vector<std::uint8_t>;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<ChannelId, double>> samples;
-  std::vector<std::pair<DeviceState, std::string>> states;
-  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
-  void on_state(DeviceState s, std::string_view r) override { states.emplace_back(s, std::string(r)); }
-  void on_fault(std::string_view text) override { faults.emplace_back(text); }
-  std::vector<std::string> faults;
-  std::string last_reason() const { return states.empty() ? "" : states.back().second; }
-};
+using Recorder = pb::test::DriverRecorder;
 
 // The Maestro's side of the port.
 struct Pty : test::Pty {
@@ -46,7 +40,7 @@ struct MaestroSerialDriver : ::testing::Test {
   boost::asio::io_context loop;
   Pty pty;
   Recorder rec;
-  Bytes got;  // bytes the driver wrote, read from the master
+  test::BytesPeer peer{loop, pty.master, 5ms, 2000ms};  // the bytes the driver wrote, read from the master
 
   MaestroSettings settings(std::optional<std::uint8_t> device_number = {}, std::chrono::milliseconds poll = 50ms) {
     MaestroSettings s;
@@ -58,32 +52,14 @@ struct MaestroSerialDriver : ::testing::Test {
     return s;
   }
 
-  // Runs the loop and collects the driver's bytes until `n` have come (or the time is up).
-  bool read_bytes(std::size_t n, std::chrono::milliseconds limit = 2000ms) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (got.size() < n && std::chrono::steady_clock::now() < end) {
-      loop.restart();
-      loop.run_for(5ms);
-      std::uint8_t buf[256];
-      for (ssize_t r; pty.master >= 0 && (r = ::read(pty.master, buf, sizeof buf)) > 0;) got.insert(got.end(), buf, buf + r);
-    }
-    return got.size() >= n;
-  }
-  Bytes take(std::size_t n) {
-    EXPECT_TRUE(read_bytes(n)) << "got only " << got.size() << " of " << n << " bytes";
-    Bytes out(got.begin(), got.begin() + std::min(n, got.size()));
-    got.erase(got.begin(), got.begin() + out.size());
-    return out;
-  }
+  bool read_bytes(std::size_t n, std::chrono::milliseconds limit = 2000ms) { return peer.read_bytes(n, limit); }
+  Bytes take(std::size_t n) { return peer.take(n); }
   bool run_until(const std::function<bool()>& done, std::chrono::milliseconds limit = 2000ms) {
     return test::run_loop_until(loop, done, limit, 5ms);
   }
 };
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << std::get<std::string>(r);
-  return std::get<ChannelId>(r);
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 TEST_F(MaestroSerialDriver, StartWritesSpeedAndAccelerationThenTargetsCoalescedPerLoopTurn) {
   auto s = settings({}, 60000ms);  // one poll, at start
@@ -169,7 +145,7 @@ TEST_F(MaestroSerialDriver, NoAnswerInTimeDegradesAndTheNextAnswerRecovers) {
             std::string::npos)
       << rec.last_reason();
   EXPECT_NE(rec.last_reason().find(pty.path), std::string::npos);
-  got.clear();
+  peer.got.clear();
   EXPECT_EQ(take(1), (Bytes{0xA1}));
   pty.answer({0x00, 0x00});
   pty.answer({0x00, 0x00, 0x00});  // more than was asked: dropped, not taken for the next answer

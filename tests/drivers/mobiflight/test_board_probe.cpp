@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "drivers/mobiflight/twin/board_twin.hpp"
+#include "support/test_dir.hpp"
 
 extern char** environ;
 
@@ -45,9 +46,7 @@ struct TwinThread {
 };
 
 struct Probe : ::testing::Test {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("pb-probe-" + std::to_string(::getpid()) + "-" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::path dir = test::test_dir_path("pb-probe");
   Probe() { std::filesystem::create_directories(dir); }
   ~Probe() override { std::filesystem::remove_all(dir); }
   BoardTwin::Options twin(const std::string& config) {

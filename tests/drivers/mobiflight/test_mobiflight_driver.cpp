@@ -17,6 +17,8 @@
 #include "drivers/mobiflight/twin/board_twin.hpp"
 #include "support/run_loop.hpp"
 #include "support/settings_parse.hpp"
+#include "support/test_dir.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::mobiflight {
 namespace {
@@ -25,34 +27,9 @@ using namespace std::chrono_literals;
 using drivers::ChannelId;
 using drivers::DeviceState;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<ChannelId, double>> samples;
-  std::vector<std::pair<DeviceState, std::string>> states;
-  void on_sample(ChannelId c, double v, drivers::Clock::time_point) override { samples.emplace_back(c, v); }
-  void on_state(DeviceState s, std::string_view r) override { states.emplace_back(s, std::string(r)); }
-  std::string last_reason() const { return states.empty() ? "" : states.back().second; }
-  std::vector<double> values(ChannelId c) const {
-    std::vector<double> out;
-    for (const auto& [ch, v] : samples)
-      if (ch == c) out.push_back(v);
-    return out;
-  }
-  bool saw(DeviceState s, const std::string& text) const {
-    for (const auto& st : states)
-      if (st.first == s && st.second.find(text) != std::string::npos) return true;
-    return false;
-  }
-  int count(DeviceState s) const {
-    int n = 0;
-    for (const auto& st : states) n += st.first == s;
-    return n;
-  }
-};
+using Recorder = pb::test::DriverRecorder;
 
-ChannelId id(const drivers::BindResult& r) {
-  EXPECT_TRUE(std::holds_alternative<ChannelId>(r)) << std::get<std::string>(r);
-  return std::holds_alternative<ChannelId>(r) ? std::get<ChannelId>(r) : 0;
-}
+ChannelId id(const drivers::BindResult& r) { return pb::test::bound_channel(r); }
 
 std::vector<BoardEntry> entries(const std::string& board_yaml) {
   auto p = test::parse_settings("driver: mobiflight\nport: /dev/x\nboard:\n" + board_yaml, "devices.mega",
@@ -67,8 +44,7 @@ struct MobiFlightDriverTest : ::testing::Test {
   Recorder rec;
 
   MobiFlightDriverTest() {
-    dir = std::filesystem::temp_directory_path() / ("pb-mf-" + std::to_string(::getpid()) + "-" +
-                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = test::test_dir_path("pb-mf");
     std::filesystem::create_directories(dir);
   }
   ~MobiFlightDriverTest() override {

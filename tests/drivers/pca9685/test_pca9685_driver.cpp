@@ -58,6 +58,14 @@ struct Rig {
     driver.flush();
     settle();
   }
+  void drive(ChannelId ch, double us) {  // a loop turn with one write
+    driver.write(ch, us);
+    turn();
+  }
+  void release(ChannelId ch) {  // a loop turn with one release
+    driver.release(ch);
+    turn();
+  }
   // Writes `us` to `ch` into a transfer that hangs on the bus; true once it is held there
   // (flush() has returned: the transfer waits on the worker).
   bool write_into_a_hung_bus(ChannelId ch, double us) {
@@ -129,11 +137,9 @@ TEST(Pca9685Driver, UnchangedValuesAreNotSentAgain) {
   Rig rig;
   const auto a = rig.out("servo.2");
   rig.start_online();
-  rig.driver.write(a, 1000);
-  rig.turn();
+  rig.drive(a, 1000);
   const auto n = rig.chip.log.size();
-  rig.driver.write(a, 1000.5);  // the same count (205)
-  rig.turn();
+  rig.drive(a, 1000.5);  // the same count (205)
   EXPECT_EQ(rig.chip.log.size(), n);
 }
 
@@ -141,15 +147,12 @@ TEST(Pca9685Driver, ReleaseGoesFullOffAndTheNextWriteDrivesAgain) {
   Rig rig;
   const auto a = rig.out("servo.5");
   rig.start_online();
-  rig.driver.write(a, 1500);
-  rig.turn();
+  rig.drive(a, 1500);
   EXPECT_EQ(rig.chip.off(5), 307);
-  rig.driver.release(a);
-  rig.turn();
+  rig.release(a);
   EXPECT_EQ(rig.chip.regs[0x06 + 4 * 5 + 3], 0x10);
   EXPECT_EQ(rig.chip.off(5), -1);
-  rig.driver.write(a, 1500);
-  rig.turn();
+  rig.drive(a, 1500);
   EXPECT_EQ(rig.chip.off(5), 307);
 }
 
@@ -158,8 +161,7 @@ TEST(Pca9685Driver, AReleaseRightAfterAWriteSendsThePulseFirst) {
   const auto a = rig.out("servo.0"), b = rig.out("servo.1");
   rig.start_online();
   rig.driver.write(a, 1500);
-  rig.driver.write(b, 1500);
-  rig.turn();
+  rig.drive(b, 1500);
   const auto n = rig.chip.log.size();
   rig.driver.write(a, 1000);  // the park value, then the release, in one loop turn
   rig.driver.release(a);
@@ -179,8 +181,7 @@ TEST(Pca9685Driver, AWriteAfterAReleaseInTheSameTurnDrives) {
   rig.start_online();
   rig.driver.write(a, 1000);
   rig.driver.release(a);
-  rig.driver.write(a, 2000);
-  rig.turn();
+  rig.drive(a, 2000);
   EXPECT_EQ(rig.chip.off(0), 410);
 }
 
@@ -188,11 +189,9 @@ TEST(Pca9685Driver, PulsesLongerThanThePeriodAreRefused) {
   Rig rig;
   const auto a = rig.out("servo.0");
   rig.start_online();
-  rig.driver.write(a, 1000);
-  rig.turn();
+  rig.drive(a, 1000);
   rig.driver.write(a, 20000);  // the period is 19988.48 us
-  rig.driver.write(a, -5);
-  rig.turn();
+  rig.drive(a, -5);
   EXPECT_EQ(rig.chip.off(0), 205);
   EXPECT_EQ(rig.driver.counters().errors, 2u);
 }
@@ -238,14 +237,11 @@ TEST(Pca9685Driver, NackGoesOfflineAndReconnectResendsInitAndEveryChannel) {
   const auto a = rig.out("servo.0"), b = rig.out("servo.9");
   rig.start_online();
   rig.driver.write(a, 1000);
-  rig.driver.write(b, 2000);
-  rig.turn();
-  rig.driver.release(b);
-  rig.turn();
+  rig.drive(b, 2000);
+  rig.release(b);
   // The chip loses power: it stops ACKing, then comes back at its power-on defaults.
   rig.chip.acks = false;
-  rig.driver.write(a, 1100);
-  rig.turn();
+  rig.drive(a, 1100);
   EXPECT_EQ(rig.driver.state(), DeviceState::offline);
   EXPECT_EQ(rig.events.states.back().second,
             "pca9685 0x40 on /dev/i2c-7: write: Remote I/O error (no ACK from the chip)");
@@ -267,8 +263,7 @@ TEST(Pca9685Driver, StopFlushesTheParkValuesAtOnceAndHoldsByDefault) {
   Rig rig;
   const auto a = rig.out("servo.0");
   rig.start_online();
-  rig.driver.write(a, 1500);
-  rig.turn();
+  rig.drive(a, 1500);
   rig.driver.write(a, 1000);  // the park value, written just before stop(): no loop turn
   rig.driver.stop();
   EXPECT_EQ(rig.chip.off(0), 205);
@@ -282,8 +277,7 @@ TEST(Pca9685Driver, StopWithReleaseParksThenGoesFullOff) {
   const auto a = rig.out("servo.0"), b = rig.out("servo.2");
   rig.start_online();
   rig.driver.write(a, 1500);
-  rig.driver.write(b, 1500);
-  rig.turn();
+  rig.drive(b, 1500);
   rig.driver.write(a, 1000);
   rig.driver.stop();
   const auto& log = rig.chip.log;
@@ -311,8 +305,7 @@ TEST(Pca9685Driver, AHungBusHoldsItsWorkerNotTheLoopAndTheLatestValuesGoNext) {
   Rig rig;
   const auto a = rig.out("servo.0"), b = rig.out("servo.1");
   rig.start_online();
-  rig.driver.write(a, 1000);
-  rig.turn();
+  rig.drive(a, 1000);
   const auto n = rig.chip.log.size();
   ASSERT_TRUE(rig.write_into_a_hung_bus(a, 1500));
   EXPECT_TRUE(rig.driver.on_bus());
@@ -358,8 +351,7 @@ TEST(Pca9685Driver, StopOnAHungBusReturnsAfterItsBoundAndSaysTheParkValuesWereNo
   Rig rig;
   const auto a = rig.out("servo.0");
   rig.start_online();
-  rig.driver.write(a, 1500);
-  rig.turn();
+  rig.drive(a, 1500);
   const int ended = *rig.chip.ended;
   ASSERT_TRUE(rig.write_into_a_hung_bus(a, 1600));
   rig.driver.write(a, 1000);  // the park value

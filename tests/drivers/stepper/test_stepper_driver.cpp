@@ -18,6 +18,7 @@
 #include "core/io/stepper_motion.hpp"
 #include "fake_step_dir_pins.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -26,11 +27,7 @@ using namespace std::chrono_literals;
 using drivers::ChannelId;
 using drivers::DeviceState;
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<DeviceState, std::string>> states;
-  void on_sample(ChannelId, double, drivers::Clock::time_point) override {}
-  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
-};
+using Recorder = pb::test::DriverRecorder;
 
 StepperSettings settings(const std::string& motor_extra = "", int range = 30) {
   Diagnostics d;

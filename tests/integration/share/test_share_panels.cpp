@@ -14,6 +14,7 @@
 #include "mosquitto_broker.hpp"
 #include "support/child_process.hpp"
 #include "support/recording_check.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::test {
 namespace {
@@ -92,12 +93,7 @@ struct Daemon {
 };
 
 bool wait_until(const std::function<bool()>& done, std::chrono::seconds limit = 20s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(20ms);
-  }
-  return true;
+  return test::wait_until(done, limit, 20ms);
 }
 
 void expect_guarantee(const Daemon& d) {

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "fake_xplane.hpp"
+#include "support/test_dir.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::test::xp {
 
@@ -93,15 +95,8 @@ inline std::string panel_yaml(std::uint16_t port, const PanelOptions& o = {}) {
   return y;
 }
 
-struct Workdir {
-  fs::path dir = fs::temp_directory_path() / ("pb-xp-" + std::to_string(getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Workdir() { fs::create_directories(dir); }
-  ~Workdir() { if (!getenv("PB_KEEP")) fs::remove_all(dir); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return dir / name;
-  }
+struct Workdir : TestDir {
+  Workdir() : TestDir("pb-xp", /*keep_if_asked=*/true) {}
 };
 
 struct Rec {
@@ -131,12 +126,7 @@ inline std::string values_text(const std::vector<Rec>& recs) {
 
 // Polls `cond` every 10 ms for at most `timeout` (a generous wait for an event, not a timing check).
 inline bool wait_until(const std::function<bool()>& cond, std::chrono::milliseconds timeout = 10s) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (cond()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return cond();
+  return test::wait_until(cond, timeout, 10ms);
 }
 
 inline std::set<std::string> subscribed_names(const xplane::testing::FakeXPlane& sim) {

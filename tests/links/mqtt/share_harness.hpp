@@ -91,4 +91,35 @@ struct Panel {
   std::unique_ptr<MqttLink> link;
 };
 
+// Panel a giving `shared` and panel b taking it, both started: connected() waits for both to
+// be connected; lamp_delivered() has a's 1 reach b (shared is cockpit/lamp_test), where the
+// tests of what then becomes of a value begin.
+struct SharePair {
+  SharePair(boost::asio::io_context& io, std::uint16_t port,
+            const std::vector<SharedDataref>& shared = {"cockpit/lamp_test"})
+      : a(io, config_for(port), "a", shared, {}), b(io, config_for(port), "b", {}, shared) {
+    a.link->start();
+    b.link->start();
+  }
+  bool connected(boost::asio::io_context& io) {
+    return run_until(io, [&] { return a.link->connected() && b.link->connected(); });
+  }
+  bool lamp_delivered(boost::asio::io_context& io) {
+    a.link->publish(0, 1);
+    return run_until(io, [&] { return b.rec.has(0, 1); });
+  }
+  Panel a;
+  Panel b;
+};
+
+// The tests' broker, started (the test skipped where mosquitto is not installed), and their loop.
+struct BrokerTest : ::testing::Test {
+  void SetUp() override {
+    PB_REQUIRE_MOSQUITTO();
+    ASSERT_TRUE(broker.start()) << broker.log();
+  }
+  MosquittoBroker broker;
+  boost::asio::io_context io;
+};
+
 }  // namespace pb::mqtt::testing

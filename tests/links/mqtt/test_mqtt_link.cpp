@@ -11,14 +11,7 @@
 namespace pb::mqtt::testing {
 namespace {
 
-struct LinkTest : ::testing::Test {
-  void SetUp() override {
-    PB_REQUIRE_MOSQUITTO();
-    ASSERT_TRUE(broker.start()) << broker.log();
-  }
-  MosquittoBroker broker;
-  boost::asio::io_context io;
-};
+using LinkTest = BrokerTest;
 
 TEST_F(LinkTest, AValueGivenByOnePanelReachesTheOtherFreshWithItsPublisherNamed) {
   Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test", "cockpit/dimmer[2]"}, {});
@@ -105,12 +98,9 @@ TEST_F(LinkTest, ARetainedValueReachesAPanelStartedLater) {
 }
 
 TEST_F(LinkTest, ACleanStopMakesWhatItGaveStaleOnce) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/lamp_test"});
-  a.link->start();
-  b.link->start();
-  a.link->publish(0, 1);
-  ASSERT_TRUE(run_until(io, [&] { return b.rec.has(0, 1); }));
+  SharePair share(io, broker.port());
+  ASSERT_TRUE(share.lamp_delivered(io));
+  auto& [a, b] = share;
   a.link->stop();
   EXPECT_EQ(a.link->state_text(), "stopped");
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1; }));
@@ -119,12 +109,9 @@ TEST_F(LinkTest, ACleanStopMakesWhatItGaveStaleOnce) {
 }
 
 TEST_F(LinkTest, WithdrawMakesTheValueStaleAndDeletesTheRetainedCopy) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/lamp_test"});
-  a.link->start();
-  b.link->start();
-  a.link->publish(0, 1);
-  ASSERT_TRUE(run_until(io, [&] { return b.rec.has(0, 1); }));
+  SharePair share(io, broker.port());
+  ASSERT_TRUE(share.lamp_delivered(io));
+  auto& [a, b] = share;
   a.link->withdraw(0);
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1; }));
   EXPECT_GE(a.link->counters().withdrawals, 1u);
@@ -190,11 +177,9 @@ TEST_F(LinkTest, TwoPanelsGivingOneDatarefAreBothNamed) {
 }
 
 TEST_F(LinkTest, StoppingFromInsideACallbackEndsTheCallbacksAndTheLinkCanStartAgain) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/a", "cockpit/b"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/a", "cockpit/b"});
-  a.link->start();
-  b.link->start();
-  ASSERT_TRUE(run_until(io, [&] { return a.link->connected() && b.link->connected(); }));
+  SharePair pair(io, broker.port(), {"cockpit/a", "cockpit/b"});
+  ASSERT_TRUE(pair.connected(io));
+  auto& [a, b] = pair;
   b.rec.value_hook = [&](std::size_t, double) { b.link->stop(); };
   a.link->publish(0, 1);
   a.link->publish(1, 2);  // most likely in the same read as the first
@@ -217,11 +202,9 @@ TEST_F(LinkTest, StoppingFromInsideACallbackEndsTheCallbacksAndTheLinkCanStartAg
 }
 
 TEST_F(LinkTest, DestroyingTheLinkInsideACallbackIsSafe) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/a", "cockpit/b"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/a", "cockpit/b"});
-  a.link->start();
-  b.link->start();
-  ASSERT_TRUE(run_until(io, [&] { return a.link->connected() && b.link->connected(); }));
+  SharePair pair(io, broker.port(), {"cockpit/a", "cockpit/b"});
+  ASSERT_TRUE(pair.connected(io));
+  auto& [a, b] = pair;
   b.rec.value_hook = [&](std::size_t, double) { b.link.reset(); };
   a.link->publish(0, 1);
   a.link->publish(1, 2);

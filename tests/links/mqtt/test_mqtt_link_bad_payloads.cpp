@@ -9,10 +9,10 @@
 namespace pb::mqtt::testing {
 namespace {
 
-struct BadPayloads : ::testing::Test {
+struct BadPayloads : BrokerTest {
   void SetUp() override {
-    PB_REQUIRE_MOSQUITTO();
-    ASSERT_TRUE(broker.start()) << broker.log();
+    BrokerTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     b = std::make_unique<Panel>(io, config_for(broker.port()), "b", std::vector<SharedDataref>{},
                                 std::vector<SharedDataref>{"cockpit/knob", {"cockpit/label", ValueKind::text}});
     ASSERT_EQ(b->link->start(), std::nullopt);
@@ -32,8 +32,6 @@ struct BadPayloads : ::testing::Test {
     EXPECT_TRUE(b->link->take_info(1).fresh);
     EXPECT_TRUE(b->link->connected());
   }
-  MosquittoBroker broker;
-  boost::asio::io_context io;
   std::unique_ptr<Panel> b;
   RawClient raw{broker.port()};
 };

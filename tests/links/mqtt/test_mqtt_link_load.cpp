@@ -13,14 +13,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Load : ::testing::Test {
-  void SetUp() override {
-    PB_REQUIRE_MOSQUITTO();
-    ASSERT_TRUE(broker.start()) << broker.log();
-  }
-  MosquittoBroker broker;
-  boost::asio::io_context io;
-};
+using Load = BrokerTest;
 
 TEST_F(Load, AOneKilohertzStreamIsCoalescedToOneMessagePerMinPeriod) {
   RawClient wire(broker.port());

@@ -21,12 +21,9 @@ TEST(LinkRecovery, TheBrokerLostMakesTakesStaleOnceAndItsReturnFreshAgain) {
   MosquittoBroker broker;
   ASSERT_TRUE(broker.start()) << broker.log();
   boost::asio::io_context io;
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/lamp_test"});
-  a.link->start();
-  b.link->start();
-  a.link->publish(0, 1);
-  ASSERT_TRUE(run_until(io, [&] { return b.rec.has(0, 1); }));
+  SharePair share(io, broker.port());
+  ASSERT_TRUE(share.lamp_delivered(io));
+  auto& [a, b] = share;
   broker.kill9();
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1 && !b.link->connected() && !a.link->connected(); }));
   EXPECT_TRUE(has(b.rec.last_state(), "lost the MQTT broker at 127.0.0.1:" + std::to_string(broker.port())))

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/test_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,8 +32,7 @@ std::string slurp(const fs::path& p) {
 class EvalCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("pb_eval_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = pb::test::test_dir_path("pb_eval_test", "_");
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -12,6 +12,7 @@
 #include "config/run_panelbridge.hpp"
 #include "daemon/commands/udev_rules/udev_rules.hpp"
 #include "support/skip_or_fail.hpp"
+#include "support/test_dir.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -21,8 +22,7 @@ using config::test::run_panelbridge;
 using config::test::slurp;
 
 struct TempDir {
-  fs::path dir = fs::temp_directory_path() / ("pb-udev-" + std::to_string(::getpid()) + "-" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path dir = test::test_dir_path("pb-udev");
   TempDir() {
     fs::remove_all(dir);
     fs::create_directories(dir / "rules.d");

@@ -29,38 +29,11 @@ using nlohmann::json;
 
 // axis.X: a lever the sim moves slowly between 400 and 700 (whole counts, as an ADC reports);
 // axis.Y: a button the sim presses and releases every 2 s, named by nothing yet (learn's).
-// 1024 counts are 3000 RPM, 3000 RPM are 270 degrees of the dial.
-const char* kBrowserPanel =
+const std::string kBrowserPanel = console_panel(
     "# the browser test's panel\n"
-    "panel: browsertest\n"
-    "devices:\n"
-    "  knobs:\n"
-    "    driver: sim\n"
-    "    channels:\n"
+    "panel: browsertest\n",
     "      axis.X: { generate: sine, min: 400, max: 700, period: 6, resolution: 1 }   # the RPM lever\n"
-    "      axis.Y: { generate: square, min: 0, max: 1, period: 2 }\n"
-    "  gauges: { driver: sim, outputs: [servo.0, lamp.0] }\n"
-    "inputs:\n"
-    "  - from: knobs/axis.X\n"
-    "    to: sim/test/rpm\n"
-    "    calibrate: [[0, 0], [1024, 3000]]\n"
-    "animations:\n"
-    "  rpm:\n"
-    "    anim: |\n"
-    "      ANIM_begin\n"
-    "        ANIM_rotate 0 0 -1 0 270 0 3000 sim/test/rpm\n"
-    "      ANIM_end\n"
-    "outputs:\n"
-    "  - from: rpm.rotation\n"
-    "    to: gauges/servo.0\n"
-    "    calibrate: [[0, 1000], [270, 2000]]   # guessed\n"
-    "    limits: [900, 2100]\n"
-    "    slew: 400\n"
-    "    park: 0\n"
-    "  - from: sim/test/rpm\n"
-    "    to: gauges/lamp.0\n"
-    "    threshold: 1000\n"
-    "    park: 0\n";
+    "      axis.Y: { generate: square, min: 0, max: 1, period: 2 }\n");
 
 // What the page shows at one moment (one evaluation: rows and needle come from one render).
 const char* kShown =

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <string>
 #include <thread>
 
 #include "support/child_process.hpp"
@@ -15,39 +16,48 @@
 
 namespace pb::test {
 
-// A sim panel with known values: axis.X is 512 of 1024 -> 1500 RPM -> 135 degrees -> 1500 us.
-// axis.Y is named by nothing (learn sees it); a lamp lit above 1000 RPM.
-inline const char* kWebPanel =
+// The console tests' sim panel: knobs/axis.X to sim/test/rpm (1024 counts are 3000 RPM), the
+// rpm animation (3000 RPM are 270 degrees of the dial) driving gauges/servo.0, and
+// gauges/lamp.0 lit above 1000 RPM. `head` opens the file (a comment, `panel: NAME`);
+// `knob_channels` are the sim's lines for axis.X and axis.Y.
+inline std::string console_panel(const std::string& head, const std::string& knob_channels) {
+  return head +
+         "devices:\n"
+         "  knobs:\n"
+         "    driver: sim\n"
+         "    channels:\n" +
+         knob_channels +
+         "  gauges: { driver: sim, outputs: [servo.0, lamp.0] }\n"
+         "inputs:\n"
+         "  - from: knobs/axis.X\n"
+         "    to: sim/test/rpm\n"
+         "    calibrate: [[0, 0], [1024, 3000]]\n"
+         "animations:\n"
+         "  rpm:\n"
+         "    anim: |\n"
+         "      ANIM_begin\n"
+         "        ANIM_rotate 0 0 -1 0 270 0 3000 sim/test/rpm\n"
+         "      ANIM_end\n"
+         "outputs:\n"
+         "  - from: rpm.rotation\n"
+         "    to: gauges/servo.0\n"
+         "    calibrate: [[0, 1000], [270, 2000]]   # guessed\n"
+         "    limits: [900, 2100]\n"
+         "    slew: 400\n"
+         "    park: 0\n"
+         "  - from: sim/test/rpm\n"
+         "    to: gauges/lamp.0\n"
+         "    threshold: 1000\n"
+         "    park: 0\n";
+}
+
+// Known values: axis.X is 512 of 1024 -> 1500 RPM -> 135 degrees -> 1500 us. axis.Y is named
+// by nothing (learn sees it).
+inline const std::string kWebPanel = console_panel(
     "# a panel for the console tests\n"
-    "panel: webtest\n"
-    "devices:\n"
-    "  knobs:\n"
-    "    driver: sim\n"
-    "    channels:\n"
+    "panel: webtest\n",
     "      axis.X: { generate: constant, value: 512 }   # the RPM knob\n"
-    "      axis.Y: { generate: constant, value: 100 }\n"
-    "  gauges: { driver: sim, outputs: [servo.0, lamp.0] }\n"
-    "inputs:\n"
-    "  - from: knobs/axis.X\n"
-    "    to: sim/test/rpm\n"
-    "    calibrate: [[0, 0], [1024, 3000]]\n"
-    "animations:\n"
-    "  rpm:\n"
-    "    anim: |\n"
-    "      ANIM_begin\n"
-    "        ANIM_rotate 0 0 -1 0 270 0 3000 sim/test/rpm\n"
-    "      ANIM_end\n"
-    "outputs:\n"
-    "  - from: rpm.rotation\n"
-    "    to: gauges/servo.0\n"
-    "    calibrate: [[0, 1000], [270, 2000]]   # guessed\n"
-    "    limits: [900, 2100]\n"
-    "    slew: 400\n"
-    "    park: 0\n"
-    "  - from: sim/test/rpm\n"
-    "    to: gauges/lamp.0\n"
-    "    threshold: 1000\n"
-    "    park: 0\n";
+    "      axis.Y: { generate: constant, value: 100 }\n");
 
 class WebDaemon {
  public:

@@ -1,6 +1,8 @@
 #pragma once
 // Shared by the XPlaneLink socket tests: a listener that records, and waiting for events with a
 // generous timeout (never asserting on how long anything took).
+#include <gtest/gtest.h>
+
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
 #include <chrono>
@@ -14,6 +16,7 @@
 #include "links/xplane/udp/xplane_link.hpp"
 #include "fake_xplane.hpp"
 #include "support/run_loop.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::xplane::testing {
 
@@ -59,12 +62,7 @@ inline bool run_until(boost::asio::io_context& io, const std::function<bool()>& 
 
 // Waits for something the fake sees, without running a loop.
 inline bool wait_until(const std::function<bool()>& done, std::chrono::steady_clock::duration timeout = kPatience) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  return pb::test::wait_until(done, timeout, std::chrono::milliseconds(5));
 }
 
 inline XPlaneConfig config_for(const FakeXPlane& sim) {
@@ -77,6 +75,20 @@ inline XPlaneConfig config_for(const FakeXPlane& sim) {
 }
 
 // A UDP port free right now (for beacon ports, so parallel tests do not hear each other).
+// config_for(sim) with the link stale after `stale_after` seconds without data.
+inline XPlaneConfig config_for(const FakeXPlane& sim, double stale_after) {
+  XPlaneConfig c = config_for(sim);
+  c.stale_after = stale_after;
+  return c;
+}
+
+// Subscribes `link` to `wanted` and starts it: a failure, with start()'s reason, when it refuses.
+inline ::testing::AssertionResult started(XPlaneLink& link, const std::vector<Subscription>& wanted = {}) {
+  if (!wanted.empty()) link.set_subscriptions(wanted);
+  if (auto why = link.start()) return ::testing::AssertionFailure() << "start() refused: " << *why;
+  return ::testing::AssertionSuccess();
+}
+
 inline std::uint16_t free_udp_port() {
   boost::asio::io_context io;
   boost::asio::ip::udp::socket s(io, boost::asio::ip::udp::endpoint(boost::asio::ip::udp::v4(), 0));

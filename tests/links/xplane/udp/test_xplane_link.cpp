@@ -19,7 +19,7 @@ TEST_F(XPlaneLinkTest, SubscribesAndDeliversValuesUnderTheirSlots) {
   sim.set_value("sim/b[2]", -4.0f);
   XPlaneLink link(io, config_for(sim), listener);
   EXPECT_TRUE(link.set_subscriptions({{"sim/a", 10}, {"sim/b[2]", 20}}).empty());
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 1.5) && listener.saw("sim/b[2]", -4.0); }));
   EXPECT_TRUE(link.live());
   ASSERT_FALSE(listener.states.empty());
@@ -43,7 +43,7 @@ TEST_F(XPlaneLinkTest, ValueChangesInTheSimReachTheListener) {
   sim.set_value("sim/a", 1);
   XPlaneLink link(io, config_for(sim), listener);
   link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 1); }));
   sim.set_value("sim/a", 2);
   EXPECT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 2); }));
@@ -52,7 +52,7 @@ TEST_F(XPlaneLinkTest, ValueChangesInTheSimReachTheListener) {
 TEST_F(XPlaneLinkTest, DrefAndCmndAreRecordedBySim) {
   XPlaneLink link(io, config_for(sim), listener);
   link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   EXPECT_TRUE(link.write_dataref("sim/cockpit/switches/gear_handle_status", 1));
   EXPECT_TRUE(link.send_command("sim/flight_controls/flaps_down"));
   ASSERT_TRUE(run_until(io, [&] { return !sim.drefs().empty() && !sim.commands().empty(); }));
@@ -67,7 +67,7 @@ TEST_F(XPlaneLinkTest, RapidDrefsAreLimitedAndTheLatestArrivesLast) {
   XPlaneConfig cfg = config_for(sim);
   cfg.dref_min_period = 1.0;  // wide enough that the three writes below fall inside one period
   XPlaneLink link(io, cfg, listener);
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return link.sim_endpoint().has_value(); }));
   link.write_dataref("sim/knob", 1);
   link.write_dataref("sim/knob", 2);
@@ -84,7 +84,7 @@ TEST_F(XPlaneLinkTest, WritesWithoutSimOrWithBadNamesAreRefusedAndCounted) {
   XPlaneLink link(io, config_for(sim), listener);
   EXPECT_FALSE(link.write_dataref("sim/a", 1));  // not started
   EXPECT_FALSE(link.send_command("sim/c"));
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return link.sim_endpoint().has_value(); }));
   EXPECT_FALSE(link.write_dataref(std::string(500, 'x'), 1));
   EXPECT_FALSE(link.send_command(""));
@@ -94,7 +94,7 @@ TEST_F(XPlaneLinkTest, WritesWithoutSimOrWithBadNamesAreRefusedAndCounted) {
 TEST_F(XPlaneLinkTest, RemovingASubscriptionSendsFrequencyZero) {
   XPlaneLink link(io, config_for(sim), listener);
   link.set_subscriptions({{"sim/a", 30}, {"sim/b", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return sim.subscriptions().size() == 2; }));
   const std::int32_t b = *index_of(sim, "sim/b");
   EXPECT_TRUE(link.set_subscriptions({{"sim/a", 30}}).empty());
@@ -108,7 +108,7 @@ TEST_F(XPlaneLinkTest, RemovingASubscriptionSendsFrequencyZero) {
 TEST_F(XPlaneLinkTest, StopUnsubscribesEverything) {
   XPlaneLink link(io, config_for(sim), listener);
   link.set_subscriptions({{"sim/a", 30}, {"sim/b", 30}, {"sim/c", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return sim.subscriptions().size() == 3 && link.live(); }));
   link.stop();
   EXPECT_TRUE(wait_until([&] { return sim.subscriptions().empty(); }));
@@ -122,7 +122,7 @@ TEST_F(XPlaneLinkTest, ManySubscriptionsArriveInBatches) {
   for (int i = 0; i < 250; ++i) wanted.push_back({"sim/many[" + std::to_string(i) + "]", 5});
   XPlaneLink link(io, config_for(sim), listener);
   link.set_subscriptions(wanted);
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return sim.subscriptions().size() == 250; }));
   EXPECT_EQ(link.counters().subscribes_sent, 250u);
   EXPECT_TRUE(run_until(io, [&] { return listener.latest.size() == 250; }));
@@ -130,7 +130,7 @@ TEST_F(XPlaneLinkTest, ManySubscriptionsArriveInBatches) {
 
 TEST_F(XPlaneLinkTest, BindFailureIsReportedWithThePort) {
   XPlaneLink first(io, config_for(sim), listener);
-  ASSERT_EQ(first.start(), std::nullopt);
+  ASSERT_TRUE(started(first));
   XPlaneConfig cfg = config_for(sim);
   cfg.local_port = first.local_endpoint()->port();
   XPlaneLink second(io, cfg, listener);

@@ -19,11 +19,9 @@ TEST(XPlaneLinkHeartbeat, ANothingReadingLinkGoesLiveOnItsOwnDatarefAndTellsNobo
   boost::asio::io_context io;
   FakeXPlane sim;
   ResubscribeListener listener;
-  XPlaneConfig cfg = config_for(sim);
-  cfg.stale_after = 2;
-  XPlaneLink link(io, cfg, listener);
+  XPlaneLink link(io, config_for(sim, 2), listener);
   EXPECT_TRUE(link.heartbeat());
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); })) << "never live without a dataref of the panel's";
   const auto subs = sim.subscriptions();
   ASSERT_EQ(subs.size(), 1u);
@@ -38,10 +36,8 @@ TEST(XPlaneLinkHeartbeat, ItsSilenceMakesTheLinkStale) {
   boost::asio::io_context io;
   FakeXPlane sim;
   RecordingListener listener;
-  XPlaneConfig cfg = config_for(sim);
-  cfg.stale_after = 0.5;
-  XPlaneLink link(io, cfg, listener);
-  ASSERT_EQ(link.start(), std::nullopt);
+  XPlaneLink link(io, config_for(sim, 0.5), listener);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); }));
   sim.pause_data(true);
   ASSERT_TRUE(run_until(io, [&] { return listener.stale_count() == 1; }));
@@ -56,7 +52,7 @@ TEST(XPlaneLinkHeartbeat, GivenUpWhenThePanelReadsADatarefAndTakenAgainWhenItRea
   sim.set_value("sim/a", 3);
   RecordingListener listener;
   XPlaneLink link(io, config_for(sim), listener);
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); }));
   EXPECT_TRUE(link.set_subscriptions({{"sim/a", 30}}).empty());
   EXPECT_FALSE(link.heartbeat());

@@ -20,11 +20,8 @@ TEST(XPlaneLinkRecovery, SilenceMakesItStaleThenResubscribesAndRecovers) {
   FakeXPlane sim;
   RecordingListener listener;
   sim.set_value("sim/a", 7);
-  XPlaneConfig cfg = config_for(sim);
-  cfg.stale_after = 0.3;
-  XPlaneLink link(io, cfg, listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  XPlaneLink link(io, config_for(sim, 0.3), listener);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); }));
   sim.pause_data(true);
   ASSERT_TRUE(run_until(io, [&] { return listener.stale_count() == 1; }));
@@ -44,11 +41,8 @@ TEST(XPlaneLinkRecovery, SimRestartWithNewIndicesIsSurvived) {
   FakeXPlane sim;
   RecordingListener listener;
   sim.set_value("sim/a", 1);
-  XPlaneConfig cfg = config_for(sim);
-  cfg.stale_after = 0.3;
-  XPlaneLink link(io, cfg, listener);
-  link.set_subscriptions({{"sim/a", 30}, {"sim/b", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  XPlaneLink link(io, config_for(sim, 0.3), listener);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}, {"sim/b", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 1) && sim.subscriptions().size() == 2; }));
   const auto before = indices(sim);
   sim.restart();  // forgets every subscription
@@ -64,11 +58,8 @@ TEST(XPlaneLinkRecovery, DataForAnIndexFromBeforeTheRestartIsIgnored) {
   boost::asio::io_context io;
   FakeXPlane sim;
   RecordingListener listener;
-  XPlaneConfig cfg = config_for(sim);
-  cfg.stale_after = 0.3;
-  XPlaneLink link(io, cfg, listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  XPlaneLink link(io, config_for(sim, 0.3), listener);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); }));
   const std::int32_t old_index = *index_of(sim, "sim/a");
   sim.restart();
@@ -78,6 +69,13 @@ TEST(XPlaneLinkRecovery, DataForAnIndexFromBeforeTheRestartIsIgnored) {
   sim.send_to_client(wire::encode_rref_response(std::vector<wire::RrefPair>{{old_index, 555.0f}}));
   ASSERT_TRUE(run_until(io, [&] { return link.counters().dropped_unknown_index == dropped + 1; }));
   EXPECT_FALSE(listener.ever(555.0));
+}
+
+// A master sim that sends beacons (to a port of its own).
+FakeOptions beaconing() {
+  FakeOptions o;
+  o.beacon_port = free_udp_port();
+  return o;
 }
 
 XPlaneConfig auto_config(std::uint16_t beacon_port) {
@@ -92,14 +90,12 @@ XPlaneConfig auto_config(std::uint16_t beacon_port) {
 
 TEST(XPlaneLinkRecovery, HostAutoFindsTheMasterByItsBeacon) {
   boost::asio::io_context io;
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   RecordingListener listener;
   sim.set_value("sim/a", 3);
   XPlaneLink link(io, auto_config(o.beacon_port), listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 3); }));
   EXPECT_EQ(link.sim_endpoint(), sim.endpoint());
   EXPECT_GE(link.counters().beacons_in, 1u);
@@ -107,14 +103,12 @@ TEST(XPlaneLinkRecovery, HostAutoFindsTheMasterByItsBeacon) {
 
 TEST(XPlaneLinkRecovery, RestartSeenInTheBeaconResubscribesAtOnce) {
   boost::asio::io_context io;
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   RecordingListener listener;
   sim.set_value("sim/a", 1);
   XPlaneLink link(io, auto_config(o.beacon_port), listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 1); }));
   const auto resubscribes = link.counters().resubscribes;
   sim.restart();  // new RakNet port in the next beacon
@@ -126,13 +120,11 @@ TEST(XPlaneLinkRecovery, RestartSeenInTheBeaconResubscribesAtOnce) {
 
 TEST(XPlaneLinkRecovery, BeaconsResumingAfterSilenceResubscribe) {
   boost::asio::io_context io;
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   RecordingListener listener;
   XPlaneLink link(io, auto_config(o.beacon_port), listener);  // beacon_silence: 1 s
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return link.live(); }));
   const auto resubscribes = link.counters().resubscribes;
   const std::int32_t old_index = *index_of(sim, "sim/a");
@@ -160,8 +152,7 @@ TEST(XPlaneLinkRecovery, HostNameIsResolved) {
   XPlaneConfig cfg = config_for(sim);
   cfg.host = "localhost";
   XPlaneLink link(io, cfg, listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return listener.saw("sim/a", 4); }));
   EXPECT_EQ(link.sim_endpoint(), sim.endpoint());
 }
@@ -174,8 +165,7 @@ TEST(XPlaneLinkRecovery, BeaconsOfANonMasterAreIgnored) {
   FakeXPlane sim(o);
   RecordingListener listener;
   XPlaneLink link(io, auto_config(o.beacon_port), listener);
-  link.set_subscriptions({{"sim/a", 30}});
-  ASSERT_EQ(link.start(), std::nullopt);
+  ASSERT_TRUE(started(link, {{"sim/a", 30}}));
   ASSERT_TRUE(run_until(io, [&] { return link.counters().beacons_in >= 3; }));
   EXPECT_FALSE(link.sim_endpoint());
   EXPECT_TRUE(sim.requests().empty());

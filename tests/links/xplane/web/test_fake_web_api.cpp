@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "fake_web_api.hpp"
+#include "support/wait_until.hpp"
 
 namespace pb::xplane::web::testing {
 namespace {
@@ -31,12 +32,7 @@ constexpr auto kTimeout = 10s;  // generous: every wait ends as soon as its cond
 
 template <class Pred>
 bool eventually(Pred done, Clock::duration timeout = kTimeout) {
-  const auto end = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
+  return pb::test::wait_until(done, timeout, 2ms);
 }
 
 // --- a synchronous HTTP client: one request per connection --------------------------------
