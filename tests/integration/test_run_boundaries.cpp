@@ -189,7 +189,7 @@ TEST(RunBoundaries, SimReloadHoldsWithoutParkFlickerThenSigtermSlewsToPark) {
   Workdir w;
   const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 2100 } } }";
   auto cfg = w.write("p.yaml", sim_panel(engine));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   ASSERT_TRUE(wait_for_log(p, "device gauges online"));
   // 2100 rpm at 1500 rpm/s: settled at 1700 us (both outputs).
   ASSERT_TRUE(eventually([&] {
@@ -262,6 +262,9 @@ std::string modbus_panel(int port) {
 }
 
 // The unit modbus_panel reads: rpm 600, oil 40, and address 3 refused (exception 02).
+// Where the modbus panel drives its outputs from the server's inputs: the needle at 600, oil at 40.
+bool outputs_settled(TestServer& server) { return server.holding(20) == 600 && server.holding(22) == 40; }
+
 std::unique_ptr<TestServer> modbus_server() {
   auto server = TestServer::tcp();
   server->set_holding(0, {600});
@@ -295,10 +298,10 @@ TEST(RunBoundaries, ModbusStartRefusedAddressServerRestartAndStop) {
   ASSERT_TRUE(server->start());
   auto cfg = w.write("p.yaml", modbus_panel(server->port()));
   const SteadyTime t0 = std::chrono::steady_clock::now();
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   // The needle reaches 600 at its slew; oil and rpm are read although the read they were
   // merged into is refused.
-  ASSERT_TRUE(eventually([&] { return server->holding(20) == 600 && server->holding(22) == 40; })) << p.err();
+  ASSERT_TRUE(eventually([&] { return outputs_settled(*server); })) << p.err();
   ASSERT_TRUE(wait_for_log(p, "refuses to read holding 3 (channel 'missing')")) << p.err();
   const auto first_rpm = server->first_read_of(3, 0), first_oil = server->first_read_of(3, 5);
   ASSERT_TRUE(first_rpm && first_oil);
@@ -399,7 +402,7 @@ TEST(RunBoundaries, ModbusSigkillThenRestartIsAColdStartFromWhatTheUnitHoldsNow)
   auto cfg = w.write("p.yaml", modbus_panel(server->port()));
   {
     ChildProcess killed({panelbridge_binary(), "run", "--config", cfg.string()});
-    ASSERT_TRUE(eventually([&] { return server->holding(20) == 600 && server->holding(22) == 40; })) << killed.err();
+    ASSERT_TRUE(eventually([&] { return outputs_settled(*server); })) << killed.err();
     killed.signal(SIGKILL);
     ASSERT_EQ(killed.wait(), 128 + SIGKILL);
   }
@@ -413,7 +416,7 @@ TEST(RunBoundaries, ModbusSigkillThenRestartIsAColdStartFromWhatTheUnitHoldsNow)
   server->set_holding(0, {300});
   server->set_holding(5, {70});
 
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   ASSERT_TRUE(eventually([&] { return server->holding(20) == 300 && server->holding(22) == 70; })) << p.err();
   const auto first_rpm = server->first_read_of(3, 0, t0), first_oil = server->first_read_of(3, 5, t0);
   ASSERT_TRUE(first_rpm && first_oil);
@@ -466,8 +469,8 @@ TEST(RunBoundaries, ModbusReloadHoldsTheOutputsThenSigtermSlewsToPark) {
   ASSERT_TRUE(server->start());
   auto cfg = w.write("p.yaml", modbus_panel(server->port()));
   const SteadyTime t0 = std::chrono::steady_clock::now();
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
-  ASSERT_TRUE(eventually([&] { return server->holding(20) == 600 && server->holding(22) == 40; })) << p.err();
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
+  ASSERT_TRUE(eventually([&] { return outputs_settled(*server); })) << p.err();
   const auto first_rpm = server->first_read_of(3, 0);
   ASSERT_TRUE(first_rpm);
   w.write("p.yaml", modbus_panel(server->port()));

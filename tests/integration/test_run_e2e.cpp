@@ -138,7 +138,7 @@ TEST(RunE2E, ReplayedInputsGiveTheGoldenOutputSequenceThenPark) {
 TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   // The value is measured and written (the loop runs, SIGTERM is handled): then the stop.
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();
   p.signal(SIGTERM);
@@ -186,7 +186,7 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   Workdir w;
   const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }";
   auto cfg = w.write("p.yaml", panel(engine, ", slew: 100"));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   // 135 degrees at 100 deg/s: settled at 1500 us.
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", 1500.0)) << p.err();
   w.write("p.yaml", panel(engine, ", slew: 100", 1500));  // same angle is now 1250 us
@@ -217,7 +217,7 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
 TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();  // running
   w.write("p.yaml", "panel: e2e\ndevices:\n  engine: { driver: sim, rate_hz: fast }\n");
   p.signal(SIGHUP);

@@ -22,6 +22,7 @@
 #include "drivers/gpio/gpio_driver.hpp"
 #include "io/encoder_input.hpp"
 #include "support/run_loop.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::gpio {
 namespace {
@@ -100,11 +101,7 @@ GpioSettings settings(const std::string& chip) {
                            "outputs:\n"
                            "  lamp: 11\n"
                            "  warn: { line: 12, active_low: true }\n";
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "vm.yaml", d, "devices.pi");
-  auto s = parse_gpio_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return *s;
+  return test::accepted(yaml, "devices.pi", parse_gpio_settings);
 }
 
 ChannelId in(GpioDriver& d, const std::string& ch) {

@@ -11,6 +11,7 @@
 #include "drivers/pca9685/pca9685_driver.hpp"
 #include "tests/kernel/i2c_stub.hpp"
 #include "support/run_loop.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::i2c {
 namespace {
@@ -30,11 +31,7 @@ bool run_until(boost::asio::io_context& loop, const std::function<bool()>& done,
 }
 
 Pca9685Settings settings(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "vm.yaml", d, "devices.servos");
-  auto s = parse_pca9685_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return s.value_or(Pca9685Settings{});
+  return test::accepted(yaml, "devices.servos", parse_pca9685_settings);
 }
 
 ChannelId out(Pca9685Driver& d, std::string_view name) {

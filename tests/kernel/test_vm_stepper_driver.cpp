@@ -18,6 +18,7 @@
 #include "gpio_sim_chip.hpp"
 #include "support/run_loop.hpp"
 #include "support/driver_events.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -39,11 +40,7 @@ class SimChip : public test::GpioSimChip {
 using Recorder = pb::test::DriverRecorder;
 
 StepperSettings settings(const std::string& chip, const std::string& motors) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load("chip: " + chip + "\nmotors:\n" + motors), "panel.yaml", d, "devices.steppers");
-  auto s = parse_stepper_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return s ? *s : StepperSettings{};
+  return test::accepted("chip: " + chip + "\nmotors:\n" + motors, "devices.steppers", parse_stepper_settings);
 }
 
 // 30 degrees of a X27.168: 90 steps, homing 99.

@@ -94,4 +94,9 @@ class ChildProcess {
 
 inline std::string panelbridge_binary() { return std::string(PB_BINARY_DIR) + "/bin/panelbridge"; }
 
+// The command line of `panelbridge run --config CONFIG --record RECORD`.
+inline std::vector<std::string> run_recording(const std::string& config, const std::string& record) {
+  return {panelbridge_binary(), "run", "--config", config, "--record", record};
+}
+
 }  // namespace pb::test

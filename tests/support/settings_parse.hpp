@@ -37,6 +37,15 @@ bool has_message(const ParsedSettings<Settings>& p, const std::string& text) {
   return p.messages.find(text) != std::string::npos;
 }
 
+// The settings of an entry the family must accept. A refusal throws, with the messages: gtest
+// fails the test and stops it there, as ASSERT_TRUE(settings) would.
+template <class Parse>
+auto accepted(const std::string& yaml, const std::string& path, Parse parse) {
+  auto p = parse_settings(yaml, path, parse);
+  if (!p.settings) throw std::runtime_error("the entry was refused:\n" + p.messages);
+  return *std::move(p.settings);
+}
+
 // An entry the family refuses: no settings, messages holding each of `contains` and none of
 // `lacks` (a message that must not stray to a neighbour) or, where `exactly` is given, all the
 // messages to the letter (with their FILE:LINE:COL and newlines).
@@ -69,13 +78,7 @@ struct SettingsFamily {
 
   auto parse(const std::string& yaml) const { return parse_settings(yaml, path, read); }
 
-  // The settings of an entry the family must accept. A refusal throws, with the messages:
-  // gtest fails the test and stops it there, as ASSERT_TRUE(p.settings) would.
-  auto accept(const std::string& yaml) const {
-    auto p = parse(yaml);
-    if (!p.settings) throw std::runtime_error("the entry was refused:\n" + p.messages);
-    return *std::move(p.settings);
-  }
+  auto accept(const std::string& yaml) const { return accepted(yaml, path, read); }
 
   void expect_refused(const Refusal& r) const { test::expect_refused(r, path, read); }
 

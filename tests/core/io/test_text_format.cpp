@@ -72,18 +72,22 @@ TEST(NumberFormat, NonFiniteAndHugeValuesAreShownAsUnknown) {
 }
 
 TEST(NumberFormat, WhatIsNotAFormatSaysWhatWouldBe) {
-  EXPECT_NE(why_not("118.25").find("has no conversion"), std::string::npos);
-  EXPECT_NE(why_not("%n").find("conversion '%n' is not supported"), std::string::npos);
-  EXPECT_NE(why_not("%c").find("or s (a text dataref)"), std::string::npos);
-  EXPECT_NE(why_not("%ls").find("length modifiers"), std::string::npos);
-  EXPECT_NE(why_not("%*s").find("'*' widths"), std::string::npos);
-  EXPECT_NE(why_not("%ld").find("length modifiers"), std::string::npos);
-  EXPECT_NE(why_not("%*d").find("'*' widths"), std::string::npos);
-  EXPECT_NE(why_not("%.*f").find("'*' precisions"), std::string::npos);
-  EXPECT_NE(why_not("%d %d").find("more than one conversion"), std::string::npos);
-  EXPECT_NE(why_not("%1000d").find("larger than 64"), std::string::npos);
-  EXPECT_NE(why_not("%5.").find("ends inside"), std::string::npos);
-  EXPECT_NE(why_not("%").find("ends inside"), std::string::npos);
+  // Each refused format, and what its reason names.
+  const std::pair<const char*, const char*> refused[] = {
+      {"118.25", "has no conversion"},
+      {"%n", "conversion '%n' is not supported"},
+      {"%c", "or s (a text dataref)"},
+      {"%ls", "length modifiers"},
+      {"%*s", "'*' widths"},
+      {"%ld", "length modifiers"},
+      {"%*d", "'*' widths"},
+      {"%.*f", "'*' precisions"},
+      {"%d %d", "more than one conversion"},
+      {"%1000d", "larger than 64"},
+      {"%5.", "ends inside"},
+      {"%", "ends inside"},
+  };
+  for (const auto& [format, reason] : refused) EXPECT_NE(why_not(format).find(reason), std::string::npos) << format;
 }
 
 TEST(TextTemplate, FieldsWithFactorsAndFormats) {

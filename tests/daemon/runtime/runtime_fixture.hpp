@@ -37,6 +37,21 @@ inline std::string engine_panel(const std::string& generate, const std::string& 
          oil_output;
 }
 
+// Only the rpm needle: the sim device `engine` as `engine` declares it (its rpm channel, its
+// faults), engine/rpm -> sim/rpm[0] -> gauges/servo.0 (park 0, then `servo_extra`).
+inline std::string rpm_needle_panel(const std::string& engine, const std::string& servo_extra = "") {
+  return "panel: t\n"
+         "devices:\n"
+         "  engine: " + engine + "\n"
+         "  gauges: { driver: sim }\n"
+         "inputs:\n"
+         "  - { from: engine/rpm, to: \"sim/rpm[0]\" }\n"
+         "animations:\n"
+         "  rpm: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\\nANIM_end\" }\n"
+         "outputs:\n"
+         "  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0" + servo_extra + " }\n";
+}
+
 struct Fixture : ::testing::Test {
   using milliseconds = std::chrono::milliseconds;
   boost::asio::io_context loop;

@@ -128,17 +128,9 @@ TEST_F(Fixture, AnOutageDuringASlewNeverStepsTowardTheOldTargetAgain) {
 }
 
 TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {
-  const std::string panel = R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: constant, value: 1750 } }, faults: [ { kind: dropout, at: 0.2, duration: 0.3 } ] }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
-)";
+  const std::string panel = rpm_needle_panel(
+      "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } }, faults: [ { kind: dropout, at: 0.2, duration: 0.3 } ] }",
+      " %SLEW%");
   build(panel);
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
   spin(300ms);  // t ~ 0.32: inside the dropout

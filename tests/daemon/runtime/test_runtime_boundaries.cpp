@@ -79,17 +79,8 @@ TEST_F(Fixture, AnOutputWithoutParkHoldsThroughAnOutageAndAtStop) {
 
 TEST_F(Fixture, ADeviceBackWithoutASampleKeepsItsOutputsParked) {
   // The device reports online again but has measured nothing yet: the old value is not shown.
-  build(R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: silent } }, faults: [ { kind: dropout, at: 0.15, duration: 0.1 } ] }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 }
-)");
+  build(rpm_needle_panel(
+      "{ driver: sim, channels: { rpm: { generate: silent } }, faults: [ { kind: dropout, at: 0.15, duration: 0.1 } ] }"));
   sim("engine").inject("rpm", 1750);
   spin(20ms);
   ASSERT_EQ(values(writes("servo.0")).back(), 1500.0);

@@ -7,6 +7,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "tests/drivers/can/can_test_peer.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::can {
 namespace {
@@ -15,11 +16,7 @@ using namespace testing;
 using drivers::DeviceState;
 
 CanSettings settings(const std::string& yaml) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load(yaml), "panel.yaml", d, "devices.ped");
-  auto s = parse_can_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return s.value_or(CanSettings{});
+  return test::accepted(yaml, "devices.ped", parse_can_settings);
 }
 
 const char* kPanel =

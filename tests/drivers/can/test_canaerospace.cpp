@@ -88,18 +88,24 @@ TEST(CanAerospace, IdClassBoundaries) {
 }
 
 TEST(CanAerospace, NamedIdentifiers) {
-  EXPECT_EQ(find_named("indicated_airspeed")->can_id, 315u);
-  EXPECT_EQ(find_named("true_airspeed")->can_id, 316u);
-  EXPECT_EQ(find_named("heading")->can_id, 321u);
-  EXPECT_EQ(find_named("baro_corrected_altitude")->can_id, 320u);
-  EXPECT_EQ(find_named("altitude_rate")->can_id, 314u);
-  EXPECT_EQ(find_named("pitch")->can_id, 311u);
-  EXPECT_EQ(find_named("roll")->can_id, 312u);
-  EXPECT_EQ(find_named("throttle_lever_4")->can_id, 417u);
-  EXPECT_EQ(find_named("flaps_lever")->can_id, 430u);
-  EXPECT_EQ(find_named("gear_lever")->can_id, 1175u);
-  EXPECT_EQ(find_named("n1_3")->can_id, 502u);
-  EXPECT_EQ(find_named("com_2_frequency")->can_id, 1101u);
+  const std::pair<const char*, std::uint32_t> named[] = {
+      {"indicated_airspeed", 315},
+      {"true_airspeed", 316},
+      {"heading", 321},
+      {"baro_corrected_altitude", 320},
+      {"altitude_rate", 314},
+      {"pitch", 311},
+      {"roll", 312},
+      {"throttle_lever_4", 417},
+      {"flaps_lever", 430},
+      {"gear_lever", 1175},
+      {"n1_3", 502},
+      {"com_2_frequency", 1101},
+  };
+  for (const auto& [name, id] : named) {
+    ASSERT_NE(find_named(name), nullptr) << name;
+    EXPECT_EQ(find_named(name)->can_id, id) << name;
+  }
   EXPECT_EQ(find_named(321u)->name, "heading");
   EXPECT_EQ(find_named("airspeed"), nullptr);
   for (const auto& n : named_ids()) EXPECT_EQ(id_class(n.can_id), IdClass::normal_operation) << n.name;

@@ -50,14 +50,19 @@ TEST(FrameLayout, PastTheFrameSaysTheValidBits) {
   EXPECT_EQ(p[0].message, "signal 'a' (start bit 28, length 8) runs past the frame's 4 bytes (bits 0..31)");
 }
 
-TEST(FrameLayout, SignalsOfDifferentPagesMayShareBits) {
+// Frame 0x200: a multiplexer in byte 0, then signal a on page 1 and b on page 2, in the same bits.
+FrameSpec two_pages() {
   auto m = sig("mux", 0, 8);
   m.is_multiplexer = true;
   auto a = sig("a", 8, 16);
   a.mux_value = 1;
   auto b = sig("b", 8, 16);
   b.mux_value = 2;
-  FrameSpec f{{0x200, false}, 8, {m, a, b}};
+  return FrameSpec{{0x200, false}, 8, {m, a, b}};
+}
+
+TEST(FrameLayout, SignalsOfDifferentPagesMayShareBits) {
+  FrameSpec f = two_pages();
   EXPECT_TRUE(check_layout(f).empty());
   f.signals.push_back(sig("c", 16, 8));  // on every page: overlaps both
   EXPECT_EQ(check_layout(f).size(), 2u);
@@ -73,14 +78,10 @@ TEST(FrameLayout, PageWithoutMultiplexerIsAnError) {
 }
 
 TEST(FrameCodec, DecodesOnlyTheCurrentPage) {
-  auto m = sig("mux", 0, 8);
-  m.is_multiplexer = true;
-  auto a = sig("a", 8, 16);
-  a.mux_value = 1;
-  auto b = sig("b", 8, 16);
-  b.mux_value = 2;
-  b.scaling.scale = 0.1;
-  FrameCodec c({{0x200, false}, 8, {m, a, b, sig("always", 56, 8)}});
+  FrameSpec f = two_pages();
+  f.signals[2].scaling.scale = 0.1;
+  f.signals.push_back(sig("always", 56, 8));
+  FrameCodec c(f);
   const std::array<std::uint8_t, 8> page1 = {0x01, 0x10, 0x27, 0, 0, 0, 0, 0x07};
   auto v = decode_all(c, page1);
   EXPECT_EQ(v.size(), 3u);

@@ -8,6 +8,7 @@
 
 #include "config/yaml_reader.hpp"
 #include "drivers/gpio/gpio_driver.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::gpio {
 namespace {
@@ -16,15 +17,10 @@ using drivers::ChannelId;
 using drivers::Direction;
 
 GpioSettings settings() {
-  Diagnostics d;
-  config::MapReader r(YAML::Load("chip: gpio-sim-missing\nreconnect: { first_ms: 10, max_ms: 20 }\n"
-                                 "inputs: { gear: 17, enc.a: 22 }\n"
-                                 "matrix: { keys: { rows: [5, 6, 7], columns: [12, 13] } }\n"
-                                 "outputs: { gear_lamp: 24 }\n"),
-                      "panel.yaml", d, "devices.pi");
-  auto s = parse_gpio_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return *s;
+  return test::accepted("chip: gpio-sim-missing\nreconnect: { first_ms: 10, max_ms: 20 }\n"
+      "inputs: { gear: 17, enc.a: 22 }\n"
+      "matrix: { keys: { rows: [5, 6, 7], columns: [12, 13] } }\n"
+      "outputs: { gear_lamp: 24 }\n", "devices.pi", parse_gpio_settings);
 }
 
 std::string text(const drivers::BindResult& r) { return std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : ""; }

@@ -12,6 +12,7 @@
 #include "config/yaml_reader.hpp"
 #include "tests/drivers/pca9685/fake_pca9685.hpp"
 #include "support/run_loop.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::i2c {
 namespace {
@@ -21,12 +22,8 @@ using drivers::ChannelId;
 using drivers::DeviceState;
 
 Pca9685Settings settings(const std::string& extra = "") {
-  Diagnostics d;
-  config::MapReader r(YAML::Load("bus: /dev/i2c-7\naddress: 0x40\nreconnect: { first_ms: 10, max_ms: 40 }\n" + extra), "panel.yaml", d,
-                      "devices.servos");
-  auto s = parse_pca9685_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return s.value_or(Pca9685Settings{});
+  return test::accepted("bus: /dev/i2c-7\naddress: 0x40\nreconnect: { first_ms: 10, max_ms: 40 }\n" + extra,
+                        "devices.servos", parse_pca9685_settings);
 }
 
 struct Events : drivers::DriverEvents {

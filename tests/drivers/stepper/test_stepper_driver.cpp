@@ -19,6 +19,7 @@
 #include "fake_step_dir_pins.hpp"
 #include "support/run_loop.hpp"
 #include "support/driver_events.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -30,14 +31,9 @@ using drivers::DeviceState;
 using Recorder = pb::test::DriverRecorder;
 
 StepperSettings settings(const std::string& motor_extra = "", int range = 30) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load("chip: gpiochip0\nmotors:\n"
-                                 "  asi: { step: 17, dir: 27, enable: 22, preset: x27.168, range: " +
-                                 std::to_string(range) + motor_extra + " }\n"),
-                      "panel.yaml", d, "devices.steppers");
-  auto s = parse_stepper_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return *s;
+  return test::accepted("chip: gpiochip0\nmotors:\n"
+      "  asi: { step: 17, dir: 27, enable: 22, preset: x27.168, range: " +
+      std::to_string(range) + motor_extra + " }\n", "devices.steppers", parse_stepper_settings);
 }
 
 class StepperDriverTest : public ::testing::Test {
@@ -49,6 +45,11 @@ class StepperDriverTest : public ::testing::Test {
   std::unique_ptr<StepperDriver> make_on_fake_clock(const StepperSettings& s) {
     bench.clock = clock;
     return std::make_unique<StepperDriver>("steppers", s, memory, bench.opener(), clock);
+  }
+  // Motor 0's target, and the flush that ends the loop turn that wrote it.
+  static void aim(StepperDriver& d, double degrees) {
+    d.write(0, degrees);
+    d.flush();
   }
   // Runs the loop (state events) until `done` or 5 s.
   bool until(const std::function<bool()>& done, std::chrono::milliseconds limit = 5000ms) {
@@ -138,8 +139,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
     a->bind_output("asi");
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
-    a->write(0, 20.0);
-    a->flush();
+    aim(*a, 20.0);
     a->stop();  // the move finishes inside stop(), then the position is remembered
     EXPECT_EQ(memory->get("steppers/asi"), 60.0);
   }
@@ -152,8 +152,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
   auto s = b->status("asi");
   EXPECT_TRUE(s->homed);
   EXPECT_EQ(s->position, 60);
-  b->write(0, 10.0);
-  b->flush();
+  aim(*b, 10.0);
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 30 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->down - down_before, 30);  // exactly the move: no homing run
   b->stop();
@@ -167,8 +166,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     a->bind_output("asi");
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
-    a->write(0, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
-    a->flush();
+    aim(*a, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 6 && a->status("asi")->at_rest; }));
     const long net = lines->net;
     EXPECT_TRUE(a->set_zero(0));
@@ -179,12 +177,10 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
     EXPECT_TRUE(s->homed);
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);  // remembered at once
     EXPECT_EQ(lines->net, net);                    // nothing moved
-    a->write(0, 10.0);  // 30 steps up from the new zero
-    a->flush();
+    aim(*a, 10.0);  // 30 steps up from the new zero
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 30 && a->status("asi")->at_rest; }));
     EXPECT_EQ(lines->net, net + 30);
-    a->write(0, 0.0);
-    a->flush();
+    aim(*a, 0.0);
     a->stop();
     EXPECT_EQ(memory->get("steppers/asi"), 0.0);
     EXPECT_EQ(lines->net, net);  // back on the mark, not on the stop
@@ -195,8 +191,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
   b->bind_output("asi");
   b->start(loop, events);
   EXPECT_EQ(b->status("asi")->position, 0);
-  b->write(0, 1.0);
-  b->flush();
+  aim(*b, 1.0);
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 3 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->down, down_before);
   b->stop();
@@ -223,15 +218,13 @@ TEST_F(StepperDriverTest, BacklashSlackIsRememberedToo) {
     auto a = make(settings(", backlash: 1"));  // 3 steps
     a->start(loop, events);
     ASSERT_TRUE(settled(*a));
-    a->write(0, 10.0);
-    a->flush();
+    aim(*a, 10.0);
     a->stop();
   }
   EXPECT_EQ(lines->up, 30 + 3);  // the first move up after homing takes up the slack
   auto b = make(settings(", backlash: 1"));
   b->start(loop, events);
-  b->write(0, 15.0);
-  b->flush();
+  aim(*b, 15.0);
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 45 && b->status("asi")->at_rest; }));
   EXPECT_EQ(lines->up, 33 + 15);  // same direction: no slack again
   b->stop();
@@ -242,17 +235,14 @@ TEST_F(StepperDriverTest, ALineFailureForgetsThePositionAndHomesWhenBack) {
   auto lines = bench.lines("asi");
   auto d = make(settings());
   d->start(loop, events);
-  d->write(0, 25.0);
-  d->flush();
+  aim(*d, 25.0);
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   lines->fail_next_step = true;
   ASSERT_TRUE(until([&] { return d->state() == DeviceState::offline; }));
   EXPECT_FALSE(d->status("asi")->homed);
   // Written while the lines are gone: the latest target is the one it goes to once back.
-  d->write(0, 30.0);
-  d->flush();
-  d->write(0, 25.0);
-  d->flush();
+  aim(*d, 30.0);
+  aim(*d, 25.0);
   // Reopened after the backoff, it homes (from wherever it is), then goes on to 25 degrees.
   ASSERT_TRUE(until([&] { return d->state() == DeviceState::online; }));
   ASSERT_TRUE(until([&] { return d->status("asi")->homed && d->status("asi")->position == 75 && d->status("asi")->at_rest; }));
@@ -268,8 +258,7 @@ TEST_F(StepperDriverTest, StoppedWhileLostRemembersNothing) {
   auto lines = bench.lines("asi");
   auto d = make(settings());
   d->start(loop, events);
-  d->write(0, 25.0);
-  d->flush();
+  aim(*d, 25.0);
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   bench.fail_opens = 1000;  // the chip stays away
   lines->fail_next_step = true;
@@ -283,8 +272,7 @@ TEST_F(StepperDriverTest, DestroyedWithoutStopRemembersNothingNew) {
   {
     auto d = make(settings());
     d->start(loop, events);
-    d->write(0, 5.0);
-    d->flush();
+    aim(*d, 5.0);
   }
   EXPECT_EQ(memory->get("steppers/asi"), 45.0);  // untouched: neither stored nor forgotten
 }
@@ -293,8 +281,7 @@ TEST_F(StepperDriverTest, HomeNeverTrustsZero) {
   auto d = make(settings(", home: never"));
   d->start(loop, events);
   EXPECT_TRUE(d->status("asi")->homed);
-  d->write(0, 5.0);
-  d->flush();
+  aim(*d, 5.0);
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 15 && d->status("asi")->at_rest; }));
   EXPECT_EQ(bench.lines("asi")->down, 0);
   EXPECT_EQ(bench.lines("asi")->up, 15);
@@ -305,8 +292,7 @@ TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
   auto d = make_on_fake_clock(settings(", home: never, idle_off: 150ms"));
   d->start(loop, events);
   auto lines = bench.lines("asi");
-  d->write(0, 3.0);
-  d->flush();
+  aim(*d, 3.0);
   ASSERT_TRUE(until([&] { return lines->up == 9 && !lines->enabled; }));
   {
     std::lock_guard g(lines->times_mutex);
@@ -321,8 +307,7 @@ TEST_F(StepperDriverTest, CoilsGoOffAfterIdleOffAndComeBackForTheNextMove) {
     EXPECT_EQ(lines->enable_changes.back().first - lines->times.back(), 150ms);
   }
   EXPECT_EQ(d->status("asi")->position, 9);
-  d->write(0, 4.0);
-  d->flush();
+  aim(*d, 4.0);
   ASSERT_TRUE(until([&] { return lines->up == 12; }));
   EXPECT_EQ(lines->steps_while_disabled, 0);
   d->stop();
@@ -333,15 +318,13 @@ TEST_F(StepperDriverTest, ReleaseTurnsCoilsOffAtOnceAndKeepsThePosition) {
   auto d = make(settings(", home: never"));  // no idle_off: coils would stay on
   d->start(loop, events);
   auto lines = bench.lines("asi");
-  d->write(0, 2.0);
-  d->flush();
+  aim(*d, 2.0);
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 6 && d->status("asi")->at_rest; }));
   ASSERT_TRUE(until([&] { return lines->enabled.load(); }));
   d->release(0);
   ASSERT_TRUE(until([&] { return !lines->enabled; }));
   EXPECT_EQ(d->status("asi")->position, 6);
-  d->write(0, 3.0);
-  d->flush();
+  aim(*d, 3.0);
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 9; }));
   EXPECT_EQ(lines->steps_while_disabled, 0);
   d->stop();
@@ -351,8 +334,7 @@ TEST_F(StepperDriverTest, ReleaseTurnsCoilsOffAtOnceAndKeepsThePosition) {
 TEST_F(StepperDriverTest, WritesAreClampedToTheRangeAndNonNumbersCounted) {
   auto d = make(settings(", home: never"));
   d->start(loop, events);
-  d->write(0, 1000.0);
-  d->flush();
+  aim(*d, 1000.0);
   d->write(0, std::nan(""));
   d->flush();
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 90 && d->status("asi")->at_rest; }));
@@ -375,14 +357,10 @@ TEST_F(StepperDriverTest, OfflineWhileTheLinesCannotBeOpenedThenOnline) {
 }
 
 TEST_F(StepperDriverTest, TwoMotorsOfOneDeviceStepTogether) {
-  Diagnostics diag;
-  config::MapReader r(YAML::Load("chip: gpiochip0\nmotors:\n"
-                                 "  asi: { step: 1, dir: 2, preset: x27.168, range: 30, home: never }\n"
-                                 "  rpm: { step: 3, dir: 4, preset: x27.168, range: 60, home: never }\n"),
-                      "panel.yaml", diag, "devices.steppers");
-  auto s = parse_stepper_settings(r);
-  ASSERT_TRUE(s) << diag.format();
-  auto d = make(*s);
+  auto d = make(test::accepted("chip: gpiochip0\nmotors:\n"
+                               "  asi: { step: 1, dir: 2, preset: x27.168, range: 30, home: never }\n"
+                               "  rpm: { step: 3, dir: 4, preset: x27.168, range: 60, home: never }\n",
+                               "devices.steppers", parse_stepper_settings));
   const auto asi = std::get<ChannelId>(d->bind_output("asi"));
   const auto rpm = std::get<ChannelId>(d->bind_output("rpm"));
   d->start(loop, events);
@@ -404,8 +382,7 @@ TEST_F(StepperDriverTest, StepsAreTakenAtThePlannedTimesNeverFasterThanMaxSpeed)
   const auto s = settings(", home: never", 315);
   auto d = make_on_fake_clock(s);
   d->start(loop, events);
-  d->write(0, 200.0);
-  d->flush();
+  aim(*d, 200.0);
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
   d->stop();  // before taking the pins' mutex: stop() turns the coils off through them
   auto lines = bench.lines("asi");
@@ -425,8 +402,7 @@ TEST_F(StepperDriverTest, LateWakeUpsDelayTheFollowingStepsAndNeverSqueezeThemTo
   clock->late = [&sleeps](std::chrono::nanoseconds) { return ++sleeps % 7 == 0 ? 2ms : 0ms; };
   auto d = make_on_fake_clock(s);
   d->start(loop, events);
-  d->write(0, 200.0);
-  d->flush();
+  aim(*d, 200.0);
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 600 && d->status("asi")->at_rest; }));
   d->stop();
   auto lines = bench.lines("asi");
@@ -452,8 +428,7 @@ TEST_F(StepperDriverTest, AFloodOfTargetsNeverBeatsMaxSpeedAndEndsOnTheLast) {
     d->write(0, double(x >> 8) / double(1u << 24) * 200.0);
     d->flush();
   }
-  d->write(0, 100.0);  // 300 steps
-  d->flush();
+  aim(*d, 100.0);  // 300 steps
   ASSERT_TRUE(until([&] { return d->status("asi")->position == 300 && d->status("asi")->at_rest; }));
   d->stop();
   auto lines = bench.lines("asi");

@@ -100,10 +100,22 @@ void expect_guarantee(const Daemon& d) {
   EXPECT_EQ(recording::describe(recording::check_recording_file(d.record.string())), "") << d.record;
 }
 
-TEST(SharePanels, ASwitchOnOnePanelLightsTheOthersLampAndTheDimmerSetsItsBacklight) {
-  PB_REQUIRE_MOSQUITTO();
+// SIGTERM, exit 0, and the output guarantee over all it recorded.
+void expect_clean_stop(Daemon& d) {
+  EXPECT_EQ(d.stop(), 0);
+  expect_guarantee(d);
+}
+
+// Every test runs against a broker of its own (skipped where mosquitto is not installed).
+struct SharePanels : ::testing::Test {
+  void SetUp() override {
+    PB_REQUIRE_MOSQUITTO();
+    ASSERT_TRUE(broker.start()) << broker.log();
+  }
   MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+};
+
+TEST_F(SharePanels, ASwitchOnOnePanelLightsTheOthersLampAndTheDimmerSetsItsBacklight) {
   Daemon b("main", main_panel(broker.port()));
   Daemon a("overhead", overhead(broker.port()));
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 1.0; })) << a.p->err() << b.p->err();
@@ -112,14 +124,10 @@ TEST(SharePanels, ASwitchOnOnePanelLightsTheOthersLampAndTheDimmerSetsItsBacklig
   EXPECT_EQ(a.stop(), 0);
   // The overhead panel stopped cleanly ("offline" on its status): the main panel's outputs park.
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 0.0 && b.last("backlight.0") == 0.0; })) << b.p->err();
-  EXPECT_EQ(b.stop(), 0);
-  expect_guarantee(b);
+  expect_clean_stop(b);
 }
 
-TEST(SharePanels, TheOthersOutputsParkWhileTheBrokerIsAwayAndComeBackWithIt) {
-  PB_REQUIRE_MOSQUITTO();
-  MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+TEST_F(SharePanels, TheOthersOutputsParkWhileTheBrokerIsAwayAndComeBackWithIt) {
   Daemon a("overhead", overhead(broker.port()));
   Daemon b("main", main_panel(broker.port()));
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 1.0; })) << b.p->err();
@@ -127,14 +135,10 @@ TEST(SharePanels, TheOthersOutputsParkWhileTheBrokerIsAwayAndComeBackWithIt) {
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 0.0; })) << "parked while the broker is lost\n" << b.p->err();
   ASSERT_TRUE(broker.start()) << broker.log();
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 1.0; }, 30s)) << "back with the broker\n" << b.p->err();
-  EXPECT_EQ(b.stop(), 0);
-  expect_guarantee(b);
+  expect_clean_stop(b);
 }
 
-TEST(SharePanels, APanelKilledLeavesItsWillAndTheOthersOutputsPark) {
-  PB_REQUIRE_MOSQUITTO();
-  MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+TEST_F(SharePanels, APanelKilledLeavesItsWillAndTheOthersOutputsPark) {
   Daemon a("overhead", overhead(broker.port()));
   Daemon b("main", main_panel(broker.port()));
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 1.0; })) << b.p->err();
@@ -142,28 +146,20 @@ TEST(SharePanels, APanelKilledLeavesItsWillAndTheOthersOutputsPark) {
   a.p->wait();
   a.p.reset();
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 0.0; }, 30s)) << b.p->err();
-  EXPECT_EQ(b.stop(), 0);
-  expect_guarantee(b);
+  expect_clean_stop(b);
 }
 
-TEST(SharePanels, APanelStartedLaterGetsTheRetainedValues) {
-  PB_REQUIRE_MOSQUITTO();
-  MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+TEST_F(SharePanels, APanelStartedLaterGetsTheRetainedValues) {
   Daemon a("overhead", overhead(broker.port()));
   std::this_thread::sleep_for(1s);  // the subject: the values were given before the main panel ran
   Daemon b("main", main_panel(broker.port()));
   ASSERT_TRUE(wait_until([&] { return b.last("lamp.0") == 1.0 && b.last("backlight.0") == 70.0; })) << b.p->err();
-  EXPECT_EQ(b.stop(), 0);
-  expect_guarantee(b);
+  expect_clean_stop(b);
 }
 
 // `check --devices` connects to the broker (publishing nothing) and says what is given and taken;
 // a broker that is not there is an error at share.mqtt.broker's line.
-TEST(SharePanels, CheckDevicesReachesTheBrokerAndSaysWhatIsGivenAndTaken) {
-  PB_REQUIRE_MOSQUITTO();
-  MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+TEST_F(SharePanels, CheckDevicesReachesTheBrokerAndSaysWhatIsGivenAndTaken) {
   const auto dir = fs::temp_directory_path() / ("pb-share-check-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "overhead.yaml") << overhead(broker.port());
@@ -184,10 +180,7 @@ TEST(SharePanels, CheckDevicesReachesTheBrokerAndSaysWhatIsGivenAndTaken) {
 
 // `monitor --share` beside the running panels: what the main panel takes, who gives it, its
 // value; two panels giving one dataref are named together, there and in both daemons' logs.
-TEST(SharePanels, MonitorShowsWhoGivesWhatAndTwoPanelsGivingOneDatarefAreBothNamed) {
-  PB_REQUIRE_MOSQUITTO();
-  MosquittoBroker broker;
-  ASSERT_TRUE(broker.start()) << broker.log();
+TEST_F(SharePanels, MonitorShowsWhoGivesWhatAndTwoPanelsGivingOneDatarefAreBothNamed) {
   Daemon a("overhead", overhead(broker.port()));
   std::string second = overhead(broker.port());
   second.replace(second.find("panel: overhead"), 15, "panel: pedestal");
@@ -208,8 +201,7 @@ TEST(SharePanels, MonitorShowsWhoGivesWhatAndTwoPanelsGivingOneDatarefAreBothNam
   EXPECT_NE(m.err().find("cockpit/lamp_test is given by several panels: overhead, pedestal"), std::string::npos)
       << m.err();
   // The monitor left nothing on the broker: the main panel's outputs never saw it.
-  EXPECT_EQ(b.stop(), 0);
-  expect_guarantee(b);
+  expect_clean_stop(b);
 }
 
 }  // namespace

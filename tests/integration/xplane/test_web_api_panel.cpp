@@ -58,8 +58,7 @@ struct WebRun {
   void start(const std::string& yaml) {
     cfg = w.write("p.yaml", yaml);
     out = w.dir / "p.jsonl";
-    p = std::make_unique<ChildProcess>(
-        std::vector<std::string>{panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+    p = std::make_unique<ChildProcess>(run_recording(cfg.string(), out.string()));
   }
   void reload(const std::string& yaml) {
     w.write("p.yaml", yaml);
@@ -338,7 +337,7 @@ TEST(WebApiPanel, AnAircraftSwitchMovesOnlyByTheNewAircraftsAnimation) {
                            "outputs:\n"
                            "  - { from: asi.rotation, to: gauges/servo.asi, calibrate: [[0, 1000], [300, 2000]], park: 0 }\n");
   const auto out = w.dir / "p.jsonl";
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+  ChildProcess p(run_recording(cfg.string(), out.string()));
   // The airspeed flows, the aircraft is not known: at park (1000 us).
   ASSERT_TRUE(wait_until([&] { return sim.subscriptions().size() == 9u; })) << p.err();
   std::this_thread::sleep_for(500ms);  // the test's subject: the airspeed alone moves nothing

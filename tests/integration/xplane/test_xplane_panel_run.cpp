@@ -25,8 +25,7 @@ struct Daemon {
   void start(const std::string& yaml, const std::string& name = "p") {
     cfg = w.write(name + ".yaml", yaml);
     out = w.dir / (name + ".jsonl");
-    p = std::make_unique<ChildProcess>(
-        std::vector<std::string>{panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+    p = std::make_unique<ChildProcess>(run_recording(cfg.string(), out.string()));
   }
   // SIGTERM, exit 0, the records of `channel` (the last one is the park written at stop).
   std::vector<Rec> stop(const std::string& channel = "servo.asi") {

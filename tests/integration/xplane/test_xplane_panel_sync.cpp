@@ -61,8 +61,7 @@ struct Daemon {
   std::unique_ptr<ChildProcess> p;
   explicit Daemon(const std::string& yaml) {
     auto cfg = w.write("p.yaml", yaml);
-    p = std::make_unique<ChildProcess>(
-        std::vector<std::string>{panelbridge_binary(), "run", "--config", cfg.string(), "--record", out.string()});
+    p = std::make_unique<ChildProcess>(run_recording(cfg.string(), out.string()));
   }
   void stop() {
     p->signal(SIGTERM);

@@ -31,6 +31,14 @@ Parsed parse(const std::string& text, const std::string& file = "panel.yaml") {
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
+// Refused, with exactly one error (what was said instead, where it was not).
+::testing::AssertionResult refused_once(const Parsed& p) {
+  if (p.config) return ::testing::AssertionFailure() << "accepted: " << p.diags.format();
+  if (p.diags.error_count() != 1u)
+    return ::testing::AssertionFailure() << p.diags.error_count() << " errors: " << p.diags.format();
+  return ::testing::AssertionSuccess();
+}
+
 // A folder of its own with a panel file path in it (for the files named relative to it).
 struct TempDir {
   TempDir() {
@@ -123,8 +131,7 @@ TEST(ShareConfig, BrokerFormsAndTheirPorts) {
 
 TEST(ShareConfig, ABadBrokerIsReportedAtItsValueWithTheForms) {
   auto p = parse("share:\n  mqtt:\n    broker: broker.local\n    publish: [a/b]\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   const std::string m = p.first();
   EXPECT_EQ(m.rfind("panel.yaml:3:13:", 0), 0u) << m;
   EXPECT_TRUE(has(m, "share.mqtt.broker")) << m;
@@ -133,30 +140,26 @@ TEST(ShareConfig, ABadBrokerIsReportedAtItsValueWithTheForms) {
 
 TEST(ShareConfig, TheBrokerIsRequired) {
   auto p = parse("share:\n  mqtt:\n    publish: [a/b]\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "broker")) << p.first();
 }
 
 TEST(ShareConfig, MqttWildcardsInAListAreRefusedAtTheItemWithWhatToWrite) {
   auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [cockpit/lamp_test, cockpit/+]\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   const std::string m = p.first();
   EXPECT_EQ(m.rfind("panel.yaml:4:34:", 0), 0u) << m;
   EXPECT_TRUE(has(m, "share.mqtt.publish[1]")) << m;
   EXPECT_TRUE(has(m, "MQTT wildcard")) << m;
   EXPECT_TRUE(has(m, "'cockpit/*'")) << m;
   auto q = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    subscribe: [\"cockpit/#\"]\n");
-  EXPECT_FALSE(q.config);
-  ASSERT_EQ(q.diags.error_count(), 1u) << q.diags.format();
+  ASSERT_TRUE(refused_once(q));
   EXPECT_TRUE(has(q.first(), "share.mqtt.subscribe[0]")) << q.first();
 }
 
 TEST(ShareConfig, AListMustBeAList) {
   auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: cockpit/*\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "expected a list")) << p.first();
 }
 
@@ -167,8 +170,7 @@ TEST(ShareConfig, APasswordFileReadableByOthersIsAnErrorNamingItsModeAndTheFix) 
       "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    username: panel\n"
       "    password_file: " +
       pass + "\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   const std::string m = p.first();
   EXPECT_TRUE(has(m, "0644")) << m;
   EXPECT_TRUE(has(m, "chmod 600 " + pass)) << m;
@@ -191,15 +193,13 @@ TEST(ShareConfig, APasswordNeedsAUserName) {
   TempDir d;
   const std::string pass = d.file("mqtt.pass", "secret\n", 0600);
   auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    password_file: " + pass + "\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "needs username")) << p.first();
 }
 
 TEST(ShareConfig, ACaFileIsForTls) {
   auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    ca_file: /etc/ssl/ca.pem\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "mqtts://")) << p.first();
 }
 
@@ -207,8 +207,7 @@ TEST(ShareConfig, MinPeriodMustLetConfirmationsKeepUp) {
   auto p = parse(
       "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    stale_after: 0.3\n"
       "    min_period: 0.2\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "stale_after/3 (0.1 s)")) << p.first();
 }
 
@@ -222,8 +221,7 @@ TEST(ShareConfig, RangesComeFromTheKeyTable) {
 
 TEST(ShareConfig, ABadPrefixIsRefused) {
   auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    prefix: \"cockpit/#\"\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u) << p.diags.format();
+  ASSERT_TRUE(refused_once(p));
   EXPECT_TRUE(has(p.first(), "share.mqtt.prefix")) << p.first();
 }
 

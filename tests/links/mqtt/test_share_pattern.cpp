@@ -6,31 +6,46 @@
 namespace pb::mqtt {
 namespace {
 
-TEST(SharePattern, AStarMatchesWithinOneLevelOnly) {
-  EXPECT_TRUE(matches("cockpit/*", "cockpit/lamp_test"));
-  EXPECT_TRUE(matches("cockpit/*", "cockpit/dimmer[2]"));
-  EXPECT_FALSE(matches("cockpit/*", "cockpit/overhead/fan"));
-  EXPECT_FALSE(matches("cockpit/*", "cockpit"));
-  EXPECT_TRUE(matches("cockpit/*/fan", "cockpit/overhead/fan"));
-  EXPECT_TRUE(matches("*/lamp_test", "cockpit/lamp_test"));
-  EXPECT_TRUE(matches("cockpit/lamp_*", "cockpit/lamp_test"));
-  EXPECT_TRUE(matches("cockpit/*_test", "cockpit/lamp_test"));
-  EXPECT_FALSE(matches("cockpit/*_test", "cockpit/lamp_tests"));
-  EXPECT_TRUE(matches("cockpit/*a*b*", "cockpit/xaybz"));
-  EXPECT_FALSE(matches("cockpit/*a*b*", "cockpit/xbya"));
+// Whether `pattern` names the dataref `name`.
+struct Case {
+  const char* pattern;
+  const char* name;
+  bool matches;
+};
+
+const Case kCases[] = {
+    // A star matches within one level only.
+    {"cockpit/*", "cockpit/lamp_test", true},
+    {"cockpit/*", "cockpit/dimmer[2]", true},
+    {"cockpit/*", "cockpit/overhead/fan", false},
+    {"cockpit/*", "cockpit", false},
+    {"cockpit/*/fan", "cockpit/overhead/fan", true},
+    {"*/lamp_test", "cockpit/lamp_test", true},
+    {"cockpit/lamp_*", "cockpit/lamp_test", true},
+    {"cockpit/*_test", "cockpit/lamp_test", true},
+    {"cockpit/*_test", "cockpit/lamp_tests", false},
+    {"cockpit/*a*b*", "cockpit/xaybz", true},
+    {"cockpit/*a*b*", "cockpit/xbya", false},
+    // A name without index names every element of its array.
+    {"cockpit/dimmer", "cockpit/dimmer", true},
+    {"cockpit/dimmer", "cockpit/dimmer[0]", true},
+    {"cockpit/dimmer", "cockpit/dimmer[12]", true},
+    {"cockpit/dimmer", "cockpit/dimmers[1]", false},
+    {"cockpit/dimmer[2]", "cockpit/dimmer[2]", true},
+    {"cockpit/dimmer[2]", "cockpit/dimmer[3]", false},
+    {"cockpit/dimmer[2]", "cockpit/dimmer", false},
+    {"cockpit/dimmer[*]", "cockpit/dimmer[7]", true},
+    {"cockpit/dimmer[*]", "cockpit/dimmer", false},
+};
+
+class SharePatternMatch : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SharePatternMatch, NamesTheDatarefOrNot) {
+  const auto& c = GetParam();
+  EXPECT_EQ(matches(c.pattern, c.name), c.matches) << c.pattern << " ~ " << c.name;
 }
 
-TEST(SharePattern, ANameWithoutIndexNamesEveryElementOfItsArray) {
-  EXPECT_TRUE(matches("cockpit/dimmer", "cockpit/dimmer"));
-  EXPECT_TRUE(matches("cockpit/dimmer", "cockpit/dimmer[0]"));
-  EXPECT_TRUE(matches("cockpit/dimmer", "cockpit/dimmer[12]"));
-  EXPECT_FALSE(matches("cockpit/dimmer", "cockpit/dimmers[1]"));
-  EXPECT_TRUE(matches("cockpit/dimmer[2]", "cockpit/dimmer[2]"));
-  EXPECT_FALSE(matches("cockpit/dimmer[2]", "cockpit/dimmer[3]"));
-  EXPECT_FALSE(matches("cockpit/dimmer[2]", "cockpit/dimmer"));
-  EXPECT_TRUE(matches("cockpit/dimmer[*]", "cockpit/dimmer[7]"));
-  EXPECT_FALSE(matches("cockpit/dimmer[*]", "cockpit/dimmer"));
-}
+INSTANTIATE_TEST_SUITE_P(SharePattern, SharePatternMatch, ::testing::ValuesIn(kCases));
 
 TEST(SharePattern, MqttWildcardsAreRefusedSayingWhyAndWhatToWrite) {
   auto plus = check_share_name("cockpit/+", true);
@@ -47,25 +62,15 @@ TEST(SharePattern, MqttWildcardsAreRefusedSayingWhyAndWhatToWrite) {
 }
 
 TEST(SharePattern, NamesThatCannotBeTopicsAreRefused) {
-  EXPECT_FALSE(check_share_name("cockpit/lamp_test", false));
-  EXPECT_FALSE(check_share_name("cockpit/dimmer[2]", false));
-  EXPECT_FALSE(check_share_name("cockpit/dimmer[0]", false));
-  EXPECT_FALSE(check_share_name("sim/cockpit2/switches/panel_brightness_ratio[3]", false));
-  EXPECT_FALSE(check_share_name("cockpit/*", true));
-  EXPECT_FALSE(check_share_name("cockpit/dimmer[*]", true));
-  EXPECT_TRUE(check_share_name("", false));
-  EXPECT_TRUE(check_share_name("$SYS/x", false));
-  EXPECT_TRUE(check_share_name("/cockpit/x", false));
-  EXPECT_TRUE(check_share_name("cockpit/x/", false));
-  EXPECT_TRUE(check_share_name("cockpit//x", false));
-  EXPECT_TRUE(check_share_name("cockpit/a b", false));
-  EXPECT_TRUE(check_share_name("cockpit/*", false));  // a pattern where a name belongs
-  EXPECT_TRUE(check_share_name("cockpit/dimmer[*]", false));
-  EXPECT_TRUE(check_share_name("cockpit/[2]", false));
-  EXPECT_TRUE(check_share_name("cockpit/dimmer[2]x", false));
-  EXPECT_TRUE(check_share_name("cockpit/dimmer[-1]", false));
-  EXPECT_TRUE(check_share_name("cockpit/dimmer]", false));
-  EXPECT_TRUE(check_share_name("cockpit/dimmer[1][2]", false));
+  for (const char* name : {"cockpit/lamp_test", "cockpit/dimmer[2]", "cockpit/dimmer[0]",
+                           "sim/cockpit2/switches/panel_brightness_ratio[3]"})
+    EXPECT_FALSE(check_share_name(name, false)) << name;
+  for (const char* pattern : {"cockpit/*", "cockpit/dimmer[*]"}) EXPECT_FALSE(check_share_name(pattern, true)) << pattern;
+  // Refused as names; cockpit/* and cockpit/dimmer[*] are patterns where a name belongs.
+  for (const char* name : {"", "$SYS/x", "/cockpit/x", "cockpit/x/", "cockpit//x", "cockpit/a b", "cockpit/*",
+                           "cockpit/dimmer[*]", "cockpit/[2]", "cockpit/dimmer[2]x", "cockpit/dimmer[-1]",
+                           "cockpit/dimmer]", "cockpit/dimmer[1][2]"})
+    EXPECT_TRUE(check_share_name(name, false)) << name;
   EXPECT_TRUE(check_share_name(std::string("cockpit/\xff", 9), false));
   EXPECT_TRUE(check_share_name(std::string(2000, 'a'), false));
 }

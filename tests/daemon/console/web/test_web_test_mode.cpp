@@ -55,13 +55,18 @@ struct TestModeFixture {
   WsClient ws;
   bool connected = false;
   explicit TestModeFixture(const std::string& panel = kWebPanel) : d(panel) {}
-  // Connected, the servo settled at its live 1500, then driven to `value` in the test mode.
-  ::testing::AssertionResult drive(double value) {
+  // Connected (once), the servo settled at its live 1500.
+  ::testing::AssertionResult connect() {
     if (d.port() == 0) return ::testing::AssertionFailure() << d.log();
     if (!settled(d.wait_for(settled))) return ::testing::AssertionFailure() << "not settled\n" << d.log();
     std::string err;
     if (!connected && !(connected = ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)))
       return ::testing::AssertionFailure() << err;
+    return ::testing::AssertionSuccess();
+  }
+  // Connected, settled, then driven to `value` in the test mode.
+  ::testing::AssertionResult drive(double value) {
+    if (auto c = connect(); !c) return c;
     ws.send(R"({"op":"test","output":0,"value":)" + std::to_string(value) + "}");
     const auto s = d.wait_for([&](const json& s) { return s["outputs"][0]["device_value"] == value; });
     if (s["outputs"][0]["device_value"] != value || s["outputs"][0]["testing"] != true)
@@ -217,12 +222,10 @@ TEST(WebConsoleTestMode, AReturnFromPastTheTableEndSlewsInsteadOfJumping) {
   // The table ends at 2000 us (270 degrees); the user drove the servo to 2100 (within the
   // limits). Leaving the test mode must not jump to 2000: the recording's checker judges
   // every write from 2100 back to the live 1500 against the output's own rate.
-  WebDaemon d(kWebPanel);
-  ASSERT_NE(d.port(), 0) << d.log();
-  ASSERT_TRUE(settled(d.wait_for(settled)));
-  WsClient ws;
-  std::string err;
-  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  TestModeFixture f;
+  ASSERT_TRUE(f.connect());
+  WebDaemon& d = f.d;
+  WsClient& ws = f.ws;
   ws.send(R"({"op":"test","output":0,"value":2100})");
   auto s = d.wait_for([](const json& s) { return s["outputs"][0]["device_value"] == 2100.0; });
   ASSERT_EQ(s["outputs"][0]["device_value"], 2100.0);
@@ -251,12 +254,10 @@ TEST(WebConsoleTestMode, AReturnFromPastTheTableEndSlewsInsteadOfJumping) {
 }
 
 TEST(WebConsoleTestMode, SetZeroNeedsTheTestModeAndADeviceThatKeepsAPosition) {
-  WebDaemon d(kWebPanel);
-  ASSERT_NE(d.port(), 0) << d.log();
-  ASSERT_TRUE(settled(d.wait_for(settled)));
-  WsClient ws;
-  std::string err;
-  ASSERT_TRUE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err)) << err;
+  TestModeFixture f;
+  ASSERT_TRUE(f.connect());
+  WebDaemon& d = f.d;
+  WsClient& ws = f.ws;
   ws.send(R"({"op":"set_zero","output":0})");
   auto r = reply_to(ws, "set_zero");
   ASSERT_TRUE(r.is_object());

@@ -244,6 +244,18 @@ void fill(FakeWebApi& fake) {
   fake.add_command(kLanding, "Landing lights toggle.");
 }
 
+// What most tests begin with: the filled fake, and a client on its WebSocket.
+struct Session {
+  FakeWebApi fake{quick()};
+  WsClient ws;
+  ::testing::AssertionResult connected() {
+    fill(fake);
+    if (const int status = ws.connect(fake.port()); status != 101)
+      return ::testing::AssertionFailure() << "the upgrade answered " << status;
+    return ::testing::AssertionSuccess();
+  }
+};
+
 std::int64_t id(const FakeWebApi& fake, const char* name) {
   auto i = fake.dataref_id(name);
   return i ? *i : fake.command_id(name).value_or(0);
@@ -406,10 +418,9 @@ TEST(FakeWebApi, RestWritesAndActivationsFollowTheSpec) {
 // --- dataref subscriptions -----------------------------------------------------------------
 
 TEST(FakeWebApi, SubscribedValuesArriveWholeThenOnlyWhatChanged) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const json result = ws.call("dataref_subscribe_values", refs({{{"id", id(fake, kAirspeed)}},
                                                                 {{"id", id(fake, kBattery)}},
                                                                 {{"id", id(fake, kN1)}, {"index", 2}},
@@ -467,10 +478,9 @@ TEST(FakeWebApi, UpdatesComeAtMostOncePerPeriodWithTheLatestValue) {
 }
 
 TEST(FakeWebApi, RefusedSubscriptionsNameTheProblemAndSubscribeNothing) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   // One good id and one unknown: refused whole.
   const json mixed = ws.call("dataref_subscribe_values", refs({{{"id", id(fake, kAirspeed)}}, {{"id", 99999}}}));
   expect_error(mixed, "invalid_dataref_id");
@@ -492,10 +502,9 @@ TEST(FakeWebApi, RefusedSubscriptionsNameTheProblemAndSubscribeNothing) {
 }
 
 TEST(FakeWebApi, UnsubscribedValuesStopArriving) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   expect_success(ws.call("dataref_subscribe_values", refs({{{"id", id(fake, kZulu)}}, {{"id", id(fake, kBattery)}}})));
   ASSERT_TRUE(ws.update_with(id(fake, kZulu)).is_object());
   expect_success(ws.call("dataref_unsubscribe_values", refs({{{"id", id(fake, kZulu)}}})));
@@ -510,10 +519,9 @@ TEST(FakeWebApi, UnsubscribedValuesStopArriving) {
 }
 
 TEST(FakeWebApi, PausedUpdatesSendNothingUntilResumed) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   expect_success(ws.call("dataref_subscribe_values", refs({{{"id", id(fake, kZulu)}}})));
   ASSERT_TRUE(ws.update_with(id(fake, kZulu)).is_object());
   fake.pause_updates(true);
@@ -525,10 +533,9 @@ TEST(FakeWebApi, PausedUpdatesSendNothingUntilResumed) {
 }
 
 TEST(FakeWebApi, ClientWritesReachTheSimAndRefusedOnesWriteNothing) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   expect_success(ws.call("dataref_set_values", refs({{{"id", id(fake, kZulu)}, {"value", 100.25}},
                                                      {{"id", id(fake, kN1)}, {"value", {1, 2, 3, 4}}},
                                                      {{"id", id(fake, kBrightness)}, {"value", 1.7}, {"index", 1}}})));
@@ -548,10 +555,9 @@ TEST(FakeWebApi, ClientWritesReachTheSimAndRefusedOnesWriteNothing) {
 // --- commands ------------------------------------------------------------------------------
 
 TEST(FakeWebApi, AHeldCommandStaysActiveUntilReleased) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const auto starter = id(fake, kStarter);
   expect_success(ws.call("command_subscribe_is_active", cmds({{{"id", starter}}})));
   expect_success(ws.call("command_set_is_active", cmds({{{"id", starter}, {"is_active", true}}})));
@@ -613,10 +619,9 @@ TEST(FakeWebApi, EveryCommandAClientHoldsIsReleasedWhenItsWebSocketCloses) {
 }
 
 TEST(FakeWebApi, ACommandWithADurationEndsByItself) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const auto starter = id(fake, kStarter);
   expect_error(ws.call("command_set_is_active", cmds({{{"id", starter}, {"is_active", true}, {"duration", -1}}})),
                "duration_out_of_range");
@@ -647,10 +652,9 @@ TEST(FakeWebApi, ACommandWithADurationEndsByItself) {
 // --- sessions ------------------------------------------------------------------------------
 
 TEST(FakeWebApi, RestartGivesNewIdsClosesEverySocketAndForgetsEverything) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const auto old_zulu = id(fake, kZulu);
   const auto old_starter = id(fake, kStarter);
   expect_success(ws.call("dataref_subscribe_values", refs({{{"id", old_zulu}}})));
@@ -677,10 +681,9 @@ TEST(FakeWebApi, RestartGivesNewIdsClosesEverySocketAndForgetsEverything) {
 }
 
 TEST(FakeWebApi, DroppedConnectionsKeepTheIds) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const auto zulu = id(fake, kZulu);
   expect_success(ws.call("command_set_is_active", cmds({{{"id", id(fake, kStarter)}, {"is_active", true}}})));
   fake.drop_connections();
@@ -734,10 +737,9 @@ TEST(FakeWebApi, ForbiddenAnswers403ToEveryRequestAndTheUpgrade) {
 // --- test controls -------------------------------------------------------------------------
 
 TEST(FakeWebApi, ResultsCanBeBrokenOnPurpose) {
-  FakeWebApi fake(quick());
-  fill(fake);
-  WsClient ws;
-  ASSERT_EQ(ws.connect(fake.port()), 101);
+  Session session;
+  ASSERT_TRUE(session.connected());
+  auto& [fake, ws] = session;
   const std::string subscribe = refs({{{"id", id(fake, kZulu)}}}).dump();
   auto send = [&](int req_id) {
     return ws.send_text(R"({"req_id":)" + std::to_string(req_id) + R"(,"type":"dataref_subscribe_values","params":)" +
