@@ -46,6 +46,20 @@ class StepperDriverTest : public ::testing::Test {
     bench.clock = clock;
     return std::make_unique<StepperDriver>("steppers", s, memory, bench.opener(), clock);
   }
+  // A driver of settings() with the asi motor bound, started.
+  std::unique_ptr<StepperDriver> started() {
+    auto d = make(settings());
+    d->bind_output("asi");
+    d->start(loop, events);
+    return d;
+  }
+  // A driver of settings(), started and sent toward `degrees`.
+  std::unique_ptr<StepperDriver> started_toward(double degrees) {
+    auto d = make(settings());
+    d->start(loop, events);
+    aim(*d, degrees);
+    return d;
+  }
   // Motor 0's target, and the flush that ends the loop turn that wrote it.
   static void aim(StepperDriver& d, double degrees) {
     d.write(0, degrees);
@@ -135,9 +149,7 @@ TEST_F(StepperDriverTest, NothingMovesBeforeFlush) {
 TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
   auto lines = bench.lines("asi");
   {
-    auto a = make(settings());
-    a->bind_output("asi");
-    a->start(loop, events);
+    auto a = started();
     ASSERT_TRUE(settled(*a));
     aim(*a, 20.0);
     a->stop();  // the move finishes inside stop(), then the position is remembered
@@ -146,9 +158,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
   EXPECT_EQ(lines->net, -99 + 60);
   const long down_before = lines->down;
 
-  auto b = make(settings());
-  b->bind_output("asi");
-  b->start(loop, events);
+  auto b = started();
   auto s = b->status("asi");
   EXPECT_TRUE(s->homed);
   EXPECT_EQ(s->position, 60);
@@ -162,9 +172,7 @@ TEST_F(StepperDriverTest, AReloadKeepsThePositionAndDoesNotHomeAgain) {
 TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloadKeepsIt) {
   auto lines = bench.lines("asi");
   {
-    auto a = make(settings());
-    a->bind_output("asi");
-    a->start(loop, events);
+    auto a = started();
     ASSERT_TRUE(settled(*a));
     aim(*a, 2.0);  // the needle sits on the dial's zero mark 6 steps above the stop
     ASSERT_TRUE(until([&] { return a->status("asi")->position == 6 && a->status("asi")->at_rest; }));
@@ -187,9 +195,7 @@ TEST_F(StepperDriverTest, SetZeroMakesWhereTheNeedleIsZeroWithoutMovingAndAReloa
   }
   // The next driver (a reload) starts from the new zero: no homing, 0 is the mark.
   const long down_before = lines->down;
-  auto b = make(settings());
-  b->bind_output("asi");
-  b->start(loop, events);
+  auto b = started();
   EXPECT_EQ(b->status("asi")->position, 0);
   aim(*b, 1.0);
   ASSERT_TRUE(until([&] { return b->status("asi")->position == 3 && b->status("asi")->at_rest; }));
@@ -233,9 +239,7 @@ TEST_F(StepperDriverTest, BacklashSlackIsRememberedToo) {
 TEST_F(StepperDriverTest, ALineFailureForgetsThePositionAndHomesWhenBack) {
   memory->put("steppers/asi", 45);
   auto lines = bench.lines("asi");
-  auto d = make(settings());
-  d->start(loop, events);
-  aim(*d, 25.0);
+  auto d = started_toward(25.0);
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   lines->fail_next_step = true;
   ASSERT_TRUE(until([&] { return d->state() == DeviceState::offline; }));
@@ -256,9 +260,7 @@ TEST_F(StepperDriverTest, ALineFailureForgetsThePositionAndHomesWhenBack) {
 TEST_F(StepperDriverTest, StoppedWhileLostRemembersNothing) {
   memory->put("steppers/asi", 45);
   auto lines = bench.lines("asi");
-  auto d = make(settings());
-  d->start(loop, events);
-  aim(*d, 25.0);
+  auto d = started_toward(25.0);
   ASSERT_TRUE(until([&] { return lines->up > 5; }));
   bench.fail_opens = 1000;  // the chip stays away
   lines->fail_next_step = true;

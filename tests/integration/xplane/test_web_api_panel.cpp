@@ -83,6 +83,16 @@ struct WebRun {
   }
 };
 
+// The fake sim, a fake Web API offering the starter, and the run of a panel around them.
+struct StarterRig {
+  FakeXPlane sim;
+  FakeWebApi api;
+  WebRun r;
+  StarterRig() { api.add_command(kStarter); }
+  // The panel whose key holds the starter from 0.5 s on.
+  std::string key_held_from_half_a_second() const { return panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"); }
+};
+
 // The stand-in's tables for the text tests: the starter, the aircraft (C172) and NAV1's id.
 void add_texts(FakeWebApi& api) {
   api.add_command(kStarter);
@@ -116,11 +126,9 @@ TEST(WebApiPanel, PressBeginsTheCommandAndReleaseEndsIt) {
 }
 
 TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
-  FakeXPlane sim;
-  FakeWebApi api;
-  api.add_command(kStarter);
-  WebRun r;
-  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  StarterRig rig;
+  auto& [sim, api, r] = rig;
+  r.start(rig.key_held_from_half_a_second());
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
   r.stop();
   EXPECT_FALSE(api.command_active(kStarter));
@@ -129,12 +137,10 @@ TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
 }
 
 TEST(WebApiPanel, AKeyWhoseDeviceGoesOfflineIsEndedAndNotBegunAgainWhenItIsBack) {
-  FakeXPlane sim;
-  FakeWebApi api;
-  api.add_command(kStarter);
-  WebRun r;
+  StarterRig rig;
+  auto& [sim, api, r] = rig;
   // The key is held from 0.5 s; its device drops out at 1.2 s for 0.8 s and comes back held.
-  std::string yaml = panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]");
+  std::string yaml = rig.key_held_from_half_a_second();
   yaml.replace(yaml.find("  display:"), 0, "    faults: [{ kind: dropout, at: 1.2, duration: 0.8 }]\n");
   r.start(yaml);
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
@@ -148,11 +154,9 @@ TEST(WebApiPanel, AKeyWhoseDeviceGoesOfflineIsEndedAndNotBegunAgainWhenItIsBack)
 }
 
 TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
-  FakeXPlane sim;
-  FakeWebApi api;
-  api.add_command(kStarter);
-  WebRun r;
-  const auto held = panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]");
+  StarterRig rig;
+  auto& [sim, api, r] = rig;
+  const auto held = rig.key_held_from_half_a_second();
   r.start(held);
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
   r.reload(held);  // the same key, still held: no end, no second begin
@@ -170,11 +174,9 @@ TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
 }
 
 TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunByItself) {
-  FakeXPlane sim;
-  FakeWebApi api;
-  api.add_command(kStarter);
-  WebRun r;
-  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  StarterRig rig;
+  auto& [sim, api, r] = rig;
+  r.start(rig.key_held_from_half_a_second());
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
   const auto first_id = api.command_id(kStarter);
   const auto lookups = api.request_count("commands");
@@ -190,11 +192,9 @@ TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunB
 }
 
 TEST(WebApiPanel, ADroppedSocketReleasesTheKeyAndTheReconnectBeginsNothing) {
-  FakeXPlane sim;
-  FakeWebApi api;
-  api.add_command(kStarter);
-  WebRun r;
-  r.start(panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"));
+  StarterRig rig;
+  auto& [sim, api, r] = rig;
+  r.start(rig.key_held_from_half_a_second());
   ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
   const auto upgrades = api.request_count("websocket");
   api.drop_connections();  // as a pulled cable: X-Plane lets go of the command
