@@ -38,6 +38,7 @@
 #include "daemon/host/xplane_bridge.hpp"
 #include "fake_xplane.hpp"
 #include "thread_cpu.hpp"
+#include "loop_thread.hpp"
 
 namespace {
 
@@ -133,11 +134,7 @@ int main(int argc, char** argv) {
   rt->start();
   auto work = boost::asio::make_work_guard(io);
   std::thread loop([&] { io.run(); });
-  auto on_loop = [&](auto f) {
-    std::promise<decltype(f())> p;
-    boost::asio::post(io, [&] { p.set_value(f()); });
-    return p.get_future().get();
-  };
+  auto on_loop = [&](auto f) { return pb::bench::on_loop(io, f); };
   const std::size_t datarefs = on_loop([&] { return rt->sim_datarefs().size(); });
   const auto until = Clock::now() + std::chrono::seconds(30);
   while (sim.subscriptions().size() < datarefs && Clock::now() < until)
@@ -162,13 +159,10 @@ int main(int argc, char** argv) {
   const double cpu = thread_cpu_seconds(loop.native_handle()) - cpu0;
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto [s1, w1, v1, r1] = on_loop(counters);
-  on_loop([&] {
+  pb::bench::stop_on_loop(io, work, loop, [&] {
     rt->stop();
     bridge.stop();
-    work.reset();
-    return 0;
   });
-  loop.join();
 
   std::printf("bench_home_cockpit: 40 inputs (4 levers sampled at 1 kHz, 16 buttons, 2 encoders, 16 switches), "
               "20 outputs, %zu sim datarefs at 30 Hz, quadrant read_every_ms %d, %.1f s\n", datarefs, read_every_ms, wall);

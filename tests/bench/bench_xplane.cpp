@@ -29,6 +29,7 @@
 #include "links/xplane/udp/xplane_link.hpp"
 #include "fake_xplane.hpp"
 #include "thread_cpu.hpp"
+#include "xplane_load.hpp"
 
 namespace {
 
@@ -83,20 +84,14 @@ double percentile_us(std::vector<std::int64_t> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int datarefs = 2000;
-  double rate = 60;
-  double seconds = 10;
-  bool fifo = false;
+  pb::bench::XPlaneLoad load;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--datarefs")) datarefs = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--fifo")) fifo = std::atoi(argv[i + 1]) != 0;
-    else {
+    if (!pb::bench::read_load_option(load, argv[i], argv[i + 1])) {
       std::fprintf(stderr, "usage: %s [--datarefs N] [--rate HZ] [--seconds S] [--fifo 0|1]\n", argv[0]);
       return 2;
     }
   }
+  auto [datarefs, rate, seconds, fifo] = load;
 
   testing::FakeOptions fo;
   fo.frame_hz = rate;

@@ -57,6 +57,8 @@
 #include "links/xplane/udp/xplane_wire.hpp"
 #include "fake_xplane.hpp"
 #include "thread_cpu.hpp"
+#include "loop_thread.hpp"
+#include "xplane_load.hpp"
 
 namespace {
 
@@ -260,11 +262,7 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
     if (int e = pthread_setschedparam(loop.native_handle(), SCHED_FIFO, &sp))
       std::fprintf(stderr, "SCHED_FIFO refused: %s\n", std::strerror(e));
   }
-  auto on_loop = [&](auto f) {
-    std::promise<decltype(f())> p;
-    boost::asio::post(io, [&] { p.set_value(f()); });
-    return p.get_future().get();
-  };
+  auto on_loop = [&](auto f) { return pb::bench::on_loop(io, f); };
   auto writes = [&] { return rt->device("gauges")->counters().writes_out; };
 
   const auto warm_end = Clock::now() + std::chrono::seconds(30);
@@ -299,13 +297,10 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   });
   res.dropped = c.dropped_foreign + c.dropped_wrong_header + c.dropped_truncated + c.dropped_oversized +
                 c.dropped_malformed + c.dropped_unknown_index;
-  on_loop([&] {
+  pb::bench::stop_on_loop(io, work, loop, [&] {
     rt->stop();
     bridge.stop();
-    work.reset();
-    return 0;
   });
-  loop.join();
 
   if (record) {
     const auto epoch_ns =
@@ -329,23 +324,19 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
 }  // namespace
 
 int main(int argc, char** argv) {
-  int datarefs = 2000;
-  double rate = 60;
-  double seconds = 10;
-  bool fifo = false;
+  pb::bench::XPlaneLoad load;
   int every = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--datarefs")) datarefs = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--rate")) rate = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--fifo")) fifo = std::atoi(argv[i + 1]) != 0;
-    else if (!std::strcmp(argv[i], "--changing-every")) every = std::max(1, std::atoi(argv[i + 1]));
+    if (pb::bench::read_load_option(load, argv[i], argv[i + 1])) continue;
+    if (!std::strcmp(argv[i], "--changing-every")) every = std::max(1, std::atoi(argv[i + 1]));
     else {
       std::fprintf(stderr, "usage: %s [--datarefs N] [--rate HZ] [--seconds S] [--fifo 0|1] [--changing-every M]\n",
                    argv[0]);
       return 2;
     }
   }
+  auto [datarefs, rate, seconds, fifo] = load;
+
   Result plain = run_once(datarefs, rate, seconds, fifo, false, every);
   Result rec = run_once(datarefs, rate, seconds, fifo, true, every);
   Baseline bare = run_bare(datarefs, rate, seconds);

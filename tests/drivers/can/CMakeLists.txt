@@ -6,8 +6,4 @@ pb_test(NAME test_can_settings SOURCES test_can_settings.cpp LIBS pb_can_setting
 pb_test(NAME test_can_driver SOURCES test_can_driver.cpp LIBS pb_driver_can)
 
 # build/bin/bench_can [frames]: frames/s read, decoded and delivered over a socketpair (no pass/fail).
-if(PB_BUILD_BENCH)
-  add_executable(bench_can bench_can.cpp)
-  target_link_libraries(bench_can PRIVATE pb_driver_can GTest::gtest)
-  set_target_properties(bench_can PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
+pb_bench(NAME bench_can SOURCES bench_can.cpp LIBS pb_driver_can GTest::gtest)

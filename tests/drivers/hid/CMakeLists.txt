@@ -6,11 +6,7 @@ pb_test(NAME test_hid_report_encoder SOURCES test_report_encoder.cpp LIBS pb_hid
 pb_test(NAME test_hid_settings SOURCES test_hid_settings.cpp LIBS pb_driver_hid)
 
 # build/bin/bench_hid: reports/s decoded and delivered for a 64-channel device (table, no pass/fail).
-if(PB_BUILD_BENCH)
-  add_executable(bench_hid bench_hid.cpp)
-  target_link_libraries(bench_hid PRIVATE pb_hid_descriptor)
-  set_target_properties(bench_hid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
+pb_bench(NAME bench_hid SOURCES bench_hid.cpp LIBS pb_hid_descriptor)
 pb_test(NAME test_hid_driver SOURCES test_hid_driver.cpp LIBS pb_driver_hid)
 # `devices --channels`: real descriptors listed folded, padding left out.
 pb_test(NAME test_hid_channel_listing SOURCES test_channel_listing.cpp LIBS pb_hid_descriptor)
