@@ -2,14 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace pb {
 namespace {
 
 TEST(NumberText, ShortestFormThatReadsBack) {
-  EXPECT_EQ(number_text(0.5), "0.5");
-  EXPECT_EQ(number_text(1023), "1023");
-  EXPECT_EQ(number_text(-1), "-1");
-  EXPECT_EQ(number_text(0.1), "0.1");
+  for (const auto& [value, text] : {std::pair{0.5, "0.5"}, {1023.0, "1023"}, {-1.0, "-1"}, {0.1, "0.1"}})
+    EXPECT_EQ(number_text(value), text);
   EXPECT_EQ(std::stod(number_text(1.0 / 3)), 1.0 / 3);
 }
 

@@ -4,34 +4,41 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdint>
+#include <string>
 
 namespace pb::can {
 namespace {
 
 using Bytes = std::array<std::uint8_t, 8>;
 
-TEST(SignalCodec, IntelByteAligned16Bit) {
-  const Bytes p = {0x00, 0x34, 0x12, 0, 0, 0, 0, 0};
-  EXPECT_EQ(extract_raw(p, {8, 16, ByteOrder::intel}), 0x1234u);
+// A payload, a field of it, and the raw value the field holds.
+struct Extract {
+  std::string name;
+  Bytes payload;
+  BitField field;
+  std::uint64_t raw = 0;
+};
+
+const Extract kExtracts[] = {
+    {"IntelByteAligned16Bit", {0x00, 0x34, 0x12, 0, 0, 0, 0, 0}, {8, 16, ByteOrder::intel}, 0x1234u},
+    // 0x2AB over bits 3..12: low five bits 01011 in byte 0 bits 3..7, high five 10101 in byte 1.
+    {"IntelOddPositionSpansTwoBytes", {0x58, 0x15, 0, 0, 0, 0, 0, 0}, {3, 10, ByteOrder::intel}, 0x2ABu},
+    // Start bit 7 is the MSB of byte 0: the bytes read as a big-endian word.
+    {"MotorolaByteAligned16Bit", {0x12, 0x34, 0, 0, 0, 0, 0, 0}, {7, 16, ByteOrder::motorola}, 0x1234u},
+    // 0xABC, MSB at bit 4: 10101 in byte 0 bits 4..0, then 0111100 in byte 1 bits 7..1.
+    {"MotorolaOddPositionFollowsTheSawtooth", {0x15, 0x78, 0, 0, 0, 0, 0, 0}, {4, 12, ByteOrder::motorola}, 0xABCu},
+};
+
+class SignalCodecExtract : public ::testing::TestWithParam<Extract> {};
+
+TEST_P(SignalCodecExtract, ReadsTheField) {
+  const auto& e = GetParam();
+  EXPECT_EQ(extract_raw(e.payload, e.field), e.raw);
 }
 
-TEST(SignalCodec, IntelOddPositionSpansTwoBytes) {
-  // 0x2AB over bits 3..12: low five bits 01011 in byte 0 bits 3..7, high five 10101 in byte 1.
-  const Bytes p = {0x58, 0x15, 0, 0, 0, 0, 0, 0};
-  EXPECT_EQ(extract_raw(p, {3, 10, ByteOrder::intel}), 0x2ABu);
-}
-
-TEST(SignalCodec, MotorolaByteAligned16Bit) {
-  // Start bit 7 is the MSB of byte 0: the bytes read as a big-endian word.
-  const Bytes p = {0x12, 0x34, 0, 0, 0, 0, 0, 0};
-  EXPECT_EQ(extract_raw(p, {7, 16, ByteOrder::motorola}), 0x1234u);
-}
-
-TEST(SignalCodec, MotorolaOddPositionFollowsTheSawtooth) {
-  // 0xABC, MSB at bit 4: 10101 in byte 0 bits 4..0, then 0111100 in byte 1 bits 7..1.
-  const Bytes p = {0x15, 0x78, 0, 0, 0, 0, 0, 0};
-  EXPECT_EQ(extract_raw(p, {4, 12, ByteOrder::motorola}), 0xABCu);
-}
+INSTANTIATE_TEST_SUITE_P(SignalCodec, SignalCodecExtract, ::testing::ValuesIn(kExtracts),
+                         [](const auto& info) { return info.param.name; });
 
 TEST(SignalCodec, InsertWritesOnlyTheFieldsBits) {
   Bytes p;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "links/mqtt/gives_payload.hpp"
 #include "links/mqtt/payload.hpp"
@@ -11,11 +12,8 @@ namespace pb::mqtt {
 namespace {
 
 TEST(Payload, NumbersAreWrittenShortestAndExact) {
-  EXPECT_EQ(number_payload(0.5), "0.5");
-  EXPECT_EQ(number_payload(1), "1");
-  EXPECT_EQ(number_payload(-3.25), "-3.25");
-  EXPECT_EQ(number_payload(0.1), "0.1");
-  EXPECT_EQ(number_payload(1e21), "1e+21");
+  for (const auto& [value, text] : {std::pair{0.5, "0.5"}, {1.0, "1"}, {-3.25, "-3.25"}, {0.1, "0.1"}, {1e21, "1e+21"}})
+    EXPECT_EQ(number_payload(value), text);
   for (double v : {0.1, 1.0 / 3, -2.5e-300, 123456.789, std::numeric_limits<double>::max(),
                    std::numeric_limits<double>::denorm_min(), -0.0}) {
     double back = 1;
