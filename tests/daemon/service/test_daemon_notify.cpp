@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "support/notify_socket.hpp"
+
 extern char** environ;
 
 namespace {
@@ -29,15 +31,8 @@ using namespace std::chrono_literals;
 class DaemonNotify : public ::testing::Test {
  protected:
   void SetUp() override {
-    char dir_template[] = "/tmp/pb-daemon-notify-XXXXXX";
-    ASSERT_NE(mkdtemp(dir_template), nullptr);
-    dir_ = dir_template;
-    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    ASSERT_GE(fd_, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    (dir_ + "/notify").copy(addr.sun_path, sizeof addr.sun_path - 1);
-    ASSERT_EQ(bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    fd_ = pb::test::bind_notify_socket("pb-daemon-notify", dir_);
+    ASSERT_GE(fd_, 0) << "no socket bound in " << dir_;
   }
   void TearDown() override {
     if (pid_ > 0) {

@@ -14,6 +14,8 @@
 #include <optional>
 #include <string>
 
+#include "support/notify_socket.hpp"
+
 namespace {
 
 std::uint64_t now_usec() {
@@ -27,16 +29,9 @@ std::uint64_t now_usec() {
 class NotifySocket : public ::testing::Test {
  protected:
   void SetUp() override {
-    char dir_template[] = "/tmp/pb-notify-XXXXXX";
-    ASSERT_NE(mkdtemp(dir_template), nullptr);
-    dir_ = dir_template;
+    fd_ = pb::test::bind_notify_socket("pb-notify", dir_);
+    ASSERT_GE(fd_, 0) << "no socket bound in " << dir_;
     path_ = dir_ + "/notify";
-    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    ASSERT_GE(fd_, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    path_.copy(addr.sun_path, sizeof addr.sun_path - 1);
-    ASSERT_EQ(bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
     // A missing datagram must fail the test, not hang it.
     timeval tv{2, 0};
     setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);

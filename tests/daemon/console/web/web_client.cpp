@@ -51,6 +51,14 @@ HttpResult read_response(tcp::socket& socket) {
   return r;
 }
 
+// Connects to the daemon on 127.0.0.1:`port`, reads and writes then giving up after 10 s.
+bool connect_local(tcp::socket& socket, std::uint16_t port, beast::error_code& ec) {
+  socket.connect({asio::ip::make_address("127.0.0.1"), port}, ec);
+  if (ec) return false;
+  set_timeout(socket.native_handle(), 10);
+  return true;
+}
+
 }  // namespace
 
 HttpResult http(std::uint16_t port, const std::string& method, const std::string& target, const Headers& headers,
@@ -58,9 +66,7 @@ HttpResult http(std::uint16_t port, const std::string& method, const std::string
   asio::io_context io;
   tcp::socket socket(io);
   beast::error_code ec;
-  socket.connect({asio::ip::make_address("127.0.0.1"), port}, ec);
-  if (ec) return {0, {}, {}, ec.message()};
-  set_timeout(socket.native_handle(), 10);
+  if (!connect_local(socket, port, ec)) return {0, {}, {}, ec.message()};
   bhttp::request<bhttp::string_body> req{bhttp::string_to_verb(method), target, 11};
   bool host = false;
   for (const auto& [k, v] : headers) {
@@ -80,9 +86,7 @@ HttpResult raw_http(std::uint16_t port, const std::string& bytes) {
   asio::io_context io;
   tcp::socket socket(io);
   beast::error_code ec;
-  socket.connect({asio::ip::make_address("127.0.0.1"), port}, ec);
-  if (ec) return {0, {}, {}, ec.message()};
-  set_timeout(socket.native_handle(), 10);
+  if (!connect_local(socket, port, ec)) return {0, {}, {}, ec.message()};
   asio::write(socket, asio::buffer(bytes), ec);  // the server may answer and close before all is sent
   return read_response(socket);
 }
