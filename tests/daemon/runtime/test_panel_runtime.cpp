@@ -237,6 +237,12 @@ TEST_F(Fixture, WithoutOffWhenParkedNothingIsReleased) {
   for (const auto& r : recorder->records()) EXPECT_FALSE(r.released) << r.channel;
 }
 
+// A panel of one switch: panel/SWITCH -> sim/SWITCH, in `mode`.
+std::string switch_panel(const std::string& name, const std::string& mode) {
+  return "panel: t\ndevices:\n  panel: { driver: sim, channels: { " + name + ": { generate: none } } }\ninputs:\n  - { from: panel/" +
+         name + ", to: sim/" + name + ", mode: " + mode + " }\n";
+}
+
 // Stands in for the X-Plane link (its real tests are in tests/integration/xplane): records
 // what the runtime sends.
 struct RecordingSimLink : SimLink {
@@ -246,12 +252,7 @@ struct RecordingSimLink : SimLink {
 };
 
 TEST_F(Fixture, AToggleFollowsTheSimAndAnOlderValueStillInFlightDoesNotUndoAPress) {
-  build(R"(panel: t
-devices:
-  panel: { driver: sim, channels: { landing: { generate: none } } }
-inputs:
-  - { from: panel/landing, to: sim/landing, mode: toggle }
-)");
+  build(switch_panel("landing", "toggle"));
   RecordingSimLink link;
   rt->set_sim_link(&link);
   EXPECT_EQ(rt->followed_datarefs(), std::vector<std::string>{"sim/landing"});
@@ -277,12 +278,7 @@ inputs:
 }
 
 TEST_F(Fixture, AMomentaryButtonDoesNotFollowTheSim) {
-  build(R"(panel: t
-devices:
-  panel: { driver: sim, channels: { horn: { generate: none } } }
-inputs:
-  - { from: panel/horn, to: sim/horn, mode: momentary }
-)");
+  build(switch_panel("horn", "momentary"));
   EXPECT_TRUE(rt->followed_datarefs().empty());
   rt->on_sim_value("sim/horn", 1.0);
   EXPECT_EQ(rt->bus().get(*rt->names().find("sim/horn")), 0.0) << "the hardware's position wins";

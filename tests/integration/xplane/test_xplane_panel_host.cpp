@@ -72,10 +72,15 @@ double gauge(daemon::PanelRuntime& rt, const std::string& channel) {
   return static_cast<sim::SimDriver*>(rt.device("gauges"))->last_output(channel);
 }
 
-TEST(XPlanePanelHost, SimValueLandsOnTheBusAndTheGaugeIsWrittenCalibrated) {
-  FakeXPlane sim;
+// The sim's values the gauges then show: 120 kt, 1750 RPM.
+void in_cruise(FakeXPlane& sim) {
   sim.set_value(kAirspeed, 120.0f);
   sim.set_value(kRpm, 1750.0f);
+}
+
+TEST(XPlanePanelHost, SimValueLandsOnTheBusAndTheGaugeIsWrittenCalibrated) {
+  FakeXPlane sim;
+  in_cruise(sim);
   Workdir w;
   HostThread host(w.write("p.yaml", panel_yaml(sim.port())));
   ASSERT_TRUE(wait_until([&] { return subscribed_names(sim) == kSimDatarefs; })) << diagnose(host, sim);
@@ -96,8 +101,7 @@ TEST(XPlanePanelHost, SimValueLandsOnTheBusAndTheGaugeIsWrittenCalibrated) {
 
 TEST(XPlanePanelHost, StaleLinkParksSimOutputsAndHoldsTheHoldOnes) {
   FakeXPlane sim;
-  sim.set_value(kAirspeed, 120.0f);
-  sim.set_value(kRpm, 1750.0f);
+  in_cruise(sim);
   Workdir w;
   HostThread host(w.write("p.yaml", panel_yaml(sim.port())));
   ASSERT_TRUE(wait_until([&] { return host.on_loop([](auto& rt) { return gauge(rt, "servo.asi") == asi_us(120); }); }));

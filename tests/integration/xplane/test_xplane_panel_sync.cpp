@@ -26,6 +26,13 @@ std::uint16_t free_udp_port() {
   return s.local_endpoint().port();
 }
 
+// The options of a master X-Plane that sends beacons, to a port of its own.
+FakeOptions beaconing() {
+  FakeOptions o;
+  o.beacon_port = free_udp_port();
+  return o;
+}
+
 // A throttle at rest (one sample at start, never another, unless `lever` says otherwise), a
 // command button pressed once, and the airspeed gauge from the sim. X-Plane is found by its
 // beacon on `beacon_port` (or at `where`, an xplane: section's host and port).
@@ -71,8 +78,7 @@ struct Daemon {
 };
 
 TEST(XPlanePanelSync, ALeverAtRestReachesAnXPlaneThatAppearsAfterItsOnlySample) {
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   sim.pause_beacons(true);  // X-Plane is not there yet
   Daemon r(panel(o.beacon_port));
@@ -89,8 +95,7 @@ TEST(XPlanePanelSync, ALeverAtRestReachesAnXPlaneThatAppearsAfterItsOnlySample) 
 }
 
 TEST(XPlanePanelSync, ARestartedXPlaneLearnsTheLeverAgainAndNoCommandIsReplayed) {
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   sim.set_value(kAirspeed, 100.0f);
   Daemon r(panel(o.beacon_port));
@@ -105,8 +110,7 @@ TEST(XPlanePanelSync, ARestartedXPlaneLearnsTheLeverAgainAndNoCommandIsReplayed)
 }
 
 TEST(XPlanePanelSync, AReloadSendsTheLeverAgain) {
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   Daemon r(panel(o.beacon_port));
   ASSERT_TRUE(wait_until([&] { return throttle_drefs(sim) >= 1; })) << r.p->err();
@@ -118,8 +122,7 @@ TEST(XPlanePanelSync, AReloadSendsTheLeverAgain) {
 }
 
 TEST(XPlanePanelSync, AGaugeParksUntilItsDatarefsFirstAnswer) {
-  FakeOptions o;
-  o.beacon_port = free_udp_port();
+  const FakeOptions o = beaconing();
   FakeXPlane sim(o);
   sim.set_value(kAirspeed, 100.0f);
   sim.pause_data(true);  // subscribed, but no answer yet

@@ -112,6 +112,13 @@ struct SharePair {
   Panel b;
 };
 
+// `client` connected and subscribed to `topic` (a filter: "panelbridge/#" is all of it).
+inline ::testing::AssertionResult subscribed(RawClient& client, const std::string& topic) {
+  if (!client.connect()) return ::testing::AssertionFailure() << "no connection to the broker";
+  if (!client.subscribe(topic)) return ::testing::AssertionFailure() << "no subscription to " << topic;
+  return ::testing::AssertionSuccess();
+}
+
 // The tests' broker, started (the test skipped where mosquitto is not installed), and their loop.
 struct BrokerTest : ::testing::Test {
   void SetUp() override {

@@ -37,8 +37,7 @@ TEST_F(LinkTest, AValueGivenByOnePanelReachesTheOtherFreshWithItsPublisherNamed)
 
 TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/#"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/#"));
   Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test", {"cockpit/com1", ValueKind::text}}, {});
   ASSERT_EQ(a.link->start(), std::nullopt);
   ASSERT_TRUE(run_until(io, [&] { return a.link->connected(); }));
@@ -57,8 +56,7 @@ TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
   })) << "a clean stop publishes offline itself";
   // Retained: a client that comes later finds the status, the list and the values.
   RawClient late(broker.port());
-  ASSERT_TRUE(late.connect());
-  ASSERT_TRUE(late.subscribe("panelbridge/#"));
+  ASSERT_TRUE(subscribed(late, "panelbridge/#"));
   ASSERT_TRUE(late.sync());
   ASSERT_TRUE(late.last("panelbridge/$panel/a/status"));
   EXPECT_EQ(late.last("panelbridge/$panel/a/status")->payload, "offline");
@@ -68,8 +66,7 @@ TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
 
 TEST_F(LinkTest, AnArrayElementTravelsOnItsIndexLevel) {
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/cockpit/dimmer/#"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/cockpit/dimmer/#"));
   Panel a(io, config_for(broker.port()), "a", {"cockpit/dimmer[2]"}, {});
   a.link->publish(0, 0.75);  // before start: kept, sent on connect
   ASSERT_EQ(a.link->start(), std::nullopt);
@@ -84,8 +81,7 @@ TEST_F(LinkTest, ARetainedValueReachesAPanelStartedLater) {
   ASSERT_EQ(a.link->start(), std::nullopt);
   a.link->publish(0, 3);
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/cockpit/lamp_test"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/cockpit/lamp_test"));
   ASSERT_TRUE(run_until(io, [&] {
     auto m = raw.last("panelbridge/cockpit/lamp_test");
     return m && m->payload == "3";
@@ -116,8 +112,7 @@ TEST_F(LinkTest, WithdrawMakesTheValueStaleAndDeletesTheRetainedCopy) {
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1; }));
   EXPECT_GE(a.link->counters().withdrawals, 1u);
   RawClient late(broker.port());
-  ASSERT_TRUE(late.connect());
-  ASSERT_TRUE(late.subscribe("panelbridge/cockpit/lamp_test"));
+  ASSERT_TRUE(subscribed(late, "panelbridge/cockpit/lamp_test"));
   ASSERT_TRUE(late.sync());  // a retained copy would have come before this
   EXPECT_FALSE(late.last("panelbridge/cockpit/lamp_test")) << late.last("panelbridge/cockpit/lamp_test")->payload;
   a.link->publish(0, 2);  // and a new value makes it fresh again
@@ -185,8 +180,7 @@ TEST_F(LinkTest, StoppingFromInsideACallbackEndsTheCallbacksAndTheLinkCanStartAg
   a.link->publish(1, 2);  // most likely in the same read as the first
   ASSERT_TRUE(run_until(io, [&] { return !b.rec.values.empty(); }));
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/$panel/b/status"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/$panel/b/status"));
   ASSERT_TRUE(raw.wait_for([](const auto& ms) {
     return !ms.empty() && ms.back().topic == "panelbridge/$panel/b/status" && ms.back().payload == "offline";
   })) << "stop() inside the callback still said offline";

@@ -17,8 +17,7 @@ using Load = BrokerTest;
 
 TEST_F(Load, AOneKilohertzStreamIsCoalescedToOneMessagePerMinPeriod) {
   RawClient wire(broker.port());
-  ASSERT_TRUE(wire.connect());
-  ASSERT_TRUE(wire.subscribe("panelbridge/cockpit/throttle"));
+  ASSERT_TRUE(subscribed(wire, "panelbridge/cockpit/throttle"));
   ShareConfig cfg = config_for(broker.port());
   cfg.min_period = 0.1;
   Panel a(io, cfg, "a", {"cockpit/throttle"}, {});
@@ -94,8 +93,7 @@ TEST_F(Load, AThousandDatarefsAtThirtyHertzAllArrive) {
 
 TEST_F(Load, ConfirmationsKeepAValueAtRestFreshAndSilenceMakesItStale) {
   RawClient wire(broker.port());
-  ASSERT_TRUE(wire.connect());
-  ASSERT_TRUE(wire.subscribe("panelbridge/cockpit/lamp_test"));
+  ASSERT_TRUE(subscribed(wire, "panelbridge/cockpit/lamp_test"));
   ShareConfig cfg = config_for(broker.port());
   cfg.stale_after = 1.5;
   Panel a(io, cfg, "a", {"cockpit/lamp_test"}, {});
