@@ -9,6 +9,15 @@
 namespace pb {
 namespace {
 
+// Two ids (0 and 1) from one source: the source, for the outage and return.
+FreshnessTable::SourceId one_source_for_two_ids(FreshnessTable& f) {
+  f.resize(2);
+  const auto s = f.add_source();
+  f.assign(0, s);
+  f.assign(1, s);
+  return s;
+}
+
 TEST(Freshness, EveryDatarefStartsUnknown) {
   FreshnessTable f;
   f.resize(3);
@@ -30,10 +39,7 @@ TEST(Freshness, AMeasurementMakesItFreshOnce) {
 
 TEST(Freshness, AnOutageMakesFreshValuesStaleAndOnlyANewMeasurementRevivesThem) {
   FreshnessTable f;
-  f.resize(2);
-  const auto s = f.add_source();
-  f.assign(0, s);
-  f.assign(1, s);
+  const auto s = one_source_for_two_ids(f);
   f.measured(0);
   EXPECT_TRUE(f.outage(s));  // something it fed was fresh
   EXPECT_EQ(f.state(0), Freshness::stale);
@@ -59,10 +65,7 @@ TEST(Freshness, OutagesOfOneSourceDoNotTouchAnother) {
 
 TEST(Freshness, AllFreshNeedsEveryIdAndAnEmptyListIsFresh) {
   FreshnessTable f;
-  f.resize(2);
-  const auto s = f.add_source();
-  f.assign(0, s);
-  f.assign(1, s);
+  const auto s = one_source_for_two_ids(f);
   std::vector<DatarefId> both{0, 1};
   EXPECT_TRUE(f.all_fresh({}));
   f.measured(0);

@@ -5,24 +5,25 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace pb {
 namespace {
 
+// What the lamp shows after each value, fed in order (a threshold remembers its state).
+std::vector<double> lamp(Threshold t, std::initializer_list<double> values) {
+  std::vector<double> out;
+  for (double v : values) out.push_back(t.apply(v));
+  return out;
+}
+
 TEST(Threshold, LitAtOrAboveTheLevel) {
-  Threshold t(10.5, false, 0.0);
-  EXPECT_EQ(t.apply(10.4), 0.0);
-  EXPECT_EQ(t.apply(10.5), 1.0);
-  EXPECT_EQ(t.apply(12.0), 1.0);
-  EXPECT_EQ(t.apply(10.49), 0.0);
+  EXPECT_EQ(lamp(Threshold(10.5, false, 0.0), {10.4, 10.5, 12.0, 10.49}), (std::vector<double>{0, 1, 1, 0}));
 }
 
 TEST(Threshold, BelowLightsAtOrUnderTheLevel) {
-  Threshold t(10.5, true, 0.0);  // a low-volts annunciator
-  EXPECT_EQ(t.apply(12.0), 0.0);
-  EXPECT_EQ(t.apply(10.5), 1.0);
-  EXPECT_EQ(t.apply(9.0), 1.0);
-  EXPECT_EQ(t.apply(10.51), 0.0);
+  // A low-volts annunciator.
+  EXPECT_EQ(lamp(Threshold(10.5, true, 0.0), {12.0, 10.5, 9.0, 10.51}), (std::vector<double>{0, 1, 1, 0}));
 }
 
 TEST(Threshold, HysteresisKeepsALitLampLitUntilFarEnoughBack) {
@@ -36,19 +37,13 @@ TEST(Threshold, HysteresisKeepsALitLampLitUntilFarEnoughBack) {
 }
 
 TEST(Threshold, HysteresisBelow) {
-  Threshold t(10.0, true, 0.5);
-  EXPECT_EQ(t.apply(10.0), 1.0);
-  EXPECT_EQ(t.apply(10.5), 1.0);
-  EXPECT_EQ(t.apply(10.51), 0.0);
-  EXPECT_EQ(t.apply(10.2), 0.0);
+  EXPECT_EQ(lamp(Threshold(10.0, true, 0.5), {10.0, 10.5, 10.51, 10.2}), (std::vector<double>{1, 1, 0, 0}));
 }
 
 TEST(Threshold, NonFiniteKeepsTheLastState) {
-  Threshold t(1.0, false, 0.0);
-  EXPECT_EQ(t.apply(2.0), 1.0);
-  EXPECT_EQ(t.apply(std::numeric_limits<double>::quiet_NaN()), 1.0);
-  EXPECT_EQ(t.apply(0.0), 0.0);
-  EXPECT_EQ(t.apply(std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_EQ(lamp(Threshold(1.0, false, 0.0),
+                 {2.0, std::numeric_limits<double>::quiet_NaN(), 0.0, std::numeric_limits<double>::infinity()}),
+            (std::vector<double>{1, 1, 0, 0}));
 }
 
 }  // namespace
