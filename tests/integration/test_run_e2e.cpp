@@ -12,6 +12,7 @@
 #include "support/recording_check.hpp"
 #include "support/skip_or_fail.hpp"
 #include "support/wait_until.hpp"
+#include "support/test_dir.hpp"
 
 namespace pb::test {
 namespace {
@@ -79,15 +80,8 @@ void expect_guarantee(const fs::path& p) {
   EXPECT_EQ(recording::describe(recording::check_recording_file(p.string())), "") << p;
 }
 
-struct Workdir {
-  fs::path dir = fs::temp_directory_path() / ("pb-e2e-" + std::to_string(getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  Workdir() { fs::create_directories(dir); }
-  ~Workdir() { fs::remove_all(dir); }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return dir / name;
-  }
+struct Workdir : TestDir {
+  Workdir() : TestDir("pb-e2e") {}
 };
 
 // The gauge: rpm 0..3500 is 0..270 degrees (extrapolated past the ends, R3), the table maps
@@ -144,7 +138,7 @@ TEST(RunE2E, ReplayedInputsGiveTheGoldenOutputSequenceThenPark) {
 TEST(RunE2E, SigtermParksEveryOutputAndExitsZero) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   // The value is measured and written (the loop runs, SIGTERM is handled): then the stop.
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();
   p.signal(SIGTERM);
@@ -192,7 +186,7 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
   Workdir w;
   const std::string engine = "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }";
   auto cfg = w.write("p.yaml", panel(engine, ", slew: 100"));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   // 135 degrees at 100 deg/s: settled at 1500 us.
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", 1500.0)) << p.err();
   w.write("p.yaml", panel(engine, ", slew: 100", 1500));  // same angle is now 1250 us
@@ -223,7 +217,7 @@ TEST(RunE2E, ReloadWithNewCalibrationSlewsInsteadOfJumping) {
 TEST(RunE2E, InvalidReloadKeepsTheRunningPanelAndNamesTheError) {
   Workdir w;
   auto cfg = w.write("p.yaml", panel("{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } } }", ""));
-  ChildProcess p({panelbridge_binary(), "run", "--config", cfg.string(), "--record", (w.dir / "out.jsonl").string()});
+  ChildProcess p(run_recording(cfg.string(), (w.dir / "out.jsonl").string()));
   ASSERT_TRUE(wait_for_value(w.dir / "out.jsonl", "servo.0", golden_us(1750))) << p.err();  // running
   w.write("p.yaml", "panel: e2e\ndevices:\n  engine: { driver: sim, rate_hz: fast }\n");
   p.signal(SIGHUP);

@@ -17,6 +17,8 @@
 #include "drivers/stepper/stepper_driver.hpp"
 #include "gpio_sim_chip.hpp"
 #include "support/run_loop.hpp"
+#include "support/driver_events.hpp"
+#include "support/settings_parse.hpp"
 
 namespace pb::stepper {
 namespace {
@@ -35,18 +37,10 @@ class SimChip : public test::GpioSimChip {
   SimChip() : GpioSimChip("pbstepper", kLabel, 8) {}
 };
 
-struct Recorder : drivers::DriverEvents {
-  std::vector<std::pair<DeviceState, std::string>> states;
-  void on_sample(ChannelId, double, drivers::Clock::time_point) override {}
-  void on_state(DeviceState s, std::string_view why) override { states.emplace_back(s, std::string(why)); }
-};
+using Recorder = pb::test::DriverRecorder;
 
 StepperSettings settings(const std::string& chip, const std::string& motors) {
-  Diagnostics d;
-  config::MapReader r(YAML::Load("chip: " + chip + "\nmotors:\n" + motors), "panel.yaml", d, "devices.steppers");
-  auto s = parse_stepper_settings(r);
-  EXPECT_TRUE(s) << d.format();
-  return s ? *s : StepperSettings{};
+  return test::accepted("chip: " + chip + "\nmotors:\n" + motors, "devices.steppers", parse_stepper_settings);
 }
 
 // 30 degrees of a X27.168: 90 steps, homing 99.

@@ -13,20 +13,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const char* kPanel = R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: none }, oil: { generate: none } } }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-  - { from: engine/oil, to: sim/oil }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-  oil: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 100 0 100 sim/oil\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
-  - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }
-)";
+const std::string kPanel = engine_panel(
+    "none", "  oil: { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 100 0 100 sim/oil\\nANIM_end\" }\n",
+    "  - { from: oil.rotation, to: gauges/servo.1, calibrate: [[0, 1000], [100, 2000]], park: 0 }\n");
 
 TEST_F(Fixture, SampleReachesItsOutputThroughEngineAndCalibration) {
   build(kPanel);
@@ -139,17 +128,9 @@ TEST_F(Fixture, AnOutageDuringASlewNeverStepsTowardTheOldTargetAgain) {
 }
 
 TEST_F(Fixture, DeviceDropoutParksItsOutputsThenTheyResume) {
-  const std::string panel = R"(panel: t
-devices:
-  engine: { driver: sim, channels: { rpm: { generate: constant, value: 1750 } }, faults: [ { kind: dropout, at: 0.2, duration: 0.3 } ] }
-  gauges: { driver: sim }
-inputs:
-  - { from: engine/rpm, to: "sim/rpm[0]" }
-animations:
-  rpm: { anim: "ANIM_begin\nANIM_rotate 0 0 1 0 270 0 3500 sim/rpm[0]\nANIM_end" }
-outputs:
-  - { from: rpm.rotation, to: gauges/servo.0, calibrate: [[0, 1000], [270, 2000]], park: 0 %SLEW% }
-)";
+  const std::string panel = rpm_needle_panel(
+      "{ driver: sim, channels: { rpm: { generate: constant, value: 1750 } }, faults: [ { kind: dropout, at: 0.2, duration: 0.3 } ] }",
+      " %SLEW%");
   build(panel);
   EXPECT_NEAR(writes("servo.0").back().value, 1500.0, 1e-9);
   spin(300ms);  // t ~ 0.32: inside the dropout
@@ -256,6 +237,12 @@ TEST_F(Fixture, WithoutOffWhenParkedNothingIsReleased) {
   for (const auto& r : recorder->records()) EXPECT_FALSE(r.released) << r.channel;
 }
 
+// A panel of one switch: panel/SWITCH -> sim/SWITCH, in `mode`.
+std::string switch_panel(const std::string& name, const std::string& mode) {
+  return "panel: t\ndevices:\n  panel: { driver: sim, channels: { " + name + ": { generate: none } } }\ninputs:\n  - { from: panel/" +
+         name + ", to: sim/" + name + ", mode: " + mode + " }\n";
+}
+
 // Stands in for the X-Plane link (its real tests are in tests/integration/xplane): records
 // what the runtime sends.
 struct RecordingSimLink : SimLink {
@@ -265,12 +252,7 @@ struct RecordingSimLink : SimLink {
 };
 
 TEST_F(Fixture, AToggleFollowsTheSimAndAnOlderValueStillInFlightDoesNotUndoAPress) {
-  build(R"(panel: t
-devices:
-  panel: { driver: sim, channels: { landing: { generate: none } } }
-inputs:
-  - { from: panel/landing, to: sim/landing, mode: toggle }
-)");
+  build(switch_panel("landing", "toggle"));
   RecordingSimLink link;
   rt->set_sim_link(&link);
   EXPECT_EQ(rt->followed_datarefs(), std::vector<std::string>{"sim/landing"});
@@ -296,12 +278,7 @@ inputs:
 }
 
 TEST_F(Fixture, AMomentaryButtonDoesNotFollowTheSim) {
-  build(R"(panel: t
-devices:
-  panel: { driver: sim, channels: { horn: { generate: none } } }
-inputs:
-  - { from: panel/horn, to: sim/horn, mode: momentary }
-)");
+  build(switch_panel("horn", "momentary"));
   EXPECT_TRUE(rt->followed_datarefs().empty());
   rt->on_sim_value("sim/horn", 1.0);
   EXPECT_EQ(rt->bus().get(*rt->names().find("sim/horn")), 0.0) << "the hardware's position wins";

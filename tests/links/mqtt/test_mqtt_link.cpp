@@ -11,14 +11,7 @@
 namespace pb::mqtt::testing {
 namespace {
 
-struct LinkTest : ::testing::Test {
-  void SetUp() override {
-    PB_REQUIRE_MOSQUITTO();
-    ASSERT_TRUE(broker.start()) << broker.log();
-  }
-  MosquittoBroker broker;
-  boost::asio::io_context io;
-};
+using LinkTest = BrokerTest;
 
 TEST_F(LinkTest, AValueGivenByOnePanelReachesTheOtherFreshWithItsPublisherNamed) {
   Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test", "cockpit/dimmer[2]"}, {});
@@ -44,8 +37,7 @@ TEST_F(LinkTest, AValueGivenByOnePanelReachesTheOtherFreshWithItsPublisherNamed)
 
 TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/#"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/#"));
   Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test", {"cockpit/com1", ValueKind::text}}, {});
   ASSERT_EQ(a.link->start(), std::nullopt);
   ASSERT_TRUE(run_until(io, [&] { return a.link->connected(); }));
@@ -64,8 +56,7 @@ TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
   })) << "a clean stop publishes offline itself";
   // Retained: a client that comes later finds the status, the list and the values.
   RawClient late(broker.port());
-  ASSERT_TRUE(late.connect());
-  ASSERT_TRUE(late.subscribe("panelbridge/#"));
+  ASSERT_TRUE(subscribed(late, "panelbridge/#"));
   ASSERT_TRUE(late.sync());
   ASSERT_TRUE(late.last("panelbridge/$panel/a/status"));
   EXPECT_EQ(late.last("panelbridge/$panel/a/status")->payload, "offline");
@@ -75,8 +66,7 @@ TEST_F(LinkTest, TheWireCarriesStatusGivesAndValuesAsText) {
 
 TEST_F(LinkTest, AnArrayElementTravelsOnItsIndexLevel) {
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/cockpit/dimmer/#"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/cockpit/dimmer/#"));
   Panel a(io, config_for(broker.port()), "a", {"cockpit/dimmer[2]"}, {});
   a.link->publish(0, 0.75);  // before start: kept, sent on connect
   ASSERT_EQ(a.link->start(), std::nullopt);
@@ -91,8 +81,7 @@ TEST_F(LinkTest, ARetainedValueReachesAPanelStartedLater) {
   ASSERT_EQ(a.link->start(), std::nullopt);
   a.link->publish(0, 3);
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/cockpit/lamp_test"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/cockpit/lamp_test"));
   ASSERT_TRUE(run_until(io, [&] {
     auto m = raw.last("panelbridge/cockpit/lamp_test");
     return m && m->payload == "3";
@@ -105,12 +94,9 @@ TEST_F(LinkTest, ARetainedValueReachesAPanelStartedLater) {
 }
 
 TEST_F(LinkTest, ACleanStopMakesWhatItGaveStaleOnce) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/lamp_test"});
-  a.link->start();
-  b.link->start();
-  a.link->publish(0, 1);
-  ASSERT_TRUE(run_until(io, [&] { return b.rec.has(0, 1); }));
+  SharePair share(io, broker.port());
+  ASSERT_TRUE(share.lamp_delivered(io));
+  auto& [a, b] = share;
   a.link->stop();
   EXPECT_EQ(a.link->state_text(), "stopped");
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1; }));
@@ -119,18 +105,14 @@ TEST_F(LinkTest, ACleanStopMakesWhatItGaveStaleOnce) {
 }
 
 TEST_F(LinkTest, WithdrawMakesTheValueStaleAndDeletesTheRetainedCopy) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/lamp_test"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/lamp_test"});
-  a.link->start();
-  b.link->start();
-  a.link->publish(0, 1);
-  ASSERT_TRUE(run_until(io, [&] { return b.rec.has(0, 1); }));
+  SharePair share(io, broker.port());
+  ASSERT_TRUE(share.lamp_delivered(io));
+  auto& [a, b] = share;
   a.link->withdraw(0);
   ASSERT_TRUE(run_until(io, [&] { return b.rec.stale_count(0) == 1; }));
   EXPECT_GE(a.link->counters().withdrawals, 1u);
   RawClient late(broker.port());
-  ASSERT_TRUE(late.connect());
-  ASSERT_TRUE(late.subscribe("panelbridge/cockpit/lamp_test"));
+  ASSERT_TRUE(subscribed(late, "panelbridge/cockpit/lamp_test"));
   ASSERT_TRUE(late.sync());  // a retained copy would have come before this
   EXPECT_FALSE(late.last("panelbridge/cockpit/lamp_test")) << late.last("panelbridge/cockpit/lamp_test")->payload;
   a.link->publish(0, 2);  // and a new value makes it fresh again
@@ -190,18 +172,15 @@ TEST_F(LinkTest, TwoPanelsGivingOneDatarefAreBothNamed) {
 }
 
 TEST_F(LinkTest, StoppingFromInsideACallbackEndsTheCallbacksAndTheLinkCanStartAgain) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/a", "cockpit/b"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/a", "cockpit/b"});
-  a.link->start();
-  b.link->start();
-  ASSERT_TRUE(run_until(io, [&] { return a.link->connected() && b.link->connected(); }));
+  SharePair pair(io, broker.port(), {"cockpit/a", "cockpit/b"});
+  ASSERT_TRUE(pair.connected(io));
+  auto& [a, b] = pair;
   b.rec.value_hook = [&](std::size_t, double) { b.link->stop(); };
   a.link->publish(0, 1);
   a.link->publish(1, 2);  // most likely in the same read as the first
   ASSERT_TRUE(run_until(io, [&] { return !b.rec.values.empty(); }));
   RawClient raw(broker.port());
-  ASSERT_TRUE(raw.connect());
-  ASSERT_TRUE(raw.subscribe("panelbridge/$panel/b/status"));
+  ASSERT_TRUE(subscribed(raw, "panelbridge/$panel/b/status"));
   ASSERT_TRUE(raw.wait_for([](const auto& ms) {
     return !ms.empty() && ms.back().topic == "panelbridge/$panel/b/status" && ms.back().payload == "offline";
   })) << "stop() inside the callback still said offline";
@@ -217,11 +196,9 @@ TEST_F(LinkTest, StoppingFromInsideACallbackEndsTheCallbacksAndTheLinkCanStartAg
 }
 
 TEST_F(LinkTest, DestroyingTheLinkInsideACallbackIsSafe) {
-  Panel a(io, config_for(broker.port()), "a", {"cockpit/a", "cockpit/b"}, {});
-  Panel b(io, config_for(broker.port()), "b", {}, {"cockpit/a", "cockpit/b"});
-  a.link->start();
-  b.link->start();
-  ASSERT_TRUE(run_until(io, [&] { return a.link->connected() && b.link->connected(); }));
+  SharePair pair(io, broker.port(), {"cockpit/a", "cockpit/b"});
+  ASSERT_TRUE(pair.connected(io));
+  auto& [a, b] = pair;
   b.rec.value_hook = [&](std::size_t, double) { b.link.reset(); };
   a.link->publish(0, 1);
   a.link->publish(1, 2);
