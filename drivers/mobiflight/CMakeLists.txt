@@ -16,5 +16,7 @@ pb_driver_family(NAME mobiflight
 # The sim twin: a board in process, on a pty's master side, speaking the firmware's protocol
 # (tests and benchmarks; not linked into the daemon).
 add_library(pb_mobiflight_twin STATIC twin/board_twin.cpp)
-target_link_libraries(pb_mobiflight_twin PUBLIC pb_mobiflight_protocol util)
+# pb_asio: its Asio must be compiled as the rest is (BOOST_ASIO_SEPARATE_COMPILATION); without
+# it a Debug build linked two different Asios and crashed in the twin's first async_wait.
+target_link_libraries(pb_mobiflight_twin PUBLIC pb_mobiflight_protocol util pb_asio)
 target_include_directories(pb_mobiflight_twin PUBLIC ${CMAKE_SOURCE_DIR})
