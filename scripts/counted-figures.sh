@@ -32,20 +32,15 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 # Instructions callgrind collected inside the functions PATTERN names (their callees included),
-# per unit, as the difference of two runs: per_unit PATTERN UNITS_BETWEEN BENCH ARGS_A -- ARGS_B
+# per unit, as the difference of two runs: per_unit PATTERN UNITS_BETWEEN BENCH "ARGS_A" "ARGS_B"
 per_unit() {
-  pattern=$1 units=$2 bench=$3; shift 3
-  a=""; b=""; into=a
-  for arg in "$@"; do
-    if [ "$arg" = "--" ]; then into=b; continue; fi
-    if [ $into = a ]; then a="$a $arg"; else b="$b $arg"; fi
-  done
+  pattern=$1 units=$2 bench=$3
   for side in a b; do
-    eval "args=\$$side"
+    if [ $side = a ]; then args=$4; else args=$5; fi
     # shellcheck disable=SC2086  # the arguments are words
     valgrind --tool=callgrind --toggle-collect="$pattern" --callgrind-out-file="$tmp/cg.$side" \
       "$build/bin/$bench" $args >/dev/null 2>"$tmp/cg.$side.log" ||
-      { echo "counted-figures: $bench$args failed under valgrind:" >&2; tail -5 "$tmp/cg.$side.log" >&2; exit 1; }
+      { echo "counted-figures: $bench $args failed under valgrind:" >&2; tail -5 "$tmp/cg.$side.log" >&2; exit 1; }
   done
   ia=$(sed -n 's/^summary: //p' "$tmp/cg.a"); ib=$(sed -n 's/^summary: //p' "$tmp/cg.b")
   echo $(( (${ib:-0} - ${ia:-0}) / units ))
@@ -53,9 +48,9 @@ per_unit() {
 
 # The batched sample: R = 200 and 400 rounds of 256 samples (51,200 samples between them, and
 # the sparse load's 1,600 single-sample wake-ups, as the issue counted).
-sample() { per_unit "$1" 51200 bench_runtime --count 200 256 -- --count 400 256; }
+sample() { per_unit "$1" 51200 bench_runtime "--count 200 256" "--count 400 256"; }
 # The X-Plane value: 10 and 20 frames of 2,000 values (20,000 values between them).
-value() { per_unit "$1" 20000 bench_xplane_panel --count 10 2000 -- --count 20 2000; }
+value() { per_unit "$1" 20000 bench_xplane_panel "--count 10 2000" "--count 20 2000"; }
 
 per_sample=$(sample '*inject*')
 per_value=$(value '*on_datagram*')

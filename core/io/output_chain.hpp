@@ -142,14 +142,12 @@ class OutputChain {
 
 // Inline: the per-sample steps (a target, a move, a device value) are on every output's write
 // (issue 28: a call less each on the path).
-
 inline double OutputChain::park_target() const { return p_.park && rest_ == Rest::parked ? *p_.park : hold_; }
 
 inline double OutputChain::goal() const {
   if (rest_ != Rest::tracking) return park_target();
   return has_target_ ? target_ : position_;
 }
-
 
 inline double OutputChain::to_device(double from_units) {
   double d = p_.calibrate.eval(from_units);
@@ -209,9 +207,7 @@ inline void OutputChain::set_target(double v, double t) {
   }
 }
 
-
 inline bool OutputChain::settling() const { return known_ && (position_ != goal() || excess_ != 0); }
-
 
 inline std::optional<double> OutputChain::advance(double t) {
   move_to(t);

@@ -129,6 +129,12 @@ struct EvalTables {
   std::vector<std::uint32_t> subtree_end;   // per block: one past its last descendant
   std::vector<std::uint32_t> reader_begin;  // CSR: dataref id -> blocks whose own commands read it
   std::vector<BlockIndex> readers;
+  // The blocks whose own commands read `id` (none for an id no command reads). Inline: the
+  // evaluation looks them up for every changed dataref (issue 28).
+  std::span<const BlockIndex> readers_of(DatarefId id) const {
+    if (static_cast<std::size_t>(id) + 1 >= reader_begin.size()) return {};
+    return {readers.data() + reader_begin[id], readers.data() + reader_begin[id + 1]};
+  }
   std::size_t ids = 0;                      // one past the largest dataref id any command reads
   std::vector<std::uint32_t> own_begin;     // CSR: block -> its own commands, in file order
   std::vector<std::uint32_t> own;

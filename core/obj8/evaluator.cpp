@@ -105,18 +105,12 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
   std::uint32_t* stamp = seed_epoch_.data();
   const std::uint32_t epoch = epoch_;
   std::size_t n_seeds = 0;
-  // blocks_reading(), by hand: one call less per changed dataref (issue 28).
-  const std::uint32_t* reader_begin = t.reader_begin.data();
-  const BlockIndex* readers = t.readers.data();
-  const std::size_t n_ids = t.reader_begin.empty() ? 0 : t.reader_begin.size() - 1;
-  for (DatarefId id : changed) {
-    if (id >= n_ids) continue;
-    for (std::uint32_t r = reader_begin[id]; r < reader_begin[id + 1]; ++r)
-      if (const BlockIndex b = readers[r]; stamp[b] != epoch) {
+  for (DatarefId id : changed)
+    for (BlockIndex b : t.readers_of(id))
+      if (stamp[b] != epoch) {
         stamp[b] = epoch;
         seeds[n_seeds++] = b;
       }
-  }
   // Often in order already: a sim packet's or an input batch's datarefs come in the order they
   // were subscribed or bound, which is often the file's order of the blocks that read them. The
   // check is one pass; the sort it saves was a fifth of this function in a 2,000-dataref X-Plane
@@ -169,11 +163,7 @@ std::span<const BlockIndex> Evaluator::evaluate_changed(std::span<const DatarefI
   return {out, n_out};
 }
 
-std::span<const BlockIndex> Evaluator::blocks_reading(DatarefId id) const {
-  const auto& t = *tables_;
-  if (static_cast<std::size_t>(id) + 1 >= t.reader_begin.size()) return {};
-  return {t.readers.data() + t.reader_begin[id], t.readers.data() + t.reader_begin[id + 1]};
-}
+std::span<const BlockIndex> Evaluator::blocks_reading(DatarefId id) const { return tables_->readers_of(id); }
 
 Vec3 Evaluator::command_value(std::uint32_t command) const {
   if (command >= tables_->command.size()) throw std::out_of_range("Evaluator::command_value: no command " + std::to_string(command));

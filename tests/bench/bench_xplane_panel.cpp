@@ -47,6 +47,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <future>
 #include <string>
 #include <thread>
@@ -197,15 +199,42 @@ Baseline run_bare(int datarefs, double rate, double seconds) {
   return b;
 }
 
-// The generated panel, loaded from a file as the daemon loads one; nothing (and the reason on
-// stderr) when it does not load.
-std::optional<pb::config::PanelConfig> load_bench_panel(int datarefs, std::uint16_t port, double rate, pb::Diagnostics& diags) {
+// The generated panel wired as PanelHost wires it, on `io`: loaded from a file as the daemon
+// loads one, its runtime built and started, the X-Plane bridge started and attached. Nothing
+// (and the reason on stderr) when a step fails.
+struct BenchPanel {
+  Clock::time_point epoch;
+  std::unique_ptr<pb::daemon::PanelRuntime> rt;
+  std::unique_ptr<pb::daemon::XPlaneBridge> bridge;  // declared last: stopped and destroyed first
+};
+
+std::optional<BenchPanel> wire_bench_panel(boost::asio::io_context& io, int datarefs, std::uint16_t port, double rate,
+                                           std::shared_ptr<pb::sim::OutputRecorder> recorder) {
+  pb::Diagnostics diags;
   const fs::path file = fs::temp_directory_path() / ("pb-bench-panel-" + std::to_string(getpid()) + ".yaml");
   std::ofstream(file) << panel_yaml(datarefs, port, rate);
   auto panel = pb::config::load_panel(file.string(), diags);
   fs::remove(file);
-  if (!panel) std::fprintf(stderr, "%s", diags.format().c_str());
-  return panel;
+  bool invalid = false;
+  auto xcfg = panel ? pb::xplane::read_xplane_section(*panel, diags, &invalid) : std::nullopt;
+  BenchPanel p;
+  pb::daemon::PanelRuntime::Options ro;
+  ro.epoch = p.epoch = Clock::now();
+  ro.recorder = std::move(recorder);
+  ro.sim_link = true;
+  if (panel && xcfg) p.rt = pb::daemon::PanelRuntime::build(*panel, io, ro, diags);
+  if (!p.rt) {
+    std::fprintf(stderr, "%s", diags.format().c_str());
+    return std::nullopt;
+  }
+  p.bridge = std::make_unique<pb::daemon::XPlaneBridge>(io, *xcfg);
+  p.rt->start();
+  if (auto why = p.bridge->start()) {
+    std::fprintf(stderr, "%s\n", why->c_str());
+    return std::nullopt;
+  }
+  p.bridge->attach(*p.rt);
+  return p;
 }
 
 Result run_once(int datarefs, double rate, double seconds, bool fifo, bool record, int every) {
@@ -217,11 +246,6 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
   fo.fifo_priority = fifo ? 10 : 0;
   pb::xplane::testing::FakeXPlane sim(fo);
 
-  pb::Diagnostics diags;
-  auto panel = load_bench_panel(datarefs, sim.port(), rate, diags);
-  if (!panel) return res;
-  bool invalid = false;
-  auto xcfg = pb::xplane::read_xplane_section(*panel, diags, &invalid);
   boost::asio::io_context io;
   std::shared_ptr<pb::sim::OutputRecorder> recorder;
   // The latency pass: the recorder keeps nothing (no JSON line, no record); an observer stores
@@ -239,22 +263,10 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
       if (stamping.load(std::memory_order_relaxed) && stamps.size() < stamps.capacity()) stamps.push_back({t, v});
     });
   }
-  pb::daemon::PanelRuntime::Options ro;
-  ro.epoch = Clock::now();
-  ro.recorder = recorder;
-  ro.sim_link = true;
-  auto rt = pb::daemon::PanelRuntime::build(*panel, io, ro, diags);
-  if (!rt || !xcfg) {
-    std::fprintf(stderr, "%s", diags.format().c_str());
-    return res;
-  }
-  pb::daemon::XPlaneBridge bridge(io, *xcfg);
-  rt->start();
-  if (auto why = bridge.start()) {
-    std::fprintf(stderr, "%s\n", why->c_str());
-    return res;
-  }
-  bridge.attach(*rt);
+  auto wired = wire_bench_panel(io, datarefs, sim.port(), rate, recorder);
+  if (!wired) return res;
+  auto& rt = wired->rt;
+  auto& bridge = *wired->bridge;
 
   auto work = boost::asio::make_work_guard(io);
   std::atomic<pid_t> loop_tid{0};
@@ -310,8 +322,8 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
 
   if (record) {
     const auto epoch_ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(ro.epoch.time_since_epoch()).count();
-    const auto t0_s = std::chrono::duration<double>(t0 - ro.epoch).count();
+        std::chrono::duration_cast<std::chrono::nanoseconds>(wired->epoch.time_since_epoch()).count();
+    const auto t0_s = std::chrono::duration<double>(t0 - wired->epoch).count();
     for (const auto& r : stamps) {
       if (r.t < t0_s || r.t > t0_s + res.wall) continue;
       const auto k = std::llround(r.value);
@@ -328,36 +340,20 @@ Result run_once(int datarefs, double rate, double seconds, bool fifo, bool recor
 }
 
 // --count FRAMES, for callgrind: no timing, no second thread of the bench's own. Once every
-// dataref is subscribed the bench sends FRAMES frames (every
-// value new in each, packed 183 pairs a packet as X-Plane packs them) from the fake's socket and
-// runs the loop on this thread until each frame is in (the fake's own frames never start). Two runs' difference over the values
+// dataref is subscribed the bench sends FRAMES frames (every value new in each, packed 183 pairs
+// a packet as X-Plane packs them) from the fake's socket and runs the loop on this thread until
+// each frame is in (the fake's own frames never start). Two runs' difference over the values
 // between them is the instructions per value, start-up and subscription cancelled out:
 //   valgrind --tool=callgrind --toggle-collect='*on_datagram*' bench_xplane_panel --count F
 int count_mode(int datarefs, int frames) {
   using namespace pb;
   xplane::testing::FakeXPlane sim;
   sim.pause_data(true);  // every value the loop sees is one of the counted frames'
-  Diagnostics diags;
-  auto panel = load_bench_panel(datarefs, sim.port(), 60, diags);
-  if (!panel) return 1;
-  bool invalid = false;
-  auto xcfg = xplane::read_xplane_section(*panel, diags, &invalid);
   boost::asio::io_context io;
-  daemon::PanelRuntime::Options ro;
-  ro.epoch = Clock::now();
-  ro.sim_link = true;
-  auto rt = daemon::PanelRuntime::build(*panel, io, ro, diags);
-  if (!rt || !xcfg) {
-    std::fprintf(stderr, "%s", diags.format().c_str());
-    return 1;
-  }
-  daemon::XPlaneBridge bridge(io, *xcfg);
-  rt->start();
-  if (auto why = bridge.start()) {
-    std::fprintf(stderr, "%s\n", why->c_str());
-    return 1;
-  }
-  bridge.attach(*rt);
+  auto wired = wire_bench_panel(io, datarefs, sim.port(), 60, nullptr);
+  if (!wired) return 1;
+  auto& rt = wired->rt;
+  auto& bridge = *wired->bridge;
   auto work = boost::asio::make_work_guard(io);
   const auto give_up = Clock::now() + std::chrono::minutes(5);  // valgrind is slow
   while (sim.subscriptions().size() < static_cast<std::size_t>(datarefs) && Clock::now() < give_up)
