@@ -29,9 +29,17 @@ class DatarefReaders {
   // Each reader once per dataref (a second add of the same one is ignored); grows as needed.
   void add(DatarefId id, Reader r);
   std::span<const Reader> of(DatarefId id) const;
+  // Only the readers a change of the value itself wakes (direct outputs and texts), for the
+  // per-change loop: most datarefs are read through a block, which the engine wakes instead
+  // (issue 28: the loop no longer walks, and skips, those).
+  std::span<const Reader> woken_by(DatarefId id) const {
+    if (id >= woken_.size()) return {};
+    return woken_[id];
+  }
 
  private:
   std::vector<std::vector<Reader>> readers_;
+  std::vector<std::vector<Reader>> woken_;  // the direct ones of readers_, in the same order
 };
 
 }  // namespace pb

@@ -95,6 +95,12 @@ class OutputChain {
   std::optional<double> advance(double t);
   bool settling() const;
 
+  // The common output's whole step (issue 28): for a chain that tracks_directly() (tracking, a
+  // known position, no slew, nothing to take back), track(v, t) is set_target(v, t) then
+  // advance(t), the same state and the same result, without the slew's arithmetic between.
+  bool tracks_directly() const { return rest_ == Rest::tracking && known_ && excess_ == 0 && p_.slew <= 0; }
+  std::optional<double> track(double v, double t);
+
   double target() const { return goal(); }  // where the position is heading (from units)
   double position() const { return position_; }  // in from units
   double device_value() const { return device_; }  // device units, after limits
@@ -119,6 +125,8 @@ class OutputChain {
   double to_device(double from_units);
   void move_to(double t);
   void take_back(double device_units);  // the excess of `device_units` over the position's value
+  void note_time(double t);              // t, when finite, is the latest time seen
+  std::optional<double> write_position();  // advance()'s end: the device value when it changed
 
   OutputParams p_;
   std::optional<PiecewiseLinear> inverse_;
@@ -160,13 +168,16 @@ inline double OutputChain::to_device(double from_units) {
   return d;
 }
 
+inline void OutputChain::note_time(double t) {
+  if (!std::isfinite(t)) return;
+  last_t_ = time_known_ ? std::max(last_t_, t) : t;
+  time_known_ = true;
+}
+
 inline void OutputChain::move_to(double t) {
   double dt = 0;
-  if (std::isfinite(t)) {
-    if (time_known_) dt = std::max(0.0, t - last_t_);
-    last_t_ = time_known_ ? std::max(last_t_, t) : t;
-    time_known_ = true;
-  }
+  if (std::isfinite(t) && time_known_) dt = std::max(0.0, t - last_t_);
+  note_time(t);
   if (!known_) return;
   if (excess_ != 0) {
     // First the way the table cannot express, at the device rate; what is left of dt moves
@@ -212,6 +223,20 @@ inline bool OutputChain::settling() const { return known_ && (position_ != goal(
 inline std::optional<double> OutputChain::advance(double t) {
   move_to(t);
   if (!known_) return std::nullopt;
+  return write_position();
+}
+
+inline std::optional<double> OutputChain::track(double v, double t) {
+  // As set_target() then advance() with no slew: the time noted, the target taken unless it is
+  // not finite or inside the deadband, and the position at the target.
+  if (!std::isfinite(v)) ++rejected_;
+  else if (!(has_target_ && std::fabs(v - target_) < p_.deadband)) target_ = v, has_target_ = true;
+  note_time(t);
+  if (has_target_) position_ = target_;
+  return write_position();
+}
+
+inline std::optional<double> OutputChain::write_position() {
   device_ = to_device(position_) + excess_;
   if (ever_written_ && device_ == written_) return std::nullopt;
   if (last_clamped_) ++clamps_;

@@ -370,9 +370,9 @@ void PanelRuntime::propagate() {
   // The readers of a changed value: the texts showing it and the outputs whose value it is
   // (outputs through a block: the engine says which blocks moved, below).
   for (auto id : changed)
-    for (const auto& r : readers_.of(id)) {
+    for (const auto& r : readers_.woken_by(id)) {
       if (r.kind == DatarefReaders::Kind::text) text_->touch_output(r.index);
-      else if (r.direct) touch(r.index);
+      else touch(r.index);
     }
   text_->update(now());
   if (changed.empty() && touched_.empty()) return flush_writes();  // what the texts wrote
@@ -385,9 +385,11 @@ void PanelRuntime::propagate() {
   bool settling = false;
   for (auto o : touched_) {
     touched_flag_[o] = 0;
-    update_output(*outputs_[o], t);
-    drive(*outputs_[o], t);
-    settling = settling || outputs_[o]->chain.settling();
+    Output& out = *outputs_[o];
+    if (track(out, t)) continue;  // it moved to its target: nothing settles
+    update_output(out, t);
+    drive(out, t);
+    settling = settling || out.chain.settling();
   }
   touched_.clear();
   flush_writes();

@@ -280,6 +280,8 @@ class PanelRuntime {
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
   void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
+  bool track(Output& out, double t);  // update_output() and drive() in one step, when it may
+  void write(Output& out, double device_value, double t);
   void mark_written(std::uint32_t device);  // a write went to it this turn (numbers and texts alike)
   void flush_writes();  // flush() every device written since the last call
   void bind_channels_of(Device& d);  // the console: every input channel it lists (runtime_console.cpp)

@@ -300,6 +300,7 @@ std::unique_ptr<PanelRuntime::Output> PanelRuntime::Builder::output(const config
   out->spec = &spec;
   out->label = spec.from_text + " -> " + spec.to.text();
   if (spec.threshold) out->threshold.emplace(*spec.threshold, spec.lit_below, spec.hysteresis);
+  out->plain = !spec.threshold && !spec.off_when_parked;
   if (spec.source == config::OutputSource::dataref) {
     out->dataref = rt.names_->intern(spec.dataref);
     out->deps = {out->dataref};

@@ -60,21 +60,35 @@ void PanelRuntime::rest(Output& out, double t) {
   else out.chain.park(t);
 }
 
-void PanelRuntime::drive(Output& out, double t) {
-  if (out.under_test) return;
-  auto v = out.chain.advance(t);
-  Device& d = *devices_[out.device];
+bool PanelRuntime::track(Output& out, double t) {
+  // The common output (issue 28): nothing makes it rest, its chain moves straight to its target
+  // and there is no lamp threshold or release to keep: update_output() then drive() come to
+  // "the target's device value, written when it changed", which is one step here.
+  if (!out.plain || out.under_test || stopping_ || out.awaiting_aircraft || !out.chain.tracks_directly() ||
+      !fresh_.all_fresh(out.deps))
+    return false;
+  out.waiting = false;
+  out.from_value = source_value(out);
+  if (auto v = out.chain.track(out.from_value, t)) write(out, *v, t);
+  if (devices_[out.device]->state == drivers::DeviceState::offline) out.released = false;
+  return true;
+}
+
+void PanelRuntime::write(Output& out, double device_value, double t) {
   // A device that is not there still gets the latest value: it sends it when it is back (and
   // the runtime rewrites it then), never an older one.
-  if (v) {
-    // A sim device records the write at t, the moment the slew moved the output to.
-    if (options_.recorder) options_.recorder->set_moment(t);
-    d.driver->write(out.channel, *v);
-    if (options_.recorder) options_.recorder->set_moment(std::nullopt);
-    out.released = false;
-    mark_written(out.device);
-  }
-  if (d.state == drivers::DeviceState::offline) out.released = false;  // driven again on its return
+  // A sim device records the write at t, the moment the slew moved the output to.
+  if (options_.recorder) options_.recorder->set_moment(t);
+  devices_[out.device]->driver->write(out.channel, device_value);
+  if (options_.recorder) options_.recorder->set_moment(std::nullopt);
+  out.released = false;
+  mark_written(out.device);
+}
+
+void PanelRuntime::drive(Output& out, double t) {
+  if (out.under_test) return;
+  if (auto v = out.chain.advance(t)) write(out, *v, t);
+  if (devices_[out.device]->state == drivers::DeviceState::offline) out.released = false;  // driven again on its return
   // `off_when_parked`: once the park value is reached, and `off_delay` later (the servo still
   // has to travel there), the device stops driving it: a servo with no pulse does not jitter
   // at rest, stepper coils go cold.

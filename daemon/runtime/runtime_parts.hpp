@@ -124,6 +124,7 @@ struct PanelRuntime::Output {
   // while its dependencies are still unknown: the new drivers' first samples are on their way.
   double grace_until = 0;
   std::optional<Threshold> threshold;         // a lamp lit above (or below) a level
+  bool plain = false;                         // no threshold, no off_when_parked: see track()
   bool released = false;                      // release() sent since the last write
   std::optional<double> release_at;           // parked and still: when release() is due
   bool under_test = false;                    // the console drives it (runtime_console.cpp)

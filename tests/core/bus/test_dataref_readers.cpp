@@ -32,5 +32,21 @@ TEST(DatarefReaders, GrowsForALaterId) {
   EXPECT_EQ(r.of(7).size(), 1u);
 }
 
+TEST(DatarefReaders, AChangeWakesTheDirectOutputsAndTheTextsNotThoseThroughABlock) {
+  DatarefReaders r;
+  r.add(2, {Kind::output, false, 10});  // through a block: the engine wakes it
+  r.add(2, {Kind::text, true, 0});
+  r.add(2, {Kind::output, true, 11});
+  r.add(2, {Kind::output, true, 11});  // again: once
+  r.add(3, {Kind::output, false, 12});
+  const auto woken = r.woken_by(2);
+  ASSERT_EQ(woken.size(), 2u);
+  EXPECT_EQ(woken[0], (Reader{Kind::text, true, 0}));
+  EXPECT_EQ(woken[1], (Reader{Kind::output, true, 11}));
+  EXPECT_TRUE(r.woken_by(3).empty()) << "read through a block only";
+  EXPECT_EQ(r.of(3).size(), 1u) << "still its reader for freshness";
+  EXPECT_TRUE(r.woken_by(99).empty()) << "beyond the index: nobody";
+}
+
 }  // namespace
 }  // namespace pb

@@ -106,6 +106,65 @@ TEST(OutputChain, SlewIsNeverExceededOverRandomTargets) {
   }
 }
 
+// track() is set_target() then advance() for a chain that tracks directly (issue 28's one
+// step): the same writes and the same state over random targets (non-finite ones, inside the
+// deadband, clamped by the limits), times that repeat or go back, and parks between.
+TEST(OutputChain, TrackIsSetTargetThenAdvanceWhereItTracksDirectly) {
+  const Params p{.deadband = 0.5, .calibrate = {{0, 1000}, {90, 1500}, {270, 2000}}, .limits = {{1100, 1900}}, .park = 0};
+  auto fast = chain(p), plain = chain(p);
+  std::mt19937 rng(28);
+  std::uniform_real_distribution<double> target(-50, 320), gap(-0.01, 0.05);
+  std::uniform_int_distribution<int> what(0, 19);
+  double t = 0;
+  int tracked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    t += gap(rng);
+    const int w = what(rng);
+    if (w == 0) {
+      fast.park(t), plain.park(t);
+    } else if (w == 1) {
+      fast.unpark(t), plain.unpark(t);
+    }
+    double v = target(rng);
+    if (w == 2) v = std::nan("");
+    if (w == 3) v = fast.target() + 0.2;  // inside the deadband
+    std::optional<double> a;
+    if (fast.tracks_directly()) {
+      a = fast.track(v, t);
+      ++tracked;
+    } else {
+      fast.set_target(v, t);
+      a = fast.advance(t);
+    }
+    plain.set_target(v, t);
+    const auto b = plain.advance(t);
+    ASSERT_EQ(a, b) << "step " << i;
+    ASSERT_EQ(fast.position(), plain.position()) << "step " << i;
+    ASSERT_EQ(fast.target(), plain.target()) << "step " << i;
+    ASSERT_EQ(fast.device_value(), plain.device_value()) << "step " << i;
+    ASSERT_EQ(fast.settling(), plain.settling()) << "step " << i;
+    ASSERT_EQ(fast.clamp_count(), plain.clamp_count()) << "step " << i;
+    ASSERT_EQ(fast.rejected_targets(), plain.rejected_targets()) << "step " << i;
+  }
+  EXPECT_GT(tracked, 5000) << "the steps while tracking (about half) took the one-step path";
+  EXPECT_GT(fast.clamp_count(), 0u);
+  EXPECT_GT(fast.rejected_targets(), 0u);
+}
+
+TEST(OutputChain, OnlyATrackingChainWithAPositionAndNoSlewTracksDirectly) {
+  EXPECT_FALSE(chain({}).tracks_directly()) << "no position known yet";
+  EXPECT_TRUE(started({}, 10).tracks_directly());
+  EXPECT_FALSE(started({.slew = 30}, 10).tracks_directly()) << "a slew moves it over time";
+  auto parked = started({.park = 0}, 10);
+  parked.park(0.1);
+  EXPECT_FALSE(parked.tracks_directly()) << "parked";
+  auto held = started({}, 10);
+  held.hold(0.1);
+  EXPECT_FALSE(held.tracks_directly()) << "held";
+  held.unpark(0.2);
+  EXPECT_TRUE(held.tracks_directly()) << "tracking again";
+}
+
 TEST(OutputChain, LimitsAreNeverCrossed) {
   auto out = chain({.slew = 300, .calibrate = {{-100, 500}, {0, 1500}, {100, 2500}}, .limits = {{900, 2100}}});
   std::mt19937 rng(11);
