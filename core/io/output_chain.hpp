@@ -126,7 +126,8 @@ class OutputChain {
   void move_to(double t);
   void take_back(double device_units);  // the excess of `device_units` over the position's value
   void note_time(double t);              // t, when finite, is the latest time seen
-  std::optional<double> write_position();  // advance()'s end: the device value when it changed
+  // advance()'s end: the device value when it changed (inlined: per write)
+  [[gnu::always_inline]] std::optional<double> write_position();
 
   OutputParams p_;
   std::optional<PiecewiseLinear> inverse_;

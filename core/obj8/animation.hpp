@@ -157,7 +157,15 @@ class Evaluator {
   double rotation_about(BlockIndex b, Vec3 axis) const;
   RotationQuery rotation_query(BlockIndex b, Vec3 axis) const;
   // Equal to rotation_about(b, axis) for the query's b and axis (summed in the same order).
-  double rotation_of(const RotationQuery& q) const;
+  // Inline: an output's value on every change it reads (issue 28).
+  double rotation_of(const RotationQuery& q) const {
+    double sum = 0;
+    for (const auto& t : q.terms) {
+      if (t.minus) sum -= angle_[t.slot];
+      else sum += angle_[t.slot];
+    }
+    return sum;
+  }
   // The axis of the rotation that moves on the block's chain (obj8/motion.hpp: constant
   // rotations belong to the frame); nullopt when none moves or several axes move.
   std::optional<Vec3> default_axis(BlockIndex b) const;

@@ -60,15 +60,6 @@ RotationQuery Evaluator::rotation_query(BlockIndex b, Vec3 axis) const {
   return q;
 }
 
-double Evaluator::rotation_of(const RotationQuery& q) const {
-  double sum = 0;
-  for (const auto& t : q.terms) {
-    if (t.minus) sum -= angle_[t.slot];
-    else sum += angle_[t.slot];
-  }
-  return sum;
-}
-
 std::optional<Vec3> Evaluator::default_axis(BlockIndex b) const {
   // The rotation that moves: a constant one (a gauge face's tilt) belongs to the frame.
   if (b >= vis_.size()) return std::nullopt;
