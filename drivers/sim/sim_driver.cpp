@@ -53,7 +53,8 @@ SimDriver::~SimDriver() { *alive_ = false; }
 BindResult SimDriver::bind_input(std::string_view channel) {
   for (ChannelId i = 0; i < inputs_.size(); ++i)
     if (inputs_[i].name == channel) return i;
-  Input in{std::string(channel), std::nullopt, 0, false, std::nullopt};
+  Input in;
+  in.name = std::string(channel);
   if (auto it = settings_.inputs.find(in.name); it != settings_.inputs.end()) {
     in.generator = it->second;
   } else {
@@ -260,7 +261,7 @@ void SimDriver::sample(double t) {
     // `generate: none` channels (replayed or injected) report their value on start and after
     // a dropout, otherwise only what is given.
     if (!in.generator || in.generator->kind == GeneratorKind::silent) continue;
-    else if (in.generator->kind != GeneratorKind::none) emit(in, generate(*in.generator, t), t);
+    else if (in.generator->kind != GeneratorKind::none) generate_into(in, t);
     else if (!in.sent) emit(in, in.state.value_or(in.last), t);  // start: its state
   while (replay_next_ < replay_.size() && replay_[replay_next_].t <= t) {
     const auto& line = replay_[replay_next_++];
@@ -270,13 +271,32 @@ void SimDriver::sample(double t) {
   deliver_batch();
 }
 
+void SimDriver::generate_into(Input& in, double t) {
+  // A quiet channel's emit() would change nothing: the same value, already its state and
+  // already reported (a replay line or inject() in between made it report another: then not).
+  if (quiet_at(in, t) && in.state == in.quiet_value && (state_ != DeviceState::online || (in.sent && in.last == in.quiet_value)))
+    return;
+  const GeneratorSpec& g = *in.generator;
+  const double v = generate(g, t);
+  const double until = settings_.faults.empty() ? quiet_until(g, t) : t;
+  in.quiet_from = t;
+  in.quiet_until = until;  // until == t: not quiet at any moment
+  if (until > t) {
+    in.quiet_value = v;
+    in.quiet_next = next_change(g, t, settings_.rate_hz);
+  }
+  emit(in, v, t);
+}
+
+bool SimDriver::quiet_at(const Input& in, double t) const { return t >= in.quiet_from && t < in.quiet_until; }
+
 std::optional<double> SimDriver::next_due(double t) const {
   std::optional<double> next;
   auto consider = [&](std::optional<double> c) {
     if (c && (!next || *c < *next)) next = c;
   };
   for (const auto& in : inputs_)
-    if (in.generator) consider(next_change(*in.generator, t, settings_.rate_hz));
+    if (in.generator) consider(quiet_at(in, t) ? in.quiet_next : next_change(*in.generator, t, settings_.rate_hz));
   if (replay_next_ < replay_.size()) consider(replay_[replay_next_].t);
   for (const auto& f : settings_.faults) {
     if (f.at > t) consider(f.at);

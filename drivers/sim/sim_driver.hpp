@@ -76,6 +76,11 @@ class SimDriver final : public drivers::Driver {
     // The device's own state while offline: what a replay line or inject() set meanwhile, so
     // that on its return the channel reports what it reads now (not what it read before).
     std::optional<double> state;
+    // A quiet channel (sim_generator.hpp: quiet_until): from quiet_from until quiet_until its
+    // generator gives quiet_value and changes next at quiet_next, so a report in between has
+    // nothing to compute for it. Kept only without faults (they change values in between).
+    double quiet_from = 0, quiet_until = -1, quiet_value = 0;
+    std::optional<double> quiet_next;
   };
   struct Output {
     std::string name;
@@ -91,6 +96,8 @@ class SimDriver final : public drivers::Driver {
   void tick();                                   // the timer's wake-up: sample(), then arm()
   void sample(double t);                         // the device's state at run time t, one batch
   std::optional<double> next_due(double t) const;  // the next moment after t anything changes
+  void generate_into(Input& in, double t);         // its generator's value at t, emitted
+  bool quiet_at(const Input& in, double t) const;  // its value at t is the one it reported
   void arm();
   void emit(Input& in, double value, double t);
   [[gnu::always_inline]] void deliver(drivers::ChannelId id, double value, double t);  // t: seconds since the epoch; per sample: inlined

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace pb::sim {
@@ -82,6 +83,18 @@ std::optional<double> next_change(const GeneratorSpec& g, double t, double devic
   }
   const double rate = g.rate_hz > 0 ? g.rate_hz : device_rate_hz;
   return t + 1.0 / rate;
+}
+
+double quiet_until(const GeneratorSpec& g, double t) {
+  constexpr double forever = std::numeric_limits<double>::infinity();
+  if (is_static(g) || (g.kind == GeneratorKind::ramp && !g.repeat && g.period > 0 && t >= g.period)) return forever;
+  if (g.kind == GeneratorKind::steps) {
+    for (const auto& step : g.steps)
+      if (step.first > t) return step.first;
+    return forever;
+  }
+  if (g.kind == GeneratorKind::square && g.period > 0) return std::max(t, *next_change(g, t, 1) - 2e-6);
+  return t;
 }
 
 }  // namespace pb::sim

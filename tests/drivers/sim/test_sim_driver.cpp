@@ -93,6 +93,38 @@ TEST_F(SimFixture, InjectDeliversOnlyChanges) {
   EXPECT_EQ(events.samples[1].second, 6.0);
 }
 
+// A quiet channel (a square wave between its edges) is not generated again at every report,
+// but a value injected meanwhile is still replaced at the next report by what the generator
+// gives, as before the skip (issue 28): the skip holds only while its report is the generator's.
+TEST_F(SimFixture, AnInjectedValueOnAQuietChannelGivesWayToItsGeneratorAtTheNextReport) {
+  SimSettings s;
+  s.rate_hz = 100;
+  s.inputs["sw"].kind = GeneratorKind::square;  // 0 for the first 50 s
+  s.inputs["sw"].period = 100;
+  s.inputs["sw"].max = 1;
+  s.inputs["lever"].kind = GeneratorKind::ramp;  // changes at every report: the device reports at 100 Hz
+  s.inputs["lever"].period = 1000;
+  s.inputs["lever"].max = 1000;
+  SimDriver d("panel", s, ctx);
+  const auto sw = std::get<ChannelId>(d.bind_input("sw"));
+  d.bind_input("lever");
+  d.start(loop, events);
+  auto reports_of_sw = [&] {
+    std::vector<double> v;
+    for (const auto& [c, value] : events.samples)
+      if (c == sw) v.push_back(value);
+    return v;
+  };
+  ASSERT_TRUE(spin_until([&] { return events.samples.size() > 5; }));
+  ASSERT_EQ(reports_of_sw(), std::vector<double>{0}) << "reported once, at start";
+  d.inject("sw", 5);
+  ASSERT_TRUE(spin_until([&] { return reports_of_sw().size() >= 3; }));
+  EXPECT_EQ(reports_of_sw(), (std::vector<double>{0, 5, 0})) << "the next report is the generator's again";
+  const auto before = events.samples.size();
+  ASSERT_TRUE(spin_until([&] { return events.samples.size() > before + 5; }));
+  EXPECT_EQ(reports_of_sw().size(), 3u) << "and quiet after it";
+}
+
 TEST_F(SimFixture, ReplayLinesArriveInOrderAtTheirTimes) {
   const auto path = std::filesystem::temp_directory_path() / ("pb-replay-" + std::to_string(getpid()) + ".jsonl");
   std::ofstream(path) << "{\"t\":0.10,\"channel\":\"x\",\"value\":2}\n\n{\"t\":0.05,\"channel\":\"x\",\"value\":1}\n";

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "drivers/sim/sim_generator.hpp"
 
@@ -57,6 +59,52 @@ TEST(SimGenerator, SquareWakesJustAfterEachEdgeAndNowhereElse) {
       t = *next;
     }
   }
+}
+
+// quiet_until (issue 28): from t until then, the value and the next change are what they are at
+// t, so a report in between may skip the channel. Swept over many moments of square waves (with
+// a phase, many periods in) and steps; the quiet spell ends at most 2 us before the change (a
+// skip that is not vacuous), and the kinds that move at the device rate are never quiet.
+TEST(SimGenerator, QuietUntilHoldsTheValueAndTheNextChange) {
+  std::vector<GeneratorSpec> gens;
+  for (const double phase : {0.0, 0.3}) {
+    auto g = gen(GeneratorKind::square, 0, 1, 3);
+    g.phase = phase;
+    gens.push_back(g);
+  }
+  GeneratorSpec steps;
+  steps.kind = GeneratorKind::steps;
+  steps.steps = {{0, 1}, {1, 5}, {3, 7}, {3.5, 2}};
+  gens.push_back(steps);
+  for (const auto& g : gens) {
+    for (double t0 = 0; t0 < 600; t0 += 0.0737) {
+      const double q = quiet_until(g, t0);
+      ASSERT_GE(q, t0);
+      const auto next = next_change(g, t0, 1000);
+      if (!next) {
+        EXPECT_EQ(q, std::numeric_limits<double>::infinity()) << "no change ahead: quiet for ever";
+        continue;
+      }
+      EXPECT_GE(q, *next - 3e-6) << "t0 " << t0 << ": quiet up to the change";
+      EXPECT_LE(q, *next) << "t0 " << t0;
+      for (const double f : {0.0, 0.25, 0.5, 0.999, 0.999999}) {
+        const double t = t0 + f * (q - t0);
+        if (!(t < q)) continue;
+        ASSERT_EQ(generate(g, t), generate(g, t0)) << "t0 " << t0 << ", t " << t;
+        ASSERT_EQ(next_change(g, t, 1000), next) << "t0 " << t0 << ", t " << t;
+      }
+    }
+  }
+  auto sine = gen(GeneratorKind::sine);
+  EXPECT_EQ(quiet_until(sine, 1.5), 1.5) << "moves at the device rate: never quiet";
+  auto noise = gen(GeneratorKind::noise);
+  EXPECT_EQ(quiet_until(noise, 1.5), 1.5);
+  auto ramp = gen(GeneratorKind::ramp, 0, 100, 10);
+  EXPECT_EQ(quiet_until(ramp, 2), 2);
+  ramp.repeat = false;
+  EXPECT_EQ(quiet_until(ramp, 12), std::numeric_limits<double>::infinity()) << "an ended ramp holds";
+  auto constant = gen(GeneratorKind::constant);
+  EXPECT_EQ(quiet_until(constant, 0), std::numeric_limits<double>::infinity());
 }
 
 TEST(SimGenerator, RampRepeatsOrHolds) {
