@@ -148,7 +148,7 @@ bool SimDriver::in_fault(FaultKind kind, const std::string& channel, double t, c
 }
 
 void SimDriver::update_dropout(double t) {
-  const bool down = in_fault(FaultKind::dropout, "", t);
+  const bool down = !settings_.faults.empty() && in_fault(FaultKind::dropout, "", t);  // at every report: cheap without faults
   if (down && state_ == DeviceState::online) {
     state_ = DeviceState::offline;
     ++counters_.reconnects;
