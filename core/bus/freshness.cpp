@@ -35,7 +35,7 @@ void FreshnessTable::assign(DatarefId id, SourceId s) {
   stamp_[id] = 0;  // what the old source measured says nothing about the new one
 }
 
-bool FreshnessTable::measured(DatarefId id) {
+bool FreshnessTable::freshen(DatarefId id) {
   if (id >= stamp_.size()) return false;
   const SourceId s = source_[id];
   const std::uint32_t now = s == kNoSource ? kSourcelessEpoch : epoch_[s];

@@ -43,7 +43,8 @@ class FreshnessTable {
   SourceId source_of(DatarefId id) const { return id < source_.size() ? source_[id] : kNoSource; }
 
   // id was measured now. Returns true when this made it fresh (it was unknown or stale).
-  bool measured(DatarefId id);
+  // Inline where it is fresh already: every value the sim sends (issue 28).
+  bool measured(DatarefId id) { return !fresh(id) && freshen(id); }
   // s lost its values: each dataref it feeds that was fresh is stale from now on. Returns true
   // when something it feeds was fresh (the outage changed what outputs may show).
   bool outage(SourceId s);
@@ -64,6 +65,7 @@ class FreshnessTable {
   std::uint32_t epoch(SourceId s) const { return s < epoch_.size() ? epoch_[s] : 0; }
 
  private:
+  bool freshen(DatarefId id);  // measured() of an id that is not fresh
   // Epochs start at 1 (a dataref with no source lives in epoch 1 for ever); stamp 0 means
   // never measured.
   std::vector<std::uint32_t> epoch_;      // per source

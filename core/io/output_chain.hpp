@@ -122,7 +122,7 @@ class OutputChain {
   void rest(Rest how, double t);
   double park_target() const;
   double goal() const;  // where the position is heading now
-  double to_device(double from_units);
+  [[gnu::always_inline]] double to_device(double from_units);  // per write: inlined
   void move_to(double t);
   void take_back(double device_units);  // the excess of `device_units` over the position's value
   void note_time(double t);              // t, when finite, is the latest time seen

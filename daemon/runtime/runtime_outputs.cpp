@@ -19,18 +19,6 @@ drivers::Clock::duration seconds(double s) {
 }
 }  // namespace
 
-double PanelRuntime::source_value(const Output& out) const {
-  if (out.animation == kNone) return bus_.get(out.dataref);
-  const auto& ev = *evaluator_;
-  switch (out.spec->source) {
-    case config::OutputSource::rotation: return ev.rotation_of(out.rotation);
-    case config::OutputSource::translation: return ev.translation_along(out.block, out.axis);
-    case config::OutputSource::visible: return ev.visible(out.block) ? 1.0 : 0.0;
-    case config::OutputSource::dataref: break;
-  }
-  return bus_.get(out.dataref);
-}
-
 void PanelRuntime::update_output(Output& out, double t) {
   if (out.under_test) return;  // the console drives it until end_test()
   // Rest first, then the target: a target computed from values that are not all fresh is

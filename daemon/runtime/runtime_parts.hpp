@@ -158,4 +158,17 @@ struct PanelRuntime::Output {
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 
+// Inline: an output's value on every change it reads (issue 28).
+inline double PanelRuntime::source_value(const Output& out) const {
+  if (out.animation == kNone) return bus_.get(out.dataref);
+  const auto& ev = *evaluator_;
+  switch (out.spec->source) {
+    case config::OutputSource::rotation: return ev.rotation_of(out.rotation);
+    case config::OutputSource::translation: return ev.translation_along(out.block, out.axis);
+    case config::OutputSource::visible: return ev.visible(out.block) ? 1.0 : 0.0;
+    case config::OutputSource::dataref: break;
+  }
+  return bus_.get(out.dataref);
+}
+
 }  // namespace pb::daemon
