@@ -11,6 +11,7 @@ function(pb_bench)
   endif()
   add_executable(${B_NAME} ${B_SOURCES})
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS})
+  target_include_directories(${B_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # support/...
   set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endfunction()
 pb_add_subdirectories()

@@ -36,6 +36,7 @@
 
 #include "daemon/runtime/panel_runtime.hpp"
 #include "drivers/sim/sim_driver.hpp"
+#include "support/needle_panel.hpp"
 
 using namespace pb;
 using Clock = std::chrono::steady_clock;
@@ -49,21 +50,10 @@ double thread_cpu() {
 }
 
 std::string panel_text(int n) {
-  std::string s = "panel: bench\ndevices:\n  in:\n    driver: sim\n    channels:\n";
-  for (int i = 0; i < n; ++i) s += "      ch." + std::to_string(i) + ": { generate: silent }\n";
-  s += "  gauges: { driver: sim }\ninputs:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  - from: in/ch." + std::to_string(i) + "\n    to: bench/value[" + std::to_string(i) +
-         "]\n    calibrate: [[0, 0], [1023, 1]]\n";
-  s += "animations:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  a" + std::to_string(i) + ": { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 270 0 1 bench/value[" +
-         std::to_string(i) + "]\\nANIM_end\" }\n";
-  s += "outputs:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  - { from: a" + std::to_string(i) + ".rotation, to: gauges/servo." + std::to_string(i) +
-         ", calibrate: [[0, 1000], [270, 2000]], limits: [900, 2100], park: 0 }\n";
-  return s;
+  namespace needles = pb::test::needles;
+  return "panel: bench\ndevices:\n  in:\n    driver: sim\n    channels:\n" + needles::silent_channels(n) +
+         "  gauges: { driver: sim }\ninputs:\n" + needles::inputs(n, "bench/value") + "animations:\n" +
+         needles::animations(n, 1, "bench/value") + "outputs:\n" + needles::servo_outputs(n, ", limits: [900, 2100]");
 }
 
 double pct(std::vector<double>& v, double p) {

@@ -6,6 +6,7 @@
 
 #include "runtime_fixture.hpp"
 #include "support/count_allocations.hpp"
+#include "support/needle_panel.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -13,25 +14,15 @@ namespace {
 using namespace std::chrono_literals;
 
 std::string panel(int n) {
-  std::string s = "panel: t\ndevices:\n  in:\n    driver: sim\n    channels:\n";
-  for (int i = 0; i < n; ++i) s += "      ch." + std::to_string(i) + ": { generate: silent }\n";
-  s += "      sw: { generate: silent }\n";
-  s += "  gauges: { driver: sim }\ninputs:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  - { from: in/ch." + std::to_string(i) + ", to: \"t/v[" + std::to_string(i) +
-         "]\", calibrate: [[0, 0], [1023, 1]] }\n";
-  s += "  - { from: in/sw, to: t/sw, mode: momentary }\n";
-  s += "animations:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  a" + std::to_string(i) + ": { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 270 0 1 t/v[" +
-         std::to_string(i) + "]\\nANIM_hide 0 0.5 t/sw\\nANIM_end\" }\n";
-  s += "outputs:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  - { from: a" + std::to_string(i) + ".rotation, to: gauges/servo." + std::to_string(i) +
-         ", calibrate: [[0, 1000], [270, 2000]], limits: [900, 2100], park: 0 }\n";
-  s += "  - { from: a0.visible, to: gauges/lamp.0 }\n";
-  s += "  - { from: t/sw, to: gauges/lamp.1, threshold: 0.5 }\n";
-  return s;
+  namespace needles = test::needles;
+  return "panel: t\ndevices:\n  in:\n    driver: sim\n    channels:\n" + needles::silent_channels(n) +
+         "      sw: { generate: silent }\n"
+         "  gauges: { driver: sim }\ninputs:\n" +
+         needles::inputs(n, "t/v") + "  - { from: in/sw, to: t/sw, mode: momentary }\nanimations:\n" +
+         needles::animations(n, 1, "t/v", "ANIM_hide 0 0.5 t/sw\\n") + "outputs:\n" +
+         needles::servo_outputs(n, ", limits: [900, 2100]") +
+         "  - { from: a0.visible, to: gauges/lamp.0 }\n"
+         "  - { from: t/sw, to: gauges/lamp.1, threshold: 0.5 }\n";
 }
 
 TEST_F(Fixture, ABatchThroughTheWholePanelAllocatesNothing) {

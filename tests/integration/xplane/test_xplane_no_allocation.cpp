@@ -16,6 +16,7 @@
 #include "drivers/sim/output_recorder.hpp"
 #include "fake_xplane.hpp"
 #include "support/count_allocations.hpp"
+#include "support/needle_panel.hpp"
 
 namespace pb::daemon {
 namespace {
@@ -26,17 +27,10 @@ namespace fs = std::filesystem;
 
 // n datarefs -> n animations (a rotation and a show/hide) -> n needles and a lamp.
 std::string panel(int n, std::uint16_t port) {
-  std::string y = "panel: t\nsim:\n  xplane: { host: 127.0.0.1, port: " + std::to_string(port) +
-                  ", rate_hz: 100 }\ndevices:\n  gauges: { driver: sim }\nanimations:\n";
-  for (int i = 0; i < n; ++i)
-    y += "  a" + std::to_string(i) + ": { anim: \"ANIM_begin\\nANIM_rotate 0 0 1 0 270 0 100000 sim/t/v[" +
-         std::to_string(i) + "]\\nANIM_hide 0 0.5 sim/t/v[0]\\nANIM_end\" }\n";
-  y += "outputs:\n";
-  for (int i = 0; i < n; ++i)
-    y += "  - { from: a" + std::to_string(i) + ".rotation, to: gauges/servo." + std::to_string(i) +
-         ", calibrate: [[0, 1000], [270, 2000]], park: 0 }\n";
-  y += "  - { from: a0.visible, to: gauges/lamp.0 }\n";
-  return y;
+  return "panel: t\nsim:\n  xplane: { host: 127.0.0.1, port: " + std::to_string(port) +
+         ", rate_hz: 100 }\ndevices:\n  gauges: { driver: sim }\nanimations:\n" +
+         test::needles::animations(n, 100000, "sim/t/v", "ANIM_hide 0 0.5 sim/t/v[0]\\n") + "outputs:\n" +
+         test::needles::servo_outputs(n) + "  - { from: a0.visible, to: gauges/lamp.0 }\n";
 }
 
 TEST(XPlaneNoAllocation, PacketsFromTheSocketToTheDeviceWriteAllocateNothing) {
