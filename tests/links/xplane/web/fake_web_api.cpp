@@ -23,14 +23,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "beast_names.hpp"
+
 namespace pb::xplane::web::testing {
 
-namespace asio = boost::asio;
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-using tcp = asio::ip::tcp;
-using json = nlohmann::json;
 using boost::system::error_code;
 
 namespace {

@@ -14,18 +14,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "beast_names.hpp"
 #include "fake_web_api.hpp"
 #include "support/wait_until.hpp"
 
 namespace pb::xplane::web::testing {
 namespace {
 
-namespace asio = boost::asio;
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace websocket = beast::websocket;
-using tcp = asio::ip::tcp;
-using json = nlohmann::json;
 using namespace std::chrono_literals;
 
 constexpr auto kTimeout = 10s;  // generous: every wait ends as soon as its condition holds
