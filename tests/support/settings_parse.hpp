@@ -87,3 +87,10 @@ struct SettingsFamily {
 };
 
 }  // namespace pb::test
+
+// A family's table of refused entries as its one parameterised test, each row a case named
+// PREFIXSettings/PREFIXRefuses.Entry/ROW: PB_REFUSED_ENTRIES(Can, family, kRefusals);
+#define PB_REFUSED_ENTRIES(PREFIX, FAMILY, TABLE)                                \
+  class PREFIX##Refuses : public ::testing::TestWithParam<::pb::test::Refusal> {}; \
+  TEST_P(PREFIX##Refuses, Entry) { FAMILY.expect_refused(GetParam()); }          \
+  INSTANTIATE_TEST_SUITE_P(PREFIX##Settings, PREFIX##Refuses, ::testing::ValuesIn(TABLE), ::pb::test::refusal_name)

@@ -106,9 +106,7 @@ const std::vector<test::Refusal> kRefusals = {
      .contains = {"are the CANaerospace profile's channels"}},
 };
 
-class CanRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(CanRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(CanSettings, CanRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Can, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::can

@@ -114,9 +114,7 @@ const std::vector<test::Refusal> kRefusals = {
                 "'a/b'\n"},
 };
 
-class GpioRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(GpioRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(GpioSettings, GpioRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Gpio, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::gpio

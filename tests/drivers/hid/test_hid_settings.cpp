@@ -66,9 +66,7 @@ const std::vector<test::Refusal> kRefusals = {
      .contains = {"unknown key 'reconect_ms'"}},
 };
 
-class HidRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(HidRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(HidSettings, HidRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Hid, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::hid

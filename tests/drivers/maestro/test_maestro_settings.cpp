@@ -71,9 +71,7 @@ const std::vector<test::Refusal> kRefusals = {
                   "did you mean 'port'"}},
 };
 
-class MaestroRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(MaestroRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(MaestroSettings, MaestroRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Maestro, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::maestro

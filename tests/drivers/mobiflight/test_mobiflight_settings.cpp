@@ -143,9 +143,7 @@ board:
                   "panel.yaml:7:27: error: devices.mega.board[3].address: 0x90 is out of range"}},
 };
 
-class MobiFlightRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(MobiFlightRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(MobiFlightSettings, MobiFlightRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(MobiFlight, family, kRefusals);
 
 TEST(MobiFlightSettings, AnAnalogPinTheBoardDoesNotHave) {
   const auto s = family.accept("driver: mobiflight\nport: /dev/ttyACM0\nboard:\n  - { analog: Pot1, pin: A12 }\n");

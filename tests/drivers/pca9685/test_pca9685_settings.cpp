@@ -77,9 +77,7 @@ const std::vector<test::Refusal> kRefusals = {
      .contains = {"panel.yaml:3:13: error: devices.servos.oscillator"}},
 };
 
-class Pca9685Refuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(Pca9685Refuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(Pca9685Settings, Pca9685Refuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Pca9685, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::i2c

@@ -94,9 +94,7 @@ const std::vector<test::Refusal> kRefusals = {
     {.name = "AtLeastOneMotorIsRequired", .yaml = "chip: 0\nmotors: {}\n", .contains = {"at least one motor"}},
 };
 
-class StepperRefuses : public ::testing::TestWithParam<test::Refusal> {};
-TEST_P(StepperRefuses, Entry) { family.expect_refused(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(StepperSettings, StepperRefuses, ::testing::ValuesIn(kRefusals), test::refusal_name);
+PB_REFUSED_ENTRIES(Stepper, family, kRefusals);
 
 }  // namespace
 }  // namespace pb::stepper
