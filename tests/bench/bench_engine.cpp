@@ -178,21 +178,19 @@ const Loaded& synthetic_10000() {
   return l;
 }
 
-// Each model is measured twice, the baseline first, so that the pair runs in the same minute.
-void BM_InterpolateOnly_LargestAnimatedCorpusFile(benchmark::State& state) {
+// One measure of the most animated corpus file, labelled with its name.
+void on_most_animated(benchmark::State& state, void (*measure)(benchmark::State&, const Loaded&)) {
   const Loaded* l = most_animated();
   if (!l) return state.SkipWithError("no corpus under PB_SHARED_DIR/corpus/obj8");
   state.SetLabel(l->name);
-  interpolate_only_bench(state, *l);
+  measure(state, *l);
 }
+
+// Each model is measured twice, the baseline first, so that the pair runs in the same minute.
+void BM_InterpolateOnly_LargestAnimatedCorpusFile(benchmark::State& state) { on_most_animated(state, interpolate_only_bench); }
 BENCHMARK(BM_InterpolateOnly_LargestAnimatedCorpusFile);
 
-void BM_FullEval_LargestAnimatedCorpusFile(benchmark::State& state) {
-  const Loaded* l = most_animated();
-  if (!l) return state.SkipWithError("no corpus under PB_SHARED_DIR/corpus/obj8");
-  state.SetLabel(l->name);
-  full_eval(state, *l);
-}
+void BM_FullEval_LargestAnimatedCorpusFile(benchmark::State& state) { on_most_animated(state, full_eval); }
 BENCHMARK(BM_FullEval_LargestAnimatedCorpusFile);
 
 void BM_InterpolateOnly_Synthetic10000Blocks(benchmark::State& state) {
