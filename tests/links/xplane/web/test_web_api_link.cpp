@@ -57,6 +57,15 @@ struct Rig {
     link->set_commands({kStarter});
   }
   bool until(const std::function<bool()>& done) { return test::run_loop_until(io, done, 15s, 2ms); }
+  // The link started and connected.
+  bool connected() {
+    link->start();
+    return until([&] { return link->connected(); });
+  }
+  // The starter begun by the link and active at X-Plane.
+  bool holding_the_starter() {
+    return link->begin_command(kStarter, nullptr) && until([&] { return fake.command_active(kStarter); });
+  }
   boost::asio::io_context io;
   FakeWebApi fake;
   Recorder rec;
@@ -77,8 +86,7 @@ TEST(WebApiLink, ConnectsLooksUpSubscribesAndBringsADataDatarefAsText) {
 
 TEST(WebApiLink, AHeldCommandIsActiveFromBeginToEnd) {
   Rig r;
-  r.link->start();
-  ASSERT_TRUE(r.until([&] { return r.link->connected(); }));
+  ASSERT_TRUE(r.connected());
   std::string why;
   ASSERT_TRUE(r.link->begin_command(kStarter, &why)) << why;
   ASSERT_TRUE(r.until([&] { return r.fake.command_active(kStarter); }));
@@ -93,10 +101,8 @@ TEST(WebApiLink, AHeldCommandIsActiveFromBeginToEnd) {
 
 TEST(WebApiLink, StopEndsAHeldCommand) {
   Rig r;
-  r.link->start();
-  ASSERT_TRUE(r.until([&] { return r.link->connected(); }));
-  ASSERT_TRUE(r.link->begin_command(kStarter, nullptr));
-  ASSERT_TRUE(r.until([&] { return r.fake.command_active(kStarter); }));
+  ASSERT_TRUE(r.connected());
+  ASSERT_TRUE(r.holding_the_starter());
   r.link->stop();
   EXPECT_TRUE(test::run_loop_until(r.io, [&] { return !r.fake.command_active(kStarter); }, 15s, 2ms));
 }
@@ -105,10 +111,8 @@ TEST(WebApiLink, StopEndsAHeldCommand) {
 // nothing by itself (a starter must not crank); the key pressed again holds it again.
 TEST(WebApiLink, ADroppedSocketReleasesTheCommandAndNothingIsBegunAgain) {
   Rig r;
-  r.link->start();
-  ASSERT_TRUE(r.until([&] { return r.link->connected(); }));
-  ASSERT_TRUE(r.link->begin_command(kStarter, nullptr));
-  ASSERT_TRUE(r.until([&] { return r.fake.command_active(kStarter); }));
+  ASSERT_TRUE(r.connected());
+  ASSERT_TRUE(r.holding_the_starter());
   r.fake.drop_connections();
   ASSERT_TRUE(r.until([&] { return r.rec.outages == 1; }));
   ASSERT_TRUE(r.until([&] { return r.link->connected(); })) << "connected again";
@@ -162,8 +166,7 @@ TEST(WebApiLink, ForbiddenNamesXPlanesSetting) {
 TEST(WebApiLink, AnUnknownCommandIsSaidAndCannotBeBegun) {
   Rig r;
   r.link->set_commands({kStarter, "sim/no/such_command"});
-  r.link->start();
-  ASSERT_TRUE(r.until([&] { return r.link->connected(); }));
+  ASSERT_TRUE(r.connected());
   EXPECT_TRUE(r.rec.said("X-Plane has no command sim/no/such_command"));
   std::string why;
   EXPECT_FALSE(r.link->begin_command("sim/no/such_command", &why));
@@ -172,8 +175,7 @@ TEST(WebApiLink, AnUnknownCommandIsSaidAndCannotBeBegun) {
 
 TEST(WebApiLink, AnAnswerToNothingAskedAndAMalformedMessageAreCountedAndSaid) {
   Rig r;
-  r.link->start();
-  ASSERT_TRUE(r.until([&] { return r.link->connected(); }));
+  ASSERT_TRUE(r.connected());
   r.fake.send_raw(R"({"type":"result","req_id":987654,"success":true})");
   r.fake.send_raw("not json");
   ASSERT_TRUE(r.until([&] { return r.link->counters().unknown_req_ids == 1 && r.link->counters().malformed == 1; }));
