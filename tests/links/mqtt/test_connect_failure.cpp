@@ -3,6 +3,8 @@
 #include <mosquitto.h>
 
 #include <cerrno>
+#include <string>
+#include <vector>
 
 #include "links/mqtt/connect_failure.hpp"
 
@@ -14,24 +16,24 @@ const BrokerAddress kBroker{"127.0.0.1", 1883, false};
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
+// A failure of `kind`, said in short as `reason`, whose sentence names each of `parts`.
+void expect_failure(const Failure& d, Kind kind, const std::string& reason, const std::vector<std::string>& parts) {
+  EXPECT_EQ(d.kind, kind);
+  EXPECT_EQ(d.short_reason, reason);
+  for (const auto& part : parts) EXPECT_TRUE(has(d.sentence, part)) << d.sentence;
+}
+
 TEST(ConnectFailure, RefusedNamesTheBrokerAndWhatToCheck) {
   FailureFacts f;
   f.mosq_rc = MOSQ_ERR_ERRNO;
   f.sys_errno = ECONNREFUSED;
-  const auto d = describe_failure(kBroker, f);
-  EXPECT_EQ(d.kind, Kind::refused);
-  EXPECT_EQ(d.short_reason, "Connection refused");
-  EXPECT_TRUE(has(d.sentence, "127.0.0.1:1883")) << d.sentence;
-  EXPECT_TRUE(has(d.sentence, "listener 1883")) << d.sentence;
+  expect_failure(describe_failure(kBroker, f), Kind::refused, "Connection refused", {"127.0.0.1:1883", "listener 1883"});
 }
 
 TEST(ConnectFailure, AuthenticationRefusedNamesTheKeys) {
   FailureFacts f;
   f.connack = 4;
-  const auto d = describe_failure(kBroker, f);
-  EXPECT_EQ(d.kind, Kind::auth);
-  EXPECT_EQ(d.short_reason, "bad user name or password");
-  EXPECT_TRUE(has(d.sentence, "password_file")) << d.sentence;
+  expect_failure(describe_failure(kBroker, f), Kind::auth, "bad user name or password", {"password_file"});
   f.connack = 5;
   EXPECT_EQ(describe_failure(kBroker, f).short_reason, "not authorised");
 }
@@ -40,11 +42,8 @@ TEST(ConnectFailure, TlsTakesOpenSslsReasonFromTheLog) {
   FailureFacts f;
   f.mosq_rc = MOSQ_ERR_TLS;
   f.log_error = "OpenSSL Error[0]: error:0A000086:SSL routines::certificate verify failed";
-  const auto d = describe_failure({"broker.lan", 8883, true}, f);
-  EXPECT_EQ(d.kind, Kind::tls);
-  EXPECT_EQ(d.short_reason, "certificate verify failed");
-  EXPECT_TRUE(has(d.sentence, "ca_file")) << d.sentence;
-  EXPECT_TRUE(has(d.sentence, "'broker.lan'")) << d.sentence;
+  expect_failure(describe_failure({"broker.lan", 8883, true}, f), Kind::tls, "certificate verify failed",
+                 {"ca_file", "'broker.lan'"});
 }
 
 TEST(ConnectFailure, DnsAndLossAndSilence) {
