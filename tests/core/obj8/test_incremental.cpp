@@ -33,6 +33,10 @@ class Obj8Incremental : public ::testing::Test {
  protected:
   Scene s{kPanel};
   DatarefId a = *s.names.find("a"), b = *s.names.find("b"), c = *s.names.find("c");
+  // The scene evaluated with every dataref at 0; a test changes v and evaluates what changed.
+  Evaluator ev{*s.model};
+  std::vector<double> v = std::vector<double>(s.names.size(), 0.0);
+  Obj8Incremental() { ev.evaluate_all(v); }
 };
 
 TEST_F(Obj8Incremental, BlocksReadingMapsDatarefsToOwnBlocks) {
@@ -43,9 +47,6 @@ TEST_F(Obj8Incremental, BlocksReadingMapsDatarefsToOwnBlocks) {
 }
 
 TEST_F(Obj8Incremental, ParentChangeReportsItAndTheChildrenItMoves) {
-  Evaluator ev(*s.model);
-  std::vector<double> v(s.names.size(), 0.0);
-  ev.evaluate_all(v);
   v[a] = 0.5;
   DatarefId changed[] = {a};
   EXPECT_EQ(sorted(ev.evaluate_changed(changed, v)), (std::vector<BlockIndex>{0, 1, 2}));
@@ -53,9 +54,6 @@ TEST_F(Obj8Incremental, ParentChangeReportsItAndTheChildrenItMoves) {
 }
 
 TEST_F(Obj8Incremental, CommandAfterAChildsBeginDoesNotTouchThatChild) {
-  Evaluator ev(*s.model);
-  std::vector<double> v(s.names.size(), 0.0);
-  ev.evaluate_all(v);
   v[b] = 0.75;  // hides block 0 from line 6 on: block 2 began after it, block 1 before it
   DatarefId changed[] = {b};
   EXPECT_EQ(sorted(ev.evaluate_changed(changed, v)), (std::vector<BlockIndex>{0, 2}));
@@ -65,9 +63,6 @@ TEST_F(Obj8Incremental, CommandAfterAChildsBeginDoesNotTouchThatChild) {
 }
 
 TEST_F(Obj8Incremental, UnrelatedBlocksAreNotReported) {
-  Evaluator ev(*s.model);
-  std::vector<double> v(s.names.size(), 0.0);
-  ev.evaluate_all(v);
   v[c] = 2;
   DatarefId changed[] = {c};
   EXPECT_EQ(sorted(ev.evaluate_changed(changed, v)), (std::vector<BlockIndex>{3}));
@@ -75,29 +70,25 @@ TEST_F(Obj8Incremental, UnrelatedBlocksAreNotReported) {
 }
 
 TEST_F(Obj8Incremental, SameValueReportsNothing) {
-  Evaluator ev(*s.model);
-  std::vector<double> v(s.names.size(), 0.0);
-  ev.evaluate_all(v);
   DatarefId changed[] = {a, c, b, a};
   EXPECT_TRUE(ev.evaluate_changed(changed, v).empty());
 }
 
 TEST_F(Obj8Incremental, ShowHideMatchChangeWithoutFlagChangeIsNotAStateChange) {
-  Scene t(block("ANIM_hide 0 1 h\nANIM_hide 0 5 k"));
-  Evaluator ev(*t.model);
-  std::vector<double> v(t.names.size(), 0.0);  // both match: hidden
-  ev.evaluate_all(v);
-  v[*t.names.find("h")] = 3;  // the first no longer matches, the second still hides
+  Scene t(block("ANIM_hide 0 1 h\nANIM_hide 0 5 k"));  // a scene of its own: t, te, tv
+  Evaluator te(*t.model);
+  std::vector<double> tv(t.names.size(), 0.0);  // both match: hidden
+  te.evaluate_all(tv);
+  tv[*t.names.find("h")] = 3;  // the first no longer matches, the second still hides
   DatarefId changed[] = {*t.names.find("h")};
-  EXPECT_TRUE(ev.evaluate_changed(changed, v).empty());
-  EXPECT_FALSE(ev.visible(0));
+  EXPECT_TRUE(te.evaluate_changed(changed, tv).empty());
+  EXPECT_FALSE(te.visible(0));
 }
 
 TEST_F(Obj8Incremental, UnknownIdsAreIgnoredAndShortValueSpansReadZero) {
-  Evaluator ev(*s.model);
   DatarefId changed[] = {kNoDataref, 999};
   EXPECT_TRUE(ev.evaluate_changed(changed, {}).empty());
-  std::vector<double> v(s.names.size(), 1.0);
+  v.assign(v.size(), 1.0);
   ev.evaluate_all(v);
   DatarefId ca[] = {a};
   ev.evaluate_changed(ca, {});  // a now reads 0 (R5)
@@ -105,9 +96,9 @@ TEST_F(Obj8Incremental, UnknownIdsAreIgnoredAndShortValueSpansReadZero) {
 }
 
 TEST_F(Obj8Incremental, FreshEvaluatorReadsZero) {
-  Evaluator ev(*s.model);  // evaluated once at construction, all datarefs 0
-  EXPECT_TRUE(ev.visible(0));
-  EXPECT_TRUE(Near(ev.rotation_about(0, {0, 0, 1}), 0));
+  Evaluator fresh(*s.model);  // evaluated once at construction, all datarefs 0
+  EXPECT_TRUE(fresh.visible(0));
+  EXPECT_TRUE(Near(fresh.rotation_about(0, {0, 0, 1}), 0));
 }
 
 }  // namespace
