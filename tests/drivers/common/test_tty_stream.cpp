@@ -25,6 +25,12 @@ struct TtyStreamTest : ::testing::Test {
   boost::asio::io_context loop;
   Pty pty;
   bool until(const std::function<bool()>& done) { return test::run_loop_until(loop, done, 5s, 5ms); }
+  // The stream opened, or a failure saying why not.
+  static ::testing::AssertionResult opened(TtyStream& tty) {
+    std::string why;
+    if (tty.open(why)) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << why;
+  }
   // Writes numbered lines until the tty takes no more (the master reads nothing meanwhile):
   // the last ones wait in the stream's outbox. Returns every byte written.
   static std::string fill(TtyStream& tty) {
@@ -40,8 +46,7 @@ struct TtyStreamTest : ::testing::Test {
 
 TEST_F(TtyStreamTest, BytesGoOutAndComeInRaw) {
   TtyStream tty(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty.open(why)) << why;
+  ASSERT_TRUE(opened(tty));
   std::string in;
   tty.on_bytes = [&](std::span<const std::uint8_t> b) { in.append(reinterpret_cast<const char*>(b.data()), b.size()); };
   // Raw: a CR, a LF, a ^C and a 0xFF pass unchanged both ways (no echo, no translation).
@@ -88,8 +93,7 @@ TEST_F(TtyStreamTest, AnExclusivePortHeldByAnotherProgramIsLeftAlone) {
 TEST_F(TtyStreamTest, HangupOnCloseIsSetOnlyWhenAsked) {
   for (bool hupcl : {false, true}) {
     TtyStream tty(loop, pty.path, {.hangup_on_close = hupcl});
-    std::string why;
-    ASSERT_TRUE(tty.open(why)) << why;
+    ASSERT_TRUE(opened(tty));
     const int probe = ::open(pty.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
     ASSERT_GE(probe, 0);
     termios t{};
@@ -103,8 +107,7 @@ TEST_F(TtyStreamTest, HangupOnCloseIsSetOnlyWhenAsked) {
 
 TEST_F(TtyStreamTest, ADeviceThatGoesAwayIsLostOnceAndClosed) {
   TtyStream tty(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty.open(why)) << why;
+  ASSERT_TRUE(opened(tty));
   int lost = 0;
   std::string said;
   tty.on_lost = [&](const std::string& w) {
@@ -127,8 +130,7 @@ TEST_F(TtyStreamTest, ADeviceThatGoesAwayIsLostOnceAndClosed) {
 // on_drained) once the device reads again; nothing is lost or reordered.
 TEST_F(TtyStreamTest, WhatAFullTtyCannotTakeWaitsAndGoesInOrder) {
   TtyStream tty(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty.open(why)) << why;
+  ASSERT_TRUE(opened(tty));
   int drained = 0;
   tty.on_drained = [&] { ++drained; };
   std::string sent = fill(tty);
@@ -148,8 +150,7 @@ TEST_F(TtyStreamTest, WhatAFullTtyCannotTakeWaitsAndGoesInOrder) {
 
 TEST_F(TtyStreamTest, CloseGivesQueuedBytesTheirTimeToLeave) {
   TtyStream tty(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty.open(why)) << why;
+  ASSERT_TRUE(opened(tty));
   const std::string sent = fill(tty);  // the park values, the last of them still queued
   ASSERT_GT(tty.queued(), 0u) << "the pty never filled";
   // The device reads while close() waits: close takes what is queued to the tty.
@@ -170,8 +171,7 @@ TEST_F(TtyStreamTest, CloseGivesQueuedBytesTheirTimeToLeave) {
 TEST_F(TtyStreamTest, InputBeforeOpenAndDiscardedInputAreNotDelivered) {
   ASSERT_EQ(::write(pty.master, "old;", 4), 4);  // said to nobody before the open
   TtyStream tty(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty.open(why)) << why;
+  ASSERT_TRUE(opened(tty));
   std::string in;
   tty.on_bytes = [&](std::span<const std::uint8_t> b) { in.append(reinterpret_cast<const char*>(b.data()), b.size()); };
   ASSERT_EQ(::write(pty.master, "late;", 5), 5);
@@ -186,8 +186,7 @@ TEST_F(TtyStreamTest, InputBeforeOpenAndDiscardedInputAreNotDelivered) {
 
 TEST_F(TtyStreamTest, ACallbackMayDestroyTheStream) {
   auto tty = std::make_unique<TtyStream>(loop, pty.path);
-  std::string why;
-  ASSERT_TRUE(tty->open(why)) << why;
+  ASSERT_TRUE(opened(*tty));
   int calls = 0;
   tty->on_bytes = [&](std::span<const std::uint8_t>) {
     ++calls;
