@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <string>
+#include <vector>
+
 #include "config/yaml_reader.hpp"
 #include "links/xplane/udp/xplane_config.hpp"
 
@@ -68,53 +71,50 @@ TEST(XPlaneConfig, HostNameIsAccepted) {
   EXPECT_FALSE(p.config->auto_discover());
 }
 
-TEST(XPlaneConfig, BadAddressIsReportedAtItsValue) {
-  auto p = parse("sim:\n  xplane:\n    host: 192.168.1.300\n");
+// A panel whose section is refused: no config, `errors` errors; the first one's formatted text
+// starting at `at` (FILE:LINE:COL) and holding each of `contains`, its message each of `says`.
+struct Refused {
+  std::string name;  // the case's name in the test list: XPlaneConfig/Refuses.Panel/NAME
+  std::string yaml;
+  std::string at = "";
+  std::vector<std::string> contains = {};
+  std::vector<std::string> says = {};
+  std::size_t errors = 1;
+};
+
+const std::vector<Refused> kRefused = {
+    {.name = "BadAddressIsReportedAtItsValue",
+     .yaml = "sim:\n  xplane:\n    host: 192.168.1.300\n",
+     .at = "panel.yaml:3:11:",
+     .contains = {"sim.xplane.host", "0..255"}},
+    {.name = "BadHostNameSaysWhatWouldBeValid", .yaml = "sim:\n  xplane:\n    host: \"x plane\"\n", .says = {"'auto'"}},
+    {.name = "PortOutOfRangeIsReportedWithTheRange",
+     .yaml = "sim:\n  xplane:\n    port: 70000\n",
+     .at = "panel.yaml:3:11:",
+     .contains = {"65535"}},
+    {.name = "RateAndStaleAfterMustBePositive", .yaml = "sim:\n  xplane:\n    rate_hz: 0\n    stale_after: -1\n", .errors = 2},
+    {.name = "NonMulticastBeaconGroupIsRejected", .yaml = "sim:\n  xplane:\n    beacon_group: 10.0.0.1\n", .says = {"multicast"}},
+    {.name = "UnknownKeyIsRejectedWithASuggestion",
+     .yaml = "sim:\n  xplane:\n    hots: 10.0.0.1\n",
+     .at = "panel.yaml:3:5:",
+     .contains = {"'host'"}},
+};
+
+class Refuses : public ::testing::TestWithParam<Refused> {};
+
+TEST_P(Refuses, Panel) {
+  const Refused& r = GetParam();
+  auto p = parse(r.yaml);
   EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u);
+  ASSERT_EQ(p.diags.error_count(), r.errors) << p.diags.format();
   const std::string m = p.diags.items()[0].format();
-  EXPECT_EQ(m.rfind("panel.yaml:3:11:", 0), 0u) << m;
-  EXPECT_NE(m.find("sim.xplane.host"), std::string::npos) << m;
-  EXPECT_NE(m.find("0..255"), std::string::npos) << m;
+  EXPECT_EQ(m.rfind(r.at, 0), 0u) << m;
+  for (const auto& text : r.contains) EXPECT_NE(m.find(text), std::string::npos) << m;
+  for (const auto& text : r.says) EXPECT_NE(p.diags.items()[0].message.find(text), std::string::npos) << p.diags.format();
 }
 
-TEST(XPlaneConfig, BadHostNameSaysWhatWouldBeValid) {
-  auto p = parse("sim:\n  xplane:\n    host: \"x plane\"\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u);
-  EXPECT_NE(p.diags.items()[0].message.find("'auto'"), std::string::npos) << p.diags.format();
-}
-
-TEST(XPlaneConfig, PortOutOfRangeIsReportedWithTheRange) {
-  auto p = parse("sim:\n  xplane:\n    port: 70000\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u);
-  const std::string m = p.diags.items()[0].format();
-  EXPECT_EQ(m.rfind("panel.yaml:3:11:", 0), 0u) << m;
-  EXPECT_NE(m.find("65535"), std::string::npos) << m;
-}
-
-TEST(XPlaneConfig, RateAndStaleAfterMustBePositive) {
-  auto p = parse("sim:\n  xplane:\n    rate_hz: 0\n    stale_after: -1\n");
-  EXPECT_FALSE(p.config);
-  EXPECT_EQ(p.diags.error_count(), 2u) << p.diags.format();
-}
-
-TEST(XPlaneConfig, NonMulticastBeaconGroupIsRejected) {
-  auto p = parse("sim:\n  xplane:\n    beacon_group: 10.0.0.1\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u);
-  EXPECT_NE(p.diags.items()[0].message.find("multicast"), std::string::npos) << p.diags.format();
-}
-
-TEST(XPlaneConfig, UnknownKeyIsRejectedWithASuggestion) {
-  auto p = parse("sim:\n  xplane:\n    hots: 10.0.0.1\n");
-  EXPECT_FALSE(p.config);
-  ASSERT_EQ(p.diags.error_count(), 1u);
-  const std::string m = p.diags.items()[0].format();
-  EXPECT_EQ(m.rfind("panel.yaml:3:5:", 0), 0u) << m;
-  EXPECT_NE(m.find("'host'"), std::string::npos) << m;
-}
+INSTANTIATE_TEST_SUITE_P(XPlaneConfig, Refuses, ::testing::ValuesIn(kRefused),
+                         [](const ::testing::TestParamInfo<Refused>& info) { return info.param.name; });
 
 TEST(XPlaneConfig, CheckHostAcceptsTheThreeForms) {
   EXPECT_FALSE(check_host("auto"));
