@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "config/section_keys.hpp"
 #include "config/yaml_reader.hpp"
@@ -129,40 +131,6 @@ TEST(ShareConfig, BrokerFormsAndTheirPorts) {
   }
 }
 
-TEST(ShareConfig, ABadBrokerIsReportedAtItsValueWithTheForms) {
-  auto p = parse("share:\n  mqtt:\n    broker: broker.local\n    publish: [a/b]\n");
-  ASSERT_TRUE(refused_once(p));
-  const std::string m = p.first();
-  EXPECT_EQ(m.rfind("panel.yaml:3:13:", 0), 0u) << m;
-  EXPECT_TRUE(has(m, "share.mqtt.broker")) << m;
-  EXPECT_TRUE(has(m, "mqtts://HOST[:PORT]")) << m;
-}
-
-TEST(ShareConfig, TheBrokerIsRequired) {
-  auto p = parse("share:\n  mqtt:\n    publish: [a/b]\n");
-  ASSERT_TRUE(refused_once(p));
-  EXPECT_TRUE(has(p.first(), "broker")) << p.first();
-}
-
-TEST(ShareConfig, MqttWildcardsInAListAreRefusedAtTheItemWithWhatToWrite) {
-  auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [cockpit/lamp_test, cockpit/+]\n");
-  ASSERT_TRUE(refused_once(p));
-  const std::string m = p.first();
-  EXPECT_EQ(m.rfind("panel.yaml:4:34:", 0), 0u) << m;
-  EXPECT_TRUE(has(m, "share.mqtt.publish[1]")) << m;
-  EXPECT_TRUE(has(m, "MQTT wildcard")) << m;
-  EXPECT_TRUE(has(m, "'cockpit/*'")) << m;
-  auto q = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    subscribe: [\"cockpit/#\"]\n");
-  ASSERT_TRUE(refused_once(q));
-  EXPECT_TRUE(has(q.first(), "share.mqtt.subscribe[0]")) << q.first();
-}
-
-TEST(ShareConfig, AListMustBeAList) {
-  auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: cockpit/*\n");
-  ASSERT_TRUE(refused_once(p));
-  EXPECT_TRUE(has(p.first(), "expected a list")) << p.first();
-}
-
 TEST(ShareConfig, APasswordFileReadableByOthersIsAnErrorNamingItsModeAndTheFix) {
   TempDir d;
   const std::string pass = d.file("mqtt.pass", "secret\n", 0644);
@@ -180,15 +148,6 @@ TEST(ShareConfig, APasswordFileReadableByOthersIsAnErrorNamingItsModeAndTheFix) 
   EXPECT_FALSE(check_password_file_mode(pass));  // stricter is fine
 }
 
-TEST(ShareConfig, APasswordFileThatIsNotHereIsOnlyAWarning) {
-  auto p = parse(
-      "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    username: panel\n"
-      "    password_file: /nonexistent/mqtt.pass\n");
-  ASSERT_TRUE(p.config) << p.diags.format();
-  EXPECT_EQ(p.diags.warning_count(), 1u) << p.diags.format();
-  EXPECT_TRUE(has(p.first(), "does not exist here")) << p.first();
-}
-
 TEST(ShareConfig, APasswordNeedsAUserName) {
   TempDir d;
   const std::string pass = d.file("mqtt.pass", "secret\n", 0600);
@@ -197,32 +156,12 @@ TEST(ShareConfig, APasswordNeedsAUserName) {
   EXPECT_TRUE(has(p.first(), "needs username")) << p.first();
 }
 
-TEST(ShareConfig, ACaFileIsForTls) {
-  auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    ca_file: /etc/ssl/ca.pem\n");
-  ASSERT_TRUE(refused_once(p));
-  EXPECT_TRUE(has(p.first(), "mqtts://")) << p.first();
-}
-
-TEST(ShareConfig, MinPeriodMustLetConfirmationsKeepUp) {
-  auto p = parse(
-      "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    stale_after: 0.3\n"
-      "    min_period: 0.2\n");
-  ASSERT_TRUE(refused_once(p));
-  EXPECT_TRUE(has(p.first(), "stale_after/3 (0.1 s)")) << p.first();
-}
-
 TEST(ShareConfig, RangesComeFromTheKeyTable) {
   auto p = parse(
       "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    stale_after: 0\n"
       "    keepalive: 2\n    min_period: -1\n");
   EXPECT_FALSE(p.config);
   EXPECT_EQ(p.diags.error_count(), 3u) << p.diags.format();
-}
-
-TEST(ShareConfig, ABadPrefixIsRefused) {
-  auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    prefix: \"cockpit/#\"\n");
-  ASSERT_TRUE(refused_once(p));
-  EXPECT_TRUE(has(p.first(), "share.mqtt.prefix")) << p.first();
 }
 
 TEST(ShareConfig, UnknownKeyIsRejectedWithASuggestion) {
@@ -234,12 +173,59 @@ TEST(ShareConfig, UnknownKeyIsRejectedWithASuggestion) {
   EXPECT_TRUE(has(m, "'publish'")) << m;
 }
 
-TEST(ShareConfig, SharingNothingIsAWarning) {
-  auto p = parse("share:\n  mqtt:\n    broker: 127.0.0.1:1883\n");
-  ASSERT_TRUE(p.config) << p.diags.format();
-  EXPECT_EQ(p.diags.warning_count(), 1u) << p.diags.format();
-  EXPECT_TRUE(has(p.first(), "shares nothing")) << p.first();
+// A section refused with one error (or, where `warned`, accepted with one warning): the first
+// message's text starting at `at` (FILE:LINE:COL) and holding each of `says`.
+struct Said {
+  std::string name;  // the case's name in the test list: ShareConfig/SaysOnce.Section/NAME
+  std::string yaml;
+  std::vector<std::string> says;
+  std::string at = "";
+  bool warned = false;
+};
+
+const std::vector<Said> kSaidOnce = {
+    // name, the panel's text, what the message says[, where it starts, whether a warning]
+    {"TheBrokerIsRequired", "share:\n  mqtt:\n    publish: [a/b]\n", {"broker"}},
+    {"ABadBrokerIsReportedAtItsValueWithTheForms", "share:\n  mqtt:\n    broker: broker.local\n    publish: [a/b]\n",
+     {"share.mqtt.broker", "mqtts://HOST[:PORT]"}, "panel.yaml:3:13:"},
+    {"MqttWildcardsInAListAreRefusedAtTheItemWithWhatToWrite",
+     "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [cockpit/lamp_test, cockpit/+]\n",
+     {"share.mqtt.publish[1]", "MQTT wildcard", "'cockpit/*'"}, "panel.yaml:4:34:"},
+    {"MqttWildcardsInTheSubscribeListToo", "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    subscribe: [\"cockpit/#\"]\n",
+     {"share.mqtt.subscribe[0]"}},
+    {"AListMustBeAList", "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: cockpit/*\n", {"expected a list"}},
+    {"APasswordFileThatIsNotHereIsOnlyAWarning",
+     "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    username: panel\n"
+     "    password_file: /nonexistent/mqtt.pass\n",
+     {"does not exist here"}, "", true},
+    {"ACaFileIsForTls", "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    ca_file: /etc/ssl/ca.pem\n",
+     {"mqtts://"}},
+    {"MinPeriodMustLetConfirmationsKeepUp",
+     "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    stale_after: 0.3\n    min_period: 0.2\n",
+     {"stale_after/3 (0.1 s)"}},
+    {"ABadPrefixIsRefused", "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n    publish: [a/b]\n    prefix: \"cockpit/#\"\n",
+     {"share.mqtt.prefix"}},
+    {"SharingNothingIsAWarning", "share:\n  mqtt:\n    broker: 127.0.0.1:1883\n", {"shares nothing"}, "", true},
+};
+
+class SaysOnce : public ::testing::TestWithParam<Said> {};
+
+TEST_P(SaysOnce, Section) {
+  const Said& c = GetParam();
+  auto p = parse(c.yaml);
+  if (c.warned) {
+    ASSERT_TRUE(p.config) << p.diags.format();
+    EXPECT_EQ(p.diags.warning_count(), 1u) << p.diags.format();
+  } else {
+    ASSERT_TRUE(refused_once(p));
+  }
+  const std::string m = p.first();
+  EXPECT_EQ(m.rfind(c.at, 0), 0u) << m;
+  for (const auto& part : c.says) EXPECT_TRUE(has(m, part)) << m;
 }
+
+INSTANTIATE_TEST_SUITE_P(ShareConfig, SaysOnce, ::testing::ValuesIn(kSaidOnce),
+                         [](const ::testing::TestParamInfo<Said>& info) { return info.param.name; });
 
 TEST(ShareConfig, EveryKeyOfTheTableIsDocumented) {
   const auto& t = share_mqtt_keys();
