@@ -17,6 +17,20 @@ namespace {
 
 using nlohmann::json;
 
+// kWebPanel with its token file in a folder of its own: fresh at the start, removed at the end.
+struct TokenPanel {
+  explicit TokenPanel(const std::string& folder)
+      : dir(std::filesystem::temp_directory_path() / (folder + std::to_string(::getpid()))),
+        token_file((dir / "webtest.token").string()),
+        panel(kWebPanel + "web: { token_file: " + token_file + " }\n") {
+    std::filesystem::remove_all(dir);
+  }
+  ~TokenPanel() { std::filesystem::remove_all(dir); }
+  std::filesystem::path dir;
+  std::string token_file;
+  std::string panel;
+};
+
 TEST(WebConsole, OffUnlessAskedOpensNoSocket) {
   // The same panel without --web: no "web console" line, nothing listening from the daemon.
   const auto dir = std::filesystem::temp_directory_path() / ("pb-web-off-" + std::to_string(::getpid()));
@@ -135,17 +149,13 @@ TEST(WebConsole, LoopbackConsoleRefusesOtherHostNamesAndCrossSitePosts) {
 }
 
 TEST(WebConsole, BeyondLoopbackEveryRequestNeedsTheToken) {
-  const auto token_dir = std::filesystem::temp_directory_path() / ("pb-web-token-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(token_dir);
-  const auto token_file = (token_dir / "webtest.token").string();
-  std::string panel = kWebPanel;
-  panel += "web: { token_file: " + token_file + " }\n";
-  WebDaemon d(panel, {}, {}, "0.0.0.0:0");
+  const TokenPanel t("pb-web-token-");
+  WebDaemon d(t.panel, {}, {}, "0.0.0.0:0");
   ASSERT_NE(d.port(), 0) << d.log();
   struct stat st{};
-  ASSERT_EQ(::stat(token_file.c_str(), &st), 0) << d.log();
+  ASSERT_EQ(::stat(t.token_file.c_str(), &st), 0) << d.log();
   EXPECT_EQ(st.st_mode & 0777, 0600u);
-  std::string token = slurp_file(token_file);
+  std::string token = slurp_file(t.token_file);
   token.erase(token.find_last_not_of("\n") + 1);
   ASSERT_EQ(token.size(), 64u);
 
@@ -169,25 +179,20 @@ TEST(WebConsole, BeyondLoopbackEveryRequestNeedsTheToken) {
   EXPECT_FALSE(ws.connect(d.port(), "/ws", {{"Origin", d.origin()}}, &err));
   WsClient ok;
   EXPECT_TRUE(ok.connect(d.port(), "/ws", {{"Origin", d.origin()}, {"Cookie", "pb_token=" + token}}, &err)) << err;
-  std::filesystem::remove_all(token_dir);
 }
 
 // SIGKILL with a page connected, then the daemon started again on the same port (systemd's
 // Restart=): the killed run's connections leave the port in TIME_WAIT, which must not keep the
 // console from listening there again; the token file is kept, so the pages' cookies still work.
 TEST(WebConsole, AfterASigkillTheNextRunListensOnTheSamePortWithTheSameToken) {
-  const auto token_dir = std::filesystem::temp_directory_path() / ("pb-web-kill-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(token_dir);
-  const auto token_file = (token_dir / "webtest.token").string();
-  std::string panel = kWebPanel;
-  panel += "web: { token_file: " + token_file + " }\n";
+  const TokenPanel t("pb-web-kill-");
   std::uint16_t port = 0;
   std::string token;
   {
-    WebDaemon killed(panel, {}, {}, "0.0.0.0:0");
+    WebDaemon killed(t.panel, {}, {}, "0.0.0.0:0");
     ASSERT_NE(killed.port(), 0) << killed.log();
     port = killed.port();
-    token = slurp_file(token_file);
+    token = slurp_file(t.token_file);
     const Headers auth{{"Origin", killed.origin()}, {"Cookie", "pb_token=" + token.substr(0, 64)}};
     WsClient page;
     std::string err;
@@ -200,12 +205,11 @@ TEST(WebConsole, AfterASigkillTheNextRunListensOnTheSamePortWithTheSameToken) {
     }
     EXPECT_TRUE(page.closed());
   }
-  WebDaemon next(panel, {}, {}, "0.0.0.0:" + std::to_string(port));
+  WebDaemon next(t.panel, {}, {}, "0.0.0.0:" + std::to_string(port));
   ASSERT_EQ(next.port(), port) << next.log();
-  EXPECT_EQ(slurp_file(token_file), token) << "the token file is kept";
+  EXPECT_EQ(slurp_file(t.token_file), token) << "the token file is kept";
   EXPECT_EQ(http(port, "GET", "/api/snapshot", {{"Cookie", "pb_token=" + token.substr(0, 64)}}).status, 200);
   EXPECT_EQ(next.stop(), 0) << next.log();
-  std::filesystem::remove_all(token_dir);
 }
 
 TEST(WebConsole, BadClientsAreRefusedOrDroppedAndTheLoopGoesOn) {

@@ -175,9 +175,7 @@ TEST(WebConsoleTestMode, AReloadEndsTheTestModeAndTheReturnSlews) {
 
 TEST(WebConsoleTestMode, EveryLampLitThenGivenBack) {
   TestModeFixture f;
-  ASSERT_TRUE(settled(f.d.wait_for(settled)));
-  std::string err;
-  ASSERT_TRUE(f.ws.connect(f.d.port(), "/ws", {{"Origin", f.d.origin()}}, &err)) << err;
+  ASSERT_TRUE(f.connect());
   f.ws.send(R"({"op":"lamps","on":true})");
   auto s = f.d.wait_for([](const json& s) { return s["outputs"][1]["testing"] == true; });
   EXPECT_EQ(s["outputs"][1]["device_value"], 1.0);
@@ -194,9 +192,7 @@ TEST(WebConsoleTestMode, EveryLampLitThenGivenBack) {
 // SIGABRT: nlohmann's value() converts, and a number is no bool).
 TEST(WebConsoleTestMode, MessagesWithValuesOfTheWrongTypeAreRefusedAndTheDaemonGoesOn) {
   TestModeFixture f;
-  ASSERT_TRUE(settled(f.d.wait_for(settled)));
-  std::string err;
-  ASSERT_TRUE(f.ws.connect(f.d.port(), "/ws", {{"Origin", f.d.origin()}}, &err)) << err;
+  ASSERT_TRUE(f.connect());
   const std::pair<const char*, const char*> cases[] = {
       {R"({"op":"lamps","on":5})", "lamps takes \"on\": true or false"},
       {R"({"op":"test","output":-1,"value":1200})", "test needs \"output\" and \"value\""},
