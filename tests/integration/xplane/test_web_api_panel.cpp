@@ -91,6 +91,13 @@ struct StarterRig {
   StarterRig() { api.add_command(kStarter); }
   // The panel whose key holds the starter from 0.5 s on.
   std::string key_held_from_half_a_second() const { return panel(sim.port(), api.port(), "[[0, 0], [0.5, 1]]"); }
+  // The daemon run on `yaml` (by default that panel) until X-Plane holds the starter.
+  ::testing::AssertionResult holding_the_starter(const std::string& yaml) {
+    r.start(yaml);
+    if (wait_until([&] { return api.command_active(kStarter); })) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << r.err();
+  }
+  ::testing::AssertionResult holding_the_starter() { return holding_the_starter(key_held_from_half_a_second()); }
 };
 
 // The stand-in's tables for the text tests: the starter, the aircraft (C172) and NAV1's id.
@@ -128,8 +135,7 @@ TEST(WebApiPanel, PressBeginsTheCommandAndReleaseEndsIt) {
 TEST(WebApiPanel, AKeyHeldAtStopIsEndedBeforeTheDaemonExits) {
   StarterRig rig;
   auto& [sim, api, r] = rig;
-  r.start(rig.key_held_from_half_a_second());
-  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(rig.holding_the_starter());
   r.stop();
   EXPECT_FALSE(api.command_active(kStarter));
   // Ended by the daemon's own request, not only by X-Plane noticing the socket close.
@@ -142,8 +148,7 @@ TEST(WebApiPanel, AKeyWhoseDeviceGoesOfflineIsEndedAndNotBegunAgainWhenItIsBack)
   // The key is held from 0.5 s; its device drops out at 1.2 s for 0.8 s and comes back held.
   std::string yaml = rig.key_held_from_half_a_second();
   yaml.replace(yaml.find("  display:"), 0, "    faults: [{ kind: dropout, at: 1.2, duration: 0.8 }]\n");
-  r.start(yaml);
-  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(rig.holding_the_starter(yaml));
   ASSERT_TRUE(wait_until([&] { return !api.command_active(kStarter); })) << r.err();
   EXPECT_EQ(changes(api, false, CommandCause::request), 1u) << "ended by the daemon when the device went offline";
   ASSERT_TRUE(wait_until([&] { return count_of(r.err(), "device switches online") >= 2; })) << r.err();
@@ -157,8 +162,7 @@ TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
   StarterRig rig;
   auto& [sim, api, r] = rig;
   const auto held = rig.key_held_from_half_a_second();
-  r.start(held);
-  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(rig.holding_the_starter(held));
   r.reload(held);  // the same key, still held: no end, no second begin
   ASSERT_TRUE(wait_until([&] { return count_of(r.err(), "reloaded") >= 1; })) << r.err();
   std::this_thread::sleep_for(500ms);  // the test's subject: nothing follows the reload in that time
@@ -176,8 +180,7 @@ TEST(WebApiPanel, AReloadWithoutTheInputEndsItAndOneWithItKeepsItHeld) {
 TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunByItself) {
   StarterRig rig;
   auto& [sim, api, r] = rig;
-  r.start(rig.key_held_from_half_a_second());
-  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(rig.holding_the_starter());
   const auto first_id = api.command_id(kStarter);
   const auto lookups = api.request_count("commands");
   api.restart();  // every hold released, new ids
@@ -194,8 +197,7 @@ TEST(WebApiPanel, AfterARestartWithNewIdsTheKeyIsLookedUpAgainAndNothingIsBegunB
 TEST(WebApiPanel, ADroppedSocketReleasesTheKeyAndTheReconnectBeginsNothing) {
   StarterRig rig;
   auto& [sim, api, r] = rig;
-  r.start(rig.key_held_from_half_a_second());
-  ASSERT_TRUE(wait_until([&] { return api.command_active(kStarter); })) << r.err();
+  ASSERT_TRUE(rig.holding_the_starter());
   const auto upgrades = api.request_count("websocket");
   api.drop_connections();  // as a pulled cable: X-Plane lets go of the command
   ASSERT_TRUE(wait_until([&] { return changes(api, false, CommandCause::disconnect) == 1; })) << r.err();
