@@ -51,6 +51,12 @@ struct SimFixture : ::testing::Test {
     s.inputs[name].kind = k;
     return s;
   }
+  // The input `name` under one fault.
+  static SimSettings with_fault(const std::string& name, FaultSpec fault) {
+    auto s = with_input(name);
+    s.faults.push_back(std::move(fault));
+    return s;
+  }
 };
 
 TEST_F(SimFixture, UnknownChannelsAreErrorsThatListTheDeclaredOnes) {
@@ -121,9 +127,7 @@ TEST_F(SimFixture, BadReplayLineNamesTheFileAndLine) {
 }
 
 TEST_F(SimFixture, StuckFaultHoldsTheValueThenReleasesIt) {
-  auto s = with_input("x");
-  s.faults.push_back({FaultKind::stuck, 0.0, 0.2, "x", 0});
-  SimDriver d("panel", s, ctx);
+  SimDriver d("panel", with_fault("x", {FaultKind::stuck, 0.0, 0.2, "x", 0}), ctx);
   d.bind_input("x");
   d.start(loop, events);
   d.inject("x", 7);  // held at the value before the fault: 0
@@ -134,9 +138,7 @@ TEST_F(SimFixture, StuckFaultHoldsTheValueThenReleasesIt) {
 }
 
 TEST_F(SimFixture, NoiseFaultAddsAtMostItsAmount) {
-  auto s = with_input("x");
-  s.faults.push_back({FaultKind::noise, 0.0, 10.0, "x", 0.5});
-  SimDriver d("panel", s, ctx);
+  SimDriver d("panel", with_fault("x", {FaultKind::noise, 0.0, 10.0, "x", 0.5}), ctx);
   d.bind_input("x");
   d.start(loop, events);
   for (int i = 0; i < 20; ++i) {
@@ -146,9 +148,7 @@ TEST_F(SimFixture, NoiseFaultAddsAtMostItsAmount) {
 }
 
 TEST_F(SimFixture, LatencyFaultDelaysDelivery) {
-  auto s = with_input("x");
-  s.faults.push_back({FaultKind::latency, 0.0, 10.0, "", 0.1});
-  SimDriver d("panel", s, ctx);
+  SimDriver d("panel", with_fault("x", {FaultKind::latency, 0.0, 10.0, "", 0.1}), ctx);
   d.bind_input("x");
   d.start(loop, events);
   spin(150ms);
@@ -163,9 +163,7 @@ TEST_F(SimFixture, LatencyFaultDelaysDelivery) {
 }
 
 TEST_F(SimFixture, DropoutKeepsOnlyTheLatestWriteAndRecordsItOnReturn) {
-  auto s = with_input("x");
-  s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
-  SimDriver d("panel", s, ctx);
+  SimDriver d("panel", with_fault("x", {FaultKind::dropout, 0.05, 0.1, "", 0}), ctx);
   d.bind_input("x");
   auto out = std::get<ChannelId>(d.bind_output("servo.0"));
   d.start(loop, events);
@@ -195,9 +193,7 @@ TEST_F(SimFixture, ARewriteOnReturnSupersedesTheKeptValue) {
       if (s == DeviceState::online && states.size() > 1) d->write(out, 1600);
     }
   } rewriter;
-  auto s = with_input("x");
-  s.faults.push_back({FaultKind::dropout, 0.05, 0.1, "", 0});
-  SimDriver d("panel", s, ctx);
+  SimDriver d("panel", with_fault("x", {FaultKind::dropout, 0.05, 0.1, "", 0}), ctx);
   d.bind_input("x");
   rewriter.d = &d;
   rewriter.out = std::get<ChannelId>(d.bind_output("servo.0"));
