@@ -13,6 +13,18 @@ using test::table;
 
 EncoderInput make(EncoderParams p) { return test::validated<EncoderInput>(std::move(p)); }
 
+// The default knob with a detent every `n` transitions.
+EncoderParams detent(int n) {
+  EncoderParams p;
+  p.detent = n;
+  return p;
+}
+
+// A knob whose value wraps around between min and max, in steps of `step`.
+EncoderParams wrapping(double min, double max, double step = 1.0) {
+  return {.step = step, .accel = std::nullopt, .min = min, .max = max, .wrap = true};
+}
+
 // Drives the two lines one Gray-code transition at a time, as an edge-event driver would.
 struct Knob {
   EncoderInput& enc;
@@ -40,9 +52,7 @@ class EncoderDetents : public ::testing::TestWithParam<int> {};
 
 TEST_P(EncoderDetents, QuadratureCountsOneDetentPerNTransitionsBothWays) {
   const int n = GetParam();
-  EncoderParams p;
-  p.detent = n;
-  auto enc = make(p);
+  auto enc = make(detent(n));
   Knob knob(enc);
   for (int i = 0; i < n - 1; ++i) knob.transition(+1, 0);
   EXPECT_EQ(enc.value(), 0) << "a detent before " << n << " transitions";
@@ -60,9 +70,7 @@ INSTANTIATE_TEST_SUITE_P(TransitionsPerDetent, EncoderDetents, ::testing::Values
 
 TEST(EncoderInput, BounceOnOneLineDoesNotCount) {
   for (int n : {2, 4}) {
-    EncoderParams p;
-    p.detent = n;
-    auto enc = make(p);
+    auto enc = make(detent(n));
     Knob knob(enc);
     for (int i = 0; i < 20; ++i) {  // a-b-a jitter: forward, back, forward, back...
       knob.transition(+1, 0.001 * i);
@@ -74,9 +82,7 @@ TEST(EncoderInput, BounceOnOneLineDoesNotCount) {
 }
 
 TEST(EncoderInput, BounceAtTheDetentDoesNotDoubleCount) {
-  EncoderParams p;
-  p.detent = 4;
-  auto enc = make(p);
+  auto enc = make(detent(4));
   Knob knob(enc);
   knob.turn(+1, 4, 0);
   EXPECT_EQ(enc.value(), 1);
@@ -88,9 +94,7 @@ TEST(EncoderInput, BounceAtTheDetentDoesNotDoubleCount) {
 }
 
 TEST(EncoderInput, MissedTransitionDoesNotLoseTheDetent) {
-  EncoderParams p;
-  p.detent = 4;
-  auto enc = make(p);
+  auto enc = make(detent(4));
   enc.set_lines(false, false);  // rest 00
   // One detent forward sampled with the 01 -> 11 step missed: 00, 01, 10 (both changed), 00.
   enc.on_lines(false, true, 0.0);
@@ -107,9 +111,7 @@ TEST(EncoderInput, MissedTransitionDoesNotLoseTheDetent) {
 }
 
 TEST(EncoderInput, HalfTurnAndBackDoesNotCount) {
-  EncoderParams p;
-  p.detent = 4;
-  auto enc = make(p);
+  auto enc = make(detent(4));
   Knob knob(enc);
   knob.turn(+1, 2, 0);
   knob.turn(-1, 2, 0.1);
@@ -118,9 +120,7 @@ TEST(EncoderInput, HalfTurnAndBackDoesNotCount) {
 }
 
 TEST(EncoderInput, TwoTransitionDetentsRestInBothStatesOfTheSameParity) {
-  EncoderParams p;
-  p.detent = 2;
-  auto enc = make(p);
+  auto enc = make(detent(2));
   enc.set_lines(true, true);  // rest 11; 00 is the other rest
   EXPECT_FALSE(enc.on_line(1, false, 0));    // 10
   EXPECT_EQ(enc.on_line(0, false, 0.1), 1);  // 00: a detent
@@ -129,9 +129,7 @@ TEST(EncoderInput, TwoTransitionDetentsRestInBothStatesOfTheSameParity) {
 }
 
 TEST(EncoderInput, OneTransitionDetentBounceReturnsToTheSameValue) {
-  EncoderParams p;
-  p.detent = 1;
-  auto enc = make(p);
+  auto enc = make(detent(1));
   Knob knob(enc);
   knob.transition(+1, 0);
   knob.transition(-1, 0);
@@ -148,9 +146,7 @@ TEST(EncoderInput, ReverseSwapsDirection) {
 }
 
 TEST(EncoderInput, SampledDoubleTransitionIsIgnoredAndCounted) {
-  EncoderParams p;
-  p.detent = 1;
-  auto enc = make(p);
+  auto enc = make(detent(1));
   enc.set_lines(false, false);
   EXPECT_FALSE(enc.on_lines(true, true, 0));  // 00 -> 11: both changed
   EXPECT_EQ(enc.invalid_transitions(), 1u);
@@ -159,9 +155,7 @@ TEST(EncoderInput, SampledDoubleTransitionIsIgnoredAndCounted) {
 }
 
 TEST(EncoderInput, FirstReportOfEachLineOnlyRecords) {
-  EncoderParams p;
-  p.detent = 1;
-  auto enc = make(p);
+  auto enc = make(detent(1));
   EXPECT_FALSE(enc.on_line(0, true, 0));
   EXPECT_FALSE(enc.on_line(1, true, 0));  // now 11 known
   EXPECT_EQ(enc.value(), 0);
@@ -192,11 +186,7 @@ TEST(EncoderInput, ClampAtLimits) {
 }
 
 TEST(EncoderInput, WrapLikeAHeading) {
-  EncoderParams p;
-  p.min = 0;
-  p.max = 360;
-  p.wrap = true;
-  auto enc = make(p);
+  auto enc = make(wrapping(0, 360));
   enc.set_value(359);
   EXPECT_EQ(enc.on_up(0), 0);
   EXPECT_EQ(enc.on_down(10), 359);
@@ -205,12 +195,7 @@ TEST(EncoderInput, WrapLikeAHeading) {
 }
 
 TEST(EncoderInput, WrapLikeComKilohertz) {
-  EncoderParams p;
-  p.min = 0;
-  p.max = 1000;
-  p.step = 25;
-  p.wrap = true;
-  auto enc = make(p);
+  auto enc = make(wrapping(0, 1000, 25));
   enc.set_value(975);
   EXPECT_EQ(enc.on_up(0), 0);
   EXPECT_EQ(enc.on_down(5), 975);
