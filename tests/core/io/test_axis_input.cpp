@@ -28,6 +28,17 @@ AxisParams yoke() {
 
 AxisInput make(const AxisParams& p) { return test::validated<AxisInput>(p); }
 
+// What validate() says of `p`: "" where it accepts it.
+std::string refusal(const AxisParams& p) { return AxisInput::validate(p).value_or(""); }
+
+// The throttle smoothed with the time constant `smooth` (s), reporting changes of `min_change`.
+AxisParams smoothed(double smooth, double min_change = 0.0) {
+  auto p = throttle();
+  p.smooth = smooth;
+  p.min_change = min_change;
+  return p;
+}
+
 TEST(AxisInput, FirstSampleIsReportedAndRawKept) {
   auto a = make(throttle());
   auto v = a.on_sample(250, 0.0);
@@ -41,10 +52,7 @@ TEST(AxisInput, FirstSampleIsReportedAndRawKept) {
 TEST(AxisInput, RestartReportsTheNextSampleAsItIsWithNoHistory) {
   // After an outage nothing from before it is blended in, and an unchanged value is reported
   // again (it was measured again).
-  AxisParams p = throttle();
-  p.smooth = 0.1;
-  p.min_change = 0.05;
-  auto a = make(p);
+  auto a = make(smoothed(0.1, 0.05));
   a.on_sample(0, 0.0);
   a.on_sample(1000, 0.01);  // smoothing toward 1
   ASSERT_TRUE(a.settling());
@@ -174,9 +182,7 @@ TEST(AxisInput, StagesRunInOrderCalibrateInvertDeadzoneCurve) {
 }
 
 TEST(AxisInput, SmoothingFollowsTheExactExponential) {
-  auto p = throttle();
-  p.smooth = 0.1;
-  auto a = make(p);
+  auto a = make(smoothed(0.1));
   a.on_sample(0, 0.0);
   auto v = a.on_sample(1000, 0.1);  // one tau later
   ASSERT_TRUE(v);
@@ -248,10 +254,7 @@ TEST(AxisInput, MinChangeStillReportsTheEnds) {
 }
 
 TEST(AxisInput, MinChangeDoesNotStopTheSettledTarget) {
-  auto p = throttle();
-  p.smooth = 0.1;
-  p.min_change = 0.1;
-  auto a = make(p);
+  auto a = make(smoothed(0.1, 0.1));
   a.on_sample(0, 0);
   a.on_sample(550, 0);
   double t = 0;
@@ -270,9 +273,7 @@ TEST(AxisInput, MinChangeStillReportsTheCentre) {
 }
 
 TEST(AxisInput, AdvanceDoesNothingWhenNotSettling) {
-  auto p = throttle();
-  p.smooth = 0.1;
-  auto a = make(p);
+  auto a = make(smoothed(0.1));
   EXPECT_FALSE(a.advance(1));  // no sample yet
   a.on_sample(400, 0);
   EXPECT_FALSE(a.settling());  // the first sample is the value itself
@@ -280,9 +281,7 @@ TEST(AxisInput, AdvanceDoesNothingWhenNotSettling) {
 }
 
 TEST(AxisInput, SmoothingWithTimeGoingBackwardsDoesNotMove) {
-  auto p = throttle();
-  p.smooth = 0.1;
-  auto a = make(p);
+  auto a = make(smoothed(0.1));
   a.on_sample(0, 1.0);
   a.on_sample(1000, 0.5);  // earlier than the last update: no time passed
   EXPECT_EQ(a.output(), 0.0);
@@ -301,17 +300,13 @@ TEST(AxisInput, NonFiniteSamplesAreIgnored) {
 TEST(AxisInput, ValidateRejectsRangeStagesWithoutCalibration) {
   AxisParams p;
   p.invert = true;
-  auto err = AxisInput::validate(p);
-  ASSERT_TRUE(err);
-  EXPECT_NE(err->find("invert needs calibrate"), std::string::npos) << *err;
+  EXPECT_NE(refusal(p).find("invert needs calibrate"), std::string::npos) << refusal(p);
 }
 
 TEST(AxisInput, ValidateRejectsDeadzoneWithoutCentre) {
   auto p = throttle();
   p.deadzone = 0.1;
-  auto err = AxisInput::validate(p);
-  ASSERT_TRUE(err);
-  EXPECT_NE(err->find("needs centre"), std::string::npos) << *err;
+  EXPECT_NE(refusal(p).find("needs centre"), std::string::npos) << refusal(p);
 }
 
 TEST(AxisInput, ValidateRejectsDeadzonesCoveringASide) {
