@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "drivers/sim/sim_generator.hpp"
 
@@ -283,7 +284,7 @@ void SimDriver::generate_into(Input& in, double t) {
   in.quiet_until = until;  // until == t: not quiet at any moment
   if (until > t) {
     in.quiet_value = v;
-    in.quiet_next = next_change(g, t, settings_.rate_hz);
+    in.quiet_next = next_change(g, t, settings_.rate_hz).value_or(std::numeric_limits<double>::infinity());
   }
   emit(in, v, t);
 }
@@ -291,12 +292,16 @@ void SimDriver::generate_into(Input& in, double t) {
 bool SimDriver::quiet_at(const Input& in, double t) const { return t >= in.quiet_from && t < in.quiet_until; }
 
 std::optional<double> SimDriver::next_due(double t) const {
-  std::optional<double> next;
-  auto consider = [&](std::optional<double> c) {
-    if (c && (!next || *c < *next)) next = c;
-  };
-  for (const auto& in : inputs_)
-    if (in.generator) consider(quiet_at(in, t) ? in.quiet_next : next_change(*in.generator, t, settings_.rate_hz));
+  // The earliest, as a double (never: infinity): at every report of a 1 kHz device this runs
+  // over every channel, most of them quiet.
+  constexpr double never = std::numeric_limits<double>::infinity();
+  double next = never;
+  auto consider = [&](double c) { next = std::min(next, c); };
+  for (const auto& in : inputs_) {
+    if (!in.generator) continue;
+    if (quiet_at(in, t)) consider(in.quiet_next);
+    else if (const auto c = next_change(*in.generator, t, settings_.rate_hz)) consider(*c);
+  }
   if (replay_next_ < replay_.size()) consider(replay_[replay_next_].t);
   for (const auto& f : settings_.faults) {
     if (f.at > t) consider(f.at);
@@ -304,6 +309,7 @@ std::optional<double> SimDriver::next_due(double t) const {
     // While noise is injected the value changes at the device rate.
     if (f.kind == FaultKind::noise && t >= f.at && t < f.at + f.duration) consider(t + 1.0 / settings_.rate_hz);
   }
+  if (next == never) return std::nullopt;
   return next;
 }
 

@@ -80,7 +80,7 @@ class SimDriver final : public drivers::Driver {
     // generator gives quiet_value and changes next at quiet_next, so a report in between has
     // nothing to compute for it. Kept only without faults (they change values in between).
     double quiet_from = 0, quiet_until = -1, quiet_value = 0;
-    std::optional<double> quiet_next;
+    double quiet_next = 0;  // infinity: no change ahead
   };
   struct Output {
     std::string name;
