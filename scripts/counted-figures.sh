@@ -69,6 +69,7 @@ wakeups=$(echo "$window" | awk -v f="$tmp/strace" '
     }
     if (to > from) printf "%.0f", n / (to - from); else print 0 }')
 cpu=$(sed -n 's/^| loop thread CPU | \([0-9.]*\) %.*/\1/p' "$tmp/home")
+floor=$(sed -n 's/^| this machine.s floor: [^|]* | \([0-9.]*\) %.*/\1/p' "$tmp/home")
 
 echo "The fast path, counted ($build, $(date -u +%F))"
 echo
@@ -78,6 +79,7 @@ echo "| instructions per batched sample (256 x 1 kHz path), callgrind | $per_sam
 echo "| instructions per X-Plane value (RREF answer -> engine -> output write, 2,000 at a frame), callgrind | $per_value | <= 250 |"
 echo "| home cockpit: loop wake-ups a second (epoll_wait, strace -f) | $wakeups | <= 200 |"
 echo "| home cockpit: loop thread CPU (timed, under strace: an upper bound) | $cpu % | <= 0.3 % |"
+echo "| - this machine's floor for it: a bare Asio timer waking 200 times a second, same run | $floor % | |"
 [ "${STAGES:-1}" = 0 ] && exit 0
 
 # Where they go: each stage's instructions, its callees included (so a stage's rows below it are

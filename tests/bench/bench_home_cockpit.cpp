@@ -26,6 +26,7 @@
 #include <unistd.h>
 #include <time.h>
 
+#include <algorithm>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
@@ -42,6 +43,7 @@
 #include "daemon/host/xplane_bridge.hpp"
 #include "fake_xplane.hpp"
 #include "thread_cpu.hpp"
+#include "wakeup_floor.hpp"
 #include "loop_thread.hpp"
 
 namespace {
@@ -186,6 +188,9 @@ int main(int argc, char** argv) {
     bridge.stop();
   });
 
+  // The machine's floor for the goal's 200 wake-ups a second, in the same run.
+  const double floor = wakeup_floor_percent(200, std::min(seconds, 5.0));
+
   std::printf("bench_home_cockpit: 40 inputs (4 levers sampled at 1 kHz, 16 buttons, 2 encoders, 16 switches), "
               "20 outputs, %zu sim datarefs at 30 Hz, quadrant read_every_ms %s, %.1f s\n", datarefs,
               read_every_ms >= 0 ? std::to_string(read_every_ms).c_str() : "default", wall);
@@ -195,6 +200,8 @@ int main(int argc, char** argv) {
   std::printf("| output writes | %.0f /s | |\n", static_cast<double>(w1 - w0) / wall);
   std::printf("| quadrant reads (loop wake-ups) | %.0f /s | |\n", static_cast<double>(r1 - r0) / wall);
   std::printf("| loop thread CPU | %.3f %% of one core | <= 0.3 %% |\n", 100.0 * cpu / wall);
+  std::printf("| this machine's floor: a bare Asio timer waking 200 times a second | %.3f %% of one core | |\n", floor);
+  std::printf("| loop thread CPU above that floor | %.3f %% of one core | |\n", 100.0 * cpu / wall - floor);
   // For scripts/counted-figures.sh: which thread is the loop and when the window was, in the
   // form `strace -tt` stamps its lines (the fake X-Plane's thread wakes as often as the loop).
   std::printf("strace window: loop thread %ld from %s to %s\n", loop_tid.load(), from.c_str(), to.c_str());
