@@ -98,6 +98,7 @@ echo "| -- shaping (AxisInput::on_sample) | $(sample 'pb::AxisInput::on_sample(*
 echo "| -- publish: bus, freshness, the sim (PanelRuntime::publish) | $(sample "pb::daemon::$rt::publish(*") | - |"
 echo "| - propagation (PanelRuntime::propagate) | $(sample "pb::daemon::$rt::propagate()") | $(value "pb::daemon::$rt::propagate()") |"
 echo "| -- evaluation (Evaluator::evaluate_changed) | $(sample 'pb::obj8::Evaluator::evaluate_changed(*') | $(value 'pb::obj8::Evaluator::evaluate_changed(*') |"
-echo "| -- output's target and rest (PanelRuntime::update_output) | $(sample "pb::daemon::$rt::update_output(*") | $(value "pb::daemon::$rt::update_output(*") |"
-echo "| -- output chain and device write (PanelRuntime::drive) | $(sample "pb::daemon::$rt::drive(*") | $(value "pb::daemon::$rt::drive(*") |"
+# The benches' outputs take the one-step path (PanelRuntime::track); update_output and drive are
+# the general one (a slew, a threshold, a rest), which they do not reach.
+echo "| -- output: target, chain and device write in one step (PanelRuntime::track) | $(sample "pb::daemon::$rt::track(*") | $(value "pb::daemon::$rt::track(*") |"
 echo "| --- device write (SimDriver::write) | $(sample 'pb::sim::SimDriver::write(*') | $(value 'pb::sim::SimDriver::write(*') |"
