@@ -13,25 +13,13 @@ const DeviceListing kListing{[](bool) {
   return found_section("CAN interfaces", "can", discover_can_interfaces(),
                        "none found (ip link shows them; bring one up with ip link set can0 up type can bitrate 500000)");
 }};
+std::string can_rule(const can::CanSettings&) { return "# a network interface, no device node"; }
 }  // namespace
 
-const DriverFamily& can_family() {
-  static const DriverFamily f{
-      .name = "can",
-      .summary = "SocketCAN interface: DBC-style signals and the CANaerospace profile (raw socket in the loop)",
-      .keys = &can::can_keys(),
-      .parse = [](config::MapReader& r) -> std::optional<std::any> {
-        if (auto s = can::parse_can_settings(r)) return std::any(std::move(*s));
-        return std::nullopt;
-      },
-      .create = [](const std::string& device, const std::any& settings, const DriverContext&) {
-        return can::make_can_driver(device, std::any_cast<const can::CanSettings&>(settings));
-      },
-      .udev_rules = [](const std::any&) { return std::string("# a network interface, no device node"); },
-      .drop_in = &kCan,
-      .listing = &kListing,
-  };
-  return f;
+DriverFamily can_family() {
+  return typed_family<&can::parse_can_settings, &can::make_can_driver, &can_rule>(
+      can::can_keys(), "SocketCAN interface: DBC-style signals and the CANaerospace profile (raw socket in the loop)",
+      {.drop_in = &kCan, .listing = &kListing});
 }
 
 }  // namespace pb::daemon

@@ -1,6 +1,7 @@
 #include "daemon/families/families.hpp"
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 
 #include "daemon/families/device_discovery.hpp"
@@ -39,6 +40,16 @@ std::vector<ParsedDevice> parse_devices(const config::PanelConfig& panel, Diagno
     if (auto settings = family->parse(reader)) out.push_back({&d, family, std::move(*settings)});
   }
   return out;
+}
+
+std::unique_ptr<drivers::Driver> create_driver(const ParsedDevice& device, const DriverContext& context,
+                                               Diagnostics& diags) {
+  try {
+    return device.family->create(device.spec->name, device.settings, context);
+  } catch (const std::exception& e) {
+    diags.error(device.spec->pos, e.what());
+    return nullptr;
+  }
 }
 
 // ---- what several families share ----

@@ -72,5 +72,9 @@ struct ParsedDevice {
 };
 // Reads every device of the panel; errors (unknown driver, bad settings) into diags.
 std::vector<ParsedDevice> parse_devices(const config::PanelConfig& panel, Diagnostics& diags);
+// The driver of a parsed device (nothing opened yet), or nullptr when its family cannot create
+// it: then the reason is an error at the device's entry (what `run` and `check --devices` say).
+std::unique_ptr<drivers::Driver> create_driver(const ParsedDevice& device, const DriverContext& context,
+                                               Diagnostics& diags);
 
 }  // namespace pb::daemon

@@ -5,24 +5,11 @@
 
 namespace pb::daemon {
 
-const DriverFamily& gpio_family() {
-  static const DriverFamily f{
-      .name = "gpio",
-      .summary = "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs (event fds in the loop)",
-      .keys = &gpio::gpio_keys(),
-      .parse = [](config::MapReader& r) -> std::optional<std::any> {
-        if (auto s = gpio::parse_gpio_settings(r)) return std::any(std::move(*s));
-        return std::nullopt;
-      },
-      .create = [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-        return gpio::make_gpio_driver(device, std::any_cast<const gpio::GpioSettings&>(settings), ctx.memory);
-      },
-      .udev_rules = [](const std::any& settings) {
-        return gpio_udev_rule(std::any_cast<const gpio::GpioSettings&>(settings).chip);
-      },
-      .listing = &gpio_chip_listing(),
-  };
-  return f;
+DriverFamily gpio_family() {
+  return typed_family<&gpio::parse_gpio_settings, &gpio::make_gpio_driver, &chip_udev_rule<gpio::GpioSettings>>(
+      gpio::gpio_keys(),
+      "GPIO lines of one chip (libgpiod): debounced inputs, key matrices, outputs (event fds in the loop)",
+      {.listing = &gpio_chip_listing()});
 }
 
 }  // namespace pb::daemon

@@ -15,8 +15,8 @@ namespace {
 // Found at once when plugged in needs udev's netlink socket, which the unit does not allow.
 constexpr DropIn kHotplug{"hid-hotplug.conf", "found the moment it is plugged in: without it, by retries"};
 
-std::string hid_rule(const std::any& settings) {
-  const auto& m = std::any_cast<const hid::HidSettings&>(settings).match;
+std::string hid_rule(const hid::HidSettings& settings) {
+  const auto& m = settings.match;
   std::string rule = "SUBSYSTEM==\"hidraw\"";
   if (m.vid) rule += ", ATTRS{idVendor}==\"" + hex4(*m.vid) + "\"";
   if (m.pid) rule += ", ATTRS{idProduct}==\"" + hex4(*m.pid) + "\"";
@@ -46,23 +46,10 @@ const DeviceListing kListing{hid_listing};
 
 }  // namespace
 
-const DriverFamily& hid_family() {
-  static const DriverFamily f{
-      .name = "hid",
-      .summary = "USB HID device (joystick, throttle, switch panel) through Linux hidraw",
-      .keys = &hid::hid_keys(),
-      .parse = [](config::MapReader& r) -> std::optional<std::any> {
-        if (auto s = hid::parse_hid_settings(r)) return std::any(std::move(*s));
-        return std::nullopt;
-      },
-      .create = [](const std::string& device, const std::any& settings, const DriverContext&) {
-        return hid::make_hid_driver(device, std::any_cast<const hid::HidSettings&>(settings));
-      },
-      .udev_rules = hid_rule,
-      .drop_in = &kHotplug,
-      .listing = &kListing,
-  };
-  return f;
+DriverFamily hid_family() {
+  return typed_family<&hid::parse_hid_settings, &hid::make_hid_driver, &hid_rule>(
+      hid::hid_keys(), "USB HID device (joystick, throttle, switch panel) through Linux hidraw",
+      {.drop_in = &kHotplug, .listing = &kListing});
 }
 
 }  // namespace pb::daemon

@@ -8,8 +8,7 @@
 namespace pb::daemon {
 
 namespace {
-std::string mobiflight_rule(const std::any& settings) {
-  const auto& m = std::any_cast<const mobiflight::MobiFlightSettings&>(settings);
+std::string mobiflight_rule(const mobiflight::MobiFlightSettings& m) {
   if (m.port) return tty_udev_rule(*m.port);
   // match: { serial }: the board is found among the USB serial ports of its vendors.
   std::string out = "# match: the board may be behind any Arduino, CH340, Pro Micro or Pico serial port";
@@ -20,24 +19,12 @@ std::string mobiflight_rule(const std::any& settings) {
 const DeviceListing kListing{[](bool channels) { return list_mobiflight_boards(discover_serial_ports(), channels); }};
 }  // namespace
 
-const DriverFamily& mobiflight_family() {
-  static const DriverFamily f{
-      .name = "mobiflight",
-      .summary = "Arduino board running the MobiFlight firmware (USB serial, CmdMessenger): buttons, encoders, analog, "
-                 "LEDs, servos, steppers, 7-segment modules, LCDs",
-      .keys = &mobiflight::mobiflight_keys(),
-      .parse = [](config::MapReader& r) -> std::optional<std::any> {
-        if (auto s = mobiflight::parse_mobiflight_settings(r)) return std::any(std::move(*s));
-        return std::nullopt;
-      },
-      .create = [](const std::string& device, const std::any& settings, const DriverContext& ctx) {
-        return mobiflight::make_mobiflight_driver(device, std::any_cast<const mobiflight::MobiFlightSettings&>(settings),
-                                                  ctx.memory);
-      },
-      .udev_rules = mobiflight_rule,
-      .listing = &kListing,
-  };
-  return f;
+DriverFamily mobiflight_family() {
+  return typed_family<&mobiflight::parse_mobiflight_settings, &mobiflight::make_mobiflight_driver, &mobiflight_rule>(
+      mobiflight::mobiflight_keys(),
+      "Arduino board running the MobiFlight firmware (USB serial, CmdMessenger): buttons, encoders, analog, "
+      "LEDs, servos, steppers, 7-segment modules, LCDs",
+      {.listing = &kListing});
 }
 
 }  // namespace pb::daemon

@@ -4,23 +4,18 @@
 
 namespace pb::daemon {
 
-const DriverFamily& sim_family() {
-  static const DriverFamily f{
-      .name = "sim",
-      .summary = "simulated device: generated or replayed inputs, recorded outputs, fault injection",
-      .keys = &sim::sim_keys(),
-      .parse = [](config::MapReader& r) -> std::optional<std::any> {
-        if (auto s = sim::parse_sim_settings(r)) return std::any(std::move(*s));
-        return std::nullopt;
-      },
-      .create = [](const std::string& device, const std::any& settings, const DriverContext& ctx)
-          -> std::unique_ptr<drivers::Driver> {
-        return std::make_unique<sim::SimDriver>(device, std::any_cast<const sim::SimSettings&>(settings),
-                                                sim::SimContext{ctx.epoch, ctx.recorder});
-      },
-      .udev_rules = [](const std::any&) { return std::string("# no device node (simulated)"); },
-  };
-  return f;
+namespace {
+// Sim devices of one run share its epoch (t = 0 of generators and faults) and its recorder.
+std::unique_ptr<drivers::Driver> make_sim(std::string device, const sim::SimSettings& settings,
+                                          const DriverContext& ctx) {
+  return std::make_unique<sim::SimDriver>(std::move(device), settings, sim::SimContext{ctx.epoch, ctx.recorder});
+}
+std::string sim_rule(const sim::SimSettings&) { return "# no device node (simulated)"; }
+}  // namespace
+
+DriverFamily sim_family() {
+  return typed_family<&sim::parse_sim_settings, &make_sim, &sim_rule>(
+      sim::sim_keys(), "simulated device: generated or replayed inputs, recorded outputs, fault injection");
 }
 
 }  // namespace pb::daemon

@@ -141,12 +141,8 @@ void PanelRuntime::Builder::devices() {
     auto dev = std::make_unique<Device>();
     dev->runtime = &rt;
     dev->name = parsed.spec->name;
-    try {
-      dev->driver = parsed.family->create(dev->name, parsed.settings, ctx);
-    } catch (const std::exception& e) {
-      diags.error(parsed.spec->pos, e.what());
-      continue;
-    }
+    dev->driver = create_driver(parsed, ctx, diags);
+    if (!dev->driver) continue;
     device_index[dev->name] = static_cast<std::uint32_t>(rt.devices_.size());
     rt.devices_.push_back(std::move(dev));
   }

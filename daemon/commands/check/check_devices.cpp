@@ -58,12 +58,8 @@ bool check_devices(const config::PanelConfig& panel, Diagnostics& diags, std::os
     d->name = parsed.spec->name;
     d->family = parsed.family->name;
     d->pos = parsed.spec->pos;
-    try {
-      d->driver = parsed.family->create(d->name, parsed.settings, ctx);
-    } catch (const std::exception& e) {
-      diags.error(parsed.spec->pos, e.what());
-      continue;
-    }
+    d->driver = create_driver(parsed, ctx, diags);
+    if (!d->driver) continue;
     by_name[d->name] = d.get();
     devices.push_back(std::move(d));
   }

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "daemon/service/log.hpp"
+
 namespace pb::daemon {
 
 struct LiveMonitor {
@@ -16,5 +18,18 @@ struct LiveMonitor {
 };
 
 void run_live(boost::asio::io_context& loop, const LiveMonitor& m, std::optional<double> duration);
+
+// A link's monitor (SimMonitor, ShareMonitor: start(), frame(title, t), line(t), stop()) shown
+// live. A link that does not start is logged as "LINK: why" and shown all the same: its view
+// says what it is missing.
+template <class Monitor>
+void run_link_monitor(boost::asio::io_context& loop, Monitor& monitor, const std::string& link,
+                      const std::string& title, std::optional<double> duration) {
+  if (auto err = monitor.start()) log::error(link + ": " + *err);
+  run_live(loop,
+           {[&](double t) { return monitor.frame(title, t); }, [&](double t) { return monitor.line(t); },
+            [&] { monitor.stop(); }},
+           duration);
+}
 
 }  // namespace pb::daemon

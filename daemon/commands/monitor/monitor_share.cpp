@@ -105,12 +105,7 @@ int run_monitor_share(const MonitorArgs& args) {
   for (auto id : checked.runtime->shared_takes()) takes.push_back(checked.runtime->names().name(id));
   checked.runtime.reset();
   ShareMonitor monitor(loop, *checked.share, panel->panel, std::move(gives), std::move(takes));
-  if (auto err = monitor.start()) log::error("share link: " + *err);
-  const std::string title = "panelbridge monitor --share";
-  run_live(loop,
-           {[&](double t) { return monitor.frame(title, t); }, [&](double t) { return monitor.line(t); },
-            [&] { monitor.stop(); }},
-           args.duration);
+  run_link_monitor(loop, monitor, "share link", "panelbridge monitor --share", args.duration);
   return 0;
 }
 

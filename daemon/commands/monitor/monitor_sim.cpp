@@ -100,7 +100,7 @@ class SimMonitor final : public xplane::LinkListener {
         if (s == Freshness::fresh) s = Freshness::stale;
   }
 
-  std::string render(const std::string& title, double t) const {
+  std::string frame(const std::string& title, double t) const {
     std::string s = title + "   t = " + fixed(t, 1) + " s   (Ctrl-C stops)\n\nX-PLANE   " + reporter_.text() + "\n";
     if (web_) s += "WEB API   " + web_->state() + "\nAIRCRAFT  " + web_->aircraft() + "\n";
     s += "\n";
@@ -114,7 +114,7 @@ class SimMonitor final : public xplane::LinkListener {
     return s;
   }
   // Off a terminal, a line a second (as the demo's view): the link, then each dataref.
-  std::string render_line(double t) const {
+  std::string line(double t) const {
     std::string s = "t=" + fixed(t, 1) + " | X-PLANE " + reporter_.text();
     if (web_) s += " | WEB API " + web_->state() + " | AIRCRAFT " + web_->aircraft();
     for (std::size_t i = 0; i < names_.size(); ++i)
@@ -168,11 +168,7 @@ int run_monitor_sim(const MonitorArgs& args) {
   rt.reset();
 
   SimMonitor monitor(loop, *cfg, std::move(names), std::move(texts));
-  if (auto err = monitor.start()) log::error("X-Plane link: " + *err);
-  run_live(loop,
-           {[&](double t) { return monitor.render(title, t); }, [&](double t) { return monitor.render_line(t); },
-            [&] { monitor.stop(); }},
-           args.duration);
+  run_link_monitor(loop, monitor, "X-Plane link", title, args.duration);
   return 0;
 }
 
