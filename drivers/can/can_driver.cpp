@@ -21,6 +21,7 @@
 #include "config/yaml_reader.hpp"
 #include "drivers/can/canaerospace.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 
 namespace pb::can {
 
@@ -39,7 +40,7 @@ Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::dur
 
 }  // namespace
 
-struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
+struct CanDriverImpl : std::enable_shared_from_this<CanDriverImpl> {
   struct Binding {
     bool input = true;
     bool is_cas = false;
@@ -82,9 +83,9 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   bool stale_armed = false;
   bool stopped = false;
   drivers::DeviceLifecycle life;
-  drivers::Counters counters;
+  drivers::Counters counts;
 
-  Impl(std::string n, CanSettings s, SocketOpener o)
+  CanDriverImpl(std::string n, CanSettings s, SocketOpener o)
       : name(std::move(n)), settings(std::move(s)), opener(std::move(o)), life("device '" + name + "'", settings.reconnect) {
     for (const auto& f : settings.frames) {
       codecs.emplace_back(f.spec);
@@ -188,7 +189,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
       return;
     }
     stream.emplace(*loop, fd);
-    if (life.opened()) ++counters.reconnects;
+    if (life.opened()) ++counts.reconnects;
     const auto now = Clock::now();
     for (auto& b : bindings) {
       b.last_rx = now;  // a timeout counts from the (re)open: a silent node goes stale
@@ -201,13 +202,11 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    life.retry_later([w = weak_from_this()] {
-      if (auto self = w.lock()) self->open();
-    });
+    life.retry_later(weak_from_this(), &CanDriverImpl::open);
   }
 
   void lost(const std::string& reason) {
-    ++counters.errors;
+    ++counts.errors;
     boost::system::error_code ignored;
     if (stream) stream->close(ignored);
     stream.reset();
@@ -265,7 +264,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
 
   void handle(const canfd_frame& f, std::size_t n, Clock::time_point now) {
     if ((n != CAN_MTU && n != CANFD_MTU) || f.len > kMaxPayload || (n == CAN_MTU && f.len > 8)) {
-      ++counters.dropped;
+      ++counts.dropped;
       return;
     }
     if (f.can_id & CAN_ERR_FLAG) {
@@ -274,7 +273,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
       return error_frame(f);
     }
     if (f.can_id & CAN_RTR_FLAG) {
-      ++counters.dropped;
+      ++counts.dropped;
       return;
     }
     const bool ext = f.can_id & CAN_EFF_FLAG;
@@ -290,12 +289,12 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     }
     if (!ext)
       if (auto it = cas_inputs.find(id); it != cas_inputs.end()) matched |= deliver_cas(it->second, id, payload, now);
-    if (!matched) ++counters.dropped;
+    if (!matched) ++counts.dropped;
   }
 
   bool deliver_frame(std::size_t fi, std::span<const std::uint8_t> payload, Clock::time_point now) {
     if (payload.size() != codecs[fi].spec().length) return false;  // wrong length: dropped
-    ++counters.samples_in;
+    ++counts.samples_in;
     codecs[fi].decode(payload, [&](std::size_t si, double v) {
       if (const auto& ch = frame_inputs[fi][si]) deliver(*ch, v, now);
     });
@@ -308,7 +307,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     if (settings.canaerospace->from_node && d.message->node_id != *settings.canaerospace->from_node) return false;
     const auto v = cas::value_of(*d.message);
     if (!v) return false;
-    ++counters.samples_in;
+    ++counts.samples_in;
     deliver(ch, *v, now);
     return true;
   }
@@ -335,7 +334,7 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void error_frame(const canfd_frame& f) {
-    ++counters.errors;
+    ++counts.errors;
     const auto cls = f.can_id & CAN_ERR_MASK;
     const std::uint8_t ctrl = f.len > 1 ? f.data[1] : 0;
     if (cls & CAN_ERR_BUSOFF) return set_state(DeviceState::degraded, "bus off");
@@ -388,8 +387,8 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     f.len = static_cast<std::uint8_t>(payload.size());
     if (!payload.empty()) std::memcpy(f.data, payload.data(), payload.size());
     const std::size_t size = (settings.fd && payload.size() > 8) ? CANFD_MTU : CAN_MTU;
-    if (::write(stream->native_handle(), &f, size) == static_cast<ssize_t>(size)) ++counters.writes_out;
-    else ++counters.errors;  // ENOBUFS: the tx queue is full; the next change or period re-sends
+    if (::write(stream->native_handle(), &f, size) == static_cast<ssize_t>(size)) ++counts.writes_out;
+    else ++counts.errors;  // ENOBUFS: the tx queue is full; the next change or period re-sends
   }
 
   // The multiplexer page a signal is sent on (kNoPage: every page, or a frame without one).
@@ -523,66 +522,58 @@ struct CanDriver::Impl : std::enable_shared_from_this<Impl> {
     stream.reset();
     set_state(DeviceState::offline, "stopped");
   }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) { return bind(channel, true); }
+  drivers::BindResult bind_output(std::string_view channel) { return bind(channel, false); }
+
+  // Joined the loop (PimplDriver::start): the timers on it, then the first open.
+  void start() {
+    stale_timer.emplace(*loop);
+    index_frames();
+    open();
+  }
+
+  DeviceState state() const { return life.state(); }
+  drivers::Counters counters() const { return counts; }
+
+  drivers::ChannelTraits traits(std::string_view channel) const {
+    drivers::ChannelTraits t;
+    if (auto found = find_signal(settings, channel)) {
+      const auto& s = settings.frames[found->first].spec.signals[found->second];
+      t.kind = s.field.length == 1 ? drivers::ChannelTraits::Kind::binary : drivers::ChannelTraits::Kind::analog;
+    }
+    return t;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::vector<drivers::ChannelInfo> out;
+    for (const auto& f : settings.frames)
+      for (std::size_t i = 0; i < f.spec.signals.size(); ++i) {
+        const auto& s = f.spec.signals[i];
+        char id[16];
+        std::snprintf(id, sizeof id, f.spec.id.extended ? "0x%08X" : "0x%03X", f.spec.id.id);
+        out.push_back({s.name,
+                       f.uses[i].direction == SignalDirection::input ? drivers::Direction::input : drivers::Direction::output,
+                       std::string("id ") + id + ", bits " + std::to_string(s.field.start_bit) + "+" +
+                           std::to_string(s.field.length) + (s.field.order == ByteOrder::intel ? " intel" : " motorola")});
+      }
+    if (settings.canaerospace)
+      for (const auto& n : cas::named_ids())
+        out.push_back({std::string(kCasPrefix) + std::string(n.name), drivers::Direction::input,
+                       "CANaerospace id " + std::to_string(n.can_id) + " " + cas::data_type_name(static_cast<std::uint8_t>(n.type)) +
+                           " (also an output)"});
+    return out;
+  }
 };
 
 CanDriver::CanDriver(std::string name, CanSettings settings, SocketOpener opener)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(opener))) {}
-
-CanDriver::~CanDriver() {
-  impl_->events = nullptr;  // the daemon's events may already be gone
-  impl_->life.detach();
-  if (!impl_->stopped && impl_->loop) impl_->stop();
-}
-
-drivers::BindResult CanDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
-drivers::BindResult CanDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
-
-void CanDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  impl_->loop = &loop;
-  impl_->events = &events;
-  impl_->life.start(loop, &events);
-  impl_->stale_timer.emplace(loop);
-  impl_->index_frames();
-  impl_->open();
-}
-
-void CanDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-void CanDriver::flush() { impl_->flush(); }
-void CanDriver::stop() { impl_->stop(); }
-DeviceState CanDriver::state() const { return impl_->life.state(); }
-drivers::Counters CanDriver::counters() const { return impl_->counters; }
-
-drivers::ChannelTraits CanDriver::traits(std::string_view channel) const {
-  drivers::ChannelTraits t;
-  if (auto found = find_signal(impl_->settings, channel)) {
-    const auto& s = impl_->settings.frames[found->first].spec.signals[found->second];
-    t.kind = s.field.length == 1 ? drivers::ChannelTraits::Kind::binary : drivers::ChannelTraits::Kind::analog;
-  }
-  return t;
-}
-
-std::vector<drivers::ChannelInfo> CanDriver::channels() const {
-  std::vector<drivers::ChannelInfo> out;
-  for (const auto& f : impl_->settings.frames)
-    for (std::size_t i = 0; i < f.spec.signals.size(); ++i) {
-      const auto& s = f.spec.signals[i];
-      char id[16];
-      std::snprintf(id, sizeof id, f.spec.id.extended ? "0x%08X" : "0x%03X", f.spec.id.id);
-      out.push_back({s.name,
-                     f.uses[i].direction == SignalDirection::input ? drivers::Direction::input : drivers::Direction::output,
-                     std::string("id ") + id + ", bits " + std::to_string(s.field.start_bit) + "+" +
-                         std::to_string(s.field.length) + (s.field.order == ByteOrder::intel ? " intel" : " motorola")});
-    }
-  if (impl_->settings.canaerospace)
-    for (const auto& n : cas::named_ids())
-      out.push_back({std::string(kCasPrefix) + std::string(n.name), drivers::Direction::input,
-                     "CANaerospace id " + std::to_string(n.can_id) + " " + cas::data_type_name(static_cast<std::uint8_t>(n.type)) +
-                         " (also an output)"});
-  return out;
-}
+    : PimplDriver(std::make_shared<CanDriverImpl>(std::move(name), std::move(settings), std::move(opener))) {}
 
 std::unique_ptr<drivers::Driver> make_can_driver(std::string name, const CanSettings& settings) {
   return std::make_unique<CanDriver>(std::move(name), settings);
 }
 
 }  // namespace pb::can
+
+template class pb::drivers::PimplDriver<pb::can::CanDriverImpl>;

@@ -27,7 +27,7 @@
 
 #include "drivers/can/can_settings.hpp"
 #include "drivers/can/can_socket.hpp"
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 
 namespace pb::can {
 
@@ -35,26 +35,12 @@ namespace pb::can {
 // `why` on failure. Injectable so tests can hand in one end of a socketpair(SOCK_SEQPACKET).
 using SocketOpener = std::function<int(const std::vector<KernelFilter>& filters, std::string& why)>;
 
-class CanDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (can_driver.cpp).
+struct CanDriverImpl;
+
+class CanDriver final : public drivers::PimplDriver<CanDriverImpl> {
  public:
   CanDriver(std::string name, CanSettings settings, SocketOpener opener = {});
-  ~CanDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void flush() override;
-  void stop() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 std::unique_ptr<drivers::Driver> make_can_driver(std::string name, const CanSettings& settings);

@@ -40,6 +40,14 @@ class DeviceLifecycle {
   void start(boost::asio::io_context& loop, DriverEvents* events);
   void set_state(DeviceState s, const std::string& reason);
   void retry_later(std::function<void()> reopen);
+  // The same for a device whose state its loop handlers share (a driver's Impl): `reopen`
+  // (&Impl::open) runs on it after the backoff if it is still alive then.
+  template <class Device>
+  void retry_later(std::weak_ptr<Device> device, void (Device::*reopen)()) {
+    retry_later([device = std::move(device), reopen] {
+      if (auto self = device.lock()) (self.get()->*reopen)();
+    });
+  }
   bool opened();
   void stop();
   // Nothing more is said to the events (a driver destroyed after the daemon's events are gone).

@@ -12,6 +12,7 @@
 #include "drivers/gpio/gpio_chip_native.hpp"
 #include "drivers/gpio/matrix_scan.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 
 namespace pb::gpio {
 
@@ -36,7 +37,7 @@ std::bitset<32> flags_of(Bias b, bool active_low) {
 
 }  // namespace
 
-struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
+struct GpioDriverImpl : std::enable_shared_from_this<GpioDriverImpl> {
   struct Input {
     gpiod::line line;  // requested for both edges while open
     std::optional<asio::posix::stream_descriptor> stream;
@@ -74,9 +75,9 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   bool open_now = false;
   bool stopped = false;
   drivers::DeviceLifecycle life{"device '" + name + "'", settings.reconnect};
-  drivers::Counters counters;
+  drivers::Counters counts;
 
-  Impl(std::string n, GpioSettings s, std::shared_ptr<drivers::DriverMemory> m)
+  GpioDriverImpl(std::string n, GpioSettings s, std::shared_ptr<drivers::DriverMemory> m)
       : name(std::move(n)), settings(std::move(s)), table(name, settings), memory(std::move(m)) {
     bound.assign(table.all().size(), false);
     output_values.assign(settings.outputs.size(), std::nullopt);
@@ -101,7 +102,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   void set_state(DeviceState s, const std::string& reason) { life.set_state(s, reason); }
 
   void sample(ChannelId ch, bool level, Clock::time_point t) {
-    ++counters.samples_in;
+    ++counts.samples_in;
     if (bound[ch] && events) events->on_sample(ch, level ? 1.0 : 0.0, t);
   }
 
@@ -184,14 +185,14 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
       request_outputs();
     } catch (const std::exception& e) {
       close();
-      ++counters.errors;
+      ++counts.errors;
       set_state(DeviceState::offline, e.what());
       schedule_retry();
       return;
     }
     open_now = true;
     outputs_dirty = false;  // requested with the latest values
-    if (life.opened()) ++counters.reconnects;
+    if (life.opened()) ++counts.reconnects;
     set_state(DeviceState::online, "open on " + chip.describe());
     if (!deliver_start_levels()) return;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -250,16 +251,14 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void lost(const std::string& reason) {
-    ++counters.errors;
+    ++counts.errors;
     close();
     set_state(DeviceState::offline, reason);
     schedule_retry();
   }
 
   void schedule_retry() {
-    life.retry_later([w = weak_from_this()] {
-      if (auto self = w.lock()) self->open();
-    });
+    life.retry_later(weak_from_this(), &GpioDriverImpl::open);
   }
 
   void arm_presence() {
@@ -400,7 +399,7 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
     if (on == outputs.values()) return;
     try {
       outputs.set_values(on);
-      ++counters.writes_out;
+      ++counts.writes_out;
     } catch (const std::exception& e) {
       lost(std::string("outputs: ") + e.what());
     }
@@ -416,48 +415,39 @@ struct GpioDriver::Impl : std::enable_shared_from_this<Impl> {
     close();
     set_state(DeviceState::offline, "stopped");
   }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) { return bind(channel, drivers::Direction::input); }
+  drivers::BindResult bind_output(std::string_view channel) { return bind(channel, drivers::Direction::output); }
+
+  // Joined the loop (PimplDriver::start): the timers on it, then the first open.
+  void start() {
+    debounce_timer.emplace(*loop);
+    presence_timer.emplace(*loop);
+    open();
+  }
+
+  // A lamp or LED has nothing to stop: it keeps the level last written (write 0 to turn it off).
+  void release(ChannelId) {}
+
+  DeviceState state() const { return life.state(); }
+  drivers::Counters counters() const { return counts; }
+
+  drivers::ChannelTraits traits(std::string_view) const {
+    drivers::ChannelTraits t;
+    t.kind = drivers::ChannelTraits::Kind::binary;  // every GPIO channel is a line: 0 or 1
+    return t;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::vector<drivers::ChannelInfo> out;
+    for (const auto& c : table.all()) out.push_back(c.info());
+    return out;
+  }
 };
 
 GpioDriver::GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory))) {}
-
-GpioDriver::~GpioDriver() {
-  impl_->events = nullptr;  // the daemon's events may already be gone
-  impl_->life.detach();
-  if (!impl_->stopped && impl_->loop) impl_->stop();
-}
-
-drivers::BindResult GpioDriver::bind_input(std::string_view channel) { return impl_->bind(channel, drivers::Direction::input); }
-drivers::BindResult GpioDriver::bind_output(std::string_view channel) { return impl_->bind(channel, drivers::Direction::output); }
-
-void GpioDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  impl_->loop = &loop;
-  impl_->events = &events;
-  impl_->life.start(loop, &events);
-  impl_->debounce_timer.emplace(loop);
-  impl_->presence_timer.emplace(loop);
-  impl_->open();
-}
-
-void GpioDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-void GpioDriver::flush() { impl_->flush(); }
-// A lamp or LED has nothing to stop: it keeps the level last written (write 0 to turn it off).
-void GpioDriver::release(ChannelId) {}
-void GpioDriver::stop() { impl_->stop(); }
-DeviceState GpioDriver::state() const { return impl_->life.state(); }
-drivers::Counters GpioDriver::counters() const { return impl_->counters; }
-
-drivers::ChannelTraits GpioDriver::traits(std::string_view) const {
-  drivers::ChannelTraits t;
-  t.kind = drivers::ChannelTraits::Kind::binary;  // every GPIO channel is a line: 0 or 1
-  return t;
-}
-
-std::vector<drivers::ChannelInfo> GpioDriver::channels() const {
-  std::vector<drivers::ChannelInfo> out;
-  for (const auto& c : impl_->table.all()) out.push_back(c.info());
-  return out;
-}
+    : PimplDriver(std::make_shared<GpioDriverImpl>(std::move(name), std::move(settings), std::move(memory))) {}
 
 std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,
                                                   std::shared_ptr<drivers::DriverMemory> memory) {
@@ -465,3 +455,5 @@ std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSe
 }
 
 }  // namespace pb::gpio
+
+template class pb::drivers::PimplDriver<pb::gpio::GpioDriverImpl>;

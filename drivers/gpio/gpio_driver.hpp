@@ -34,34 +34,19 @@
 #include <memory>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/gpio/gpio_settings.hpp"
 
 namespace pb::gpio {
 
-class GpioDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (gpio_driver.cpp).
+struct GpioDriverImpl;
+
+class GpioDriver final : public drivers::PimplDriver<GpioDriverImpl> {
  public:
   // `memory`: output levels kept across a reload (a lamp lit before it stays lit while the new
   // panel starts, instead of being requested off until its first write).
   GpioDriver(std::string name, GpioSettings settings, std::shared_ptr<drivers::DriverMemory> memory = {});
-  ~GpioDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void flush() override;
-  void release(drivers::ChannelId channel) override;
-  void stop() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 std::unique_ptr<drivers::Driver> make_gpio_driver(std::string name, const GpioSettings& settings,

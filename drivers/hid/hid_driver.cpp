@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 #include "drivers/hid/channel_listing.hpp"
 #include "drivers/hid/channel_table.hpp"
 #include "drivers/hid/hid_enumeration.hpp"
@@ -28,7 +29,7 @@ using drivers::BindResult;
 using drivers::ChannelId;
 using drivers::DeviceState;
 
-struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
+struct HidDriverImpl : std::enable_shared_from_this<HidDriverImpl> {
   struct Binding {
     std::string name;
     bool input = true;
@@ -38,7 +39,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     bool delivered = false;   // inputs: sent since the last (re)connect
   };
 
-  Impl(std::string n, HidSettings s)
+  HidDriverImpl(std::string n, HidSettings s)
       : name(std::move(n)), settings(std::move(s)), life("device '" + name + "'", settings.reconnect) {}
 
   // --- configuration -------------------------------------------------------------------------
@@ -121,7 +122,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     life.start(l, &e);
     pace_timer.emplace(l);
     stream.emplace(l);
-    std::weak_ptr<Impl> weak = weak_from_this();
+    std::weak_ptr<HidDriverImpl> weak = weak_from_this();
     monitor = std::make_unique<UdevMonitor>(l, [weak](const std::string& action, const std::string& node) {
       if (auto self = weak.lock()) self->on_uevent(action, node);
     });
@@ -178,7 +179,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     ++opened;
     pacer = ReadPacer(std::chrono::duration<double>(settings.read_every).count());
     current_path = found->path;
-    if (life.opened()) ++counters.reconnects;
+    if (life.opened()) ++counts.reconnects;
     if (missing.empty()) {
       set_state(DeviceState::online, found->path + " (" + (info.name.empty() ? found->name : info.name) + ")");
     } else {
@@ -256,7 +257,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   // are all read (GET_REPORT, as at open); a lever that stopped inside the storm would
   // otherwise read where its 63rd report left it until it moves again.
   void drain() {
-    ++counters.reads;
+    ++counts.reads;
     std::size_t got = 0;
     bool drained = false;
     for (int k = 0; k < kMaxReportsPerWakeup; ++k) {
@@ -300,19 +301,19 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   void take_report(std::span<const std::uint8_t> bytes, drivers::Clock::time_point t) {
     auto r = decoder->decode(bytes);
     if (!r.ok) {
-      ++counters.dropped;
+      ++counts.dropped;
       return;
     }
     if (r.padded > 0) {
       // Decoded zero-filled, as the kernel does; counted, and said once per report id.
       ++short_reports;
-      ++counters.errors;
+      ++counts.errors;
       if (report_short.insert(r.report_id).second)
         fault(current_path + ": " + r.error + ": read with the missing bytes as zero, as the kernel does " +
               "(the device's firmware sends less than its descriptor declares; later short reports are " +
               "counted, not logged)");
     }
-    ++counters.samples_in;
+    ++counts.samples_in;
     deliver(r.channels, t);
   }
 
@@ -365,7 +366,7 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
 
   void write(ChannelId id, double v) {
     if (id >= bindings.size() || bindings[id].input) {
-      ++counters.errors;
+      ++counts.errors;
       return;
     }
     Binding& b = bindings[id];
@@ -381,9 +382,9 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     for (const auto& rep : encoder->take_dirty()) {
       std::string error;
       if (send_hidraw_report(stream->native_handle(), rep.type == ReportType::feature, rep.bytes, error))
-        ++counters.writes_out;
+        ++counts.writes_out;
       else
-        ++counters.errors;
+        ++counts.errors;
     }
   }
 
@@ -396,7 +397,8 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
     close_stream();
   }
 
-  std::vector<drivers::ChannelInfo> channel_list() {
+  // Not const: the first call may read the device's report descriptor (nothing is opened for it).
+  std::vector<drivers::ChannelInfo> channels() {
     std::string error;
     std::vector<drivers::ChannelInfo> out;
     if (!descriptor && !have_device_description(error)) return out;
@@ -434,40 +436,40 @@ struct HidDriver::Impl : std::enable_shared_from_this<HidDriver::Impl> {
   bool said_no_get_report = false;          // GET_REPORT refused: logged once per driver
   std::set<std::uint8_t> report_short;      // report ids already said to be short
   std::uint64_t short_reports = 0;
-  drivers::Counters counters;
+  drivers::Counters counts;
+
+  // The driver is destroyed: stopped as by stop(), which does nothing a second time.
+  void abandon() { stop(); }
+
+  // The contract's calls (PimplDriver forwards them here).
+  BindResult bind_input(std::string_view channel) { return bind(channel, true); }
+  BindResult bind_output(std::string_view channel) { return bind(channel, false); }
+  DeviceState state() const { return life.state(); }
+  drivers::Counters counters() const { return counts; }
+
+  drivers::ChannelTraits traits(std::string_view channel) const {
+    // By the channel's name (the descriptor is not read before start()): axes and their kin are
+    // ranges, buttons are bits; all of them are inputs (outputs are led.N, usages and features).
+    drivers::ChannelTraits t;
+    for (std::string_view p : {"axis.", "slider.", "dial.", "wheel."})
+      if (channel.starts_with(p)) t.kind = drivers::ChannelTraits::Kind::analog, t.input_only = true;
+    if (channel.starts_with("button.")) t.kind = drivers::ChannelTraits::Kind::binary, t.input_only = true;
+    if (channel.starts_with("hat.")) t.input_only = true;
+    if (channel.ends_with(".raw") && t.kind == drivers::ChannelTraits::Kind::binary) t.kind = drivers::ChannelTraits::Kind::unknown;
+    return t;
+  }
+
+  bool offers(std::string_view channel, drivers::Direction direction) const {
+    // The binding's own lookup (NAME.1 of a repeated usage, NAME.1.raw) on the device's table.
+    return descriptor && find_channel(chans, channel, direction == drivers::Direction::input) >= 0;
+  }
 };
 
 HidDriver::HidDriver(std::string name, HidSettings settings)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings))) {}
+    : PimplDriver(std::make_shared<HidDriverImpl>(std::move(name), std::move(settings))) {}
 
-HidDriver::~HidDriver() { impl_->stop(); }
-
-BindResult HidDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
-BindResult HidDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
-void HidDriver::start(boost::asio::io_context& loop, drivers::DriverEvents& events) { impl_->start(loop, events); }
-void HidDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-void HidDriver::flush() { impl_->flush(); }
 std::uint64_t HidDriver::short_reports() const { return impl_->short_reports; }
-void HidDriver::stop() { impl_->stop(); }
-DeviceState HidDriver::state() const { return impl_->life.state(); }
-drivers::Counters HidDriver::counters() const { return impl_->counters; }
-drivers::ChannelTraits HidDriver::traits(std::string_view channel) const {
-  // By the channel's name (the descriptor is not read before start()): axes and their kin are
-  // ranges, buttons are bits; all of them are inputs (outputs are led.N, usages and features).
-  drivers::ChannelTraits t;
-  for (std::string_view p : {"axis.", "slider.", "dial.", "wheel."})
-    if (channel.starts_with(p)) t.kind = drivers::ChannelTraits::Kind::analog, t.input_only = true;
-  if (channel.starts_with("button.")) t.kind = drivers::ChannelTraits::Kind::binary, t.input_only = true;
-  if (channel.starts_with("hat.")) t.input_only = true;
-  if (channel.ends_with(".raw") && t.kind == drivers::ChannelTraits::Kind::binary) t.kind = drivers::ChannelTraits::Kind::unknown;
-  return t;
-}
 
-std::vector<drivers::ChannelInfo> HidDriver::channels() const { return impl_->channel_list(); }
-bool HidDriver::offers(std::string_view channel, drivers::Direction direction) const {
-  // The binding's own lookup (NAME.1 of a repeated usage, NAME.1.raw) on the device's table.
-  return impl_->descriptor && find_channel(impl_->chans, channel, direction == drivers::Direction::input) >= 0;
-}
 std::string HidDriver::path() const { return impl_->current_path; }
 
 std::unique_ptr<drivers::Driver> make_hid_driver(std::string name, const HidSettings& settings) {
@@ -475,3 +477,5 @@ std::unique_ptr<drivers::Driver> make_hid_driver(std::string name, const HidSett
 }
 
 }  // namespace pb::hid
+
+template class pb::drivers::PimplDriver<pb::hid::HidDriverImpl>;

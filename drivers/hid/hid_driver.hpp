@@ -30,37 +30,22 @@
 #include <memory>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/hid/hid_settings.hpp"
 
 namespace pb::hid {
 
-class HidDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (hid_driver.cpp).
+struct HidDriverImpl;
+
+class HidDriver final : public drivers::PimplDriver<HidDriverImpl> {
  public:
   HidDriver(std::string name, HidSettings settings);
-  ~HidDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void flush() override;
-  void stop() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  bool offers(std::string_view channel, drivers::Direction direction) const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // The hidraw node in use ("" while offline); for `monitor` and tests.
   std::string path() const;
   // Input reports shorter than the descriptor says (decoded zero-filled).
   std::uint64_t short_reports() const;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 std::unique_ptr<drivers::Driver> make_hid_driver(std::string name, const HidSettings& settings);

@@ -12,6 +12,7 @@
 #include "drivers/maestro/serial_link.hpp"
 #include "drivers/maestro/usb_link.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 #include "core/diag/plural.hpp"
 
 namespace pb::maestro {
@@ -46,7 +47,7 @@ std::unique_ptr<Link> make_link(asio::io_context& loop, const MaestroSettings& s
   return std::make_unique<UsbLink>(s.model, s.serial);
 }
 
-struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
+struct MaestroDriverImpl : std::enable_shared_from_this<MaestroDriverImpl> {
   enum class Kind : std::uint8_t { servo, position, errors };
   struct Binding {
     Kind kind;
@@ -76,9 +77,9 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
   bool stopped = false;
   std::string opened_what;
   drivers::DeviceLifecycle life;
-  drivers::Counters counters;
+  drivers::Counters counts;
 
-  Impl(std::string n, MaestroSettings s, LinkFactory f)
+  MaestroDriverImpl(std::string n, MaestroSettings s, LinkFactory f)
       : name(std::move(n)), settings(std::move(s)), factory(std::move(f)), life(prefix(), settings.reconnect) {
     if (!factory) factory = make_link;
   }
@@ -159,7 +160,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
                                           std::to_string(highest - 1) + " is used (set `model:` to the one you have)");
       return schedule_retry();
     }
-    if (life.opened()) ++counters.reconnects;
+    if (life.opened()) ++counts.reconnects;
     opened_what = what;
     querying = false;
     taken.fill(false);  // a reopened Maestro may be another one, or a restarted one
@@ -172,7 +173,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
 
   void send(const std::vector<Command>& cmds) {
     if (cmds.empty() || !link || !link->is_open()) return;
-    counters.writes_out += cmds.size();
+    counts.writes_out += cmds.size();
     for (const auto& c : cmds) {
       if (c.kind == Command::Kind::target) note_sent(c.channel, c.value);
       if (c.kind == Command::Kind::targets)
@@ -190,14 +191,12 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    life.retry_later([w = weak_from_this()] {
-      if (auto self = w.lock()) self->open();
-    });
+    life.retry_later(weak_from_this(), &MaestroDriverImpl::open);
   }
 
   void lost(const std::string& why) {
     if (stopped || !link) return;
-    ++counters.errors;
+    ++counts.errors;
     link->close();
     poll_timer->cancel();
     querying = false;
@@ -227,10 +226,10 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     querying = false;
     if (stopped) return;
     if (!r) {
-      ++counters.errors;
+      ++counts.errors;
       return set_state(DeviceState::degraded, problem);
     }
-    ++counters.samples_in;
+    ++counts.samples_in;
     const auto now = Clock::now();
     for (std::size_t i = 0; i < bindings.size(); ++i) {
       auto& b = bindings[i];
@@ -268,7 +267,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
   // servo supply, with a TTL serial link) would leave every needle limp or at its home
   // position until its value next changes, which for a steady gauge is never.
   void restore(unsigned channel) {
-    ++counters.errors;
+    ++counts.errors;
     taken.fill(false);
     if (events)
       events->on_fault(prefix() + ": servo." + std::to_string(channel) + " reads no pulses though it was sent " +
@@ -339,7 +338,7 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     if (ch >= bindings.size() || bindings[ch].kind != Kind::servo) return;
     auto q = target_from_us(us);
     if (!q) {
-      ++counters.dropped;  // NaN or outside 0..4095.75 us: not a pulse width the Maestro can make
+      ++counts.dropped;  // NaN or outside 0..4095.75 us: not a pulse width the Maestro can make
       return;
     }
     set_target(ch, *q);
@@ -354,72 +353,63 @@ struct MaestroDriver::Impl : std::enable_shared_from_this<Impl> {
     if (link) link->close();
     set_state(DeviceState::offline, "stopped");
   }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) { return bind(channel, true); }
+  drivers::BindResult bind_output(std::string_view channel) { return bind(channel, false); }
+
+  // Joined the loop (PimplDriver::start): the timers on it, then the first open.
+  void start() {
+    poll_timer.emplace(*loop);
+    open();
+  }
+
+  // Target 0 is the Maestro's "off": no more pulses on that channel (a servo goes limp where it is).
+  void release(ChannelId channel) {
+    if (channel >= bindings.size() || bindings[channel].kind != Kind::servo) return;
+    set_target(channel, 0);
+    post_flush();
+  }
+
+  DeviceState state() const { return life.state(); }
+
+  drivers::Counters counters() const {
+    auto c = counts;
+    if (link) c.dropped += link->dropped();
+    return c;
+  }
+
+  drivers::ChannelTraits traits(std::string_view channel) const {
+    drivers::ChannelTraits t;
+    if (channel.starts_with("servo.")) {
+      t.min = 0;
+      t.max = 4095.75;  // 14 bits of quarter microseconds
+      t.range_note = "a Maestro target is 0 to 4095.75 us (quarter microseconds on the wire)";
+    } else if (channel.starts_with("position.")) {
+      t.kind = drivers::ChannelTraits::Kind::analog;
+    }
+    return t;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::vector<drivers::ChannelInfo> out;
+    const unsigned n = settings.channel_limit();
+    for (unsigned c = 0; c < n; ++c)
+      out.push_back({"servo." + std::to_string(c), drivers::Direction::output, "pulse width us, 0..4095.75 (0 = off)"});
+    for (unsigned c = 0; c < n; ++c)
+      out.push_back({"position." + std::to_string(c), drivers::Direction::input, "reported position, us"});
+    out.push_back({"errors", drivers::Direction::input, "error register bits (serial_signal .. script_program_counter)"});
+    return out;
+  }
 };
 
 MaestroDriver::MaestroDriver(std::string name, MaestroSettings settings, LinkFactory factory)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(factory))) {}
-
-MaestroDriver::~MaestroDriver() {
-  impl_->events = nullptr;  // the daemon's events may already be gone
-  impl_->life.detach();
-  if (!impl_->stopped && impl_->loop) impl_->stop();
-}
-
-drivers::BindResult MaestroDriver::bind_input(std::string_view channel) { return impl_->bind(channel, true); }
-drivers::BindResult MaestroDriver::bind_output(std::string_view channel) { return impl_->bind(channel, false); }
-
-void MaestroDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  impl_->loop = &loop;
-  impl_->events = &events;
-  impl_->life.start(loop, &events);
-  impl_->poll_timer.emplace(loop);
-  impl_->open();
-}
-
-void MaestroDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-
-void MaestroDriver::flush() { impl_->flush(); }
-
-// Target 0 is the Maestro's "off": no more pulses on that channel (a servo goes limp where it is).
-void MaestroDriver::release(ChannelId channel) {
-  if (channel >= impl_->bindings.size() || impl_->bindings[channel].kind != Impl::Kind::servo) return;
-  impl_->set_target(channel, 0);
-  impl_->post_flush();
-}
-
-void MaestroDriver::stop() { impl_->stop(); }
-DeviceState MaestroDriver::state() const { return impl_->life.state(); }
-drivers::Counters MaestroDriver::counters() const {
-  auto c = impl_->counters;
-  if (impl_->link) c.dropped += impl_->link->dropped();
-  return c;
-}
-
-drivers::ChannelTraits MaestroDriver::traits(std::string_view channel) const {
-  drivers::ChannelTraits t;
-  if (channel.starts_with("servo.")) {
-    t.min = 0;
-    t.max = 4095.75;  // 14 bits of quarter microseconds
-    t.range_note = "a Maestro target is 0 to 4095.75 us (quarter microseconds on the wire)";
-  } else if (channel.starts_with("position.")) {
-    t.kind = drivers::ChannelTraits::Kind::analog;
-  }
-  return t;
-}
-
-std::vector<drivers::ChannelInfo> MaestroDriver::channels() const {
-  std::vector<drivers::ChannelInfo> out;
-  const unsigned n = impl_->settings.channel_limit();
-  for (unsigned c = 0; c < n; ++c)
-    out.push_back({"servo." + std::to_string(c), drivers::Direction::output, "pulse width us, 0..4095.75 (0 = off)"});
-  for (unsigned c = 0; c < n; ++c)
-    out.push_back({"position." + std::to_string(c), drivers::Direction::input, "reported position, us"});
-  out.push_back({"errors", drivers::Direction::input, "error register bits (serial_signal .. script_program_counter)"});
-  return out;
-}
+    : PimplDriver(std::make_shared<MaestroDriverImpl>(std::move(name), std::move(settings), std::move(factory))) {}
 
 std::unique_ptr<drivers::Driver> make_maestro_driver(std::string name, const MaestroSettings& settings) {
   return std::make_unique<MaestroDriver>(std::move(name), settings);
 }
 
 }  // namespace pb::maestro
+
+template class pb::drivers::PimplDriver<pb::maestro::MaestroDriverImpl>;

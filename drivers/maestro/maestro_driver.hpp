@@ -25,7 +25,7 @@
 #include <memory>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/maestro/link.hpp"
 #include "drivers/maestro/maestro_settings.hpp"
 
@@ -38,27 +38,12 @@ namespace pb::maestro {
 // Makes the device's link once the loop is known. Injectable for tests.
 using LinkFactory = std::function<std::unique_ptr<Link>(boost::asio::io_context& loop, const MaestroSettings& s)>;
 
-class MaestroDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (maestro_driver.cpp).
+struct MaestroDriverImpl;
+
+class MaestroDriver final : public drivers::PimplDriver<MaestroDriverImpl> {
  public:
   MaestroDriver(std::string name, MaestroSettings settings, LinkFactory factory = {});
-  ~MaestroDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void flush() override;
-  void release(drivers::ChannelId channel) override;
-  void stop() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 // The link the settings ask for: SerialLink on `port`, else UsbLink.

@@ -13,6 +13,7 @@
 #include "drivers/mobiflight/output_commands.hpp"
 #include "drivers/mobiflight/session_pool.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 
 namespace pb::mobiflight {
 
@@ -21,7 +22,7 @@ using drivers::ChannelId;
 using drivers::Clock;
 using drivers::DeviceState;
 
-struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_this<Impl> {
+struct MobiFlightDriverImpl : BoardSession::Listener, std::enable_shared_from_this<MobiFlightDriverImpl> {
   struct In {
     ChannelSpec spec;
     double last = 0;
@@ -49,9 +50,9 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   drivers::DeviceLifecycle life;
   std::string problems;  // bound channels the board does not have
   std::string ready_reason;  // what on_ready() said: the board, its port, the problems
-  drivers::Counters counters;
+  drivers::Counters counts;
 
-  Impl(std::string n, MobiFlightSettings s, std::shared_ptr<drivers::DriverMemory> m)
+  MobiFlightDriverImpl(std::string n, MobiFlightSettings s, std::shared_ptr<drivers::DriverMemory> m)
       : name(std::move(n)), settings(std::move(s)), memory(std::move(m)), life(prefix(), settings.reconnect) {}
 
   std::string prefix() const { return "device '" + name + "' (mobiflight)"; }
@@ -140,9 +141,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   }
 
   void schedule_retry() {
-    life.retry_later([w = weak_from_this()] {
-      if (auto self = w.lock()) self->connect();
-    });
+    life.retry_later(weak_from_this(), &MobiFlightDriverImpl::connect);
   }
 
   // ---- BoardSession::Listener ----
@@ -162,7 +161,7 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
 
   void on_input(const Event& e) override {
     const auto now = Clock::now();
-    ++counters.samples_in;
+    ++counts.samples_in;
     if (auto* b = std::get_if<ButtonEvent>(&e)) return deliver("button." + b->name, b->pressed ? 1.0 : 0.0, now);
     if (auto* a = std::get_if<AnalogEvent>(&e)) return deliver("analog." + a->name, a->value, now);
     if (auto* s = std::get_if<InputShifterEvent>(&e)) return deliver_pin("inputshifter." + s->name, s->pin, s->pressed, now);
@@ -243,15 +242,15 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
   }
 
   void on_reset(const std::string& why) override {
-    ++counters.reconnects;
+    ++counts.reconnects;
     for (auto& in : ins) in.sent = false;  // the board reports every state afresh
     set_state(DeviceState::offline, why + "; reading it again");
   }
 
   void on_down(const std::string& why) override {
-    ++counters.errors;
+    ++counts.errors;
     if (settings.match_serial && !ever_ready) tried.push_back(why);
-    if (ever_ready) ++counters.reconnects;
+    if (ever_ready) ++counts.reconnects;
     for (auto& in : ins) in.sent = false;
     set_state(DeviceState::offline, why);
     // Destroyed after this call returns (we are inside one of its handlers).
@@ -291,13 +290,13 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     // instead would deliver every old value, late.
     if (session->queued() > 0 && !at_stop) return;
     out_bytes.clear();  // reused: the hot path allocates nothing once warm
-    counters.writes_out += outputs.take_commands(out_bytes);
+    counts.writes_out += outputs.take_commands(out_bytes);
     if (!out_bytes.empty()) session->send(out_bytes);
   }
 
   void write(ChannelId ch, double v) {
     if (!outputs.set(ch, v)) {
-      ++counters.dropped;
+      ++counts.dropped;
       return;
     }
     request_flush();
@@ -324,62 +323,53 @@ struct MobiFlightDriver::Impl : BoardSession::Listener, std::enable_shared_from_
     }
     set_state(DeviceState::offline, keep_open ? "handed over (port kept open)" : "stopped");
   }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) { return bind(channel, Binding::input); }
+  drivers::BindResult bind_output(std::string_view channel) { return bind(channel, Binding::output); }
+
+  drivers::BindResult bind_text_output(std::string_view channel) {
+    return bind(channel, Binding::text);
+  }
+
+  // Joined the loop (PimplDriver::start): the first connect.
+  void start() {
+    connect();
+  }
+
+  void stop() { stop(false); }
+  void hand_over() { stop(true); }
+  DeviceState state() const { return life.state(); }
+
+  drivers::Counters counters() const {
+    auto c = counts;
+    if (session) c.dropped += session->dropped();
+    return c;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::optional<BoardConfig> config;
+    if (session && session->config()) config = *session->config();
+    else if (settings.board) {
+      config.emplace();
+      for (const auto& e : *settings.board) {
+        BoardDevice d;
+        d.type = e.type;
+        d.name = e.name;
+        for (const auto& f : e.fields) d.fields.push_back(std::to_string(f.number));
+        config->devices.push_back(std::move(d));
+      }
+    }
+    std::vector<drivers::ChannelInfo> out;
+    if (config)
+      for (const auto& c : offered_channels(*config))
+        out.push_back({c.name, c.input ? drivers::Direction::input : drivers::Direction::output, c.detail});
+    return out;
+  }
 };
 
 MobiFlightDriver::MobiFlightDriver(std::string name, MobiFlightSettings settings, std::shared_ptr<drivers::DriverMemory> memory)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory))) {}
-
-MobiFlightDriver::~MobiFlightDriver() {
-  impl_->events = nullptr;  // the daemon's events may already be gone
-  impl_->life.detach();
-  if (!impl_->stopped && impl_->loop) impl_->stop(false);
-}
-
-drivers::BindResult MobiFlightDriver::bind_input(std::string_view channel) { return impl_->bind(channel, Binding::input); }
-drivers::BindResult MobiFlightDriver::bind_output(std::string_view channel) { return impl_->bind(channel, Binding::output); }
-drivers::BindResult MobiFlightDriver::bind_text_output(std::string_view channel) {
-  return impl_->bind(channel, Binding::text);
-}
-
-void MobiFlightDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  impl_->loop = &loop;
-  impl_->events = &events;
-  impl_->life.start(loop, &events);
-  impl_->connect();
-}
-
-void MobiFlightDriver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-void MobiFlightDriver::write_text(ChannelId channel, std::string_view text) { impl_->write_text(channel, text); }
-void MobiFlightDriver::flush() { impl_->flush(); }
-void MobiFlightDriver::stop() { impl_->stop(false); }
-void MobiFlightDriver::hand_over() { impl_->stop(true); }
-DeviceState MobiFlightDriver::state() const { return impl_->life.state(); }
-
-drivers::Counters MobiFlightDriver::counters() const {
-  auto c = impl_->counters;
-  if (impl_->session) c.dropped += impl_->session->dropped();
-  return c;
-}
-
-std::vector<drivers::ChannelInfo> MobiFlightDriver::channels() const {
-  std::optional<BoardConfig> config;
-  if (impl_->session && impl_->session->config()) config = *impl_->session->config();
-  else if (impl_->settings.board) {
-    config.emplace();
-    for (const auto& e : *impl_->settings.board) {
-      BoardDevice d;
-      d.type = e.type;
-      d.name = e.name;
-      for (const auto& f : e.fields) d.fields.push_back(std::to_string(f.number));
-      config->devices.push_back(std::move(d));
-    }
-  }
-  std::vector<drivers::ChannelInfo> out;
-  if (config)
-    for (const auto& c : offered_channels(*config))
-      out.push_back({c.name, c.input ? drivers::Direction::input : drivers::Direction::output, c.detail});
-  return out;
-}
+    : PimplDriver(std::make_shared<MobiFlightDriverImpl>(std::move(name), std::move(settings), std::move(memory))) {}
 
 std::string MobiFlightDriver::board_summary() const {
   if (!impl_->session || !impl_->session->info()) return "";
@@ -395,3 +385,5 @@ std::unique_ptr<drivers::Driver> make_mobiflight_driver(std::string name, const 
 }
 
 }  // namespace pb::mobiflight
+
+template class pb::drivers::PimplDriver<pb::mobiflight::MobiFlightDriverImpl>;

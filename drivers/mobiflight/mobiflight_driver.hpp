@@ -20,36 +20,21 @@
 #include <memory>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/mobiflight/mobiflight_settings.hpp"
 
 namespace pb::mobiflight {
 
-class MobiFlightDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (mobiflight_driver.cpp).
+struct MobiFlightDriverImpl;
+
+class MobiFlightDriver final : public drivers::PimplDriver<MobiFlightDriverImpl> {
  public:
+  // flush() sends what changed now (else it goes at the end of the loop turn).
   MobiFlightDriver(std::string name, MobiFlightSettings settings, std::shared_ptr<drivers::DriverMemory> memory = {});
-  ~MobiFlightDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  drivers::BindResult bind_text_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void write_text(drivers::ChannelId channel, std::string_view text) override;
-  void flush() override;  // sends what changed now (else at the end of the loop turn)
-  void stop() override;
-  void hand_over() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
 
   // What the board said it is and holds (for `monitor`), "" before it answered.
   std::string board_summary() const;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 std::unique_ptr<drivers::Driver> make_mobiflight_driver(std::string name, const MobiFlightSettings& settings,

@@ -19,6 +19,7 @@
 #include "drivers/pca9685/pca9685_registers.hpp"
 #include "drivers/pca9685/pca9685_update_planner.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 
 namespace pb::i2c {
 
@@ -42,7 +43,7 @@ std::string chip_label(const Pca9685Settings& s) {
 }
 }  // namespace
 
-struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
+struct Pca9685DriverImpl : std::enable_shared_from_this<Pca9685DriverImpl> {
   std::string name;
   Pca9685Settings settings;
   TransportOpener opener;
@@ -67,9 +68,9 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
   // The daemon's log line names the device already ("device servos offline: ..."), so the
   // states say the chip: "pca9685 0x40 on /dev/i2c-1: ...".
   drivers::DeviceLifecycle life{chip_label(settings), settings.reconnect};
-  drivers::Counters counters;
+  drivers::Counters counts;
 
-  Impl(std::string n, Pca9685Settings s, TransportOpener o)
+  Pca9685DriverImpl(std::string n, Pca9685Settings s, TransportOpener o)
       : name(std::move(n)), settings(std::move(s)), opener(std::move(o)) {
     init_steps = chip::init_sequence({settings.prescale, settings.totem_pole, settings.invert});
     if (!opener) {
@@ -96,7 +97,6 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     return "device '" + name + "' (pca9685) has no output channel '" + std::string(channel) + "'; its outputs: " +
            outputs_text() + (settings.outputs.size() < chip::kChannels ? " (add it to `outputs:`)" : "");
   }
-
 
   double period() const { return chip::period_us(settings.prescale, settings.oscillator_hz); }
 
@@ -158,13 +158,13 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     if (stopped) return;  // stop() took over the bus
     if (!ok) return lost(why);
     if (init) return initialised();
-    ++counters.writes_out;
+    ++counts.writes_out;
     flush();  // what changed while the transfer was on the bus, and the releases it owed
   }
 
   void initialised() {
     ready = true;
-    if (life.opened()) ++counters.reconnects;
+    if (life.opened()) ++counts.reconnects;
     image.mark_known_changed();
     char text[96];
     std::snprintf(text, sizeof text, "online at %.6g Hz (prescale %u, period %.1f us)", 1e6 / period(), settings.prescale,
@@ -174,13 +174,11 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
   }
 
   void schedule_retry() {
-    life.retry_later([w = weak_from_this()] {
-      if (auto self = w.lock()) self->open();
-    });
+    life.retry_later(weak_from_this(), &Pca9685DriverImpl::open);
   }
 
   void lost(const std::string& why) {
-    ++counters.errors;
+    ++counts.errors;
     transport.reset();
     ready = false;
     set_state(DeviceState::offline, why);
@@ -224,12 +222,12 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
 
   void write(ChannelId ch, double us) {
     if (ch >= bindings.size()) return;
-    const auto counts = chip::off_count(us, settings.prescale, settings.oscillator_hz);
-    if (!counts) {
-      ++counters.errors;  // outside 0 <= pulse < period: the channel keeps its last pulse
+    const auto off = chip::off_count(us, settings.prescale, settings.oscillator_hz);
+    if (!off) {
+      ++counts.errors;  // outside 0 <= pulse < period: the channel keeps its last pulse
       return;
     }
-    image.drive(bindings[ch], *counts);
+    image.drive(bindings[ch], *off);
     release_pending.reset(bindings[ch]);
     // Sent by flush(): one auto-increment transfer per change set.
   }
@@ -268,11 +266,11 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
         if (!run_transfers(*t, last, why)) *failed = why.empty() ? "write failed" : why;
       });
       if (!worker->wait_idle(kStopWait)) {
-        ++counters.errors;
+        ++counts.errors;
         outcome = "stopped; the bus did not take the park values within " +
                   std::to_string(kStopWait.count()) + " ms (a hung bus: check the wiring and the chip's power)";
       } else if (!failed->empty()) {  // read after wait_idle: the job has ended
-        ++counters.errors;
+        ++counts.errors;
         outcome = "stopped; the park values were not sent: " + *failed;
       }
     }
@@ -280,63 +278,53 @@ struct Pca9685Driver::Impl : std::enable_shared_from_this<Impl> {
     ready = false;
     set_state(DeviceState::offline, outcome);
   }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) {
+    return "device '" + name + "' (pca9685) has no input channels (asked for '" + std::string(channel) +
+           "'); its outputs: " + outputs_text();
+  }
+
+  // Joined the loop (PimplDriver::start): the worker posts its results to it, then the first open.
+  void start() {
+    worker.emplace([l = loop](std::function<void()> fn) { asio::post(*l, std::move(fn)); });
+    open();
+  }
+
+  DeviceState state() const { return life.state(); }
+  drivers::Counters counters() const { return counts; }
+
+  drivers::ChannelTraits traits(std::string_view) const {
+    // Every channel is a pulse in microseconds, at most 4095 of the period's 4096 counts.
+    drivers::ChannelTraits t;
+    const double us = period();
+    t.min = 0;
+    t.max = us * 4095 / 4096;  // 12-bit counts
+    char note[160];
+    std::snprintf(note, sizeof note, "a PCA9685 pulse is shorter than its period, %.0f us at %.4g Hz", us, 1e6 / us);
+    t.range_note = note;
+    return t;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::vector<drivers::ChannelInfo> out;
+    const double us = period();
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "pulse 0..%.0f us (less than the period), %.2f us per count", us, us / 4096.0);
+    for (auto c : settings.outputs) out.push_back({servo_channel_name(c), drivers::Direction::output, detail});
+    return out;
+  }
 };
 
 Pca9685Driver::Pca9685Driver(std::string name, Pca9685Settings settings, TransportOpener opener)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(opener))) {}
+    : PimplDriver(std::make_shared<Pca9685DriverImpl>(std::move(name), std::move(settings), std::move(opener))) {}
 
-Pca9685Driver::~Pca9685Driver() {
-  impl_->events = nullptr;  // the daemon's events may already be gone
-  impl_->life.detach();
-  if (!impl_->stopped && impl_->loop) impl_->stop();
-}
-
-drivers::BindResult Pca9685Driver::bind_input(std::string_view channel) {
-  return "device '" + impl_->name + "' (pca9685) has no input channels (asked for '" + std::string(channel) +
-         "'); its outputs: " + impl_->outputs_text();
-}
-
-drivers::BindResult Pca9685Driver::bind_output(std::string_view channel) { return impl_->bind_output(channel); }
-
-void Pca9685Driver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  impl_->loop = &loop;
-  impl_->events = &events;
-  impl_->life.start(loop, &events);
-  impl_->worker.emplace([&loop](std::function<void()> fn) { asio::post(loop, std::move(fn)); });
-  impl_->open();
-}
-
-void Pca9685Driver::write(ChannelId channel, double value) { impl_->write(channel, value); }
-void Pca9685Driver::flush() { impl_->flush(); }
-void Pca9685Driver::release(ChannelId channel) { impl_->release(channel); }
-void Pca9685Driver::stop() { impl_->stop(); }
 bool Pca9685Driver::on_bus() const { return impl_->on_bus; }
-DeviceState Pca9685Driver::state() const { return impl_->life.state(); }
-drivers::Counters Pca9685Driver::counters() const { return impl_->counters; }
-
-drivers::ChannelTraits Pca9685Driver::traits(std::string_view) const {
-  // Every channel is a pulse in microseconds, at most 4095 of the period's 4096 counts.
-  drivers::ChannelTraits t;
-  const double period = impl_->period();
-  t.min = 0;
-  t.max = period * 4095 / 4096;  // 12-bit counts
-  char note[160];
-  std::snprintf(note, sizeof note, "a PCA9685 pulse is shorter than its period, %.0f us at %.4g Hz", period, 1e6 / period);
-  t.range_note = note;
-  return t;
-}
-
-std::vector<drivers::ChannelInfo> Pca9685Driver::channels() const {
-  std::vector<drivers::ChannelInfo> out;
-  const double period = impl_->period();
-  char detail[96];
-  std::snprintf(detail, sizeof detail, "pulse 0..%.0f us (less than the period), %.2f us per count", period, period / 4096.0);
-  for (auto c : impl_->settings.outputs) out.push_back({servo_channel_name(c), drivers::Direction::output, detail});
-  return out;
-}
 
 std::unique_ptr<drivers::Driver> make_pca9685_driver(std::string name, const Pca9685Settings& settings) {
   return std::make_unique<Pca9685Driver>(std::move(name), settings);
 }
 
 }  // namespace pb::i2c
+
+template class pb::drivers::PimplDriver<pb::i2c::Pca9685DriverImpl>;

@@ -32,36 +32,22 @@
 #include <memory>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/pca9685/i2c_transport.hpp"
 #include "drivers/pca9685/pca9685_settings.hpp"
 
 namespace pb::i2c {
 
-class Pca9685Driver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (pca9685_driver.cpp).
+struct Pca9685DriverImpl;
+
+class Pca9685Driver final : public drivers::PimplDriver<Pca9685DriverImpl> {
  public:
   // `opener` defaults to I2cDev::open(settings.bus, settings.address).
   Pca9685Driver(std::string name, Pca9685Settings settings, TransportOpener opener = {});
-  ~Pca9685Driver() override;
 
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double value) override;
-  void flush() override;
-  void release(drivers::ChannelId channel) override;
-  void stop() override;
   // True while the init or a transfer is on the worker (tests wait for it to end).
   bool on_bus() const;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with pending loop handlers, which check it is alive
 };
 
 std::unique_ptr<drivers::Driver> make_pca9685_driver(std::string name, const Pca9685Settings& settings);

@@ -17,6 +17,7 @@
 #include "config/yaml_reader.hpp"
 #include "drivers/stepper/gpio_step_dir_pins.hpp"
 #include "drivers/common/device_lifecycle.hpp"
+#include "drivers/common/pimpl_driver_calls.hpp"
 
 namespace pb::stepper {
 
@@ -51,7 +52,7 @@ constexpr auto kStopSettle = 5s;  // how long stop() lets the park moves finish
 
 std::shared_ptr<StepClock> monotonic_step_clock() { return std::make_shared<MonotonicStepClock>(); }
 
-struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
+struct StepperDriverImpl : std::enable_shared_from_this<StepperDriverImpl> {
   struct Motor {
     MotorSettings settings;
     StepperMotion motion;
@@ -82,12 +83,12 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
   bool stopping = false;
   bool opened_once = false;
   std::chrono::steady_clock::time_point stop_deadline;
-  drivers::Counters counters;
-  std::atomic<DeviceState> state{DeviceState::offline};  // what the worker last found
+  drivers::Counters counts;
+  std::atomic<DeviceState> found_state{DeviceState::offline};  // what the worker last found
   drivers::DeviceLifecycle life;  // loop thread only: what is said
   std::thread worker;  // last: joined before the members it uses go
 
-  Impl(std::string n, StepperSettings s, std::shared_ptr<drivers::DriverMemory> m, PinsOpener o,
+  StepperDriverImpl(std::string n, StepperSettings s, std::shared_ptr<drivers::DriverMemory> m, PinsOpener o,
        std::shared_ptr<StepClock> c)
       : name(std::move(n)),
         settings(std::move(s)),
@@ -110,7 +111,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
 
   // From either thread; what is said is decided on the loop thread (DeviceLifecycle's rule).
   void set_state(DeviceState s, const std::string& reason) {
-    state.store(s);
+    found_state.store(s);
     if (!loop) return;
     asio::post(*loop, [w = weak_from_this(), s, reason] {
       if (auto self = w.lock()) self->life.set_state(s, reason);
@@ -142,7 +143,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
         m.pins->set_enable(false);
       } catch (const std::exception& e) {
         m.pins.reset();
-        ++counters.errors;
+        ++counts.errors;
         set_state(DeviceState::offline, "motor '" + m.settings.name + "': " + e.what());
         return false;
       }
@@ -151,7 +152,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
         if (m.settings.home == HomeMode::at_start) m.motion.home();
       }
     }
-    if (opened_once) ++counters.reconnects;
+    if (opened_once) ++counts.reconnects;
     opened_once = true;
     set_state(DeviceState::online, "lines open on " + settings.chip);
     return true;
@@ -171,7 +172,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
       at = clock->now();  // the interval to the next step counts from the edge itself
       m.pins->step_pulse();
     } catch (const std::exception& e) {
-      ++counters.errors;
+      ++counts.errors;
       for (auto& other : motors) {
         if (!other.motion.at_rest() || &other == &m) {
           other.motion.halt();
@@ -215,7 +216,7 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
             m.pins->set_enable(false);  // idle_off or release
             m.enable_on = false;
           } catch (const std::exception& e) {
-            ++counters.errors;
+            ++counts.errors;
             m.lost = true;
             close_pins();
             set_state(DeviceState::offline, "motor '" + m.settings.name + "': " + e.what());
@@ -299,150 +300,146 @@ struct StepperDriver::Impl : std::enable_shared_from_this<Impl> {
       }
     }
   }
+
+  // The driver is destroyed without stop(): halt at once and remember nothing (the positions
+  // are not known to be exact).
+  void abandon() {
+    events = nullptr;
+    life.detach();
+    shutdown(0s);
+  }
+
+  // The contract's calls (PimplDriver forwards them here).
+  drivers::BindResult bind_input(std::string_view channel) {
+    return "device '" + name + "' (stepper) has no input '" + std::string(channel) +
+           "': its channels are outputs, one per motor: " + motor_names();
+  }
+
+  drivers::BindResult bind_output(std::string_view channel) {
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < settings.motors.size(); ++i) {
+      if (settings.motors[i].name == channel) return static_cast<ChannelId>(i);
+      names.push_back(settings.motors[i].name);
+    }
+    return "device '" + name + "' (stepper): no motor named '" + std::string(channel) + "'" +
+           config::did_you_mean(channel, names) + "; motors: " + motor_names();
+  }
+
+  void start(asio::io_context& l, drivers::DriverEvents& e) {
+    if (started) return;
+    started = true;
+    loop = &l;
+    events = &e;
+    life.start(l, &e);
+    start_motion();
+    worker = std::thread([impl = this] { impl->run(); });
+  }
+
+  void write(ChannelId channel, double degrees) {
+    if (channel >= motors.size() || !std::isfinite(degrees)) {
+      std::lock_guard g(mutex);
+      ++counts.errors;
+      return;
+    }
+    // Staged on the loop thread; flush() hands the change set to the worker at once.
+    staged.resize(motors.size());
+    staged[channel] = degrees;
+  }
+
+  void flush() {
+    if (staged.empty()) return;
+    {
+      std::lock_guard g(mutex);
+      for (std::size_t c = 0; c < staged.size(); ++c) {
+        if (!staged[c]) continue;
+        auto& m = motors[c];
+        m.motion.set_target(m.settings.to_steps(*staged[c]));
+        ++counts.writes_out;
+      }
+      changed = true;
+    }
+    staged.clear();
+    wake.notify_all();
+  }
+
+  void release(ChannelId channel) {
+    std::lock_guard g(mutex);
+    if (channel >= motors.size()) return;
+    motors[channel].motion.release();
+    changed = true;
+    wake.notify_all();
+  }
+
+  bool set_zero(ChannelId channel) {
+    std::lock_guard g(mutex);
+    if (channel >= motors.size()) return false;
+    auto& m = motors[channel];
+    // Where the gear sits in its backlash stays as it is: only the count is renamed.
+    const int slack = m.motion.slack();
+    m.motion.set_position(0, slack);
+    if (memory) {
+      memory->put(key(m), 0);
+      memory->put(key(m) + "/slack", slack);
+    }
+    changed = true;
+    wake.notify_all();
+    return true;
+  }
+
+  void stop() {
+    if (!started || stopped) return;
+    flush();  // the park values the daemon wrote last
+    stopped = true;
+    shutdown(kStopSettle);
+    remember();
+    found_state.store(DeviceState::offline);
+    life.stop();
+    life.set_state(DeviceState::offline, "stopped");
+    life.detach();
+    events = nullptr;
+  }
+
+  DeviceState state() const { return found_state.load(); }
+
+  drivers::Counters counters() const {
+    std::lock_guard g(mutex);
+    return counts;
+  }
+
+  drivers::ChannelTraits traits(std::string_view channel) const {
+    drivers::ChannelTraits t;
+    for (const auto& m : settings.motors)
+      if (m.name == channel) {
+        t.min = 0;
+        t.max = m.range;
+        char note[96];
+        std::snprintf(note, sizeof note, "motor %s turns 0 to %g degrees (its range)", m.name.c_str(), m.range);
+        t.range_note = note;
+      }
+    return t;
+  }
+
+  std::vector<drivers::ChannelInfo> channels() const {
+    std::vector<drivers::ChannelInfo> out;
+    for (const auto& m : settings.motors) {
+      auto num = [](double v) {
+        std::string s = std::to_string(v);
+        s.erase(s.find_last_not_of('0') + 1);
+        if (s.back() == '.') s.pop_back();
+        return s;
+      };
+      out.push_back({m.name, drivers::Direction::output,
+                     "degrees 0.." + num(m.range) + " (" + std::to_string(m.range_steps()) + " steps), step " + m.step +
+                         " dir " + m.dir + (m.enable ? " enable " + *m.enable : std::string())});
+    }
+    return out;
+  }
 };
 
 StepperDriver::StepperDriver(std::string name, StepperSettings settings, std::shared_ptr<drivers::DriverMemory> memory,
                              PinsOpener opener, std::shared_ptr<StepClock> clock)
-    : impl_(std::make_shared<Impl>(std::move(name), std::move(settings), std::move(memory), std::move(opener),
-                                   std::move(clock))) {}
-
-StepperDriver::~StepperDriver() {
-  // Without stop(): halt at once and remember nothing (the positions are not known to be exact).
-  impl_->events = nullptr;
-  impl_->life.detach();
-  impl_->shutdown(0s);
-}
-
-drivers::BindResult StepperDriver::bind_input(std::string_view channel) {
-  return "device '" + impl_->name + "' (stepper) has no input '" + std::string(channel) +
-         "': its channels are outputs, one per motor: " + impl_->motor_names();
-}
-
-drivers::BindResult StepperDriver::bind_output(std::string_view channel) {
-  std::vector<std::string> names;
-  for (std::size_t i = 0; i < impl_->settings.motors.size(); ++i) {
-    if (impl_->settings.motors[i].name == channel) return static_cast<ChannelId>(i);
-    names.push_back(impl_->settings.motors[i].name);
-  }
-  return "device '" + impl_->name + "' (stepper): no motor named '" + std::string(channel) + "'" +
-         config::did_you_mean(channel, names) + "; motors: " + impl_->motor_names();
-}
-
-void StepperDriver::start(asio::io_context& loop, drivers::DriverEvents& events) {
-  auto& i = *impl_;
-  if (i.started) return;
-  i.started = true;
-  i.loop = &loop;
-  i.events = &events;
-  i.life.start(loop, &events);
-  i.start_motion();
-  i.worker = std::thread([impl = impl_.get()] { impl->run(); });
-}
-
-void StepperDriver::write(ChannelId channel, double degrees) {
-  auto& i = *impl_;
-  if (channel >= i.motors.size() || !std::isfinite(degrees)) {
-    std::lock_guard g(i.mutex);
-    ++i.counters.errors;
-    return;
-  }
-  // Staged on the loop thread; flush() hands the change set to the worker at once.
-  i.staged.resize(i.motors.size());
-  i.staged[channel] = degrees;
-}
-
-void StepperDriver::flush() {
-  auto& i = *impl_;
-  if (i.staged.empty()) return;
-  {
-    std::lock_guard g(i.mutex);
-    for (std::size_t c = 0; c < i.staged.size(); ++c) {
-      if (!i.staged[c]) continue;
-      auto& m = i.motors[c];
-      m.motion.set_target(m.settings.to_steps(*i.staged[c]));
-      ++i.counters.writes_out;
-    }
-    i.changed = true;
-  }
-  i.staged.clear();
-  i.wake.notify_all();
-}
-
-void StepperDriver::release(ChannelId channel) {
-  auto& i = *impl_;
-  std::lock_guard g(i.mutex);
-  if (channel >= i.motors.size()) return;
-  i.motors[channel].motion.release();
-  i.changed = true;
-  i.wake.notify_all();
-}
-
-bool StepperDriver::set_zero(ChannelId channel) {
-  auto& i = *impl_;
-  std::lock_guard g(i.mutex);
-  if (channel >= i.motors.size()) return false;
-  auto& m = i.motors[channel];
-  // Where the gear sits in its backlash stays as it is: only the count is renamed.
-  const int slack = m.motion.slack();
-  m.motion.set_position(0, slack);
-  if (i.memory) {
-    i.memory->put(i.key(m), 0);
-    i.memory->put(i.key(m) + "/slack", slack);
-  }
-  i.changed = true;
-  i.wake.notify_all();
-  return true;
-}
-
-void StepperDriver::stop() {
-  auto& i = *impl_;
-  if (!i.started || i.stopped) return;
-  flush();  // the park values the daemon wrote last
-  i.stopped = true;
-  i.shutdown(kStopSettle);
-  i.remember();
-  i.state.store(DeviceState::offline);
-  i.life.stop();
-  i.life.set_state(DeviceState::offline, "stopped");
-  i.life.detach();
-  i.events = nullptr;
-}
-
-DeviceState StepperDriver::state() const { return impl_->state.load(); }
-
-drivers::Counters StepperDriver::counters() const {
-  std::lock_guard g(impl_->mutex);
-  return impl_->counters;
-}
-
-drivers::ChannelTraits StepperDriver::traits(std::string_view channel) const {
-  drivers::ChannelTraits t;
-  for (const auto& m : impl_->settings.motors)
-    if (m.name == channel) {
-      t.min = 0;
-      t.max = m.range;
-      char note[96];
-      std::snprintf(note, sizeof note, "motor %s turns 0 to %g degrees (its range)", m.name.c_str(), m.range);
-      t.range_note = note;
-    }
-  return t;
-}
-
-std::vector<drivers::ChannelInfo> StepperDriver::channels() const {
-  std::vector<drivers::ChannelInfo> out;
-  for (const auto& m : impl_->settings.motors) {
-    auto num = [](double v) {
-      std::string s = std::to_string(v);
-      s.erase(s.find_last_not_of('0') + 1);
-      if (s.back() == '.') s.pop_back();
-      return s;
-    };
-    out.push_back({m.name, drivers::Direction::output,
-                   "degrees 0.." + num(m.range) + " (" + std::to_string(m.range_steps()) + " steps), step " + m.step +
-                       " dir " + m.dir + (m.enable ? " enable " + *m.enable : std::string())});
-  }
-  return out;
-}
+    : PimplDriver(std::make_shared<StepperDriverImpl>(std::move(name), std::move(settings), std::move(memory),
+                                                      std::move(opener), std::move(clock))) {}
 
 std::optional<MotorStatus> StepperDriver::status(std::string_view motor) const {
   std::lock_guard g(impl_->mutex);
@@ -466,3 +463,5 @@ std::unique_ptr<drivers::Driver> make_stepper_driver(std::string name, const Ste
 }
 
 }  // namespace pb::stepper
+
+template class pb::drivers::PimplDriver<pb::stepper::StepperDriverImpl>;

@@ -28,7 +28,7 @@
 #include <optional>
 #include <string>
 
-#include "drivers/common/driver.hpp"
+#include "drivers/common/pimpl_driver.hpp"
 #include "drivers/stepper/step_clock.hpp"
 #include "drivers/stepper/step_dir_pins.hpp"
 #include "drivers/stepper/stepper_settings.hpp"
@@ -44,34 +44,18 @@ struct MotorStatus {
   std::uint64_t steps = 0;  // steps emitted since start, homing included
 };
 
-class StepperDriver final : public drivers::Driver {
+// The driver's state, shared with the loop handlers it posts (stepper_driver.cpp).
+struct StepperDriverImpl;
+
+class StepperDriver final : public drivers::PimplDriver<StepperDriverImpl> {
  public:
   // `opener` empty: GPIO lines on settings.chip; `clock` empty: CLOCK_MONOTONIC (tests pass
-  // a fake to check the planned step times).
+  // a fake to check the planned step times). write() takes degrees.
   StepperDriver(std::string name, StepperSettings settings, std::shared_ptr<drivers::DriverMemory> memory,
                 PinsOpener opener = {}, std::shared_ptr<StepClock> clock = {});
-  ~StepperDriver() override;
-
-  drivers::BindResult bind_input(std::string_view channel) override;
-  drivers::BindResult bind_output(std::string_view channel) override;
-  void start(boost::asio::io_context& loop, drivers::DriverEvents& events) override;
-  void write(drivers::ChannelId channel, double degrees) override;
-  void flush() override;
-  void release(drivers::ChannelId channel) override;
-  bool set_zero(drivers::ChannelId channel) override;
-  void stop() override;
-
-  drivers::DeviceState state() const override;
-  drivers::Counters counters() const override;
-  std::vector<drivers::ChannelInfo> channels() const override;
-  drivers::ChannelTraits traits(std::string_view channel) const override;
 
   // For `monitor` and tests; nullopt for an unknown motor.
   std::optional<MotorStatus> status(std::string_view motor) const;
-
- private:
-  struct Impl;
-  std::shared_ptr<Impl> impl_;  // shared with handlers posted to the loop
 };
 
 std::unique_ptr<drivers::Driver> make_stepper_driver(std::string name, const StepperSettings& settings,
