@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "config/device_section.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 
@@ -178,11 +179,12 @@ const config::KeyTable& can_keys() {
   return t;
 }
 
-std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
-  device.use_table(can_keys());
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_can(config::MapReader& device, CanSettings& s) {
   auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  CanSettings s;
   if (auto v = device.string("interface")) {
     // IFNAMSIZ is 16 including the terminator.
     if (v->empty() || v->size() > 15 || v->find('/') != std::string::npos || v->find(' ') != std::string::npos)
@@ -250,8 +252,12 @@ std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
       const auto* p = members[f][problem.signal];
       device.error_at(p->node, p->path + ": " + problem.message);
     }
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<CanSettings> parse_can_settings(config::MapReader& device) {
+  return config::read_section(device, can_keys(), read_can);
 }
 
 }  // namespace pb::can

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "config/device_section.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 
@@ -278,11 +279,13 @@ const config::KeyTable& gpio_keys() {
   return t;
 }
 
-std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
-  device.use_table(gpio_keys());
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_gpio(config::MapReader& device, GpioSettings& s) {
   auto& diags = device.diags();
   const auto errors = diags.error_count();
-  GpioSettings s;
   if (auto v = device.string("chip")) {
     if (v->empty()) device.error("chip", "expected a chip name (gpiochip0), a /dev path, a number or a label");
     s.chip = *v;
@@ -300,8 +303,12 @@ std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
   device.finish();
   if (diags.error_count() == errors && s.inputs.empty() && s.matrices.empty() && s.outputs.empty())
     device.error_at(device.node("chip"), device.path() + ": a gpio device declares at least one of inputs:, matrix: or outputs:");
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<GpioSettings> parse_gpio_settings(config::MapReader& device) {
+  return config::read_section(device, gpio_keys(), read_gpio);
 }
 
 }  // namespace pb::gpio

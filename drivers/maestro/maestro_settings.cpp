@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "config/device_section.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 #include "drivers/maestro/protocol.hpp"
@@ -114,11 +115,11 @@ const config::KeyTable& maestro_keys() {
   return t;
 }
 
-std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device) {
-  device.use_table(maestro_keys());
-  auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  MaestroSettings s;
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_maestro(config::MapReader& device, MaestroSettings& s) {
   if (auto v = device.string("port")) {
     if (v->empty() || v->front() != '/')
       device.error("port", "expected a device path, e.g. /dev/ttyACM0 (omit `port` for native USB)");
@@ -153,8 +154,12 @@ std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device)
   config::read_reconnect(device, s.reconnect);
   if (device.has("channels")) read_channels(device, s);
   device.finish();
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<MaestroSettings> parse_maestro_settings(config::MapReader& device) {
+  return config::read_section(device, maestro_keys(), read_maestro);
 }
 
 }  // namespace pb::maestro

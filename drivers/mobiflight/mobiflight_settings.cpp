@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "config/device_section.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 #include "drivers/mobiflight/protocol.hpp"
@@ -286,11 +287,12 @@ const config::KeyTable& mobiflight_keys() {
   return t;
 }
 
-std::optional<MobiFlightSettings> parse_mobiflight_settings(config::MapReader& device) {
-  device.use_table(mobiflight_keys());
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_mobiflight(config::MapReader& device, MobiFlightSettings& s) {
   auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  MobiFlightSettings s;
   if (auto v = device.string("port")) {
     if (v->empty() || v->front() != '/')
       device.error("port", "expected a device path, e.g. /dev/serial/by-id/usb-Arduino_...-if00 or /dev/ttyACM0");
@@ -327,8 +329,12 @@ std::optional<MobiFlightSettings> parse_mobiflight_settings(config::MapReader& d
     }
   }
   device.finish();
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<MobiFlightSettings> parse_mobiflight_settings(config::MapReader& device) {
+  return config::read_section(device, mobiflight_keys(), read_mobiflight);
 }
 
 std::optional<BoardConfig> desired_config(const std::vector<BoardEntry>& entries, std::string_view board_type,

@@ -50,9 +50,8 @@ const char* to_string(WordOrder o) {
 
 bool is_bit_table(Table t) { return t == Table::coil || t == Table::discrete; }
 
-int span_of(const ChannelSettings& c) {
-  if (is_bit_table(c.table) || c.bit) return 1;
-  switch (c.type) {
+int words_of(ValueType t) {
+  switch (t) {
     case ValueType::u32:
     case ValueType::s32:
     case ValueType::f32: return 2;
@@ -62,6 +61,8 @@ int span_of(const ChannelSettings& c) {
     default: return 1;
   }
 }
+
+int span_of(const ChannelSettings& c) { return is_bit_table(c.table) || c.bit ? 1 : words_of(c.type); }
 
 std::string describe(const ChannelSettings& c) {
   std::string s = "unit " + std::to_string(c.unit) + " " + to_string(c.table) + " " + std::to_string(c.address);

@@ -82,8 +82,10 @@ struct ModbusSettings {
   std::vector<ChannelSettings> channels;
 };
 
-// Registers (or bits, for coil/discrete) a channel occupies: 1 for bits and u16/s16, 2 for
-// 32-bit types, 4 for 64-bit types.
+// Registers a value of type `t` takes: 1 for bool and u16/s16, 2 for 32-bit types, 4 for
+// 64-bit types (the codec's word count).
+int words_of(ValueType t);
+// Registers (or bits, for coil/discrete) a channel occupies: 1 for bits, else words_of(type).
 int span_of(const ChannelSettings& c);
 // "unit 1 holding 100 f32 CDAB" style text for channels() and messages.
 std::string describe(const ChannelSettings& c);

@@ -7,18 +7,6 @@
 namespace pb::modbus {
 namespace {
 
-int words_of(ValueType t) {
-  switch (t) {
-    case ValueType::u32:
-    case ValueType::s32:
-    case ValueType::f32: return 2;
-    case ValueType::u64:
-    case ValueType::s64:
-    case ValueType::f64: return 4;
-    default: return 1;
-  }
-}
-
 std::uint16_t swap_bytes(std::uint16_t w) { return std::uint16_t((w << 8) | (w >> 8)); }
 
 // The word order only permutes: word i on the wire is word `index` of the big-endian value,

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 
+#include "config/device_section.hpp"
 #include "config/reconnect_setting.hpp"
 #include "config/yaml_reader.hpp"
 #include "drivers/pca9685/pca9685_registers.hpp"
@@ -110,11 +111,11 @@ const config::KeyTable& pca9685_keys() {
   return t;
 }
 
-std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device) {
-  device.use_table(pca9685_keys());
-  auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  Pca9685Settings s;
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_pca9685(config::MapReader& device, Pca9685Settings& s) {
   if (device.has("bus")) {
     auto n = device.node("bus");
     const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
@@ -150,8 +151,12 @@ std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device)
   if (auto v = device.choice("on_stop")) s.on_stop = *v == "release" ? StopAction::release : StopAction::hold;
   config::read_reconnect(device, s.reconnect);
   device.finish();
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<Pca9685Settings> parse_pca9685_settings(config::MapReader& device) {
+  return config::read_section(device, pca9685_keys(), read_pca9685);
 }
 
 }  // namespace pb::i2c

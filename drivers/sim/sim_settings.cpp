@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "config/device_section.hpp"
 #include "config/read_every_setting.hpp"
 
 namespace pb::sim {
@@ -133,11 +134,12 @@ const config::KeyTable& sim_keys() {
   return t;
 }
 
-std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
-  device.use_table(sim_keys());
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_sim(config::MapReader& device, SimSettings& s) {
   auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  SimSettings s;
   if (auto v = device.number("rate_hz")) s.rate_hz = *v;
   s.read_every = config::read_every_ms(device);
   if (device.has("channels")) {
@@ -186,8 +188,12 @@ std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
     }
   }
   device.finish();
-  if (diags.error_count() > errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<SimSettings> parse_sim_settings(config::MapReader& device) {
+  return config::read_section(device, sim_keys(), read_sim);
 }
 
 }  // namespace pb::sim

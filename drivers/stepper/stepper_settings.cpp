@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "config/device_section.hpp"
 #include "config/yaml_reader.hpp"
 
 namespace pb::stepper {
@@ -166,11 +167,12 @@ const config::KeyTable& stepper_keys() {
   return t;
 }
 
-std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device) {
-  device.use_table(stepper_keys());
+namespace {
+
+// Every key of the section into `s`, and the checks across keys; read_section() keeps `s`
+// only if this said no error.
+void read_stepper(config::MapReader& device, StepperSettings& s) {
   auto& diags = device.diags();
-  const auto errors = diags.error_count();
-  StepperSettings s;
   if (auto v = device.string("chip")) {
     if (v->empty()) device.error("chip", "expected a chip: gpiochip0, /dev/gpiochip0, 0 or the chip's label");
     s.chip = *v;
@@ -212,8 +214,12 @@ std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device)
       }
     }
   }
-  if (diags.error_count() != errors) return std::nullopt;
-  return s;
+}
+
+}  // namespace
+
+std::optional<StepperSettings> parse_stepper_settings(config::MapReader& device) {
+  return config::read_section(device, stepper_keys(), read_stepper);
 }
 
 }  // namespace pb::stepper
