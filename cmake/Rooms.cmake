@@ -54,3 +54,20 @@ function(pb_driver_family)
   target_link_libraries(pb_driver_${F_NAME} PUBLIC pb_drivers ${F_LIBS})
   set_property(GLOBAL APPEND PROPERTY PB_DRIVER_FAMILIES pb_driver_${F_NAME})
 endfunction()
+
+# The parts of a family below its driver, each a static library of its own so that its tests
+# (and fuzz targets) link only it:
+#   pb_driver_pure(NAME SOURCES ...)      no OS, no Asio, no YAML;
+#   pb_driver_settings(NAME SOURCES ... LIBS ...)  the YAML settings (config::MapReader), on top
+#                                         of the pure part in LIBS; still no I/O.
+function(pb_driver_pure NAME)
+  cmake_parse_arguments(F "" "" "SOURCES" ${ARGN})
+  add_library(${NAME} STATIC ${F_SOURCES})
+  target_include_directories(${NAME} PUBLIC ${CMAKE_SOURCE_DIR})
+endfunction()
+
+function(pb_driver_settings NAME)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${NAME} STATIC ${F_SOURCES})
+  target_link_libraries(${NAME} PUBLIC ${F_LIBS} pb_config)
+endfunction()

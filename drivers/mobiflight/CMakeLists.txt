@@ -1,12 +1,12 @@
 # mobiflight: Arduino boards running the MobiFlight firmware, over their USB serial port.
 # The framing, the command set and the config text are pure (pb_mobiflight_protocol: no I/O,
 # no Asio, no YAML) so their tests and the fuzz target link only them.
-add_library(pb_mobiflight_protocol STATIC cmd_messenger.cpp protocol.cpp board_config.cpp)
-target_include_directories(pb_mobiflight_protocol PUBLIC ${CMAKE_SOURCE_DIR})
+pb_driver_pure(pb_mobiflight_protocol SOURCES cmd_messenger.cpp protocol.cpp board_config.cpp)
 
-# The YAML settings (config::MapReader), the channel names and the output commands; still no I/O.
-add_library(pb_mobiflight_settings STATIC mobiflight_settings.cpp board_channels.cpp output_commands.cpp)
-target_link_libraries(pb_mobiflight_settings PUBLIC pb_mobiflight_protocol pb_config pb_core)
+# The settings also hold the channel names and the output commands.
+pb_driver_settings(pb_mobiflight_settings
+  SOURCES mobiflight_settings.cpp board_channels.cpp output_commands.cpp
+  LIBS pb_mobiflight_protocol)
 
 # The driver family: the serial port and the handshake in the Asio loop.
 pb_driver_family(NAME mobiflight

@@ -1,17 +1,10 @@
 # i2c: chips on Linux I2C buses through i2c-dev. The PCA9685 arithmetic, init sequence,
 # register image and update planner, and the block split, are pure (pb_pca9685_pure: no OS, no
 # Asio, no YAML) so their tests link only them.
-add_library(pb_pca9685_pure STATIC
-  pca9685_registers.cpp
-  pca9685_init_sequence.cpp
-  pca9685_image.cpp
-  pca9685_update_planner.cpp
-  i2c_block_split.cpp)
-target_include_directories(pb_pca9685_pure PUBLIC ${CMAKE_SOURCE_DIR})
-
-# The YAML settings (config::MapReader); still no I/O.
-add_library(pb_pca9685_settings STATIC pca9685_settings.cpp)
-target_link_libraries(pb_pca9685_settings PUBLIC pb_pca9685_pure pb_config)
+pb_driver_pure(pb_pca9685_pure
+  SOURCES pca9685_registers.cpp pca9685_init_sequence.cpp pca9685_image.cpp pca9685_update_planner.cpp
+          i2c_block_split.cpp)
+pb_driver_settings(pb_pca9685_settings SOURCES pca9685_settings.cpp LIBS pb_pca9685_pure)
 
 # The driver family: /dev/i2c-N ioctls (linux/i2c-dev.h; no libi2c) on the Asio loop.
 pb_driver_family(NAME pca9685
