@@ -278,6 +278,7 @@ class PanelRuntime {
   void propagate();
   void update_output(Output& out, double t);
   void rest_or_track(Output& out, double t);  // parks, holds or unparks by the freshness of its deps
+  bool must_wait(const Output& out) const;    // stopping, its aircraft unknown, or a dep not fresh
   void rest(Output& out, double t);           // parks or holds a waiting output
   void drive(Output& out, double t);
   bool track(Output& out, double t);  // update_output() and drive() in one step, when it may

@@ -31,7 +31,7 @@ void PanelRuntime::update_output(Output& out, double t) {
 }
 
 void PanelRuntime::rest_or_track(Output& out, double t) {
-  out.waiting = stopping_ || out.awaiting_aircraft || !fresh_.all_fresh(out.deps);
+  out.waiting = must_wait(out);
   if (!out.waiting) return;  // unparked in update_output(), once the fresh target is set
   rest(out, t);
 }
@@ -52,9 +52,7 @@ bool PanelRuntime::track(Output& out, double t) {
   // The common output (issue 28): nothing makes it rest, its chain moves straight to its target
   // and there is no lamp threshold or release to keep: update_output() then drive() come to
   // "the target's device value, written when it changed", which is one step here.
-  if (!out.plain || out.under_test || stopping_ || out.awaiting_aircraft || !out.chain.tracks_directly() ||
-      !fresh_.all_fresh(out.deps))
-    return false;
+  if (!out.plain || out.under_test || !out.chain.tracks_directly() || must_wait(out)) return false;
   out.waiting = false;
   out.from_value = source_value(out);
   if (auto v = out.chain.track(out.from_value, t)) write(out, *v, t);

@@ -158,6 +158,11 @@ struct PanelRuntime::Output {
   explicit Output(OutputParams p) : chain(std::move(p)) {}
 };
 
+// Inline: asked on every change an output reads (issue 28).
+inline bool PanelRuntime::must_wait(const Output& out) const {
+  return stopping_ || out.awaiting_aircraft || !fresh_.all_fresh(out.deps);
+}
+
 // Inline: an output's value on every change it reads (issue 28).
 inline double PanelRuntime::source_value(const Output& out) const {
   if (out.animation == kNone) return bus_.get(out.dataref);

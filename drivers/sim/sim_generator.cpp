@@ -86,13 +86,11 @@ std::optional<double> next_change(const GeneratorSpec& g, double t, double devic
 }
 
 double quiet_until(const GeneratorSpec& g, double t) {
-  constexpr double forever = std::numeric_limits<double>::infinity();
-  if (is_static(g) || (g.kind == GeneratorKind::ramp && !g.repeat && g.period > 0 && t >= g.period)) return forever;
-  if (g.kind == GeneratorKind::steps) {
-    for (const auto& step : g.steps)
-      if (step.first > t) return step.first;
-    return forever;
-  }
+  // Static, an ended ramp (no change ahead: for ever) and steps (the next step) hold exactly
+  // until their next change; a square wave until just before its edge.
+  const bool holds = is_static(g) || g.kind == GeneratorKind::steps ||
+                     (g.kind == GeneratorKind::ramp && !g.repeat && g.period > 0 && t >= g.period);
+  if (holds) return next_change(g, t, 1).value_or(std::numeric_limits<double>::infinity());
   if (g.kind == GeneratorKind::square && g.period > 0) return std::max(t, *next_change(g, t, 1) - 2e-6);
   return t;
 }
